@@ -1,0 +1,138 @@
+"""The ``recon-opt`` command line: argparse subcommands, no logic of its own."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from recon_opt import __version__
+from recon_opt.models import ReconInputError, Seabed
+
+__all__ = ["main"]
+
+
+def _seabed_args(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("seabed")
+    g.add_argument("--seed", type=int, default=0, help="random seed of the seabed (default 0)")
+    g.add_argument("--n", type=int, default=20, help="cells along each side (default 20)")
+    g.add_argument("--flat", type=float, default=0.5, help="flat fraction in [0, 1] (default 0.5)")
+    g.add_argument(
+        "--corr", type=float, default=2.0, help="correlation length in cells, >= 0 (default 2)"
+    )
+    g.add_argument(
+        "--map",
+        type=Path,
+        help="ASCII map ('.' flat, '#' complex) or seabed JSON; overrides the generator",
+    )
+    g.add_argument(
+        "--side", type=float, default=2000.0, help="side of the area in metres (default 2000)"
+    )
+
+
+def _seabed(args: argparse.Namespace) -> Seabed:
+    from recon_opt.io import read_seabed
+    from recon_opt.seabed import random_seabed
+
+    if args.map is not None:
+        return read_seabed(args.map)
+    return random_seabed(args.n, args.flat, args.corr, args.seed, args.side)
+
+
+def _check_output(path: Path | None, force: bool, figure: bool = False) -> None:
+    """Refuse to overwrite a file unless asked; a PNG this program wrote may be refreshed."""
+    if path is None:
+        return
+    if path.is_dir():
+        raise ReconInputError(f"{str(path)!r} is a directory, not a file")
+    if not path.exists() or force:
+        return
+    if figure:
+        from recon_opt.plotting import is_own_figure
+
+        if is_own_figure(path):
+            return
+    raise ReconInputError(f"{str(path)!r} exists; pass --force to overwrite it")
+
+
+def _cmd_survey(args: argparse.Namespace) -> int:
+    from recon_opt.io import instance_to_dict, write_document
+    from recon_opt.mission import run_phase1
+
+    _check_output(args.out, args.force)
+    _check_output(args.figure, args.force, figure=True)
+    result = run_phase1(_seabed(args), lam=args.lam, beta=args.beta)
+    print(result.summary())
+    if args.out is not None:
+        write_document(instance_to_dict(result.instance), args.out, force=True)
+        print(f"\ninstance    written to {args.out}")
+    if args.figure is not None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from recon_opt.plotting import save_figure, survey_figure
+
+        save_figure(survey_figure(result), args.figure)
+        print(f"figure      written to {args.figure}")
+    return 0
+
+
+def _parser() -> argparse.ArgumentParser:
+    from recon_opt.hypotheses import DEFAULT_BETA, DEFAULT_LAMBDA
+
+    parser = argparse.ArgumentParser(
+        prog="recon-opt",
+        description="Plan autonomous underwater reconnaissance: find a safe corridor.",
+    )
+    parser.add_argument("--version", action="version", version=f"recon-opt {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    survey = sub.add_parser(
+        "survey",
+        help="phase 1: fly the lawnmower, build the first planning instance, draw it",
+        description="Fly the phase-1 lawnmower over a seabed, formulate the first phase-2 "
+        "instance (hypotheses, waypoints of interest, rewards), print its size and draw it.",
+    )
+    _seabed_args(survey)
+    survey.add_argument(
+        "--lam",
+        type=float,
+        default=DEFAULT_LAMBDA,
+        help=f"λ, metres per unit of hypothesis weight (default {DEFAULT_LAMBDA:g})",
+    )
+    survey.add_argument(
+        "--beta",
+        type=float,
+        default=DEFAULT_BETA,
+        help=f"β of the weights (default {DEFAULT_BETA:g})",
+    )
+    survey.add_argument("--out", type=Path, help="write the instance as JSON to this file")
+    survey.add_argument("--figure", type=Path, help="write the survey figure (PNG) to this file")
+    survey.add_argument("--force", action="store_true", help="overwrite existing output files")
+    survey.set_defaults(func=_cmd_survey)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status (0 ok, 2 bad input).
+
+    Examples
+    --------
+    >>> main(["survey", "--n", "2"])
+    2
+    """
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse has printed its message
+        return int(exc.code or 0)
+    try:
+        return int(args.func(args))
+    except ReconInputError as exc:
+        print(f"recon-opt: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,282 @@
+"""Versioned JSON documents for seabeds, knowledge and instances.
+
+Every document is an object with ``"schema"`` (its kind, e.g.
+``"recon_opt.instance"``) and ``"version"`` (an integer, now 1).  The
+fields are described in ``docs/json.md``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from recon_opt.models import (
+    Hypothesis,
+    HypothesisStatus,
+    Knowledge,
+    ReconInputError,
+    ReconInstance,
+    Seabed,
+    Waypoint,
+)
+from recon_opt.models.grid import CellState
+from recon_opt.seabed import seabed_from_ascii
+
+__all__ = [
+    "SCHEMA_VERSION",
+    "instance_from_dict",
+    "instance_to_dict",
+    "knowledge_from_dict",
+    "knowledge_to_dict",
+    "read_document",
+    "read_instance",
+    "read_seabed",
+    "seabed_from_dict",
+    "seabed_to_dict",
+    "write_document",
+]
+
+SCHEMA_VERSION = 1
+
+Document = dict[str, Any]
+
+
+def _header(kind: str) -> Document:
+    return {"schema": f"recon_opt.{kind}", "version": SCHEMA_VERSION}
+
+
+def _check_header(doc: object, kind: str) -> Document:
+    if not isinstance(doc, dict):
+        raise ReconInputError(f"a {kind} document must be a JSON object, got {type(doc).__name__}")
+    schema = doc.get("schema")
+    if schema != f"recon_opt.{kind}":
+        raise ReconInputError(f"schema must be 'recon_opt.{kind}', got {schema!r}")
+    version = doc.get("version")
+    if version != SCHEMA_VERSION:
+        raise ReconInputError(
+            f"version {version!r} of {schema} is not supported (this is version {SCHEMA_VERSION})"
+        )
+    return doc
+
+
+def _field(doc: Document, name: str, kind: type | tuple[type, ...], where: str = "") -> Any:
+    label = f"{where}{name}"
+    if name not in doc:
+        raise ReconInputError(f"field {label!r} is missing")
+    value = doc[name]
+    if isinstance(value, bool) and bool not in (kind if isinstance(kind, tuple) else (kind,)):
+        raise ReconInputError(f"field {label!r} has the wrong type: {value!r}")
+    if not isinstance(value, kind):
+        raise ReconInputError(f"field {label!r} has the wrong type: {value!r}")
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ReconInputError(f"field {label!r} must be finite, got {value!r}")
+    return value
+
+
+def _cell(value: object, label: str) -> tuple[int, int]:
+    if (
+        not isinstance(value, list)
+        or len(value) != 2
+        or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)
+    ):
+        raise ReconInputError(
+            f"field {label!r} must be a [row, col] pair of integers, got {value!r}"
+        )
+    return (value[0], value[1])
+
+
+def _rows(doc: Document, chars: str) -> list[str]:
+    rows: list[str] = _field(doc, "rows", list)
+    if not rows or not all(isinstance(r, str) for r in rows):
+        raise ReconInputError("field 'rows' must be a non-empty list of strings")
+    for i, row in enumerate(rows):
+        if len(row) != len(rows[0]):
+            raise ReconInputError(f"field 'rows' is ragged: row {i} has {len(row)} cells")
+        bad = set(row) - set(chars)
+        if bad:
+            raise ReconInputError(
+                f"field 'rows' row {i} has an unknown character {sorted(bad)[0]!r}"
+            )
+    return rows
+
+
+def seabed_to_dict(seabed: Seabed) -> Document:
+    """A seabed as a JSON-ready dict: ``rows`` of ``.`` (flat) and ``#`` (complex)."""
+    return {**_header("seabed"), "side_m": seabed.side_m, "rows": seabed.to_ascii().splitlines()}
+
+
+def seabed_from_dict(doc: object) -> Seabed:
+    """The seabed of a ``recon_opt.seabed`` document."""
+    d = _check_header(doc, "seabed")
+    side = float(_field(d, "side_m", (int, float)))
+    return seabed_from_ascii("\n".join(_rows(d, ".#")), side)
+
+
+def knowledge_to_dict(knowledge: Knowledge) -> Document:
+    """Knowledge as a JSON-ready dict: ``rows`` of ``.`` flat, ``#`` complex, ``?`` unknown."""
+    return {
+        **_header("knowledge"),
+        "side_m": knowledge.side_m,
+        "rows": knowledge.to_ascii().splitlines(),
+    }
+
+
+def knowledge_from_dict(doc: object) -> Knowledge:
+    """The knowledge of a ``recon_opt.knowledge`` document."""
+    d = _check_header(doc, "knowledge")
+    side = float(_field(d, "side_m", (int, float)))
+    rows = _rows(d, ".#?")
+    code = {"?": CellState.UNKNOWN, ".": CellState.FLAT, "#": CellState.COMPLEX}
+    state = np.array([[code[ch] for ch in row] for row in rows], dtype=np.int8)
+    return Knowledge(state, side)
+
+
+def _waypoint_to_dict(w: Waypoint) -> Document:
+    return {"id": w.id, "row": w.row, "col": w.col, "x": w.x, "y": w.y}
+
+
+def _waypoint_from_dict(d: object, where: str) -> Waypoint:
+    if not isinstance(d, dict):
+        raise ReconInputError(f"field {where!r} must be an object")
+    return Waypoint(
+        _field(d, "id", str, f"{where}."),
+        _field(d, "row", int, f"{where}."),
+        _field(d, "col", int, f"{where}."),
+        float(_field(d, "x", (int, float), f"{where}.")),
+        float(_field(d, "y", (int, float), f"{where}.")),
+    )
+
+
+def instance_to_dict(instance: ReconInstance) -> Document:
+    """A recon instance as a JSON-ready dict (distances are derived from x, y and not stored)."""
+    return {
+        **_header("instance"),
+        "n": instance.n,
+        "side_m": instance.side_m,
+        "lam": instance.lam,
+        "beta": instance.beta,
+        "budget": instance.budget,
+        "start": _waypoint_to_dict(instance.start),
+        "waypoints": [
+            {**_waypoint_to_dict(w), "covers": list(cov)}
+            for w, cov in zip(instance.waypoints, instance.coverage, strict=True)
+        ],
+        "hypotheses": [
+            {
+                "id": h.id,
+                "a": list(h.a),
+                "b": list(h.b),
+                "cells": [list(c) for c in h.cells],
+                "status": h.status.value,
+                "weight": h.weight,
+            }
+            for h in instance.hypotheses
+        ],
+    }
+
+
+def instance_from_dict(doc: object) -> ReconInstance:
+    """The recon instance of a ``recon_opt.instance`` document."""
+    d = _check_header(doc, "instance")
+    budget = d.get("budget")
+    if budget is not None and (isinstance(budget, bool) or not isinstance(budget, int | float)):
+        raise ReconInputError(f"field 'budget' must be a number or null, got {budget!r}")
+    wps = _field(d, "waypoints", list)
+    hyps = _field(d, "hypotheses", list)
+    waypoints, coverage = [], []
+    for i, w in enumerate(wps):
+        where = f"waypoints[{i}]"
+        waypoints.append(_waypoint_from_dict(w, where))
+        covers = _field(w, "covers", list, f"{where}.")
+        if not all(isinstance(k, int) and not isinstance(k, bool) for k in covers):
+            raise ReconInputError(f"field '{where}.covers' must list integers")
+        coverage.append(tuple(covers))
+    hypotheses = []
+    for k, h in enumerate(hyps):
+        where = f"hypotheses[{k}]"
+        if not isinstance(h, dict):
+            raise ReconInputError(f"field {where!r} must be an object")
+        status = _field(h, "status", str, f"{where}.")
+        try:
+            st = HypothesisStatus(status)
+        except ValueError:
+            raise ReconInputError(f"field '{where}.status' is not a status: {status!r}") from None
+        cells = _field(h, "cells", list, f"{where}.")
+        hypotheses.append(
+            Hypothesis(
+                _field(h, "id", int, f"{where}."),
+                _cell(_field(h, "a", list, f"{where}."), f"{where}.a"),
+                _cell(_field(h, "b", list, f"{where}."), f"{where}.b"),
+                tuple(_cell(c, f"{where}.cells") for c in cells),
+                st,
+                float(_field(h, "weight", (int, float), f"{where}.")),
+            )
+        )
+    return ReconInstance(
+        start=_waypoint_from_dict(_field(d, "start", dict), "start"),
+        waypoints=tuple(waypoints),
+        hypotheses=tuple(hypotheses),
+        coverage=tuple(coverage),
+        lam=float(_field(d, "lam", (int, float))),
+        n=_field(d, "n", int),
+        side_m=float(_field(d, "side_m", (int, float))),
+        budget=None if budget is None else float(budget),
+        beta=float(_field(d, "beta", (int, float))),
+    )
+
+
+def read_document(path: str | Path) -> Document:
+    """Read a JSON document, with a clear error if the file is unreadable or not JSON."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ReconInputError(f"file {str(p)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ReconInputError(f"file {str(p)!r} cannot be read: {exc}") from None
+    try:
+        doc = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ReconInputError(
+            f"file {str(p)!r} is not valid JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}"
+        ) from None
+    if not isinstance(doc, dict):
+        raise ReconInputError(f"file {str(p)!r} must hold a JSON object")
+    return doc
+
+
+def write_document(doc: Document, path: str | Path, force: bool = False) -> Path:
+    """Write a JSON document; an existing file is overwritten only with ``force``."""
+    p = Path(path)
+    if p.exists() and not force:
+        raise ReconInputError(f"file {str(p)!r} exists; pass force=True (--force) to overwrite it")
+    if p.is_dir():
+        raise ReconInputError(f"{str(p)!r} is a directory, not a file")
+    p.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+    return p
+
+
+def read_instance(path: str | Path) -> ReconInstance:
+    """Read a ``recon_opt.instance`` JSON file."""
+    return instance_from_dict(read_document(path))
+
+
+def read_seabed(path: str | Path) -> Seabed:
+    """Read a seabed: an ASCII map (``.`` flat, ``#`` complex) or ``recon_opt.seabed`` JSON."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ReconInputError(f"map file {str(p)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ReconInputError(f"map file {str(p)!r} cannot be read: {exc}") from None
+    if text.lstrip().startswith("{"):
+        return seabed_from_dict(read_document(p))
+    try:
+        return seabed_from_ascii(text)
+    except ReconInputError as exc:
+        raise ReconInputError(f"map file {str(p)!r}: {exc}") from None

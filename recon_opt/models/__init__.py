@@ -1,0 +1,25 @@
+"""Pure data: frozen, validated value objects. Imports nothing else from the package."""
+
+from recon_opt.models.anchors import AnchorLayers
+from recon_opt.models.corridor import Corridor
+from recon_opt.models.errors import ReconInputError
+from recon_opt.models.grid import DEFAULT_SIDE_M, Cell, CellState, Knowledge, Seabed
+from recon_opt.models.hypothesis import Hypothesis, HypothesisStatus
+from recon_opt.models.instance import ReconInstance, Waypoint, cell_centre, waypoint_id
+
+__all__ = [
+    "DEFAULT_SIDE_M",
+    "AnchorLayers",
+    "Cell",
+    "CellState",
+    "Corridor",
+    "Hypothesis",
+    "HypothesisStatus",
+    "Knowledge",
+    "ReconInputError",
+    "ReconInstance",
+    "Seabed",
+    "Waypoint",
+    "cell_centre",
+    "waypoint_id",
+]

@@ -1,0 +1,232 @@
+"""Figures of seabeds, surveys, hypotheses and waypoints. Matplotlib is imported lazily.
+
+Every drawing function takes ``ax=None`` (a new figure) and returns the axes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from recon_opt.models import Cell, Corridor, HypothesisStatus, Knowledge, ReconInstance, Seabed
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from recon_opt.hypotheses import HypothesisSet
+    from recon_opt.mission import Phase1Result
+
+__all__ = [
+    "draw_corridor",
+    "draw_hypotheses",
+    "draw_knowledge",
+    "draw_route",
+    "draw_seabed",
+    "draw_waypoints",
+    "is_own_figure",
+    "save_figure",
+    "survey_figure",
+]
+
+FLAT = "#efe2bf"
+COMPLEX = "#6e5f52"
+UNKNOWN = "#d9dde3"
+ROUTE = "#1f5fbf"
+OPEN = "#d62728"
+CONFIRMED = "#2ca02c"
+WAYPOINT = "#ff8c1a"
+
+
+def _axes(ax: Axes | None) -> Axes:
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    _, new = plt.subplots(figsize=(6, 6))
+    return new
+
+
+def _xy(cells: Sequence[Cell], n: int, side_m: float) -> tuple[np.ndarray, np.ndarray]:
+    size = side_m / n
+    arr = np.asarray(cells, dtype=float).reshape(-1, 2)
+    return (arr[:, 1] + 0.5) * size, (n - arr[:, 0] - 0.5) * size
+
+
+def _grid(ax: Axes, image: np.ndarray, colours: list[str], side_m: float, title: str) -> None:
+    from matplotlib.colors import ListedColormap
+
+    n = image.shape[0]
+    ax.imshow(
+        image,
+        cmap=ListedColormap(colours),
+        vmin=0,
+        vmax=len(colours) - 1,
+        extent=(0, side_m, 0, side_m),
+        origin="upper",
+        interpolation="nearest",
+    )
+    ticks = np.linspace(0, side_m, n + 1)
+    ax.set_xticks(ticks, minor=True)
+    ax.set_yticks(ticks, minor=True)
+    ax.grid(which="minor", color="white", linewidth=0.4, alpha=0.7)
+    ax.tick_params(which="minor", length=0)
+    ax.set_xlim(0, side_m)
+    ax.set_ylim(0, side_m)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m, east)")
+    ax.set_ylabel("y (m, north)")
+    ax.set_title(title)
+
+
+def draw_seabed(seabed: Seabed, ax: Axes | None = None, title: str = "Seabed (truth)") -> Axes:
+    """Flat cells light, complex cells dark."""
+    ax = _axes(ax)
+    _grid(ax, np.where(seabed.flat, 0, 1), [FLAT, COMPLEX], seabed.side_m, title)
+    return ax
+
+
+def draw_knowledge(knowledge: Knowledge, ax: Axes | None = None, title: str = "Knowledge") -> Axes:
+    """Unknown cells grey, known-flat light, known-complex dark."""
+    ax = _axes(ax)
+    image = np.asarray(knowledge.state, dtype=int)
+    _grid(ax, image, [UNKNOWN, FLAT, COMPLEX], knowledge.side_m, title)
+    return ax
+
+
+def draw_route(
+    route: Sequence[Cell], n: int, side_m: float, ax: Axes | None = None, **style: Any
+) -> Axes:
+    """A route through cell centres, with an arrow on each leg."""
+    ax = _axes(ax)
+    if len(route) < 2:
+        return ax
+    x, y = _xy(route, n, side_m)
+    kw: dict[str, Any] = {"color": ROUTE, "linewidth": 2.0, "label": "route"} | style
+    ax.plot(x, y, **kw)
+    for i in range(len(route) - 1):
+        ax.annotate(
+            "",
+            xy=((x[i] + x[i + 1]) / 2, (y[i] + y[i + 1]) / 2),
+            xytext=(x[i], y[i]),
+            arrowprops={"arrowstyle": "->", "color": kw["color"], "lw": 1.5},
+        )
+    return ax
+
+
+def draw_hypotheses(
+    hypotheses: HypothesisSet, n: int, side_m: float, ax: Axes | None = None
+) -> Axes:
+    """Open hypotheses red, confirmed segments green (discarded ones are not drawn)."""
+    from matplotlib.collections import LineCollection
+
+    ax = _axes(ax)
+    for status, colour, width, alpha, label in (
+        (HypothesisStatus.OPEN, OPEN, 0.8, 0.45, "open hypothesis"),
+        (HypothesisStatus.CONFIRMED, CONFIRMED, 2.0, 0.9, "confirmed segment"),
+    ):
+        hs = hypotheses.with_status(status)
+        if not hs:
+            continue
+        segs = []
+        for h in hs:
+            x, y = _xy([h.a, h.b], n, side_m)
+            segs.append(list(zip(x, y, strict=True)))
+        ax.add_collection(
+            LineCollection(segs, colors=colour, linewidths=width, alpha=alpha, label=label)
+        )
+    return ax
+
+
+def draw_waypoints(instance: ReconInstance, ax: Axes | None = None) -> Axes:
+    """Waypoints as orange discs, their area growing with the reward; the start as a star."""
+    ax = _axes(ax)
+    if instance.waypoints:
+        cells = [w.cell for w in instance.waypoints]
+        x, y = _xy(cells, instance.n, instance.side_m)
+        rewards = np.array([instance.reward(i + 1) for i in range(instance.n_waypoints)])
+        top = rewards.max() if rewards.max() > 0 else 1.0
+        cell_pts = 260.0 * 20 / instance.n
+        sizes = 8 + cell_pts * rewards / top
+        ax.scatter(
+            x,
+            y,
+            s=sizes,
+            c=WAYPOINT,
+            edgecolors="#7a3d00",
+            linewidths=0.5,
+            zorder=4,
+            label="waypoint (area ∝ reward)",
+        )
+    sx, sy = _xy([instance.start.cell], instance.n, instance.side_m)
+    ax.scatter(sx, sy, marker="*", s=220, c=ROUTE, edgecolors="white", zorder=5, label="vehicle")
+    return ax
+
+
+def draw_corridor(corridor: Corridor, n: int, side_m: float, ax: Axes | None = None) -> Axes:
+    """A corridor as a thick dashed green polyline."""
+    ax = _axes(ax)
+    x, y = _xy(corridor.vertices, n, side_m)
+    ax.plot(
+        x, y, color=CONFIRMED, linewidth=3, linestyle="--", zorder=3, label="candidate corridor"
+    )
+    return ax
+
+
+FIGURE_TAG = "recon_opt"
+"""Written into the ``Software`` field of every PNG this package saves."""
+
+
+def save_figure(fig: Any, path: str | Path) -> Path:
+    """Write ``fig`` as a PNG tagged as this package's, and close it."""
+    import matplotlib.pyplot as plt
+
+    from recon_opt import __version__
+
+    fig.savefig(path, dpi=130, metadata={"Software": f"{FIGURE_TAG} {__version__}"})
+    plt.close(fig)
+    return Path(path)
+
+
+def is_own_figure(path: str | Path) -> bool:
+    """Whether ``path`` is a PNG that :func:`save_figure` wrote (so it may be refreshed)."""
+    p = Path(path)
+    if not p.is_file():
+        return False
+    with p.open("rb") as fh:
+        head = fh.read(4096)
+    return head.startswith(b"\x89PNG") and FIGURE_TAG.encode() in head
+
+
+def survey_figure(result: Phase1Result) -> Any:
+    """The phase-1 figure: truth with the lawnmower; knowledge with hypotheses and waypoints.
+
+    Parameters
+    ----------
+    result
+        The outcome of :func:`recon_opt.mission.run_phase1`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    sb, kn, inst = result.seabed, result.knowledge, result.instance
+    n, side = sb.n, sb.side_m
+    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 6.6), layout="constrained")
+    draw_seabed(sb, left, title="Truth and the phase-1 lawnmower")
+    draw_route(result.route, n, side, left, label="lawnmower")
+    left.legend(loc="upper left", bbox_to_anchor=(0, -0.08), ncol=2, frameon=False)
+    draw_knowledge(kn, right, title="Hypotheses and waypoints of interest")
+    draw_hypotheses(result.hypotheses, n, side, right)
+    draw_waypoints(inst, right)
+    right.legend(loc="upper left", bbox_to_anchor=(0, -0.08), ncol=2, frameon=False)
+    fig.suptitle(
+        f"{n}×{n} seabed, {sb.flat_fraction:.0%} flat: "
+        f"{len(result.hypotheses.open)} open hypotheses, "
+        f"{inst.n_waypoints} waypoints, total reward {inst.total_reward:,.0f}"
+    )
+    return fig

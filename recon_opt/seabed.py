@@ -1,0 +1,166 @@
+"""Seabeds: the seeded correlated generator, ASCII maps, arrays, and the supercover of a segment."""
+
+from __future__ import annotations
+
+import math
+import textwrap
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.ndimage import gaussian_filter
+
+from recon_opt.models import DEFAULT_SIDE_M, Cell, ReconInputError, Seabed
+
+__all__ = [
+    "random_seabed",
+    "seabed_from_array",
+    "seabed_from_ascii",
+    "supercover",
+]
+
+
+def random_seabed(
+    n: int = 20,
+    flat_fraction: float = 0.5,
+    correlation: float = 2.0,
+    seed: int = 0,
+    side_m: float = DEFAULT_SIDE_M,
+) -> Seabed:
+    """A seeded, spatially correlated random seabed.
+
+    White Gaussian noise is smoothed by a Gaussian filter of standard
+    deviation ``correlation`` cells (no smoothing at 0) and the
+    ``round(flat_fraction · n²)`` lowest cells are made flat, so the flat
+    fraction is exact up to rounding.  The same arguments give the same seabed.
+
+    Parameters
+    ----------
+    n
+        Cells along each side, at least 3; default 20.
+    flat_fraction
+        Target fraction of flat cells, in [0, 1]; default 0.5.
+    correlation
+        Correlation length in cells, >= 0; default 2.
+    seed
+        Seed of the random generator; default 0.
+    side_m
+        Side of the area in metres; default 2000.
+
+    Examples
+    --------
+    >>> sb = random_seabed(n=10, flat_fraction=0.3, seed=1)
+    >>> int(sb.flat.sum())
+    30
+    >>> sb == random_seabed(n=10, flat_fraction=0.3, seed=1)
+    True
+    """
+    if isinstance(n, bool) or not isinstance(n, int) or n < 3:
+        raise ReconInputError(f"n must be an integer of at least 3, got n={n!r}")
+    if not (isinstance(flat_fraction, int | float) and 0.0 <= flat_fraction <= 1.0):
+        raise ReconInputError(f"flat fraction must lie in [0, 1], got {flat_fraction!r}")
+    if not (
+        isinstance(correlation, int | float) and math.isfinite(correlation) and correlation >= 0
+    ):
+        raise ReconInputError(f"correlation length must be finite and >= 0, got {correlation!r}")
+    rng = np.random.default_rng(seed)
+    noise = rng.standard_normal((n, n))
+    if correlation > 0:
+        noise = gaussian_filter(noise, sigma=float(correlation), mode="reflect")
+    n_flat = round(flat_fraction * n * n)
+    order = np.argsort(noise, axis=None, kind="stable")
+    flat = np.zeros(n * n, dtype=bool)
+    flat[order[:n_flat]] = True
+    return Seabed(flat.reshape(n, n), side_m)
+
+
+def seabed_from_ascii(text: str, side_m: float = DEFAULT_SIDE_M) -> Seabed:
+    """A seabed from a map: ``.`` flat, ``#`` complex, one row per line.
+
+    Blank lines before and after the map, white space at the ends of lines and
+    indentation common to all lines are ignored.
+
+    Examples
+    --------
+    >>> seabed_from_ascii('''
+    ... ..#
+    ... #..
+    ... ...
+    ... ''').to_ascii()
+    '..#\\n#..\\n...'
+    """
+    lines = [line.rstrip() for line in textwrap.dedent(text).splitlines()]
+    while lines and not lines[0]:
+        lines.pop(0)
+    while lines and not lines[-1]:
+        lines.pop()
+    if not lines:
+        raise ReconInputError("the map is empty: it has no rows")
+    width = len(lines[0])
+    for i, line in enumerate(lines, start=1):
+        if len(line) != width:
+            raise ReconInputError(
+                f"the map is ragged: row {i} has {len(line)} cells, row 1 has {width}"
+            )
+        for j, ch in enumerate(line, start=1):
+            if ch not in ".#":
+                raise ReconInputError(
+                    f"the map has an unknown character {ch!r} at row {i}, column {j} "
+                    "(use '.' for flat, '#' for complex)"
+                )
+    if len(lines) != width:
+        raise ReconInputError(f"the map must be square, got {len(lines)} rows of {width} cells")
+    flat = np.array([[ch == "." for ch in line] for line in lines], dtype=bool)
+    return Seabed(flat, side_m)
+
+
+def seabed_from_array(array: ArrayLike, side_m: float = DEFAULT_SIDE_M) -> Seabed:
+    """A seabed from a square array: nonzero (or ``True``) is flat.
+
+    NaN or infinite entries are rejected.
+    """
+    arr = np.asarray(array)
+    if arr.dtype == object or not (np.issubdtype(arr.dtype, np.number) or arr.dtype == np.bool_):
+        raise ReconInputError(f"the seabed array must be numeric or boolean, got dtype {arr.dtype}")
+    if np.issubdtype(arr.dtype, np.floating) and not np.isfinite(arr).all():
+        r, c = (int(v) for v in np.argwhere(~np.isfinite(arr))[0])
+        raise ReconInputError(f"the seabed array has a non-finite value {arr[r, c]} at [{r}, {c}]")
+    return Seabed(arr.astype(bool), side_m)
+
+
+@lru_cache(maxsize=1 << 16)
+def supercover(a: Cell, b: Cell) -> tuple[Cell, ...]:
+    """Every cell whose closed square the segment between the centres of ``a`` and ``b`` meets.
+
+    Exact: the computation is in integers (cell centres are at odd
+    coordinates on a grid of half cells), so a segment through a grid
+    corner includes all four cells that meet there.  The result is sorted
+    and symmetric in ``a`` and ``b``, and contains both ends.
+
+    Examples
+    --------
+    >>> supercover((0, 0), (0, 2))
+    ((0, 0), (0, 1), (0, 2))
+    >>> supercover((0, 0), (1, 1))
+    ((0, 0), (0, 1), (1, 0), (1, 1))
+    """
+    (ra, ca), (rb, cb) = a, b
+    if (ca, ra) > (cb, rb):
+        (ra, ca), (rb, cb) = (rb, cb), (ra, ca)
+    x0, y0, x1, y1 = 2 * ca + 1, 2 * ra + 1, 2 * cb + 1, 2 * rb + 1
+    dx, dy = x1 - x0, y1 - y0
+    if dx == 0:
+        lo, hi = min(ra, rb), max(ra, rb)
+        return tuple((r, ca) for r in range(lo, hi + 1))
+    cells: list[Cell] = []
+    for col in range(ca, cb + 1):
+        xa, xb = max(2 * col, x0), min(2 * col + 2, x1)
+        # y at xa and xb, as numerators over dx
+        ya = y0 * dx + (xa - x0) * dy
+        yb = y0 * dx + (xb - x0) * dy
+        ylo, yhi = min(ya, yb), max(ya, yb)
+        # rows whose closed band [2r, 2r+2] meets [ylo/dx, yhi/dx]
+        r_lo = -((2 * dx - ylo) // (2 * dx))  # ceil(ylo / (2 dx)) - 1
+        r_hi = yhi // (2 * dx)
+        cells.extend((r, col) for r in range(max(r_lo, 0), r_hi + 1))
+    return tuple(sorted(cells))

@@ -1,0 +1,61 @@
+"""The README stays true: its quick start runs and its Python example gives what it says."""
+
+from __future__ import annotations
+
+import doctest
+import re
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def _quickstart_commands() -> list[str]:
+    text = README.read_text(encoding="utf-8")
+    block = text.split("<!-- quickstart -->")[1].split("<!-- /quickstart -->")[0]
+    return re.findall(r"```bash\n(.*?)\n```", block, flags=re.S)
+
+
+def test_quickstart_has_two_commands() -> None:
+    """Two commands: install and run the main job; run the tests."""
+    install, tests = _quickstart_commands()
+    assert "pip install" in install
+    assert "recon-opt" in install
+    assert "pytest" in tests
+
+
+def test_quickstart_main_job_runs(tmp_path: Path) -> None:
+    """The main job of the first command runs, prints a summary and writes its figure."""
+    install, _ = _quickstart_commands()
+    job = install.split("&&")[-1].strip()
+    argv = shlex.split(job)
+    assert argv[0].endswith("recon-opt")
+    proc = subprocess.run(
+        [sys.executable, "-m", "recon_opt", *argv[1:]],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "waypoints" in proc.stdout
+    figure = argv[argv.index("--figure") + 1]
+    assert (tmp_path / figure).read_bytes().startswith(b"\x89PNG")
+    # the quick-start transcript in the README is this output
+    assert proc.stdout.splitlines()[0] in README.read_text(encoding="utf-8")
+
+
+def test_readme_python_example() -> None:
+    """The README's Python session gives the output it shows."""
+    text = README.read_text(encoding="utf-8")
+    examples = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    assert examples
+    parser = doctest.DocTestParser()
+    runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
+    for i, ex in enumerate(examples):
+        test = parser.get_doctest(ex, {}, f"README[{i}]", str(README), 0)
+        runner.run(test)
+    assert runner.failures == 0
