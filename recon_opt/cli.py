@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from recon_opt import __version__
-from recon_opt.models import ReconInputError, Seabed
+from recon_opt.models import OrienteeringProblem, ReconInputError, ReconInstance, Seabed
 
 __all__ = ["main"]
 
@@ -78,6 +78,56 @@ def _cmd_survey(args: argparse.Namespace) -> int:
     return 0
 
 
+def _solve_format(path: Path, given: str | None) -> str:
+    if given is not None:
+        return given
+    suffix = path.suffix.lower()
+    formats = {".json": "recon", ".txt": "op", ".oplib": "oplib"}
+    if suffix not in formats:
+        raise ReconInputError(
+            f"cannot tell the format of {str(path)!r} from its name: pass --format recon|op|oplib"
+        )
+    return formats[suffix]
+
+
+def _cmd_solve(args: argparse.Namespace) -> int:
+    import json
+    import math
+
+    from recon_opt.benchmarks import read_op, read_oplib
+    from recon_opt.io import read_instance, result_to_dict
+    from recon_opt.models import Incumbent
+    from recon_opt.solvers import solve
+
+    fmt = _solve_format(args.file, args.format)
+    if not args.file.exists():
+        raise ReconInputError(f"file {str(args.file)!r} does not exist")
+    readers: dict[str, Callable[[Path], OrienteeringProblem | ReconInstance]] = {
+        "recon": read_instance,
+        "op": read_op,
+        "oplib": read_oplib,
+    }
+    problem = readers[fmt](args.file)
+
+    def progress(point: Incumbent) -> None:
+        bound = "∞" if math.isinf(point.bound) else f"{point.bound:,.3f}"
+        print(f"[{point.time:7.2f} s] incumbent {point.value:,.3f}  bound {bound}", file=sys.stderr)
+
+    result = solve(
+        problem,
+        method=args.method,
+        time_limit=args.time_limit,
+        seed=args.seed,
+        threads=args.threads,
+        on_best=None if args.json else progress,
+    )
+    if args.json:
+        print(json.dumps(result_to_dict(result, ids=fmt == "recon")))
+    else:
+        print(result.summary())
+    return 0 if result.status.has_solution else 1
+
+
 def _parser() -> argparse.ArgumentParser:
     from recon_opt.hypotheses import DEFAULT_BETA, DEFAULT_LAMBDA
 
@@ -111,6 +161,32 @@ def _parser() -> argparse.ArgumentParser:
     survey.add_argument("--figure", type=Path, help="write the survey figure (PNG) to this file")
     survey.add_argument("--force", action="store_true", help="overwrite existing output files")
     survey.set_defaults(func=_cmd_survey)
+
+    solve = sub.add_parser(
+        "solve",
+        help="solve a recon instance or an orienteering benchmark file",
+        description="Solve a recon instance (JSON from 'survey --out') or a classic "
+        "orienteering file (Tsiligirides/Chao .txt, OPLib .oplib) within a time bound.",
+    )
+    solve.add_argument("file", type=Path, help="the instance file")
+    solve.add_argument(
+        "--format",
+        choices=["recon", "op", "oplib"],
+        help="file format (default: from the suffix: .json recon, .txt op, .oplib oplib)",
+    )
+    solve.add_argument(
+        "--method",
+        choices=["auto", "mip", "heuristic"],
+        default="auto",
+        help="auto (heuristic, then the MIP warm-started by it; default), mip, heuristic",
+    )
+    solve.add_argument(
+        "--time-limit", type=float, default=10.0, help="wall-clock seconds (default 10)"
+    )
+    solve.add_argument("--seed", type=int, default=0, help="seed of the heuristic (default 0)")
+    solve.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")
+    solve.add_argument("--json", action="store_true", help="print one JSON object")
+    solve.set_defaults(func=_cmd_solve)
     return parser
 
 

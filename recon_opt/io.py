@@ -21,6 +21,7 @@ from recon_opt.models import (
     ReconInputError,
     ReconInstance,
     Seabed,
+    SolveResult,
     Waypoint,
 )
 from recon_opt.models.grid import CellState
@@ -35,6 +36,7 @@ __all__ = [
     "read_document",
     "read_instance",
     "read_seabed",
+    "result_to_dict",
     "seabed_from_dict",
     "seabed_to_dict",
     "write_document",
@@ -280,3 +282,38 @@ def read_seabed(path: str | Path) -> Seabed:
         return seabed_from_ascii(text)
     except ReconInputError as exc:
         raise ReconInputError(f"map file {str(p)!r}: {exc}") from None
+
+
+def _finite_or_none(value: float | None) -> float | None:
+    return None if value is None or not math.isfinite(value) else value
+
+
+def result_to_dict(result: SolveResult, ids: bool = False) -> Document:
+    """A solve result as a JSON-ready dict.
+
+    ``path`` lists node indices (0-based, start and end included) or, with
+    ``ids``, the node labels (waypoint ids of a recon instance).  Infinite
+    bounds and gaps are ``null``.
+    """
+    return {
+        **_header("result"),
+        "status": result.status.value,
+        "method": result.method,
+        "objective": result.objective,
+        "mf_objective": result.mf_objective,
+        "bound": _finite_or_none(result.bound),
+        "gap": _finite_or_none(result.gap),
+        "path": list(result.labels) if ids else list(result.path),
+        "length": result.length,
+        "runtime": result.runtime,
+        "time_to_first": result.time_to_first,
+        "time_to_best": result.time_to_best,
+        "trace": [
+            {"time": p.time, "value": p.value, "bound": _finite_or_none(p.bound)}
+            for p in result.trace
+        ],
+        "stats": {
+            k: v for k, v in result.stats.items() if isinstance(v, int | float | str | bool | dict)
+        },
+        "message": result.message,
+    }

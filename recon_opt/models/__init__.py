@@ -6,6 +6,8 @@ from recon_opt.models.errors import ReconInputError
 from recon_opt.models.grid import DEFAULT_SIDE_M, Cell, CellState, Knowledge, Seabed
 from recon_opt.models.hypothesis import Hypothesis, HypothesisStatus
 from recon_opt.models.instance import ReconInstance, Waypoint, cell_centre, waypoint_id
+from recon_opt.models.orienteering import EndRule, OrienteeringProblem
+from recon_opt.models.result import Incumbent, SolveResult, SolveStatus
 
 __all__ = [
     "DEFAULT_SIDE_M",
@@ -13,12 +15,17 @@ __all__ = [
     "Cell",
     "CellState",
     "Corridor",
+    "EndRule",
     "Hypothesis",
     "HypothesisStatus",
+    "Incumbent",
     "Knowledge",
+    "OrienteeringProblem",
     "ReconInputError",
     "ReconInstance",
     "Seabed",
+    "SolveResult",
+    "SolveStatus",
     "Waypoint",
     "cell_centre",
     "waypoint_id",

@@ -1,0 +1,401 @@
+"""The LP-backed anytime heuristic: LP-guided construction, then local search and perturbation.
+
+The LP relaxation of :mod:`recon_opt.formulation` (with its subtour cuts)
+gives a bound and fractional visits ``y*``.  Construction inserts the nodes
+with ``y* ≥ ½`` by cheapest insertion and, separately, grows a path by the
+best value per unit of added length; local search then applies the best of
+insert, drop, swap, 2-opt and or-opt moves until none improves, and an
+iterated local search (remove a random stretch, repair, search) runs until
+the time bound or until the path meets the bound.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse import csr_matrix
+
+from recon_opt.models import EndRule, Incumbent, OrienteeringProblem
+
+__all__ = ["LocalSearch", "Route"]
+
+_TOL = 1e-9
+
+
+@dataclass
+class Route:
+    """A path with its covered-set counts, kept in step by the moves.
+
+    ``nodes`` holds the start first, and the end node (FIXED) or the start
+    again (CLOSED) last, so that every leg is a pair of neighbours.
+    """
+
+    nodes: list[int]
+    counts: NDArray[np.int64]
+    length: float
+
+
+@dataclass
+class LocalSearch:
+    """Moves and evaluation for one problem.
+
+    Parameters
+    ----------
+    problem
+        The problem.
+    rng
+        The random generator of the perturbations.
+    """
+
+    problem: OrienteeringProblem
+    rng: np.random.Generator
+    incidence: csr_matrix = field(init=False, repr=False)
+    d: NDArray[np.float64] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        p = self.problem
+        rows = [i for i, cov in enumerate(p.covers) for _ in cov]
+        cols = [k for cov in p.covers for k in cov]
+        self.incidence = csr_matrix(
+            (np.ones(len(rows)), (rows, cols)), shape=(p.n_nodes, max(p.n_sets, 1))
+        )
+        self.d = p.distances
+        self.values = np.zeros(max(p.n_sets, 1))
+        self.values[: p.n_sets] = p.set_values
+        self.budget = np.inf if p.budget is None else p.budget * (1 + 1e-12)
+        self.open_end = p.end is EndRule.FREE
+
+    # ------------------------------------------------------------ basics
+    def route(self, path: list[int]) -> Route:
+        """A route over a feasible path in the problem's convention."""
+        p = self.problem
+        nodes = list(path)
+        if p.end is EndRule.CLOSED and len(nodes) == 1:
+            nodes = [p.start, p.start]
+        counts = np.zeros(self.values.size, dtype=np.int64)
+        for v in set(nodes):
+            for k in p.covers[v]:
+                counts[k] += 1
+        length = float(sum(self.d[a, b] for a, b in itertools.pairwise(nodes)))
+        return Route(nodes, counts, length)
+
+    def path(self, route: Route) -> list[int]:
+        """The route as a path in the problem's convention."""
+        if self.problem.end is EndRule.CLOSED and len(route.nodes) == 2:
+            return [route.nodes[0]]
+        return list(route.nodes)
+
+    def value(self, route: Route) -> float:
+        """The route's objective."""
+        return float(self.values[route.counts > 0].sum()) - self.problem.alpha * route.length
+
+    def _gains(self, counts: NDArray[np.int64], cands: NDArray[np.int64]) -> NDArray[np.float64]:
+        return np.asarray(self.incidence[cands] @ (self.values * (counts == 0)), dtype=np.float64)
+
+    def _loss(self, counts: NDArray[np.int64], v: int) -> float:
+        row = self.incidence[v]
+        return float(self.values[row.indices][counts[row.indices] == 1].sum())
+
+    def _add(self, route: Route, pos: int, v: int, delta_len: float) -> None:
+        route.nodes.insert(pos, v)
+        route.counts[self.incidence[v].indices] += 1
+        route.length += delta_len
+
+    def _remove(self, route: Route, pos: int) -> None:
+        v = route.nodes.pop(pos)
+        route.counts[self.incidence[v].indices] -= 1
+        route.length = float(
+            sum(self.d[a, b] for a, b in zip(route.nodes, route.nodes[1:], strict=False))
+        )
+
+    def _outside(self, route: Route) -> NDArray[np.int64]:
+        inside = np.zeros(self.problem.n_nodes, dtype=bool)
+        inside[route.nodes] = True
+        return np.nonzero(~inside)[0]
+
+    def _insertion_costs(self, nodes: list[int], cands: NDArray[np.int64]) -> NDArray[np.float64]:
+        """Added length of each candidate (columns) at each position (rows: before index 1..)."""
+        a = np.array(nodes[:-1], dtype=np.int64)
+        b = np.array(nodes[1:], dtype=np.int64)
+        cost = self.d[np.ix_(a, cands)] + self.d[np.ix_(cands, b)].T - self.d[a, b][:, None]
+        if self.open_end:
+            cost = np.vstack([cost, self.d[nodes[-1], cands][None, :]])
+        return cost
+
+    def _removable(self, route: Route) -> range:
+        last = len(route.nodes) if self.open_end else len(route.nodes) - 1
+        return range(1, last)
+
+    def _removal_saving(self, nodes: list[int], pos: int) -> float:
+        v = nodes[pos]
+        if pos == len(nodes) - 1:
+            return float(self.d[nodes[pos - 1], v])
+        return float(
+            self.d[nodes[pos - 1], v]
+            + self.d[v, nodes[pos + 1]]
+            - self.d[nodes[pos - 1], nodes[pos + 1]]
+        )
+
+    # ------------------------------------------------------------- moves
+    def best_insert(self, route: Route, ratio: bool = False) -> bool:
+        """Insert where value (or value per length) grows most; False if nothing helps."""
+        cands = self._outside(route)
+        if cands.size == 0:
+            return False
+        gains = self._gains(route.counts, cands)
+        useful = gains > _TOL
+        if not useful.any():
+            return False
+        cands, gains = cands[useful], gains[useful]
+        cost = self._insertion_costs(route.nodes, cands)
+        feasible = route.length + cost <= self.budget
+        if ratio:
+            score = gains[None, :] / (cost + 1e-9 * (1 + cost.max(initial=0)))
+            score = np.where(
+                feasible & (gains[None, :] - self.problem.alpha * cost > _TOL), score, -np.inf
+            )
+        else:
+            score = np.where(feasible, gains[None, :] - self.problem.alpha * cost, -np.inf)
+            score = np.where(score > _TOL, score, -np.inf)
+        if not np.isfinite(score).any():
+            return False
+        pos, j = np.unravel_index(int(np.argmax(score)), score.shape)
+        self._add(route, int(pos) + 1, int(cands[j]), float(cost[pos, j]))
+        return True
+
+    def best_drop(self, route: Route) -> bool:
+        """Drop the node whose removal adds most value; False if none helps."""
+        best, where = _TOL, -1
+        for pos in self._removable(route):
+            delta = self.problem.alpha * self._removal_saving(route.nodes, pos) - self._loss(
+                route.counts, route.nodes[pos]
+            )
+            if delta > best:
+                best, where = delta, pos
+        if where < 0:
+            return False
+        self._remove(route, where)
+        return True
+
+    def two_opt(self, route: Route) -> bool:
+        """Reverse the stretch that shortens the route most; False if none does."""
+        nodes = route.nodes
+        m = len(nodes)
+        if m < 4 and not (self.open_end and m >= 3):
+            return False
+        arr = np.array(nodes)
+        best, move = 1e-9 * max(1.0, route.length), None
+        last = m if self.open_end else m - 1
+        for i in range(1, last - 1):
+            js = np.arange(i + 1, last)
+            before = self.d[arr[i - 1], arr[i]]
+            after_j = np.where(js + 1 < m, js + 1, js)
+            old = before + np.where(js + 1 < m, self.d[arr[js], arr[after_j]], 0.0)
+            new = self.d[arr[i - 1], arr[js]] + np.where(
+                js + 1 < m, self.d[arr[i], arr[after_j]], 0.0
+            )
+            gain = old - new
+            k = int(np.argmax(gain))
+            if gain[k] > best:
+                best, move = float(gain[k]), (i, int(js[k]))
+        if move is None:
+            return False
+        i, j = move
+        nodes[i : j + 1] = nodes[i : j + 1][::-1]
+        route.length -= best
+        return True
+
+    def or_opt(self, route: Route) -> bool:
+        """Move one to three nodes (either way round) to where the route gets shortest."""
+        nodes, d, base = route.nodes, self.d, route.length
+        m = len(nodes)
+        best, move = 1e-9 * max(1.0, base), None
+        for seg in (1, 2, 3):
+            for i in self._removable(route):
+                j = i + seg
+                if j > m or (not self.open_end and j > m - 1):
+                    break
+                piece = nodes[i:j]
+                inner = self._path_len(piece)
+                cut = d[nodes[i - 1], nodes[i]] + inner
+                if j < m:
+                    cut += d[nodes[j - 1], nodes[j]] - d[nodes[i - 1], nodes[j]]
+                rest = np.array(nodes[:i] + nodes[j:], dtype=np.int64)
+                a, b = rest[:-1], rest[1:]
+                for rev in (False, True):
+                    first, last = (piece[-1], piece[0]) if rev else (piece[0], piece[-1])
+                    add = d[a, first] + inner + d[last, b] - d[a, b]
+                    if self.open_end:
+                        add = np.append(add, d[rest[-1], first] + inner)
+                    gain = cut - add
+                    q = int(np.argmax(gain))
+                    if gain[q] > best:
+                        best, move = float(gain[q]), (i, j, q + 1, rev)
+        if move is None:
+            return False
+        i, j, q, rev = move
+        piece = nodes[i:j][::-1] if rev else nodes[i:j]
+        kept = nodes[:i] + nodes[j:]
+        route.nodes[:] = kept[:q] + piece + kept[q:]
+        route.length = self._path_len(route.nodes)
+        return True
+
+    def best_swap(self, route: Route) -> bool:
+        """Replace one node of the route by one outside it where that adds most value."""
+        cands = self._outside(route)
+        if cands.size == 0:
+            return False
+        best, move = _TOL, None
+        alpha = self.problem.alpha
+        for pos in self._removable(route):
+            v = route.nodes[pos]
+            counts = route.counts.copy()
+            counts[self.incidence[v].indices] -= 1
+            loss = self._loss(route.counts, v)
+            saving = self._removal_saving(route.nodes, pos)
+            gains = self._gains(counts, cands)
+            useful = gains > loss + _TOL - alpha * saving if alpha > 0 else gains > loss + _TOL
+            if not useful.any():
+                continue
+            sub = cands[useful]
+            rest = route.nodes[:pos] + route.nodes[pos + 1 :]
+            cost = self._insertion_costs(rest, sub)
+            new_len = route.length - saving + cost
+            delta = gains[useful][None, :] - loss - alpha * (cost - saving)
+            delta = np.where(new_len <= self.budget, delta, -np.inf)
+            k = int(np.argmax(delta))
+            r, c = np.unravel_index(k, delta.shape)
+            if delta[r, c] > best:
+                best, move = float(delta[r, c]), (pos, int(r) + 1, int(sub[c]))
+        if move is None:
+            return False
+        pos, at, w = move
+        self._remove(route, pos)
+        cost = self._insertion_costs(route.nodes, np.array([w]))[at - 1, 0]
+        self._add(route, at, w, float(cost))
+        return True
+
+    def _path_len(self, nodes: list[int]) -> float:
+        return float(sum(self.d[a, b] for a, b in itertools.pairwise(nodes)))
+
+    # ------------------------------------------------------ compositions
+    def improve(self, route: Route, deadline: float) -> Route:
+        """Apply improving moves until none helps or the deadline passes."""
+        moves: list[Callable[[Route], bool]] = [
+            self.two_opt,
+            self.or_opt,
+            self.best_insert,
+            self.best_drop,
+            self.best_swap,
+        ]
+        improved = True
+        while improved and time.perf_counter() < deadline:
+            improved = False
+            for move in moves:
+                while time.perf_counter() < deadline and move(route):
+                    improved = True
+        return route
+
+    def construct_from_visits(self, visits: NDArray[np.float64], threshold: float = 0.5) -> Route:
+        """Cheapest insertion of the nodes with LP value ≥ ``threshold``, highest first."""
+        route = self.route(self.empty_path())
+        order = np.argsort(-visits, kind="stable")
+        for v in order:
+            if visits[v] < threshold:
+                break
+            if v in route.nodes:
+                continue
+            cost = self._insertion_costs(route.nodes, np.array([v]))[:, 0]
+            pos = int(np.argmin(cost))
+            if route.length + cost[pos] <= self.budget:
+                self._add(route, pos + 1, int(v), float(cost[pos]))
+        return route
+
+    def construct_greedy(self) -> Route:
+        """Grow a path by the best value per unit of added length."""
+        route = self.route(self.empty_path())
+        while self.best_insert(route, ratio=True):
+            pass
+        return route
+
+    def empty_path(self) -> list[int]:
+        """The feasible path that visits nothing."""
+        p = self.problem
+        if p.end is EndRule.FIXED:
+            assert p.end_node is not None
+            return [p.start, p.end_node]
+        return [p.start]
+
+    def perturb(self, route: Route) -> Route:
+        """Remove a random stretch of the route, then repair by insertion."""
+        out = Route(list(route.nodes), route.counts.copy(), route.length)
+        removable = list(self._removable(out))
+        if removable:
+            size = int(self.rng.integers(1, max(2, len(removable) // 4 + 2)))
+            first = int(self.rng.integers(0, len(removable)))
+            for pos in sorted(removable[first : first + size], reverse=True):
+                self._remove(out, pos)
+        while self.best_insert(out, ratio=bool(self.rng.random() < 0.5)):
+            pass
+        return out
+
+    def search(
+        self,
+        deadline: float,
+        start_time: float,
+        visits: NDArray[np.float64] | None,
+        bound: float,
+        on_best: Callable[[Incumbent], None],
+        initial: tuple[list[int], ...] = (),
+        patience: int = 400,
+    ) -> list[int]:
+        """Construct, improve and perturb until ``deadline``, until the value meets ``bound``,
+        or until ``patience`` perturbations in a row found nothing better."""
+        starts = [self.construct_greedy()]
+        if visits is not None:
+            starts.append(self.construct_from_visits(visits))
+        starts.extend(self.route(path) for path in initial)
+        best: Route | None = None
+        best_val = -np.inf
+
+        def consider(r: Route) -> None:
+            nonlocal best, best_val
+            val = self.value(r)
+            if (
+                best is None
+                or val > best_val + 1e-9 * max(1.0, abs(best_val))
+                or (
+                    abs(val - best_val) <= 1e-9 * max(1.0, abs(best_val))
+                    and r.length < best.length - 1e-9
+                )
+            ):
+                best, best_val = Route(list(r.nodes), r.counts.copy(), r.length), val
+                on_best(Incumbent(time.perf_counter() - start_time, val, bound))
+
+        for r in starts:
+            consider(self.improve(r, deadline))
+        assert best is not None
+        current = Route(list(best.nodes), best.counts.copy(), best.length)
+        stale, since_best = 0, 0
+        while (
+            time.perf_counter() < deadline
+            and best_val < bound - 1e-7 * max(1.0, abs(bound))
+            and since_best < patience
+        ):
+            before = best_val
+            cand = self.improve(self.perturb(current), deadline)
+            val = self.value(cand)
+            if val > self.value(current) + _TOL:
+                current, stale = cand, 0
+            else:
+                stale += 1
+            consider(cand)
+            since_best = 0 if best_val > before else since_best + 1
+            if stale > 50:
+                current, stale = Route(list(best.nodes), best.counts.copy(), best.length), 0
+        return self.path(best)

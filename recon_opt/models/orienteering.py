@@ -1,0 +1,191 @@
+"""The problem every solver takes: coverage or node prizes, a length term, an end rule."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from recon_opt.models.errors import ReconInputError
+from recon_opt.models.instance import ReconInstance
+
+__all__ = ["EndRule", "OrienteeringProblem"]
+
+
+class EndRule(Enum):
+    """Where a path may end."""
+
+    FREE = "free"
+    """Anywhere (the recon rounds)."""
+    FIXED = "fixed"
+    """At a given end node (Tsiligirides and Chao instances)."""
+    CLOSED = "closed"
+    """Back at the start: a closed tour (OPLib instances)."""
+
+
+@dataclass(frozen=True, slots=True)
+class OrienteeringProblem:
+    """A prize-collecting path problem with coverage prizes.
+
+    A path starts at ``start``, visits distinct nodes, ends as ``end`` says,
+    and is at most ``budget`` long.  Node ``i`` covers the sets
+    ``covers[i]``; a path is worth the values of the sets covered by any of
+    its nodes (each set counted once, the start's included) minus
+    ``alpha`` times its length.  Plain node prizes are the case where node
+    ``i`` alone covers a set of its own.
+
+    Parameters
+    ----------
+    distances
+        ``N × N`` matrix of finite, non-negative distances.
+    start
+        The start node.
+    covers
+        ``covers[i]`` lists the sets node ``i`` covers.
+    set_values
+        Value of each set, non-negative.
+    alpha
+        Weight of the path length in the objective; default 0.
+    budget
+        Bound on the path length, or None (default).
+    end
+        The end rule; default :attr:`EndRule.FREE`.
+    end_node
+        The end node when ``end`` is :attr:`EndRule.FIXED`.
+    labels
+        A name for each node (default ``"0"``, ``"1"``, ...).
+    name
+        Name of the instance.
+    """
+
+    distances: NDArray[np.float64]
+    start: int
+    covers: tuple[tuple[int, ...], ...]
+    set_values: NDArray[np.float64]
+    alpha: float = 0.0
+    budget: float | None = None
+    end: EndRule = EndRule.FREE
+    end_node: int | None = None
+    labels: tuple[str, ...] = ()
+    name: str = ""
+    integral_objective: bool = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        d = np.array(self.distances, dtype=np.float64)
+        if d.ndim != 2 or d.shape[0] != d.shape[1] or d.shape[0] < 1:
+            raise ReconInputError(f"distances must be a square N x N matrix, got shape {d.shape}")
+        n = d.shape[0]
+        if not np.isfinite(d).all():
+            r, c = (int(v) for v in np.argwhere(~np.isfinite(d))[0])
+            raise ReconInputError(f"distances[{r}, {c}] = {d[r, c]} is not finite")
+        if (d < 0).any():
+            r, c = (int(v) for v in np.argwhere(d < 0)[0])
+            raise ReconInputError(f"distances[{r}, {c}] = {d[r, c]} is negative")
+        d.setflags(write=False)
+        object.__setattr__(self, "distances", d)
+        if not (isinstance(self.start, int | np.integer) and 0 <= self.start < n):
+            raise ReconInputError(
+                f"start {self.start!r} is not a node of the instance (0..{n - 1})"
+            )
+        object.__setattr__(self, "start", int(self.start))
+        values = np.array(self.set_values, dtype=np.float64).reshape(-1)
+        if not np.isfinite(values).all() or (values < 0).any():
+            raise ReconInputError("set values must be finite and >= 0")
+        values.setflags(write=False)
+        object.__setattr__(self, "set_values", values)
+        if len(self.covers) != n:
+            raise ReconInputError(f"covers has {len(self.covers)} entries for {n} nodes")
+        for i, cov in enumerate(self.covers):
+            for k in cov:
+                if not 0 <= k < values.size:
+                    raise ReconInputError(
+                        f"covers[{i}] names set {k}; there are {values.size} sets"
+                    )
+        if not (math.isfinite(self.alpha) and self.alpha >= 0):
+            raise ReconInputError(f"alpha must be finite and >= 0, got {self.alpha}")
+        if self.budget is not None and not (math.isfinite(self.budget) and self.budget >= 0):
+            raise ReconInputError(f"budget must be finite and >= 0, got {self.budget}")
+        if self.end is EndRule.FIXED:
+            if self.end_node is None or not 0 <= self.end_node < n:
+                raise ReconInputError(f"end node {self.end_node!r} is not a node (0..{n - 1})")
+            if self.end_node == self.start:
+                raise ReconInputError("a fixed end equal to the start is a closed tour: use CLOSED")
+        elif self.end_node is not None:
+            raise ReconInputError(f"end_node is only for a FIXED end, not {self.end.value}")
+        if self.labels and len(self.labels) != n:
+            raise ReconInputError(f"labels has {len(self.labels)} entries for {n} nodes")
+        if not self.labels:
+            object.__setattr__(self, "labels", tuple(str(i) for i in range(n)))
+        integral = self.alpha == 0 and bool(np.all(values == np.round(values)))
+        object.__setattr__(self, "integral_objective", integral)
+
+    @property
+    def n_nodes(self) -> int:
+        """Number of nodes, the start included."""
+        return int(self.distances.shape[0])
+
+    @property
+    def n_sets(self) -> int:
+        """Number of sets."""
+        return int(self.set_values.size)
+
+    @classmethod
+    def from_node_prizes(
+        cls,
+        distances: ArrayLike,
+        prizes: ArrayLike,
+        start: int = 0,
+        *,
+        alpha: float = 0.0,
+        budget: float | None = None,
+        end: EndRule = EndRule.FREE,
+        end_node: int | None = None,
+        labels: tuple[str, ...] = (),
+        name: str = "",
+    ) -> OrienteeringProblem:
+        """A problem with a prize on each node (node ``i`` covers set ``i``).
+
+        Examples
+        --------
+        >>> p = OrienteeringProblem.from_node_prizes([[0, 1], [1, 0]], [0, 5], budget=2)
+        >>> p.n_nodes, p.n_sets
+        (2, 2)
+        """
+        values = np.asarray(prizes, dtype=np.float64).reshape(-1)
+        dist = np.asarray(distances, dtype=np.float64)
+        if values.size != dist.shape[0]:
+            raise ReconInputError(f"{values.size} prizes for {dist.shape[0]} nodes")
+        if not np.isfinite(values).all() or (values < 0).any():
+            bad = next(i for i, v in enumerate(values) if not (math.isfinite(v) and v >= 0))
+            raise ReconInputError(f"prize of node {bad} must be finite and >= 0, got {values[bad]}")
+        return cls(
+            dist,
+            start,
+            tuple((i,) for i in range(values.size)),
+            values,
+            alpha,
+            budget,
+            end,
+            end_node,
+            labels,
+            name,
+        )
+
+    @classmethod
+    def from_recon(cls, instance: ReconInstance) -> OrienteeringProblem:
+        """The recon round as a problem: node 0 the vehicle, sets the hypotheses worth λ·weight,
+        α = 1, a free end and the instance's budget."""
+        return cls(
+            distances=instance.distances,
+            start=0,
+            covers=((), *instance.coverage),
+            set_values=instance.lam * instance.weights,
+            alpha=1.0,
+            budget=instance.budget,
+            end=EndRule.FREE,
+            labels=tuple(w.id for w in instance.nodes),
+            name="recon",
+        )

@@ -1,0 +1,246 @@
+"""One entry point for every method: ``solve(problem, method=...)`` → :class:`SolveResult`.
+
+``"heuristic"`` runs the LP-backed anytime heuristic, ``"mip"`` the HiGHS
+solve-and-cut loop, ``"auto"`` the heuristic and then the MIP warm-started
+by it, all inside one wall-clock bound.  Every path a method returns is
+checked and valued again by :mod:`recon_opt.objectives`.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from recon_opt.formulation import ArcModel
+from recon_opt.heuristics import LocalSearch
+from recon_opt.models import (
+    Incumbent,
+    OrienteeringProblem,
+    ReconInputError,
+    ReconInstance,
+    SolveResult,
+    SolveStatus,
+)
+from recon_opt.objectives import PlanError, check_path, mf_value, path_length, path_value
+from recon_opt.orienteering import solve_mip
+
+__all__ = ["METHODS", "solve"]
+
+METHODS = ("auto", "mip", "heuristic")
+
+
+class _Incumbents:
+    """The best checked path so far, and the trace of improvements."""
+
+    def __init__(
+        self,
+        problem: OrienteeringProblem,
+        start: float,
+        on_best: Callable[[Incumbent], None] | None,
+    ):
+        self.problem, self.start, self.on_best = problem, start, on_best
+        self.path: list[int] | None = None
+        self.value = -math.inf
+        self.bound = math.inf
+        self.trace: list[Incumbent] = []
+
+    def offer(self, path: list[int]) -> bool:
+        try:
+            check_path(self.problem, path)
+        except PlanError:
+            return False
+        value = path_value(self.problem, path)
+        if value <= self.value + 1e-9 * max(1.0, abs(self.value)):
+            return False
+        self.path, self.value = list(path), value
+        point = Incumbent(time.perf_counter() - self.start, value, self.bound)
+        self.trace.append(point)
+        if self.on_best is not None:
+            self.on_best(point)
+        return True
+
+    def best(self) -> list[int] | None:
+        return self.path
+
+
+def _check_args(method: str, time_limit: float, threads: int) -> None:
+    if method not in METHODS:
+        raise ReconInputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if not (isinstance(time_limit, int | float) and math.isfinite(time_limit) and time_limit > 0):
+        raise ReconInputError(
+            f"time limit must be a positive number of seconds, got {time_limit!r}"
+        )
+    if not (isinstance(threads, int) and threads >= 1):
+        raise ReconInputError(f"threads must be an integer >= 1, got {threads!r}")
+
+
+def solve(
+    problem: OrienteeringProblem | ReconInstance,
+    method: str = "auto",
+    time_limit: float = 10.0,
+    seed: int = 0,
+    threads: int = 1,
+    on_best: Callable[[Incumbent], None] | None = None,
+    max_mip_arcs: int = 5000,
+) -> SolveResult:
+    """Solve an orienteering problem or a recon round within ``time_limit`` seconds of wall clock.
+
+    Parameters
+    ----------
+    problem
+        The problem; a :class:`ReconInstance` is converted with
+        :meth:`OrienteeringProblem.from_recon` and its result also carries
+        the mf value.
+    method
+        ``"auto"`` (default), ``"mip"`` or ``"heuristic"``.
+    time_limit
+        Wall-clock bound in seconds, > 0; default 10.
+    seed
+        Seed of the heuristic's random choices; default 0.
+    threads
+        Threads HiGHS may use; default 1.
+    on_best
+        Called with each new incumbent.
+    max_mip_arcs
+        The MIP runs only once reduced-cost fixing leaves at most this many
+        arcs (a larger one would not pay within the bound); until then the
+        LP cut loop goes on. Default 5000.
+
+    Examples
+    --------
+    >>> p = OrienteeringProblem.from_node_prizes(
+    ...     [[0, 2, 2], [2, 0, 3], [2, 3, 0]], [0, 4, 5], budget=4)
+    >>> r = solve(p, method="mip", time_limit=5)
+    >>> r.status.value, r.path, r.objective
+    ('OPTIMAL', (0, 2), 5.0)
+    """
+    _check_args(method, time_limit, threads)
+    instance = problem if isinstance(problem, ReconInstance) else None
+    prob = (
+        OrienteeringProblem.from_recon(problem) if isinstance(problem, ReconInstance) else problem
+    )
+    start = time.perf_counter()
+    deadline = start + time_limit
+    inc = _Incumbents(prob, start, on_best)
+    stats: dict[str, object] = {"nodes": prob.n_nodes, "sets": prob.n_sets}
+    ls = LocalSearch(prob, np.random.default_rng(seed))
+    empty = ls.empty_path()
+    try:
+        check_path(prob, empty)
+    except PlanError as exc:
+        return SolveResult(
+            SolveStatus.INFEASIBLE,
+            (),
+            -math.inf,
+            -math.inf,
+            0.0,
+            time.perf_counter() - start,
+            method,
+            message=str(exc),
+        )
+    inc.offer(empty)
+    status = SolveStatus.TIME_LIMIT
+    message = ""
+    try:
+        model = ArcModel(prob, threads)
+        stats.update(
+            candidate_arcs=model.n_all_arcs, visit_nodes=model.n_visit, merged_sets=model.n_sets
+        )
+        # a first incumbent at once: greedy construction and local search, no perturbation
+        quick = ls.improve(ls.construct_greedy(), start + min(0.05 * time_limit, 0.5))
+        inc.offer(ls.path(quick))
+        phases: dict[str, float] = {"quick": time.perf_counter() - start}
+        stats["phase_end_s"] = phases
+        lp_share = {"heuristic": 0.5, "auto": 0.65, "mip": 0.8}[method]
+        lp = model.solve_lp(start + lp_share * time_limit)
+        phases["lp"] = time.perf_counter() - start
+        inc.bound = min(inc.bound, lp.bound)
+        stats.update(
+            lp_bound=lp.bound,
+            lp_rounds=lp.rounds,
+            lp_cuts=lp.cuts,
+            lp_complete=lp.complete,
+            lp_arcs=model.n_arcs,
+        )
+        if method in ("heuristic", "auto"):
+            h_end = (
+                deadline
+                if method == "heuristic"
+                else min(deadline, time.perf_counter() + max(0.15 * time_limit, 0.05))
+            )
+            best = inc.best()
+            path = ls.search(
+                h_end,
+                start,
+                lp.visits,
+                inc.bound,
+                lambda point: None,
+                (best,) if best is not None else (),
+            )
+            inc.offer(path)
+            phases["heuristic"] = time.perf_counter() - start
+            status = SolveStatus.FEASIBLE
+        while method in ("mip", "auto") and time.perf_counter() < deadline:
+            restricted = model.restrict_for_mip(lp, inc.value, max_arcs=max_mip_arcs)
+            if restricted is None:
+                # the MIP would be too large to pay: the cut loop tightens the bound meanwhile
+                if lp.complete:
+                    break
+                more = model.solve_lp(deadline)
+                if more.bound < lp.bound:
+                    lp = more
+                inc.bound = min(inc.bound, lp.bound)
+                phases["lp"] = time.perf_counter() - start
+                if lp.complete:
+                    continue
+                break
+            fixed, added = restricted
+            stats.update(arcs_fixed=fixed, arcs_added=added, mip_arcs=model.n_arcs - fixed)
+            phases["restrict"] = time.perf_counter() - start
+            outcome = solve_mip(model, deadline, inc.offer, inc.best)
+            phases["mip"] = time.perf_counter() - start
+            stats.update(mip_rounds=outcome.rounds, cuts=model.n_cuts)
+            if outcome.status == "INFEASIBLE":
+                # the restricted model holds only paths better than the incumbent: none exists
+                status, inc.bound = SolveStatus.OPTIMAL, inc.value
+            else:
+                # a path outside the restricted model is worth no more than the incumbent
+                inc.bound = min(inc.bound, max(outcome.bound, inc.value))
+                if outcome.proven:
+                    status = SolveStatus.OPTIMAL
+                elif outcome.status == "ERROR":
+                    status, message = SolveStatus.ERROR, outcome.message
+                else:
+                    status = SolveStatus.TIME_LIMIT
+            break
+        if method in ("mip", "auto") and status is SolveStatus.FEASIBLE:
+            status = SolveStatus.TIME_LIMIT
+    except Exception as exc:  # a solver failure is reported, not raised
+        status, message = SolveStatus.ERROR, f"{type(exc).__name__}: {exc}"
+    path = inc.best() or empty
+    value = path_value(prob, path)
+    bound = inc.bound
+    tol = 1e-6 * max(1.0, abs(value))
+    if bound < value - tol:
+        message = (message + "; " if message else "") + f"bound {bound} below the value {value}"
+        status = SolveStatus.ERROR
+    bound = max(bound, value)
+    if status is not SolveStatus.ERROR and bound - value <= tol:
+        status = SolveStatus.OPTIMAL
+    return SolveResult(
+        status=status,
+        path=tuple(path),
+        objective=value,
+        bound=bound,
+        length=path_length(prob.distances, path),
+        runtime=time.perf_counter() - start,
+        method=method,
+        trace=tuple(inc.trace),
+        labels=tuple(prob.labels[v] for v in path),
+        mf_objective=mf_value(instance, path) if instance is not None else None,
+        stats=stats,
+        message=message,
+    )

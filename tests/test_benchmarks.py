@@ -1,0 +1,113 @@
+"""Benchmark readers and a sample of the published Tsiligirides optima."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from recon_opt.benchmarks import read_op, read_oplib, tsplib_distances
+from recon_opt.models import EndRule, ReconInputError, SolveStatus
+from recon_opt.solvers import solve
+
+BENCH = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "orienteering"
+needs_bench = pytest.mark.skipif(
+    not BENCH.is_dir(), reason="shared/benchmarks is not beside the repo"
+)
+
+
+def optima() -> list[tuple[str, float]]:
+    """The 49 published optima (instance path, optimum)."""
+    rows = []
+    for line in (BENCH / "tsiligirides_optima.tsv").read_text().splitlines():
+        if line.startswith("#") or line.startswith("instance") or not line.strip():
+            continue
+        inst, _, _, opt = line.split("\t")
+        rows.append((inst, float(opt)))
+    return rows
+
+
+@needs_bench
+def test_there_are_49_optima() -> None:
+    """The table holds 49 instances."""
+    assert len(optima()) == 49
+
+
+SAMPLE = [0, 7, 17, 20, 26, 29, 35, 48]
+
+
+@needs_bench
+@pytest.mark.parametrize("index", SAMPLE)
+def test_tsiligirides_optimum_reproduced(index: int) -> None:
+    """A sample of the Tsiligirides optima, proven (all 49 run in experiments/)."""
+    inst, opt = optima()[index]
+    result = solve(read_op(BENCH / inst), method="auto", time_limit=30)
+    assert result.status is SolveStatus.OPTIMAL
+    assert result.objective == pytest.approx(opt)
+
+
+@needs_bench
+def test_readers_follow_the_formats() -> None:
+    """Tsiligirides: start 0, end 1, Tmax budget; OPLib: closed tour with the depot's score."""
+    p = read_op(BENCH / "tsiligirides/set2/tsiligirides_problem_2_budget_15.txt")
+    assert (p.n_nodes, p.budget, p.end, p.end_node) == (21, 15.0, EndRule.FIXED, 1)
+    assert p.set_values.sum() == 450
+    q = read_oplib(BENCH / "fischetti_oplib/gen1/att48-gen1-50.oplib")
+    assert (q.n_nodes, q.end, q.budget) == (48, EndRule.CLOSED, 5314.0)
+    assert q.set_values[0] == 1
+    g = read_oplib(BENCH / "fischetti_oplib/gen1/gr48-gen1-50.oplib")
+    assert g.distances[1, 0] == 593
+    assert np.allclose(g.distances, g.distances.T)
+
+
+def test_tsplib_rules() -> None:
+    """EUC_2D rounds to the nearest integer; ATT rounds up the pseudo-Euclidean distance."""
+    c = np.array([[0.0, 0.0], [3.0, 4.4]])
+    assert tsplib_distances("EUC_2D", c)[0, 1] == 5
+    assert tsplib_distances("ATT", np.array([[0.0, 0.0], [10.0, 0.0]]))[0, 1] == 4  # √10 → 4
+
+
+def _write(tmp_path: Path, name: str, text: str) -> Path:
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "message"),
+    [
+        ("a.txt", "10\t1\n0\t0\n", "truncated"),
+        ("b.txt", "10\t1\n0\t0\t0\n1\t1\n", "expected 'x y score'"),
+        ("c.txt", "ten\t1\n0\t0\t0\n1\t1\t1\n", "is not a number"),
+        ("d.txt", "10\t1\n0\tnan\t0\n1\t1\t1\n", "not a finite number"),
+        ("e.txt", "-3\t1\n0\t0\t0\n1\t1\t1\n", "Tmax must be >= 0"),
+        (
+            "f.oplib",
+            "NAME : x\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : EUC_2D\n",
+            "COST_LIMIT is missing",
+        ),
+        (
+            "g.oplib",
+            "DIMENSION : 3\nCOST_LIMIT : 5\nEDGE_WEIGHT_TYPE : EUC_2D\n"
+            "NODE_COORD_SECTION\n1 0 0\n2 1 1\n",
+            "truncated",
+        ),
+        (
+            "h.oplib",
+            "DIMENSION : 2\nCOST_LIMIT : -5\nEDGE_WEIGHT_TYPE : EUC_2D\n",
+            "COST_LIMIT must be >= 0",
+        ),
+        (
+            "i.oplib",
+            "DIMENSION : 2\nCOST_LIMIT : 5\nEDGE_WEIGHT_TYPE : XRAY\n"
+            "NODE_COORD_SECTION\n1 0 0\n2 1 1\n"
+            "NODE_SCORE_SECTION\n1 0\n2 1\n",
+            "not supported",
+        ),
+    ],
+)
+def test_malformed_files(tmp_path: Path, name: str, text: str, message: str) -> None:
+    """Malformed or truncated files give a clear error naming the file."""
+    with pytest.raises(ReconInputError, match=message):
+        (read_oplib if name.endswith(".oplib") else read_op)(_write(tmp_path, name, text))

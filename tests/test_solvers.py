@@ -1,0 +1,152 @@
+"""The MIP, the heuristic and auto against brute force; bounds; determinism; time bounds."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+from brute import brute_force
+from catalogue import random_problem
+
+from recon_opt.mission import run_phase1
+from recon_opt.models import EndRule, OrienteeringProblem, ReconInputError, SolveStatus
+from recon_opt.objectives import check_path, mf_value, path_value
+from recon_opt.seabed import random_seabed
+from recon_opt.solvers import solve
+
+SEEDS = range(216)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_mip_equals_brute_force(seed: int) -> None:
+    """The MIP proves the brute-force optimum; its bound is never below it; the path checks."""
+    problem = random_problem(seed)
+    best, _ = brute_force(problem)
+    result = solve(problem, method="mip", time_limit=20, seed=seed)
+    if best == -math.inf:
+        assert result.status is SolveStatus.INFEASIBLE
+        return
+    assert result.status is SolveStatus.OPTIMAL
+    check_path(problem, list(result.path))
+    assert result.objective == pytest.approx(path_value(problem, list(result.path)), abs=1e-9)
+    assert result.objective == pytest.approx(best, abs=1e-6)
+    assert result.bound >= best - 1e-6
+
+
+@pytest.mark.parametrize("seed", SEEDS[::3])
+def test_heuristic_feasible_and_never_above_optimum(seed: int) -> None:
+    """The heuristic's path is feasible, valued right, at most the optimum; its bound holds."""
+    problem = random_problem(seed)
+    best, _ = brute_force(problem)
+    result = solve(problem, method="heuristic", time_limit=0.5, seed=seed)
+    if best == -math.inf:
+        assert result.status is SolveStatus.INFEASIBLE
+        return
+    assert result.status.has_solution
+    check_path(problem, list(result.path))
+    assert result.objective == pytest.approx(path_value(problem, list(result.path)), abs=1e-9)
+    assert result.objective <= best + 1e-6
+    assert result.bound >= best - 1e-6
+
+
+@pytest.mark.parametrize("seed", SEEDS[1::7])
+def test_auto_equals_brute_force(seed: int) -> None:
+    """auto (heuristic, then the warm-started MIP) proves the optimum too."""
+    problem = random_problem(seed)
+    best, _ = brute_force(problem)
+    result = solve(problem, method="auto", time_limit=20, seed=seed)
+    if best == -math.inf:
+        assert result.status is SolveStatus.INFEASIBLE
+        return
+    assert result.status is SolveStatus.OPTIMAL
+    assert result.objective == pytest.approx(best, abs=1e-6)
+
+
+def test_same_seed_same_answer() -> None:
+    """One seed fixes the heuristic's answer."""
+    inst = run_phase1(random_seabed(12, 0.5, 1.5, 5)).instance
+    a = solve(inst, method="heuristic", time_limit=0.3, seed=3)
+    b = solve(inst, method="heuristic", time_limit=0.3, seed=3)
+    assert a.path == b.path
+
+
+def test_recon_instance_result_carries_ids_and_mf() -> None:
+    """A recon round's result names waypoints and carries the mf value of its path."""
+    inst = run_phase1(random_seabed(12, 0.5, 1.5, 5)).instance
+    r = solve(inst, method="auto", time_limit=2)
+    assert r.labels[0] == inst.start.id
+    assert r.mf_objective == pytest.approx(mf_value(inst, list(r.path)))
+    assert r.bound >= r.objective
+
+
+def test_wall_clock_bound_holds() -> None:
+    """A 1 s bound on a 20×20 round ends within 1.5 s (HiGHS's own limit is not trusted)."""
+    inst = run_phase1(random_seabed(20, 0.5, 2.0, 4)).instance
+    for method in ("mip", "auto", "heuristic"):
+        t = time.perf_counter()
+        r = solve(inst, method=method, time_limit=1.0)
+        assert time.perf_counter() - t < 1.5, method
+        assert r.status.has_solution
+        assert r.trace
+        assert r.trace[0].time < 0.2
+
+
+def test_infeasible_fixed_end() -> None:
+    """A fixed end beyond the budget: INFEASIBLE."""
+    p = OrienteeringProblem.from_node_prizes(
+        [[0, 5], [5, 0]], [0, 1], budget=4, end=EndRule.FIXED, end_node=1
+    )
+    r = solve(p, method="mip", time_limit=1)
+    assert r.status is SolveStatus.INFEASIBLE
+    assert not r.status.has_solution
+    assert math.isinf(r.gap)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"time_limit": 0}, "time limit must be a positive number"),
+        ({"time_limit": -1}, "time limit must be a positive number"),
+        ({"time_limit": float("nan")}, "time limit"),
+        ({"method": "magic"}, "method must be one of auto, mip, heuristic"),
+        ({"threads": 0}, "threads must be an integer >= 1"),
+    ],
+)
+def test_bad_solver_arguments(kwargs: dict[str, object], message: str) -> None:
+    """Bad solver arguments raise a clear error."""
+    p = OrienteeringProblem.from_node_prizes([[0, 1], [1, 0]], [0, 1], budget=3)
+    with pytest.raises(ReconInputError, match=message):
+        solve(p, **kwargs)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (
+            lambda: OrienteeringProblem.from_node_prizes([[0, 1], [1, 0]], [0, 1], budget=-1),
+            "budget",
+        ),
+        (lambda: OrienteeringProblem.from_node_prizes([[0, np.nan], [1, 0]], [0, 1]), "not finite"),
+        (
+            lambda: OrienteeringProblem.from_node_prizes([[0, 1], [1, 0]], [0, 1], start=5),
+            "start 5",
+        ),
+        (
+            lambda: OrienteeringProblem.from_node_prizes([[0, 1], [1, 0]], [0, -1]),
+            "prize of node 1",
+        ),
+        (lambda: OrienteeringProblem.from_node_prizes([[0, -1], [1, 0]], [0, 1]), "negative"),
+        (
+            lambda: OrienteeringProblem.from_node_prizes(
+                [[0, 1], [1, 0]], [0, 1], end=EndRule.FIXED, end_node=0
+            ),
+            "closed tour",
+        ),
+    ],
+)
+def test_bad_problems(make: object, message: str) -> None:
+    """Invalid problems are refused at construction, naming the field."""
+    with pytest.raises(ReconInputError, match=message):
+        make()  # type: ignore[operator]
