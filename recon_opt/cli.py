@@ -78,6 +78,90 @@ def _cmd_survey(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_mission(args: argparse.Namespace) -> int:
+    import json
+
+    from recon_opt.io import mission_log_to_dict, write_document
+    from recon_opt.mission import (
+        MissionConfig,
+        final_knowledge,
+        mission_summary,
+        run_baseline,
+        run_mission,
+    )
+    from recon_opt.models import RoundRecord
+
+    for path in (args.log,):
+        _check_output(path, args.force)
+    _check_output(args.figure, args.force, figure=True)
+    if args.frames is not None and args.frames.exists() and not args.frames.is_dir():
+        raise ReconInputError(f"--frames {str(args.frames)!r} exists and is not a directory")
+    if args.endurance <= 0:
+        raise ReconInputError(f"endurance must be a positive distance, got {args.endurance}")
+    seabed = _seabed(args)
+    config = MissionConfig(
+        planner=args.planner,
+        time_limit=args.time_limit,
+        endurance_m=args.endurance,
+        lam=args.lam,
+        confidence=args.confidence,
+        seed=args.seed,
+        threads=args.threads,
+        gap_tolerance=args.gap,
+    )
+
+    def progress(record: RoundRecord) -> None:
+        gap = "" if record.gap is None else f", gap {record.gap:.1%}"
+        print(
+            f"round {record.round:3d}: {record.waypoints:4d} waypoints, {record.hypotheses:4d} "
+            f"hypotheses → {len(record.plan) - 1} legs planned ({record.status}{gap}, "
+            f"{record.planning_time_s:.2f} s)",
+            file=sys.stderr,
+        )
+
+    if args.baseline is not None:
+        log = run_baseline(seabed, args.baseline, args.endurance)
+    else:
+        log = run_mission(seabed, config, on_round=None if args.json else progress)
+    oracle = run_baseline(seabed, "oracle", args.endurance)
+    if args.json:
+        doc = mission_log_to_dict(log)
+        keys = [
+            "outcome",
+            "distance_m",
+            "rounds",
+            "replans",
+            "corridor",
+            "planning_time_s",
+            "observed_fraction",
+            "corridor_length_m",
+            "method",
+            "wall_time_s",
+        ]
+        print(json.dumps({**{k: doc[k] for k in keys}, "oracle_distance_m": oracle.distance_m}))
+    else:
+        print(mission_summary(log, oracle))
+    if args.log is not None:
+        write_document(mission_log_to_dict(log), args.log, force=True)
+        if not args.json:
+            print(f"\nlog         written to {args.log}")
+    if args.figure is not None or args.frames is not None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from recon_opt.plotting import mission_figure, mission_frames, save_figure
+
+        if args.figure is not None:
+            save_figure(mission_figure(log, seabed, final_knowledge(log, seabed)), args.figure)
+            if not args.json:
+                print(f"figure      written to {args.figure}")
+        if args.frames is not None:
+            frames = mission_frames(log, seabed, args.frames)
+            if not args.json:
+                print(f"frames      {len(frames) - 1} PNGs and {frames[-1].name} in {args.frames}")
+    return 0
+
+
 def _solve_format(path: Path, given: str | None) -> str:
     if given is not None:
         return given
@@ -161,6 +245,56 @@ def _parser() -> argparse.ArgumentParser:
     survey.add_argument("--figure", type=Path, help="write the survey figure (PNG) to this file")
     survey.add_argument("--force", action="store_true", help="overwrite existing output files")
     survey.set_defaults(func=_cmd_survey)
+
+    mission = sub.add_parser(
+        "mission",
+        help="the main job: fly a whole reconnaissance mission on a simulated seabed",
+        description="Fly the three-phase mission (lawnmower; plan, execute, replan; confirm the "
+        "corridor) over a simulated seabed, audit it against the truth and report it.",
+    )
+    _seabed_args(mission)
+    mission.add_argument(
+        "--planner",
+        choices=["auto", "mip", "heuristic", "greedy"],
+        default="auto",
+        help="the phase-2 planner (default auto)",
+    )
+    mission.add_argument(
+        "--baseline",
+        choices=["full", "seebyte", "oracle"],
+        help="fly a baseline instead of the planner",
+    )
+    mission.add_argument(
+        "--time-limit", type=float, default=10.0, help="planning seconds per round (default 10)"
+    )
+    mission.add_argument(
+        "--endurance", type=float, default=100_000.0, help="endurance in metres (default 100000)"
+    )
+    mission.add_argument(
+        "--gap",
+        type=float,
+        default=0.05,
+        help="accept a round's plan once within this relative gap (default 0.05)",
+    )
+    mission.add_argument(
+        "--confidence",
+        type=float,
+        default=0.75,
+        help="known-flat fraction of a candidate corridor that starts phase 3 (default 0.75)",
+    )
+    mission.add_argument(
+        "--lam",
+        type=float,
+        default=DEFAULT_LAMBDA,
+        help=f"λ, metres per unit of hypothesis weight (default {DEFAULT_LAMBDA:g})",
+    )
+    mission.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")
+    mission.add_argument("--json", action="store_true", help="print one JSON object")
+    mission.add_argument("--log", type=Path, help="write the whole mission log as JSON")
+    mission.add_argument("--figure", type=Path, help="write the mission figure (PNG)")
+    mission.add_argument("--frames", type=Path, help="write one PNG per round and a GIF here")
+    mission.add_argument("--force", action="store_true", help="overwrite existing output files")
+    mission.set_defaults(func=_cmd_mission)
 
     solve = sub.add_parser(
         "solve",

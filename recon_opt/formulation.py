@@ -34,6 +34,7 @@ import os
 import sys
 import time
 from collections import defaultdict
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import highspy
@@ -564,7 +565,11 @@ class ArcModel:
         return self.highs.getModelStatus()
 
     def solve_lp(
-        self, deadline: float, max_rounds: int = 10_000, max_new_arcs: int = 2000
+        self,
+        deadline: float,
+        max_rounds: int = 10_000,
+        max_new_arcs: int = 2000,
+        good_enough: Callable[[float], bool] | None = None,
     ) -> LpRelaxation:
         """The LP relaxation, re-solved with cuts and priced arcs until none is left."""
         self.set_integrality(False)
@@ -591,6 +596,8 @@ class ArcModel:
                     rc,
                     self.arc_values(cols),
                 )
+            if good_enough is not None and good_enough(best.bound):
+                break
             cuts = self.fractional_cuts(cols)
             if not cuts and not positive.any():
                 best.complete = best.bound == bound

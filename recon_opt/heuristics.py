@@ -353,9 +353,11 @@ class LocalSearch:
         on_best: Callable[[Incumbent], None],
         initial: tuple[list[int], ...] = (),
         patience: int = 400,
+        tolerance: float = 0.0,
     ) -> list[int]:
         """Construct, improve and perturb until ``deadline``, until the value meets ``bound``,
-        or until ``patience`` perturbations in a row found nothing better."""
+        or until ``patience`` perturbations in a row found nothing better.  The value
+        meets the bound when it is within ``tolerance`` (relative) of it."""
         starts = [self.construct_greedy()]
         if visits is not None:
             starts.append(self.construct_from_visits(visits))
@@ -384,7 +386,7 @@ class LocalSearch:
         stale, since_best = 0, 0
         while (
             time.perf_counter() < deadline
-            and best_val < bound - 1e-7 * max(1.0, abs(bound))
+            and best_val < bound - max(1e-7 * max(1.0, abs(bound)), tolerance * abs(best_val))
             and since_best < patience
         ):
             before = best_val

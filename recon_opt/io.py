@@ -18,6 +18,7 @@ from recon_opt.models import (
     Hypothesis,
     HypothesisStatus,
     Knowledge,
+    MissionLog,
     ReconInputError,
     ReconInstance,
     Seabed,
@@ -33,6 +34,7 @@ __all__ = [
     "instance_to_dict",
     "knowledge_from_dict",
     "knowledge_to_dict",
+    "mission_log_to_dict",
     "read_document",
     "read_instance",
     "read_seabed",
@@ -316,4 +318,57 @@ def result_to_dict(result: SolveResult, ids: bool = False) -> Document:
             k: v for k, v in result.stats.items() if isinstance(v, int | float | str | bool | dict)
         },
         "message": result.message,
+    }
+
+
+def mission_log_to_dict(log: MissionLog) -> Document:
+    """A mission log as a JSON-ready dict (documented in ``docs/json.md``)."""
+    times = [r.planning_time_s for r in log.rounds]
+    return {
+        **_header("mission"),
+        "method": log.method,
+        "n": log.n,
+        "side_m": log.side_m,
+        "outcome": log.outcome.value,
+        "distance_m": log.distance_m,
+        "distance_by_phase_m": log.distance_by_phase(),
+        "rounds": len(log.rounds),
+        "replans": len(log.replans),
+        "phase3_attempts": log.phase3_attempts,
+        "corridor": [list(c) for c in log.corridor],
+        "corridor_cells": [list(c) for c in log.corridor_cells],
+        "corridor_length_m": log.corridor_length_m,
+        "planning_time_s": log.planning_time_s,
+        "planning_time_per_round_s": times,
+        "observed_fraction": log.observed_fraction,
+        "wall_time_s": log.wall_time_s,
+        "legs": [
+            {
+                "from": list(leg.start),
+                "to": list(leg.end),
+                "length_m": leg.length_m,
+                "phase": leg.phase.value,
+                "round": leg.round,
+                "observed": [list(c) for c in leg.observed],
+            }
+            for leg in log.legs
+        ],
+        "round_log": [
+            {
+                "round": r.round,
+                "waypoints": r.waypoints,
+                "hypotheses": r.hypotheses,
+                "status": r.status,
+                "objective": _finite_or_none(r.objective),
+                "bound": r.bound,
+                "gap": r.gap,
+                "planning_time_s": r.planning_time_s,
+                "plan": [list(c) for c in r.plan],
+                "note": r.note,
+            }
+            for r in log.rounds
+        ],
+        "replan_log": [
+            {"round": p.round, "cause": p.cause, "cell": list(p.cell)} for p in log.replans
+        ],
     }

@@ -47,6 +47,7 @@ def solve_mip(
     deadline: float,
     offer: Callable[[list[int]], bool],
     best_path: Callable[[], list[int] | None],
+    rel_gap: float = 0.0,
 ) -> MipOutcome:
     """Solve the model as a MIP with subtour cuts added until the optimum is a path.
 
@@ -61,11 +62,13 @@ def solve_mip(
         dropping subtours); returns whether it became the incumbent.
     best_path
         The best feasible path known, for warm starts.
+    rel_gap
+        Relative gap at which HiGHS may stop (at least 1e-7).
     """
     p = model.problem
     h = model.highs
     model.set_integrality(True)
-    h.setOptionValue("mip_rel_gap", 1e-7)
+    h.setOptionValue("mip_rel_gap", max(1e-7, rel_gap))
     h.setOptionValue("mip_abs_gap", 1 - 1e-6 if p.integral_objective else 1e-6)
 
     n_cols = [model.n_cols]

@@ -11,7 +11,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from recon_opt.models import Cell, Corridor, HypothesisStatus, Knowledge, ReconInstance, Seabed
+from recon_opt.models import (
+    Cell,
+    Corridor,
+    HypothesisStatus,
+    Knowledge,
+    MissionLog,
+    ReconInstance,
+    Seabed,
+)
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -23,10 +31,14 @@ __all__ = [
     "draw_corridor",
     "draw_hypotheses",
     "draw_knowledge",
+    "draw_plans",
     "draw_route",
     "draw_seabed",
+    "draw_trajectory",
     "draw_waypoints",
     "is_own_figure",
+    "mission_figure",
+    "mission_frames",
     "save_figure",
     "survey_figure",
 ]
@@ -230,3 +242,123 @@ def survey_figure(result: Phase1Result) -> Any:
         f"{inst.n_waypoints} waypoints, total reward {inst.total_reward:,.0f}"
     )
     return fig
+
+
+PHASE_COLOURS = {
+    "survey": "#1f5fbf",
+    "plan": "#e07b00",
+    "confirm": "#2ca02c",
+    "coverage": "#7f3fbf",
+}
+
+
+def draw_trajectory(log: MissionLog, ax: Axes | None = None, upto: int | None = None) -> Axes:
+    """The legs flown, coloured by phase (the first ``upto`` legs if given)."""
+    from matplotlib.collections import LineCollection
+
+    ax = _axes(ax)
+    legs = log.legs if upto is None else log.legs[:upto]
+    by_phase: dict[str, list[list[tuple[float, float]]]] = {}
+    for leg in legs:
+        x, y = _xy([leg.start, leg.end], log.n, log.side_m)
+        by_phase.setdefault(leg.phase.value, []).append(list(zip(x, y, strict=True)))
+    for phase, segs in by_phase.items():
+        ax.add_collection(
+            LineCollection(segs, colors=PHASE_COLOURS[phase], linewidths=2.2, label=f"{phase} legs")
+        )
+    return ax
+
+
+def draw_plans(log: MissionLog, ax: Axes | None = None, rounds: int | None = None) -> Axes:
+    """Each round's plan as a thin dotted line (the last ``rounds`` rounds if given)."""
+    ax = _axes(ax)
+    records = log.rounds if rounds is None else log.rounds[-rounds:]
+    for k, rec in enumerate(records):
+        if len(rec.plan) < 2:
+            continue
+        x, y = _xy(rec.plan, log.n, log.side_m)
+        ax.plot(
+            x,
+            y,
+            ":",
+            color="#444444",
+            linewidth=0.9,
+            alpha=0.6,
+            label="planned" if k == 0 else None,
+        )
+    return ax
+
+
+def mission_figure(log: MissionLog, seabed: Seabed, knowledge: Knowledge) -> Any:
+    """The mission figure: truth with the trajectory and corridor; knowledge with the plans.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    n, side = log.n, log.side_m
+    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 7.6), layout="constrained")
+    draw_seabed(seabed, left, title="Truth, legs by phase, corridor")
+    draw_trajectory(log, left)
+    if log.corridor:
+        x, y = _xy(log.corridor, n, side)
+        left.plot(x, y, color=CONFIRMED, linewidth=5, alpha=0.55, label="corridor", zorder=4)
+    left.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=2, frameon=False)
+    draw_knowledge(knowledge, right, title=f"Observed ({log.observed_fraction:.0%}) and plans")
+    draw_plans(log, right)
+    draw_trajectory(log, right)
+    right.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=2, frameon=False)
+    fig.suptitle(
+        f"{log.method}: {log.outcome.value.replace('_', ' ')} "
+        f"after {log.distance_m / 1000:.1f} km, "
+        f"{len(log.rounds)} rounds, {len(log.replans)} replans"
+    )
+    return fig
+
+
+def mission_frames(log: MissionLog, seabed: Seabed, directory: str | Path) -> list[Path]:
+    """One PNG per round (what was known and flown by then) and an animated GIF of them."""
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import PillowWriter
+
+    out = Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    state = np.zeros((log.n, log.n), dtype=int)
+    ends: list[tuple[int, int]] = []  # (round, number of legs flown by its end)
+    for i, leg in enumerate(log.legs):
+        if ends and ends[-1][0] == leg.round:
+            ends[-1] = (leg.round, i + 1)
+        else:
+            ends.append((leg.round, i + 1))
+    paths: list[Path] = []
+    fig, ax = plt.subplots(figsize=(6.4, 6.6), layout="constrained")
+    writer = PillowWriter(fps=2)
+    with writer.saving(fig, str(out / "mission.gif"), dpi=90):
+        done = 0
+        for k, (rnd, upto) in enumerate(ends):
+            for leg in log.legs[done:upto]:
+                for c in leg.observed:
+                    state[c] = 1 if seabed.flat[c] else 2
+            done = upto
+            flown = sum(leg.length_m for leg in log.legs[:upto])
+            ax.clear()
+            if log.legs:
+                state[log.legs[0].start] = 1 if seabed.flat[log.legs[0].start] else 2
+            draw_knowledge(
+                Knowledge(state.astype(np.int8), log.side_m),
+                ax,
+                title=f"round {rnd}: {flown / 1000:.1f} km",
+            )
+            draw_trajectory(log, ax, upto=upto)
+            plans = [r for r in log.rounds if r.round == rnd]
+            if plans and len(plans[0].plan) > 1:
+                x, y = _xy(plans[0].plan, log.n, log.side_m)
+                ax.plot(x, y, ":", color="black", linewidth=1.2)
+            writer.grab_frame()
+            path = out / f"round_{k:03d}.png"
+            fig.savefig(path, dpi=90, metadata={"Software": FIGURE_TAG})
+            paths.append(path)
+    plt.close(fig)
+    return [*paths, out / "mission.gif"]

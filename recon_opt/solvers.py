@@ -85,6 +85,7 @@ def solve(
     threads: int = 1,
     on_best: Callable[[Incumbent], None] | None = None,
     max_mip_arcs: int = 5000,
+    gap_tolerance: float = 0.0,
 ) -> SolveResult:
     """Solve an orienteering problem or a recon round within ``time_limit`` seconds of wall clock.
 
@@ -108,6 +109,9 @@ def solve(
         The MIP runs only once reduced-cost fixing leaves at most this many
         arcs (a larger one would not pay within the bound); until then the
         LP cut loop goes on. Default 5000.
+    gap_tolerance
+        Stop once the relative gap is at most this (status FEASIBLE if it is
+        not 0); default 0: run until optimal or out of time.
 
     Examples
     --------
@@ -118,6 +122,8 @@ def solve(
     ('OPTIMAL', (0, 2), 5.0)
     """
     _check_args(method, time_limit, threads)
+    if not (isinstance(gap_tolerance, int | float) and 0 <= gap_tolerance < 1):
+        raise ReconInputError(f"gap tolerance must lie in [0, 1), got {gap_tolerance!r}")
     instance = problem if isinstance(problem, ReconInstance) else None
     prob = (
         OrienteeringProblem.from_recon(problem) if isinstance(problem, ReconInstance) else problem
@@ -155,7 +161,11 @@ def solve(
         phases: dict[str, float] = {"quick": time.perf_counter() - start}
         stats["phase_end_s"] = phases
         lp_share = {"heuristic": 0.5, "auto": 0.65, "mip": 0.8}[method]
-        lp = model.solve_lp(start + lp_share * time_limit)
+
+        def good_enough(bound: float) -> bool:
+            return bound - inc.value <= gap_tolerance * abs(inc.value) + 1e-9 * max(1.0, abs(bound))
+
+        lp = model.solve_lp(start + lp_share * time_limit, good_enough=good_enough)
         phases["lp"] = time.perf_counter() - start
         inc.bound = min(inc.bound, lp.bound)
         stats.update(
@@ -179,17 +189,19 @@ def solve(
                 inc.bound,
                 lambda point: None,
                 (best,) if best is not None else (),
+                tolerance=gap_tolerance,
             )
             inc.offer(path)
             phases["heuristic"] = time.perf_counter() - start
             status = SolveStatus.FEASIBLE
-        while method in ("mip", "auto") and time.perf_counter() < deadline:
+        decided = good_enough(inc.bound)
+        while method in ("mip", "auto") and time.perf_counter() < deadline and not decided:
             restricted = model.restrict_for_mip(lp, inc.value, max_arcs=max_mip_arcs)
             if restricted is None:
                 # the MIP would be too large to pay: the cut loop tightens the bound meanwhile
                 if lp.complete:
                     break
-                more = model.solve_lp(deadline)
+                more = model.solve_lp(deadline, good_enough=good_enough)
                 if more.bound < lp.bound:
                     lp = more
                 inc.bound = min(inc.bound, lp.bound)
@@ -200,7 +212,7 @@ def solve(
             fixed, added = restricted
             stats.update(arcs_fixed=fixed, arcs_added=added, mip_arcs=model.n_arcs - fixed)
             phases["restrict"] = time.perf_counter() - start
-            outcome = solve_mip(model, deadline, inc.offer, inc.best)
+            outcome = solve_mip(model, deadline, inc.offer, inc.best, gap_tolerance)
             phases["mip"] = time.perf_counter() - start
             stats.update(mip_rounds=outcome.rounds, cuts=model.n_cuts)
             if outcome.status == "INFEASIBLE":
@@ -230,6 +242,8 @@ def solve(
     bound = max(bound, value)
     if status is not SolveStatus.ERROR and bound - value <= tol:
         status = SolveStatus.OPTIMAL
+    elif status is not SolveStatus.ERROR and bound - value <= gap_tolerance * abs(value):
+        status = SolveStatus.FEASIBLE
     return SolveResult(
         status=status,
         path=tuple(path),

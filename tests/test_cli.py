@@ -59,6 +59,18 @@ BAD = [
     (["survey", "--figure", "@mine.png:not a png"], "exists; pass --force"),
     (["survey", "--lam", "-3"], "lam must be finite and >= 0"),
     (["frobnicate"], "invalid choice"),
+    (["mission", "--planner", "astar"], "invalid choice"),
+    (["mission", "--endurance", "0"], "endurance must be a positive distance"),
+    (["mission", "--endurance", "-100"], "endurance must be a positive distance"),
+    (["mission", "--map", "@norows.txt:\n"], "the map is empty: it has no rows"),
+    (["mission", "--log", "@kept.json:{}"], "exists; pass --force"),
+    (["solve", "{tmp}/nothing.json"], "does not exist"),
+    (["solve", "@x.dat:1"], "cannot tell the format"),
+    (["solve", "@t.txt:10\t1\n0\t0\n"], "truncated"),
+    (["solve", "@neg.txt:-1\t1\n0\t0\t0\n1\t1\t0\n"], "Tmax must be >= 0"),
+    (["solve", "@nan.txt:5\t1\n0\tnan\t0\n1\t1\t0\n"], "not a finite number"),
+    (["solve", "@ok.txt:5\t1\n0\t0\t0\n1\t1\t0\n", "--time-limit", "0"], "time limit must be"),
+    (["solve", "@bad.json:{", "--format", "recon"], "not valid JSON"),
 ]
 
 
@@ -93,3 +105,70 @@ def test_module_entry_point_exit_status() -> None:
     assert proc.returncode == 2
     assert "n must be an integer of at least 3" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_solve_json_contract(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`solve --json` prints the named keys; op paths are 0-based, start and end included."""
+    f = tmp_path / "tiny.txt"
+    f.write_text("4\t1\n0\t0\t0\n2\t0\t0\n1\t0\t5\n1\t3\t9\n")
+    assert main(["solve", str(f), "--json", "--time-limit", "5"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    for key in ("status", "objective", "bound", "gap", "path", "length", "runtime"):
+        assert key in doc
+    assert doc["status"] == "OPTIMAL"
+    assert doc["path"] == [0, 2, 1]
+    assert doc["objective"] == 5.0
+
+
+def test_solve_recon_instance_ids(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A recon instance's path is given as waypoint ids, from the vehicle's cell."""
+    inst = tmp_path / "i.json"
+    assert main(["survey", "--n", "10", "--seed", "2", "--out", str(inst)]) == 0
+    capsys.readouterr()
+    assert main(["solve", str(inst), "--json", "--time-limit", "2"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["path"][0] == "wp_r9_c9"
+
+
+def test_mission_json_contract(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`mission --json` prints the named keys; the log, figure and frames are written."""
+    log, fig, frames = tmp_path / "m.json", tmp_path / "m.png", tmp_path / "frames"
+    argv = [
+        "mission",
+        "--n",
+        "10",
+        "--seed",
+        "3",
+        "--planner",
+        "greedy",
+        "--json",
+        "--log",
+        str(log),
+        "--figure",
+        str(fig),
+        "--frames",
+        str(frames),
+    ]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    for key in (
+        "outcome",
+        "distance_m",
+        "rounds",
+        "replans",
+        "corridor",
+        "planning_time_s",
+        "observed_fraction",
+    ):
+        assert key in doc
+    assert doc["outcome"] in ("corridor", "no_passage", "endurance")
+    assert json.loads(log.read_text())["schema"] == "recon_opt.mission"
+    assert fig.read_bytes().startswith(b"\x89PNG")
+    assert (frames / "mission.gif").exists()
+
+
+@pytest.mark.parametrize("baseline", ["full", "seebyte", "oracle"])
+def test_mission_baselines(baseline: str, capsys: pytest.CaptureFixture[str]) -> None:
+    """`mission --baseline` flies the baseline and prints its summary."""
+    assert main(["mission", "--n", "10", "--seed", "1", "--baseline", baseline]) == 0
+    assert f"({baseline})" in capsys.readouterr().out

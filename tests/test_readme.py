@@ -41,7 +41,7 @@ def test_quickstart_main_job_runs(tmp_path: Path) -> None:
         timeout=300,
     )
     assert proc.returncode == 0, proc.stderr
-    assert "waypoints" in proc.stdout
+    assert "outcome" in proc.stdout
     figure = argv[argv.index("--figure") + 1]
     assert (tmp_path / figure).read_bytes().startswith(b"\x89PNG")
     # the quick-start transcript in the README is this output

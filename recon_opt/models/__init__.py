@@ -6,6 +6,7 @@ from recon_opt.models.errors import ReconInputError
 from recon_opt.models.grid import DEFAULT_SIDE_M, Cell, CellState, Knowledge, Seabed
 from recon_opt.models.hypothesis import Hypothesis, HypothesisStatus
 from recon_opt.models.instance import ReconInstance, Waypoint, cell_centre, waypoint_id
+from recon_opt.models.mission_log import Leg, MissionLog, Outcome, Phase, Replan, RoundRecord
 from recon_opt.models.orienteering import EndRule, OrienteeringProblem
 from recon_opt.models.result import Incumbent, SolveResult, SolveStatus
 
@@ -20,9 +21,15 @@ __all__ = [
     "HypothesisStatus",
     "Incumbent",
     "Knowledge",
+    "Leg",
+    "MissionLog",
     "OrienteeringProblem",
+    "Outcome",
+    "Phase",
     "ReconInputError",
     "ReconInstance",
+    "Replan",
+    "RoundRecord",
     "Seabed",
     "SolveResult",
     "SolveStatus",

@@ -1,0 +1,131 @@
+"""What a mission did: legs, rounds, replans and the outcome."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+
+from recon_opt.models.grid import Cell
+
+__all__ = ["Leg", "MissionLog", "Outcome", "Phase", "Replan", "RoundRecord"]
+
+
+class Phase(Enum):
+    """What the vehicle was doing on a leg."""
+
+    SURVEY = "survey"
+    """Phase 1, the lawnmower, or a fallback column survey."""
+    PLAN = "plan"
+    """Phase 2, executing a plan."""
+    CONFIRM = "confirm"
+    """Phase 3, traversing a candidate corridor."""
+    COVERAGE = "coverage"
+    """A baseline's coverage pattern."""
+
+
+class Outcome(Enum):
+    """How a mission ended."""
+
+    CORRIDOR = "corridor"
+    NO_PASSAGE = "no_passage"
+    ENDURANCE = "endurance"
+
+
+@dataclass(frozen=True, slots=True)
+class Leg:
+    """A straight leg between two cell centres and the cells it observed for the first time."""
+
+    start: Cell
+    end: Cell
+    length_m: float
+    phase: Phase
+    round: int
+    observed: tuple[Cell, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class RoundRecord:
+    """One phase-2 round: the instance it planned and what the solver said."""
+
+    round: int
+    waypoints: int
+    hypotheses: int
+    status: str
+    objective: float
+    bound: float | None
+    gap: float | None
+    planning_time_s: float
+    plan: tuple[Cell, ...]
+    note: str = ""
+
+
+@dataclass(frozen=True, slots=True)
+class Replan:
+    """A plan abandoned, and why."""
+
+    round: int
+    cause: str
+    cell: Cell
+
+
+@dataclass(frozen=True, slots=True)
+class MissionLog:
+    """Everything a mission did and how it ended.
+
+    Parameters
+    ----------
+    method
+        The planner (``auto``, ``mip``, ``heuristic``, ``greedy``) or baseline (``full``,
+        ``seebyte``, ``oracle``).
+    n, side_m
+        The grid.
+    legs
+        Every leg in order.
+    rounds
+        The phase-2 rounds.
+    replans
+        The plans abandoned.
+    outcome
+        How it ended.
+    corridor
+        The confirmed corridor's vertices (with ``CORRIDOR``), else empty.
+    corridor_cells
+        Every cell the corridor touches.
+    corridor_length_m
+        Its length.
+    observed_fraction
+        Fraction of the area observed at the end.
+    phase3_attempts
+        How many candidate corridors were traversed (the last one confirmed).
+    """
+
+    method: str
+    n: int
+    side_m: float
+    legs: tuple[Leg, ...]
+    rounds: tuple[RoundRecord, ...]
+    replans: tuple[Replan, ...]
+    outcome: Outcome
+    corridor: tuple[Cell, ...] = ()
+    corridor_cells: tuple[Cell, ...] = ()
+    corridor_length_m: float = 0.0
+    observed_fraction: float = 0.0
+    phase3_attempts: int = 0
+    wall_time_s: float = field(default=0.0, compare=False)
+
+    @property
+    def distance_m(self) -> float:
+        """Total distance travelled in metres."""
+        return float(sum(leg.length_m for leg in self.legs))
+
+    @property
+    def planning_time_s(self) -> float:
+        """Total time spent planning."""
+        return float(sum(r.planning_time_s for r in self.rounds))
+
+    def distance_by_phase(self) -> dict[str, float]:
+        """Distance travelled in each phase."""
+        out: dict[str, float] = {}
+        for leg in self.legs:
+            out[leg.phase.value] = out.get(leg.phase.value, 0.0) + leg.length_m
+        return out
