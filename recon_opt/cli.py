@@ -162,6 +162,64 @@ def _cmd_mission(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_export(args: argparse.Namespace) -> int:
+    from recon_opt.io import read_document, read_instance
+    from recon_opt.pddl_check import check_files
+    from recon_opt.pddl_export import expected_metric, write_export
+    from recon_opt.solvers import solve
+
+    if not (args.epsilon > 0):
+        raise ReconInputError(f"epsilon must be a positive number, got {args.epsilon}")
+    instance = read_instance(args.instance)
+    kind = args.domain
+    if args.plan is not None:
+        doc = read_document(args.plan)
+        ids = doc.get("path")
+        if not isinstance(ids, list) or not all(isinstance(i, str) for i in ids):
+            raise ReconInputError(f"{str(args.plan)!r}: field 'path' must list waypoint ids")
+        path = [instance.node_index(i) for i in ids]
+    else:
+        result = solve(instance, method=args.method, time_limit=args.time_limit, seed=args.seed)
+        path = list(result.path)
+        print(f"plan        {len(path) - 1} legs from {args.method} ({result.status.value})")
+    files = write_export(
+        args.out, instance, path, kind, args.epsilon, args.planner_goal, args.force
+    )
+    verdict = check_files(files["domain"], files["problem"], files["plan"], args.epsilon)
+    want = expected_metric(instance, path, kind)
+    print(f"written     {files['domain']}, {files['problem']}, {files['plan']}")
+    print(f"check       {verdict.summary()}")
+    print(f"metric      {verdict.metric} (our evaluation: {want:.9f})")
+    triple = f"{files['domain']} {files['problem']} {files['plan']}"
+    print(f"VAL         Validate -t {args.epsilon:g} {triple}")
+    return 0 if verdict.valid else 1
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    import json
+
+    from recon_opt.pddl_check import check_files
+
+    if not (args.epsilon > 0):
+        raise ReconInputError(f"epsilon must be a positive number, got {args.epsilon}")
+    verdict = check_files(args.domain, args.problem, args.plan, args.epsilon)
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "valid": verdict.valid,
+                    "metric": verdict.metric,
+                    "error": verdict.error,
+                    "time": verdict.time,
+                    "action": verdict.action,
+                }
+            )
+        )
+    else:
+        print(verdict.summary())
+    return 0 if verdict.valid else 1
+
+
 def _solve_format(path: Path, given: str | None) -> str:
     if given is not None:
         return given
@@ -295,6 +353,47 @@ def _parser() -> argparse.ArgumentParser:
     mission.add_argument("--frames", type=Path, help="write one PNG per round and a GIF here")
     mission.add_argument("--force", action="store_true", help="overwrite existing output files")
     mission.set_defaults(func=_cmd_mission)
+
+    export = sub.add_parser(
+        "export",
+        help="write PDDL domain, problem and plan of a recon round, and check them",
+        description="Solve a recon instance (or take a plan), write domain.pddl, problem.pddl "
+        "and plan.pddl, check them with the own PDDL checker and print the VAL command.",
+    )
+    export.add_argument("instance", type=Path, help="a recon instance (JSON from 'survey --out')")
+    export.add_argument("--out", type=Path, required=True, help="directory for the three files")
+    export.add_argument(
+        "--domain",
+        choices=["recon", "coverage", "coverage-numeric"],
+        default="coverage",
+        help="recon (the paper's Figure 8), coverage (exact metric; default), coverage-numeric",
+    )
+    export.add_argument("--method", choices=["auto", "mip", "heuristic"], default="auto")
+    export.add_argument("--time-limit", type=float, default=10.0)
+    export.add_argument("--seed", type=int, default=0)
+    export.add_argument("--epsilon", type=float, default=0.001, help="separation (default 0.001)")
+    export.add_argument(
+        "--planner-goal",
+        action="store_true",
+        help="add a finish action and a (done) goal (POPF-family planners need a goal to reach)",
+    )
+    export.add_argument("--plan", type=Path, help="a solve result JSON whose 'path' to export")
+    export.add_argument("--force", action="store_true", help="overwrite existing files")
+    export.set_defaults(func=_cmd_export)
+
+    check = sub.add_parser(
+        "check",
+        help="check a PDDL temporal plan (exit 0 valid, 1 invalid, 2 unreadable)",
+        description="Simulate a plan's happenings against a domain and problem with VAL's rules.",
+    )
+    check.add_argument("domain", type=Path)
+    check.add_argument("problem", type=Path)
+    check.add_argument("plan", type=Path)
+    check.add_argument(
+        "--epsilon", type=float, default=0.001, help="as Validate -t (default 0.001)"
+    )
+    check.add_argument("--json", action="store_true", help="print one JSON object")
+    check.set_defaults(func=_cmd_check)
 
     solve = sub.add_parser(
         "solve",

@@ -541,7 +541,20 @@ class ArcModel:
             self.highs.cbMipInterrupt,
         ):
             hook.subscribe(stop)
+        self._stop = stop
         self._interrupt_subscribed = True
+
+    def close(self) -> None:
+        """Release HiGHS: its callbacks hold the model in a cycle the collector cannot see."""
+        if self._interrupt_subscribed:
+            for hook in (
+                self.highs.cbSimplexInterrupt,
+                self.highs.cbIpmInterrupt,
+                self.highs.cbMipInterrupt,
+            ):
+                hook.unsubscribe(self._stop)
+            self._interrupt_subscribed = False
+        self.highs.clear()
 
     def set_integrality(self, integral: bool) -> None:
         """Make ``x`` and ``y`` integer (MIP) or continuous (LP)."""

@@ -150,6 +150,7 @@ def solve(
     inc.offer(empty)
     status = SolveStatus.TIME_LIMIT
     message = ""
+    model: ArcModel | None = None
     try:
         model = ArcModel(prob, threads)
         stats.update(
@@ -232,6 +233,9 @@ def solve(
             status = SolveStatus.TIME_LIMIT
     except Exception as exc:  # a solver failure is reported, not raised
         status, message = SolveStatus.ERROR, f"{type(exc).__name__}: {exc}"
+    finally:
+        if model is not None:
+            model.close()
     path = inc.best() or empty
     value = path_value(prob, path)
     bound = inc.bound

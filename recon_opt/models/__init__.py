@@ -9,6 +9,7 @@ from recon_opt.models.instance import ReconInstance, Waypoint, cell_centre, wayp
 from recon_opt.models.mission_log import Leg, MissionLog, Outcome, Phase, Replan, RoundRecord
 from recon_opt.models.orienteering import EndRule, OrienteeringProblem
 from recon_opt.models.result import Incumbent, SolveResult, SolveStatus
+from recon_opt.models.schedule import Happening, Rendezvous, Schedule, Window
 
 __all__ = [
     "DEFAULT_SIDE_M",
@@ -17,6 +18,7 @@ __all__ = [
     "CellState",
     "Corridor",
     "EndRule",
+    "Happening",
     "Hypothesis",
     "HypothesisStatus",
     "Incumbent",
@@ -28,12 +30,15 @@ __all__ = [
     "Phase",
     "ReconInputError",
     "ReconInstance",
+    "Rendezvous",
     "Replan",
     "RoundRecord",
+    "Schedule",
     "Seabed",
     "SolveResult",
     "SolveStatus",
     "Waypoint",
+    "Window",
     "cell_centre",
     "waypoint_id",
 ]

@@ -1,0 +1,170 @@
+"""PDDL export and the own checker: metrics agree with our objectives; bad plans are caught."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from recon_opt.mission import run_phase1
+from recon_opt.models import ReconInputError
+from recon_opt.pddl_check import PddlSyntaxError, check_files, check_texts
+from recon_opt.pddl_export import (
+    DOMAINS,
+    domain_text,
+    expected_metric,
+    plan_text,
+    problem_text,
+    write_export,
+)
+from recon_opt.seabed import random_seabed
+from recon_opt.solvers import solve
+
+
+def _instance(seed: int):  # type: ignore[no-untyped-def]
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(7, 11))
+    return run_phase1(random_seabed(n, float(rng.uniform(0.4, 0.7)), 1.5, seed)).instance
+
+
+@pytest.mark.parametrize("block", range(5))
+def test_exports_check_valid_with_our_metric(block: int) -> None:
+    """120 random rounds and solver plans, three domains each: valid, and the metric is the
+    coverage value, λ·(total weight) minus it, or the mf value, to 1e-6 relative."""
+    for seed in range(block * 24, block * 24 + 24):
+        inst = _instance(seed)
+        if inst.n_waypoints == 0:
+            continue
+        path = list(solve(inst, method="heuristic", time_limit=0.05, seed=seed).path)
+        for kind in DOMAINS:
+            plan, _ = plan_text(inst, path, planner_goal=seed % 2 == 0)
+            res = check_texts(
+                domain_text(kind, seed % 2 == 0), problem_text(inst, kind, seed % 2 == 0), plan
+            )
+            assert res.valid, (seed, kind, res.summary())
+            want = expected_metric(inst, path, kind)
+            assert res.metric == pytest.approx(want, rel=1e-6, abs=1e-6), (seed, kind)
+
+
+@pytest.fixture
+def world():  # type: ignore[no-untyped-def]
+    """A coverage-domain round with a plan of at least three legs."""
+    inst = _instance(3)
+    path = list(solve(inst, method="heuristic", time_limit=0.1).path)
+    assert len(path) >= 4
+    return inst, path, domain_text("coverage"), problem_text(inst, "coverage")
+
+
+def _lines(inst, legs: list[tuple[str, str, float]], extra: float = 0.0) -> str:  # type: ignore[no-untyped-def]
+    """Plan lines for (from, to, start) legs, durations as the problem writes them (+ extra)."""
+    ids = [w.id for w in inst.nodes]
+    out = []
+    for a, b, t in legs:
+        d = (
+            float(f"{inst.distances[ids.index(a), ids.index(b)]:.6f}")
+            if a in ids and b in ids
+            else 1.0
+        )
+        out.append(f"{t:.6f}: (doLeg {a} {b}) [{d + extra:.6f}]")
+    return "\n".join(out)
+
+
+def _legs(inst, path: list[int], gap: float = 0.001) -> list[tuple[str, str, float]]:  # type: ignore[no-untyped-def]
+    ids = [w.id for w in inst.nodes]
+    t, out = 0.0, []
+    for a, b in itertools.pairwise(path):
+        out.append((ids[a], ids[b], t))
+        t += float(f"{inst.distances[a, b]:.6f}") + gap
+    return out
+
+
+def _bad_plan(name: str, inst, path: list[int]) -> str:  # type: ignore[no-untyped-def]
+    ids = [w.id for w in inst.nodes]
+    legs = _legs(inst, path)
+    end = legs[-1][2] + float(f"{inst.distances[path[-2], path[-1]]:.6f}")
+    if name == "revisit":
+        return _lines(inst, [*legs, (ids[path[-1]], ids[path[1]], end + 0.001)])
+    if name == "overlapping legs":
+        (a, b, _), (c, d, t1) = legs[0], legs[1]
+        return _lines(inst, [(a, b, 0.0), (c, d, t1 / 2)])
+    if name == "zero gap":
+        return _lines(inst, _legs(inst, path, gap=0.0))
+    if name == "wrong duration":
+        return _lines(inst, legs[:1], extra=1.0)
+    if name == "unknown waypoint":
+        return _lines(inst, [(ids[0], "wp_r99_c99", 0.0)])
+    if name == "self-loop":
+        return f"0.000000: (doLeg {ids[0]} {ids[0]}) [1.000000]"
+    if name == "not where the vehicle is":
+        return _lines(inst, [(ids[path[1]], ids[path[2]], 0.0)])
+    raise AssertionError(name)
+
+
+BAD = {
+    "revisit": "(notvisited",
+    "overlapping legs": "(at ",
+    "zero gap": "interferes",
+    "wrong duration": "duration",
+    "unknown waypoint": "unknown object",
+    "self-loop": "is false",
+    "not where the vehicle is": "(at ",
+}
+
+
+@pytest.mark.parametrize("name", sorted(BAD))
+def test_bad_plans_rejected(world, name: str) -> None:  # type: ignore[no-untyped-def]
+    """Each broken plan is rejected with a reason that names what is wrong."""
+    inst, path, dom, prob = world
+    good = _lines(inst, _legs(inst, path))
+    assert check_texts(dom, prob, good).valid
+    res = check_texts(dom, prob, _bad_plan(name, inst, path))
+    assert not res.valid, name
+    assert BAD[name] in res.error.lower(), (name, res.error)
+
+
+def test_missing_distance(world) -> None:  # type: ignore[no-untyped-def]
+    """A distance the plan needs but the problem lacks is reported as undefined."""
+    inst, path, dom, prob = world
+    a, b, _ = _legs(inst, path)[0]
+    cut = "\n".join(line for line in prob.splitlines() if f"(= (distance {a} {b})" not in line)
+    res = check_texts(dom, cut, _lines(inst, _legs(inst, path)))
+    assert not res.valid
+    assert "undefined" in res.error
+
+
+@pytest.mark.parametrize(
+    ("text", "where"),
+    [("(define (domain x)\n  (:types a b)\n", "1:1"), ("(define (domain x))\n)", "2:1")],
+)
+def test_syntax_errors_give_line_and_column(text: str, where: str) -> None:
+    """Unbalanced parentheses are reported with their line and column."""
+    with pytest.raises(PddlSyntaxError, match=where):
+        check_texts(text, "(define (problem p) (:domain x))", "")
+
+
+def test_files_and_epsilon(tmp_path: Path) -> None:
+    """Files are written once (no silent overwrite), read back and checked; bad epsilon refused."""
+    inst = _instance(5)
+    path = list(solve(inst, method="heuristic", time_limit=0.05).path)
+    out = write_export(tmp_path / "x", inst, path)
+    assert check_files(out["domain"], out["problem"], out["plan"]).valid
+    with pytest.raises(ReconInputError, match="exists; pass --force"):
+        write_export(tmp_path / "x", inst, path)
+    with pytest.raises(ReconInputError, match="epsilon must be a positive number"):
+        check_files(out["domain"], out["problem"], out["plan"], epsilon=0.0)
+    with pytest.raises(ReconInputError, match="does not exist"):
+        check_files(tmp_path / "none.pddl", out["problem"], out["plan"])
+
+
+def test_epsilon_gap_rule() -> None:
+    """As VAL -t 0.01: gaps of 0.01 and 0.002 between dependent happenings are valid,
+    0.001 (= t/10) and 0 are not."""
+    inst = _instance(8)
+    path = list(solve(inst, method="heuristic", time_limit=0.05).path)[:3]
+    assert len(path) == 3
+    dom, prob = domain_text("coverage"), problem_text(inst, "coverage")
+    for gap, valid in ((0.01, True), (0.002, True), (0.001, False), (0.0, False)):
+        res = check_texts(dom, prob, _lines(inst, _legs(inst, path, gap=gap)), epsilon=0.01)
+        assert res.valid is valid, (gap, res.summary())
