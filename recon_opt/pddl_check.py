@@ -35,11 +35,13 @@ class PddlSyntaxError(ReconInputError):
     """A PDDL file that cannot be read; the message gives the file, line and column."""
 
 
-@dataclass(frozen=True)
 class Tok:
-    text: str
-    line: int
-    col: int
+    """A token with its place in the file."""
+
+    __slots__ = ("col", "line", "text")
+
+    def __init__(self, text: str, line: int, col: int) -> None:
+        self.text, self.line, self.col = text, line, col
 
 
 Node = Any  # a Tok or a list of Nodes
@@ -49,21 +51,28 @@ def parse_sexprs(text: str, source: str) -> list[Node]:
     """S-expressions of ``text``, tokens carrying line and column."""
     stack: list[list[Node]] = [[]]
     opened: list[Tok] = []
-    for ln, line in enumerate(text.splitlines(), start=1):
-        line = line.split(";", 1)[0]
-        for m in re.finditer(r"\(|\)|[^\s()]+", line):
-            tok = Tok(m.group().lower(), ln, m.start() + 1)
-            if tok.text == "(":
-                stack.append([])
-                opened.append(tok)
-            elif tok.text == ")":
+    token = re.compile(r"\(|\)|[^\s()]+")
+    for ln, line in enumerate(text.lower().splitlines(), start=1):
+        if ";" in line:
+            line = line.split(";", 1)[0]
+        pos = 0
+        top = stack[-1]
+        for word in token.findall(line):
+            pos = line.find(word, pos)
+            if word == "(":
+                top = []
+                stack.append(top)
+                opened.append(Tok(word, ln, pos + 1))
+            elif word == ")":
                 if len(stack) == 1:
-                    raise PddlSyntaxError(f"{source}:{ln}:{tok.col}: unexpected ')'")
+                    raise PddlSyntaxError(f"{source}:{ln}:{pos + 1}: unexpected ')'")
                 done = stack.pop()
                 opened.pop()
-                stack[-1].append(done)
+                top = stack[-1]
+                top.append(done)
             else:
-                stack[-1].append(tok)
+                top.append(Tok(word, ln, pos + 1))
+            pos += len(word)
     if len(stack) > 1:
         t = opened[-1]
         raise PddlSyntaxError(f"{source}:{t.line}:{t.col}: '(' is never closed")
