@@ -241,3 +241,14 @@ def test_bad_config(kwargs: dict[str, object], message: str) -> None:
     """Bad mission settings are refused, naming the field."""
     with pytest.raises(ReconInputError, match=message):
         MissionConfig(**kwargs)  # type: ignore[arg-type]
+
+
+def test_one_seed_fixes_a_mission() -> None:
+    """The same seabed and seed give the same mission (greedy; auto with rounds that end on
+    their proof)."""
+    sb = random_seabed(10, 0.55, 1.5, 11)
+    for planner in ("greedy", "auto"):
+        a = run_mission(sb, MissionConfig(planner=planner, time_limit=30))
+        b = run_mission(sb, MissionConfig(planner=planner, time_limit=30))
+        assert [leg.end for leg in a.legs] == [leg.end for leg in b.legs]
+        assert a.outcome is b.outcome

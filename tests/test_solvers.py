@@ -65,10 +65,13 @@ def test_auto_equals_brute_force(seed: int) -> None:
 
 
 def test_same_seed_same_answer() -> None:
-    """One seed fixes the heuristic's answer."""
+    """One seed fixes the heuristic's answer when it stops on its own criteria (here: it meets
+    the LP bound in about a second), not on the clock."""
     inst = run_phase1(random_seabed(12, 0.5, 1.5, 5)).instance
-    a = solve(inst, method="heuristic", time_limit=0.3, seed=3)
-    b = solve(inst, method="heuristic", time_limit=0.3, seed=3)
+    a = solve(inst, method="heuristic", time_limit=30, seed=3)
+    b = solve(inst, method="heuristic", time_limit=30, seed=3)
+    assert a.runtime < 30
+    assert b.runtime < 30
     assert a.path == b.path
 
 
