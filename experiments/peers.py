@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import itertools
 import time
 from pathlib import Path
 
@@ -49,7 +50,7 @@ def ortools_path(p: OrienteeringProblem, seconds: float) -> list[int]:
     )
     routing.SetArcCostEvaluatorOfAllVehicles(cb)
     for v in range(1, n):
-        routing.AddDisjunction([manager.NodeToIndex(v)], int(round(p.set_values[v] * SCALE)))
+        routing.AddDisjunction([manager.NodeToIndex(v)], round(p.set_values[v] * SCALE))
     params = pywrapcp.DefaultRoutingSearchParameters()
     params.first_solution_strategy = routing_enums_pb2.FirstSolutionStrategy.PATH_CHEAPEST_ARC
     params.local_search_metaheuristic = (
@@ -78,12 +79,12 @@ def pyvrp_path(p: OrienteeringProblem, xy: np.ndarray, seconds: float, seed: int
     locs = [loc_start]
     for i in range(1, p.n_nodes):
         loc = m.add_location(x=float(xy[i, 0]), y=float(xy[i, 1]))
-        m.add_client(loc, prize=int(round(p.set_values[i] * SCALE)), required=False)
+        m.add_client(loc, prize=round(p.set_values[i] * SCALE), required=False)
         locs.append(loc)
     for a, la in enumerate(locs):
         for b, lb in enumerate(locs):
             if a != b:
-                m.add_edge(la, lb, distance=int(round(p.distances[a, b] * SCALE)))
+                m.add_edge(la, lb, distance=round(p.distances[a, b] * SCALE))
         m.add_edge(la, loc_end, distance=0)
         m.add_edge(loc_end, la, distance=0)
     res = m.solve(stop=MaxRuntime(seconds), seed=seed, display=False)
@@ -92,9 +93,7 @@ def pyvrp_path(p: OrienteeringProblem, xy: np.ndarray, seconds: float, seed: int
         return [0]
     # a client activity carries the client index: client k is node k + 1
     path = [0, *(int(a.idx) + 1 for a in routes[0] if a.is_client())]
-    scaled = sum(
-        int(round(p.distances[a, b] * SCALE)) for a, b in zip(path, path[1:], strict=False)
-    )
+    scaled = sum(round(p.distances[a, b] * SCALE) for a, b in itertools.pairwise(path))
     if scaled != routes[0].distance():
         raise RuntimeError(f"PyVRP route read wrongly: {scaled} != {routes[0].distance()}")
     return path
@@ -109,9 +108,9 @@ def main() -> None:
     for seed in range(args.instances):
         p, xy = instance(seed)
         runs = {
-            "recon_opt heuristic 1 s": lambda: list(solve(p, "heuristic", 1.0).path),
-            "OR-Tools 2 s": lambda: ortools_path(p, 2.0),
-            "PyVRP 2 s": lambda: pyvrp_path(p, xy, 2.0, seed),
+            "recon_opt heuristic 1 s": lambda p=p: list(solve(p, "heuristic", 1.0).path),
+            "OR-Tools 2 s": lambda p=p: ortools_path(p, 2.0),
+            "PyVRP 2 s": lambda p=p, xy=xy, seed=seed: pyvrp_path(p, xy, 2.0, seed),
         }
         for name, run in runs.items():
             t = time.perf_counter()
