@@ -170,7 +170,14 @@ def _cmd_export(args: argparse.Namespace) -> int:
 
     if not (args.epsilon > 0):
         raise ReconInputError(f"epsilon must be a positive number, got {args.epsilon}")
-    instance = read_instance(args.instance)
+    for name in ("domain", "problem", "plan"):
+        _check_output(args.out / f"{name}.pddl", args.force)
+    if args.instance is not None:
+        instance = read_instance(args.instance)
+    else:
+        from recon_opt.mission import run_phase1
+
+        instance = run_phase1(_seabed(args)).instance
     kind = args.domain
     if args.plan is not None:
         doc = read_document(args.plan)
@@ -358,9 +365,17 @@ def _parser() -> argparse.ArgumentParser:
         "export",
         help="write PDDL domain, problem and plan of a recon round, and check them",
         description="Solve a recon instance (or take a plan), write domain.pddl, problem.pddl "
-        "and plan.pddl, check them with the own PDDL checker and print the VAL command.",
+        "and plan.pddl, check them with the own PDDL checker and print the VAL command. "
+        "Without an instance file, the seabed options make one: seabed to PDDL in one command.",
     )
-    export.add_argument("instance", type=Path, help="a recon instance (JSON from 'survey --out')")
+    export.add_argument(
+        "instance",
+        type=Path,
+        nargs="?",
+        help="a recon instance (JSON from 'survey --out'); without it, the first round after "
+        "the lawnmower on the seabed the seabed options describe",
+    )
+    _seabed_args(export)
     export.add_argument("--out", type=Path, required=True, help="directory for the three files")
     export.add_argument(
         "--domain",
@@ -369,8 +384,7 @@ def _parser() -> argparse.ArgumentParser:
         help="recon (the paper's Figure 8), coverage (exact metric; default), coverage-numeric",
     )
     export.add_argument("--method", choices=["auto", "mip", "heuristic"], default="auto")
-    export.add_argument("--time-limit", type=float, default=10.0)
-    export.add_argument("--seed", type=int, default=0)
+    export.add_argument("--time-limit", type=float, default=10.0, help="seconds (default 10)")
     export.add_argument("--epsilon", type=float, default=0.001, help="separation (default 0.001)")
     export.add_argument(
         "--planner-goal",
