@@ -16,19 +16,14 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from recon_opt.io import read_text
 from recon_opt.models import EndRule, OrienteeringProblem, ReconInputError
 
 __all__ = ["read_op", "read_oplib", "tsplib_distances"]
 
 
 def _text(path: str | Path) -> str:
-    p = Path(path)
-    try:
-        return p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ReconInputError(f"benchmark file {str(p)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ReconInputError(f"benchmark file {str(p)!r} cannot be read: {exc}") from None
+    return read_text(path, "benchmark file")
 
 
 def _number(token: str, where: str) -> float:

@@ -31,6 +31,29 @@ def _seabed_args(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _lam_arg(p: argparse.ArgumentParser) -> None:
+    from recon_opt.hypotheses import DEFAULT_LAMBDA
+
+    p.add_argument(
+        "--lam",
+        type=float,
+        default=DEFAULT_LAMBDA,
+        help=f"λ, metres per unit of hypothesis weight (default {DEFAULT_LAMBDA:g})",
+    )
+
+
+def _reward_args(p: argparse.ArgumentParser) -> None:
+    from recon_opt.hypotheses import DEFAULT_BETA
+
+    _lam_arg(p)
+    p.add_argument(
+        "--beta",
+        type=float,
+        default=DEFAULT_BETA,
+        help=f"β of the weights (default {DEFAULT_BETA:g})",
+    )
+
+
 def _seabed(args: argparse.Namespace) -> Seabed:
     from recon_opt.io import read_seabed
     from recon_opt.seabed import random_seabed
@@ -278,7 +301,6 @@ def _cmd_solve(args: argparse.Namespace) -> int:
 
 
 def _parser() -> argparse.ArgumentParser:
-    from recon_opt.hypotheses import DEFAULT_BETA, DEFAULT_LAMBDA
 
     parser = argparse.ArgumentParser(
         prog="recon-opt",
@@ -294,18 +316,7 @@ def _parser() -> argparse.ArgumentParser:
         "instance (hypotheses, waypoints of interest, rewards), print its size and draw it.",
     )
     _seabed_args(survey)
-    survey.add_argument(
-        "--lam",
-        type=float,
-        default=DEFAULT_LAMBDA,
-        help=f"λ, metres per unit of hypothesis weight (default {DEFAULT_LAMBDA:g})",
-    )
-    survey.add_argument(
-        "--beta",
-        type=float,
-        default=DEFAULT_BETA,
-        help=f"β of the weights (default {DEFAULT_BETA:g})",
-    )
+    _reward_args(survey)
     survey.add_argument("--out", type=Path, help="write the instance as JSON to this file")
     survey.add_argument("--figure", type=Path, help="write the survey figure (PNG) to this file")
     survey.add_argument("--force", action="store_true", help="overwrite existing output files")
@@ -347,12 +358,7 @@ def _parser() -> argparse.ArgumentParser:
         default=0.75,
         help="known-flat fraction of a candidate corridor that starts phase 3 (default 0.75)",
     )
-    mission.add_argument(
-        "--lam",
-        type=float,
-        default=DEFAULT_LAMBDA,
-        help=f"λ, metres per unit of hypothesis weight (default {DEFAULT_LAMBDA:g})",
-    )
+    _lam_arg(mission)
     mission.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")
     mission.add_argument("--json", action="store_true", help="print one JSON object")
     mission.add_argument("--log", type=Path, help="write the whole mission log as JSON")

@@ -38,6 +38,7 @@ __all__ = [
     "read_document",
     "read_instance",
     "read_seabed",
+    "read_text",
     "result_to_dict",
     "seabed_from_dict",
     "seabed_to_dict",
@@ -233,15 +234,21 @@ def instance_from_dict(doc: object) -> ReconInstance:
     )
 
 
+def read_text(path: str | Path, what: str = "file") -> str:
+    """A file's text, with a clear error naming it if it is missing or unreadable."""
+    p = Path(path)
+    try:
+        return p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ReconInputError(f"{what} {str(p)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ReconInputError(f"{what} {str(p)!r} cannot be read: {exc}") from None
+
+
 def read_document(path: str | Path) -> Document:
     """Read a JSON document, with a clear error if the file is unreadable or not JSON."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ReconInputError(f"file {str(p)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ReconInputError(f"file {str(p)!r} cannot be read: {exc}") from None
+    text = read_text(p)
     try:
         doc = json.loads(text)
     except json.JSONDecodeError as exc:
@@ -272,12 +279,7 @@ def read_instance(path: str | Path) -> ReconInstance:
 def read_seabed(path: str | Path) -> Seabed:
     """Read a seabed: an ASCII map (``.`` flat, ``#`` complex) or ``recon_opt.seabed`` JSON."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ReconInputError(f"map file {str(p)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ReconInputError(f"map file {str(p)!r} cannot be read: {exc}") from None
+    text = read_text(p, "map file")
     if text.lstrip().startswith("{"):
         return seabed_from_dict(read_document(p))
     try:

@@ -14,7 +14,8 @@ goal must hold at the end, and the metric is evaluated there.
 Supported: types, predicates, numeric fluents, ``:durative-action`` with
 ``and``, ``not``, ``=``, comparisons, ``at start`` / ``over all`` /
 ``at end``, ``forall``, ``when``, ``increase`` / ``decrease`` / ``assign``,
-and ``+ - * /``.  It shares no code with the solvers or the exporter.
+and ``+ - * /``.  It shares no code with the solvers or the exporter beyond
+reading files.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from recon_opt.io import read_text
 from recon_opt.models import ReconInputError
 
 __all__ = ["CheckResult", "PddlSyntaxError", "check_files", "check_texts"]
@@ -576,15 +578,7 @@ def check_files(
     --------
     See ``recon-opt check DOMAIN PROBLEM PLAN``.
     """
-    texts = []
-    for p in (domain, problem, plan):
-        path = Path(p)
-        try:
-            texts.append(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise ReconInputError(f"file {str(path)!r} does not exist") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ReconInputError(f"file {str(path)!r} cannot be read: {exc}") from None
+    texts = [read_text(p) for p in (domain, problem, plan)]
     return check_texts(
         texts[0], texts[1], texts[2], epsilon, (str(domain), str(problem), str(plan))
     )
