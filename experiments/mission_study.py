@@ -29,6 +29,7 @@ BASELINES = ("full", "seebyte", "oracle")
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=30)
+    ap.add_argument("--first-seed", type=int, default=0)
     ap.add_argument("--time-limit", type=float, default=10.0)
     ap.add_argument("--planners", default=",".join(PLANNERS))
     ap.add_argument("--out", type=Path, default=Path("experiments/results/mission_study.csv"))
@@ -54,7 +55,7 @@ def main() -> None:
     with args.out.open("w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=fields)
         writer.writeheader()
-        for seed in range(args.seeds):
+        for seed in range(args.first_seed, args.first_seed + args.seeds):
             for flat in (0.45, 0.55, 0.65):
                 for corr in (1.0, 2.0, 3.0):
                     sb = random_seabed(20, flat, corr, seed)
