@@ -6,6 +6,8 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from recon_opt.seabed import supercover
 
@@ -81,3 +83,30 @@ def test_axis_segments_stay_in_their_row_or_column() -> None:
 def test_shallow_segment_cells() -> None:
     """A hand-worked shallow segment: (0, 2) to (1, 4) touches four cells."""
     assert supercover((0, 2), (1, 4)) == ((0, 2), (0, 3), (1, 3), (1, 4))
+
+
+cells = st.tuples(st.integers(0, 40), st.integers(0, 40))
+
+
+@settings(max_examples=300, deadline=None)
+@given(cells, cells)
+def test_supercover_properties(a: tuple[int, int], b: tuple[int, int]) -> None:
+    """For any two cells: symmetric, contains both ends, 4-connected along the way, and every
+    cell it lists is met by the segment (the exact test)."""
+    cover = supercover(a, b)
+    assert cover == supercover(b, a)
+    assert a in cover
+    assert b in cover
+    assert all(segment_meets_square(a, b, c) for c in cover)
+    # a segment's cells form one 8-connected chain (it never jumps a cell)
+    seen, todo = {a}, [a]
+    rest = set(cover)
+    while todo:
+        r, c = todo.pop()
+        for dr in (-1, 0, 1):
+            for dc in (-1, 0, 1):
+                nb = (r + dr, c + dc)
+                if nb in rest and nb not in seen:
+                    seen.add(nb)
+                    todo.append(nb)
+    assert seen == rest
