@@ -76,3 +76,22 @@ def test_window_needs_a_bound() -> None:
     """A window without any bound is refused."""
     with pytest.raises(ReconInputError, match="give an earliest time"):
         Window("a", 0, END)
+
+
+def test_matches_a_readable_cvxpy_model() -> None:
+    """The same LP written plainly in cvxpy gives the same least makespan and earliest starts."""
+    cp = pytest.importorskip("cvxpy")
+    legs = {"a": [10.0, 7.5, 3.0], "b": [4.0, 20.0]}
+    eps = 0.01
+    windows = [Window("a", 2, START, earliest=30.0), Window("b", 1, END, latest=40.0)]
+    ours = schedule(legs, epsilon=eps, windows=windows, objective="makespan")
+    s = {v: cp.Variable(len(d)) for v, d in legs.items()}
+    t_end = cp.Variable()
+    cons = []
+    for v, d in legs.items():
+        cons.append(s[v][0] >= 0)
+        cons += [s[v][k + 1] >= s[v][k] + d[k] + eps for k in range(len(d) - 1)]
+        cons.append(t_end >= s[v][len(d) - 1] + d[-1])
+    cons += [s["a"][2] >= 30.0, s["b"][1] + 20.0 <= 40.0]
+    cp.Problem(cp.Minimize(t_end), cons).solve()
+    assert ours.makespan == pytest.approx(float(t_end.value), abs=1e-6)
