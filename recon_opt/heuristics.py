@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.sparse import csr_matrix
 
-from recon_opt.models import EndRule, Incumbent, OrienteeringProblem
+from recon_opt.models import EndRule, OrienteeringProblem
 
 __all__ = ["LocalSearch", "Route"]
 
@@ -347,17 +347,17 @@ class LocalSearch:
     def search(
         self,
         deadline: float,
-        start_time: float,
         visits: NDArray[np.float64] | None,
         bound: float,
-        on_best: Callable[[Incumbent], None],
+        on_best: Callable[[list[int]], object],
         initial: tuple[list[int], ...] = (),
         patience: int = 400,
         tolerance: float = 0.0,
     ) -> list[int]:
         """Construct, improve and perturb until ``deadline``, until the value meets ``bound``,
         or until ``patience`` perturbations in a row found nothing better.  The value
-        meets the bound when it is within ``tolerance`` (relative) of it."""
+        meets the bound when it is within ``tolerance`` (relative) of it.  Each new best
+        path is passed to ``on_best``."""
         starts = [self.construct_greedy()]
         if visits is not None:
             starts.append(self.construct_from_visits(visits))
@@ -377,7 +377,7 @@ class LocalSearch:
                 )
             ):
                 best, best_val = Route(list(r.nodes), r.counts.copy(), r.length), val
-                on_best(Incumbent(time.perf_counter() - start_time, val, bound))
+                on_best(self.path(best))
 
         for r in starts:
             consider(self.improve(r, deadline))

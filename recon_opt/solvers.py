@@ -185,10 +185,9 @@ def solve(
             best = inc.best()
             path = ls.search(
                 h_end,
-                start,
                 lp.visits,
                 inc.bound,
-                lambda point: None,
+                inc.offer,
                 (best,) if best is not None else (),
                 tolerance=gap_tolerance,
             )
