@@ -403,20 +403,27 @@ class ArcModel:
         big = np.int32(4 * _FLOW_SCALE)
         cuts: list[tuple[NDArray[np.bool_], int]] = []
 
+        # one graph for every flow of this point: the support, and an arc of capacity 0 from
+        # every node to a super-sink, opened (set to ``big``) for the targets of each flow
+        nodes = np.arange(self.n_graph)
+        rows = np.concatenate([tails, nodes])
+        cols = np.concatenate([heads, np.full(nodes.size, sink)])
+        data = np.concatenate([cap, np.zeros(self.n_graph, dtype=np.int32)])
+        graph = csr_matrix((data, (rows, cols)), shape=(sink + 1, sink + 1))
+        graph.sum_duplicates()
+        graph.sort_indices()
+        to_sink = graph.indptr[1 : self.n_graph + 1] - 1  # the last entry of each row
+
         def min_cut(targets: list[int], need: float) -> NDArray[np.bool_] | None:
-            tg = np.array(targets, dtype=np.int64)
-            graph = csr_matrix(
-                (
-                    np.concatenate([cap, np.full(tg.size, big, dtype=np.int32)]),
-                    (np.concatenate([tails, tg]), np.concatenate([heads, np.full(tg.size, sink)])),
-                ),
-                shape=(sink + 1, sink + 1),
-            )
-            graph.sum_duplicates()
-            res = maximum_flow(graph, s, sink)
-            if res.flow_value / _FLOW_SCALE >= need - _EPS:
-                return None
-            residual = graph - res.flow
+            open_arcs = to_sink[np.asarray(targets, dtype=np.int64)]
+            graph.data[open_arcs] = big
+            try:
+                res = maximum_flow(graph, s, sink)
+                if res.flow_value / _FLOW_SCALE >= need - _EPS:
+                    return None
+                residual = graph - res.flow
+            finally:
+                graph.data[open_arcs] = 0
             residual.data[residual.data < 0] = 0
             residual.eliminate_zeros()
             reach = breadth_first_order(residual, s, directed=True, return_predecessors=False)
