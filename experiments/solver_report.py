@@ -13,6 +13,8 @@ from collections import defaultdict
 from pathlib import Path
 from statistics import median
 
+from recon_opt.models.result import relative_gap
+
 
 def load(path: Path) -> list[dict[str, str]]:
     with path.open() as fh:
@@ -38,11 +40,6 @@ def main() -> None:
         by[(r["set"], r["method"], float(r["time_limit"]))].append(r)
     sets = sorted({r["set"] for r in rows}, key=lambda s: (s != "recon", s))
 
-    def gap_to(value: float, bound: float) -> float:
-        if bound - value <= 1e-9 * max(1.0, abs(bound)):
-            return 0.0
-        return (bound - value) / abs(value) if value else math.inf
-
     lines = [
         "| set | n | MIP 1 s: optimal | MIP 10 s: optimal | MIP 10 s: decided (gap ≤ 1 %) "
         "| MIP 10 s: median gap | heuristic 0.1 s: median gap | heuristic 1 s: median gap "
@@ -60,7 +57,7 @@ def main() -> None:
             return f"{100 * sum(1 for r in rs if cond(r)) / max(len(rs), 1):.0f} %"
 
         def gaps(rs: list[dict[str, str]]) -> list[float]:
-            return [gap_to(as_float(r["objective"]), best_bound[r["instance"]]) for r in rs]
+            return [relative_gap(as_float(r["objective"]), best_bound[r["instance"]]) for r in rs]
 
         at_best = pct(h1, lambda r: as_float(r["objective"]) >= best_value[r["instance"]] - 1e-6)
         g10 = [as_float(r["gap"]) for r in m10]

@@ -114,8 +114,7 @@ def _cmd_mission(args: argparse.Namespace) -> int:
     )
     from recon_opt.models import RoundRecord
 
-    for path in (args.log,):
-        _check_output(path, args.force)
+    _check_output(args.log, args.force)
     _check_output(args.figure, args.force, figure=True)
     if args.frames is not None and args.frames.exists() and not args.frames.is_dir():
         raise ReconInputError(f"--frames {str(args.frames)!r} exists and is not a directory")

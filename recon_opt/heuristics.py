@@ -259,7 +259,7 @@ class LocalSearch:
             loss = self._loss(route.counts, v)
             saving = self._removal_saving(route.nodes, pos)
             gains = self._gains(counts, cands)
-            useful = gains > loss + _TOL - alpha * saving if alpha > 0 else gains > loss + _TOL
+            useful = gains > loss - alpha * saving + _TOL
             if not useful.any():
                 continue
             sub = cands[useful]

@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from recon_opt.models import (
     AnchorLayers,
     Cell,
+    CellState,
     Hypothesis,
     HypothesisStatus,
     Knowledge,
@@ -85,9 +86,9 @@ def _status(cells: tuple[Cell, ...], knowledge: Knowledge) -> tuple[HypothesisSt
     rows = [c[0] for c in cells]
     cols = [c[1] for c in cells]
     values = state[rows, cols]
-    if (values == 2).any():
-        return HypothesisStatus.DISCARDED, float((values == 1).mean())
-    frac = float((values == 1).mean())
+    frac = float((values == CellState.FLAT).mean())
+    if (values == CellState.COMPLEX).any():
+        return HypothesisStatus.DISCARDED, frac
     return (HypothesisStatus.CONFIRMED if frac == 1.0 else HypothesisStatus.OPEN), frac
 
 

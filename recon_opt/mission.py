@@ -40,6 +40,7 @@ from recon_opt.hypotheses import (
 from recon_opt.models import (
     AnchorLayers,
     Cell,
+    CellState,
     Corridor,
     Knowledge,
     Leg,
@@ -415,20 +416,16 @@ def run_mission(
                 on_round(record)
             for node in path[1:]:
                 cell = instance.nodes[node].cell
-                state = v.knowledge.at(cell)
-                if state.name == "COMPLEX":
-                    continue  # seen complex on the way: already disproved
-                if state.name == "FLAT":
+                seen_before = v.knowledge.at(cell) is not CellState.UNKNOWN
+                if not seen_before:
+                    v.fly(cell, Phase.PLAN)
+                if v.knowledge.at(cell) is CellState.FLAT:
+                    # the plan assumed it complex: a new anchor, and plan again
                     layers = layers.with_anchor(cell)
-                    replans.append(
-                        Replan(v.round, f"{instance.nodes[node].id} seen flat on the way", cell)
-                    )
+                    how = "seen flat on the way" if seen_before else "found flat"
+                    replans.append(Replan(v.round, f"{instance.nodes[node].id} {how}", cell))
                     break
-                v.fly(cell, Phase.PLAN)
-                if v.knowledge.at(cell).name == "FLAT":
-                    layers = layers.with_anchor(cell)
-                    replans.append(Replan(v.round, f"{instance.nodes[node].id} found flat", cell))
-                    break
+                # complex (found, or seen on the way): its hypotheses are disproved
     except _OutOfEnduranceError:
         outcome = Outcome.ENDURANCE
     log = MissionLog(

@@ -25,8 +25,7 @@ import itertools
 from collections.abc import Sequence
 from pathlib import Path
 
-from recon_opt.models import ReconInputError, ReconInstance, Schedule
-from recon_opt.models.orienteering import OrienteeringProblem
+from recon_opt.models import OrienteeringProblem, ReconInputError, ReconInstance, Schedule
 from recon_opt.objectives import mf_value, path_value
 from recon_opt.temporal_lp import DEFAULT_EPSILON, schedule
 

@@ -19,15 +19,24 @@ from recon_opt.solvers import solve
 SEEDS = range(216)
 
 
+def against_brute_force(seed: int, method: str, time_limit: float):  # type: ignore[no-untyped-def]
+    """The catalogue problem of ``seed``, its brute-force optimum, and ``method``'s result;
+    None after checking INFEASIBLE when no path is feasible."""
+    problem = random_problem(seed)
+    best, _ = brute_force(problem)
+    result = solve(problem, method=method, time_limit=time_limit, seed=seed)
+    if best == -math.inf:
+        assert result.status is SolveStatus.INFEASIBLE
+        return None
+    return problem, best, result
+
+
 @pytest.mark.parametrize("seed", SEEDS)
 def test_mip_equals_brute_force(seed: int) -> None:
     """The MIP proves the brute-force optimum; its bound is never below it; the path checks."""
-    problem = random_problem(seed)
-    best, _ = brute_force(problem)
-    result = solve(problem, method="mip", time_limit=20, seed=seed)
-    if best == -math.inf:
-        assert result.status is SolveStatus.INFEASIBLE
+    if (case := against_brute_force(seed, "mip", 20)) is None:
         return
+    problem, best, result = case
     assert result.status is SolveStatus.OPTIMAL
     check_path(problem, list(result.path))
     assert result.objective == pytest.approx(path_value(problem, list(result.path)), abs=1e-9)
@@ -38,12 +47,9 @@ def test_mip_equals_brute_force(seed: int) -> None:
 @pytest.mark.parametrize("seed", SEEDS[::3])
 def test_heuristic_feasible_and_never_above_optimum(seed: int) -> None:
     """The heuristic's path is feasible, valued right, at most the optimum; its bound holds."""
-    problem = random_problem(seed)
-    best, _ = brute_force(problem)
-    result = solve(problem, method="heuristic", time_limit=0.5, seed=seed)
-    if best == -math.inf:
-        assert result.status is SolveStatus.INFEASIBLE
+    if (case := against_brute_force(seed, "heuristic", 0.5)) is None:
         return
+    problem, best, result = case
     assert result.status.has_solution
     check_path(problem, list(result.path))
     assert result.objective == pytest.approx(path_value(problem, list(result.path)), abs=1e-9)
@@ -54,12 +60,9 @@ def test_heuristic_feasible_and_never_above_optimum(seed: int) -> None:
 @pytest.mark.parametrize("seed", SEEDS[1::7])
 def test_auto_equals_brute_force(seed: int) -> None:
     """auto (heuristic, then the warm-started MIP) proves the optimum too."""
-    problem = random_problem(seed)
-    best, _ = brute_force(problem)
-    result = solve(problem, method="auto", time_limit=20, seed=seed)
-    if best == -math.inf:
-        assert result.status is SolveStatus.INFEASIBLE
+    if (case := against_brute_force(seed, "auto", 20)) is None:
         return
+    _, best, result = case
     assert result.status is SolveStatus.OPTIMAL
     assert result.objective == pytest.approx(best, abs=1e-6)
 
