@@ -44,13 +44,15 @@ def main() -> None:
         "| set | n | MIP 1 s: optimal | MIP 10 s: optimal | MIP 10 s: decided (gap ≤ 1 %) "
         "| MIP 10 s: median gap | heuristic 0.1 s: median gap | heuristic 1 s: median gap "
         "| heuristic 1 s: at best known | first incumbent (median s) "
-        "| best incumbent, MIP 10 s (median s) |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "| best incumbent, MIP 10 s (median s) | auto 10 s: decided (gap ≤ 1 %) "
+        "| auto 10 s: median gap |",
+        "| --- |" + " ---: |" * 12,
     ]
     fig_data = {}
     for s in sets:
         m1, m10 = by[(s, "mip", 1.0)], by[(s, "mip", 10.0)]
         h01, h1 = by[(s, "heuristic", 0.1)], by[(s, "heuristic", 1.0)]
+        a10 = by[(s, "auto", 10.0)]
         n = len(m10)
 
         def pct(rs: list[dict[str, str]], cond) -> str:  # type: ignore[no-untyped-def]
@@ -68,7 +70,9 @@ def main() -> None:
             f"| {100 * median(g10):.2f} % "
             f"| {100 * median(gaps(h01)):.2f} % | {100 * median(gaps(h1)):.2f} % | {at_best} "
             f"| {median(as_float(r['time_to_first']) for r in m10):.3f} "
-            f"| {median(as_float(r['time_to_best']) for r in m10):.2f} |"
+            f"| {median(as_float(r['time_to_best']) for r in m10):.2f} "
+            f"| {pct(a10, lambda r: as_float(r['gap']) <= 0.01)} "
+            f"| {100 * median(as_float(r['gap']) for r in a10):.2f} % |"
         )
         fig_data[s] = (g10, gaps(h1))
     out = args.csv.parent

@@ -1,4 +1,4 @@
-"""Solver study: MIP objective, bound and gap at 1 s and 10 s; heuristic at 0.1 s and 1 s.
+"""Solver study: MIP at 1 s and 10 s, heuristic at 0.1 s and 1 s, auto at 10 s: value, bound, gap.
 
 Instance sets: recon rounds from 20×20 seabeds after the lawnmower (flat
 fractions 0.4 / 0.5 / 0.6, correlation 2, 20 seeds each, default λ), the
@@ -26,7 +26,7 @@ from recon_opt.seabed import random_seabed
 from recon_opt.solvers import solve
 
 BENCH = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "orienteering"
-RUNS = [("mip", 1.0), ("mip", 10.0), ("heuristic", 0.1), ("heuristic", 1.0)]
+RUNS = [("mip", 1.0), ("mip", 10.0), ("heuristic", 0.1), ("heuristic", 1.0), ("auto", 10.0)]
 
 
 def instances(sets: list[str]) -> Iterator[tuple[str, str, OrienteeringProblem | ReconInstance]]:

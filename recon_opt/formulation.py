@@ -45,13 +45,15 @@ from scipy.sparse.csgraph import breadth_first_order, maximum_flow
 
 from recon_opt.models import EndRule, OrienteeringProblem
 
-__all__ = ["ArcModel", "LpRelaxation", "new_highs"]
+__all__ = ["ArcModel", "LpRelaxation", "Restriction", "new_highs"]
 
 _FLOW_SCALE = 1_000_000
 _EPS = 1e-6
 _INF = highspy.kHighsInf
 
 _quiet = False
+_MAX_IDLE = 2
+"""A cut whose slack stays basic for more LP solves than this is deleted."""
 
 
 def new_highs() -> highspy.Highs:
@@ -91,6 +93,24 @@ class LpRelaxation:
     """Reduced cost of every candidate arc at the LP of ``bound``."""
     arc_values: NDArray[np.float64] | None = None
     """Value of every candidate arc there (0 for arcs not in the LP)."""
+
+
+@dataclass(frozen=True)
+class Restriction:
+    """What :meth:`ArcModel.restrict_for_mip` did."""
+
+    fixed: int
+    """Arcs in the model fixed to 0."""
+    added: int
+    """Arcs brought into the model."""
+    outside_bound: float
+    """A bound on every path that uses an arc left out by the cap (``-inf`` if the cap
+    left out none that a path better than the incumbent may use)."""
+
+    @property
+    def capped(self) -> bool:
+        """Whether the cap left out arcs that a better path might use."""
+        return bool(np.isfinite(self.outside_bound))
 
 
 Row = tuple[float, float, list[int], list[float]]
@@ -212,10 +232,12 @@ class ArcModel:
         self._add_rows(rows)
         self.ent_rows: list[int] = []
         self.ent_masks: list[NDArray[np.bool_]] = []
+        self.ent_idle: list[int] = []
         for m, (members, _) in enumerate(self.merged):
             inside = np.zeros(self.n_graph, dtype=bool)
             inside[list(members)] = True
             self._add_entering([(inside, self.z0 + m)])
+        self.n_base_rows = self.n_rows
 
     def _add_rows(self, rows: list[Row]) -> None:
         if not rows:
@@ -249,6 +271,7 @@ class ArcModel:
             )
             self.ent_rows.append(self.n_rows + len(rows) - 1)
             self.ent_masks.append(inside)
+            self.ent_idle.append(0)
         self._add_rows(rows)
 
     def add_arcs(self, arcs: NDArray[np.int64]) -> None:
@@ -426,9 +449,12 @@ class ArcModel:
                 graph.data[open_arcs] = 0
             residual.data[residual.data < 0] = 0
             residual.eliminate_zeros()
-            reach = breadth_first_order(residual, s, directed=True, return_predecessors=False)
-            inside = np.ones(sink + 1, dtype=bool)
-            inside[reach] = False
+            # the smallest sink side: the nodes with a residual path to the sink (sparse rows)
+            back = breadth_first_order(
+                residual.T.tocsr(), sink, directed=True, return_predecessors=False
+            )
+            inside = np.zeros(sink + 1, dtype=bool)
+            inside[back] = True
             return inside[:sink]
 
         reach = self._widest_paths(tails, heads, x[support])
@@ -509,6 +535,36 @@ class ArcModel:
         """Add connectivity rows to the model."""
         self._add_entering(cuts)
         self.n_cuts += len(cuts)
+
+    def drop_idle_cuts(self, max_idle: int) -> int:
+        """Delete the cuts whose slack has been basic for more than ``max_idle`` solves.
+
+        Only rows with a basic slack go, so the basis stays valid; the LP
+        stays a relaxation (every row left is valid) and a cut dropped too
+        early is separated again.  Returns the number of rows deleted.
+        """
+        first = len(self.ent_rows) - (self.n_rows - self.n_base_rows)
+        if first >= len(self.ent_rows):
+            return 0
+        basic = np.asarray(self.highs.getBasis().row_status) == highspy.HighsBasisStatus.kBasic
+        drop: list[int] = []
+        for k in range(first, len(self.ent_rows)):
+            self.ent_idle[k] = self.ent_idle[k] + 1 if basic[self.ent_rows[k]] else 0
+            if self.ent_idle[k] > max_idle:
+                drop.append(k)
+        if not drop:
+            return 0
+        rows = np.array([self.ent_rows[k] for k in drop], dtype=np.int32)
+        self.highs.deleteRows(rows.size, rows)
+        gone = set(drop)
+        keep = [k for k in range(len(self.ent_rows)) if k not in gone]
+        self.ent_masks = [self.ent_masks[k] for k in keep]
+        self.ent_idle = [self.ent_idle[k] for k in keep]
+        n_left = len(keep) - first
+        base = self.n_base_rows
+        self.ent_rows = [*self.ent_rows[:first], *range(base, base + n_left)]
+        self.n_rows -= rows.size
+        return int(rows.size)
 
     # -------------------------------------------------------------- pricing
     def reduced_costs(self, row_duals: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -619,6 +675,7 @@ class ArcModel:
             if good_enough is not None and good_enough(best.bound):
                 break
             cuts = self.fractional_cuts(cols)
+            self.drop_idle_cuts(_MAX_IDLE)
             if not cuts and not positive.any():
                 best.complete = best.bound == bound
                 break
@@ -630,34 +687,50 @@ class ArcModel:
         return best
 
     def restrict_for_mip(
-        self, lp: LpRelaxation, incumbent: float, max_arcs: int | None = None
-    ) -> tuple[int, int] | None:
-        """Keep in the model exactly the arcs a path better than ``incumbent`` may use.
+        self, lp: LpRelaxation, incumbent: float, max_arcs: int | None = None, cap: bool = False
+    ) -> Restriction | None:
+        """Keep in the model only arcs a path better than ``incumbent`` may use.
 
-        At the LP optimum ``U`` (with every candidate arc priced), raising an
-        arc at 0 to 1 costs at least its reduced cost ``|r|``: a path using
-        it is worth at most ``U + r``.  Arcs with ``U + r`` below the
-        incumbent are fixed to 0 (in the model) or left out (not in it);
-        the others are all brought in.  Returns (arcs fixed, arcs added), or
-        None, leaving the model as it is, if more than ``max_arcs`` would be left.
+        At the LP of ``lp.bound`` ``U`` (every candidate arc priced), raising
+        an arc at 0 to 1 costs at least its reduced cost ``|r|``: a path
+        using it is worth at most ``U + r``.  Arcs with ``U + r`` below the
+        incumbent are fixed to 0 (in the model) or left out (not in it); the
+        others are brought in.  If more than ``max_arcs`` would be left,
+        returns None (the model unchanged), or with ``cap`` keeps the
+        ``max_arcs`` arcs of highest ``U + r`` only: the highest ``U + r`` of
+        the arcs left out then bounds every path that uses one of them
+        (:attr:`Restriction.outside_bound`).
         """
         if lp.arc_reduced_costs is None or lp.arc_values is None or not np.isfinite(lp.bound):
             missing = np.nonzero(self.arc_col < 0)[0]
             if max_arcs is not None and self.n_all_arcs > max_arcs:
                 return None
             self.add_arcs(missing)
-            return 0, int(missing.size)
+            return Restriction(0, int(missing.size), -np.inf)
         margin = 1e-6 * max(1.0, abs(incumbent))
         if self.problem.integral_objective:
             margin = -(1.0 - 1e-6)  # an improving path is worth at least incumbent + 1
-        useless = (lp.arc_values <= 1e-9) & (lp.bound + lp.arc_reduced_costs < incumbent - margin)
+        worth = np.where(lp.arc_values > 1e-9, np.inf, lp.bound + lp.arc_reduced_costs)
+        useless = worth < incumbent - margin
+        outside = -np.inf
         if max_arcs is not None and int((~useless).sum()) > max_arcs:
-            return None
+            if not cap:
+                return None
+            # the arcs the LP uses always stay, so the restricted model has its optimum
+            keep = max(max_arcs, 2 * int(np.isinf(worth).sum()))
+            order = np.argsort(-worth, kind="stable")
+            if keep < order.size and worth[order[keep]] >= incumbent - margin:
+                useless[order[:keep]] = False
+                useless[order[keep:]] = True
+                outside = float(worth[order[keep]])
         needed = np.nonzero(~useless & (self.arc_col < 0))[0]
         self.add_arcs(needed)
-        fix = self.arc_col[useless & (self.arc_col >= 0)]
-        if fix.size:
+        for cols, upper in (
+            (self.arc_col[useless & (self.arc_col >= 0)], 0.0),
+            (self.arc_col[~useless & (self.arc_col >= 0)], 1.0),  # fixed by an earlier call
+        ):
             self.highs.changeColsBounds(
-                fix.size, fix.astype(np.int32), np.zeros(fix.size), np.zeros(fix.size)
+                cols.size, cols.astype(np.int32), np.zeros(cols.size), np.full(cols.size, upper)
             )
-        return int(fix.size), int(needed.size)
+        fixed = int((useless & (self.arc_col >= 0)).sum())
+        return Restriction(fixed, int(needed.size), outside)

@@ -70,6 +70,11 @@ def solve_mip(
     model.set_integrality(True)
     h.setOptionValue("mip_rel_gap", max(1e-7, rel_gap))
     h.setOptionValue("mip_abs_gap", 1 - 1e-6 if p.integral_objective else 1e-6)
+    # HiGHS does not poll its interrupt inside sub-MIPs (seconds past the deadline on recon
+    # rounds); incumbents come from our own search, so the sub-MIP heuristics are off
+    for heuristic in ("rins", "rens", "root_reduced_cost"):
+        h.setOptionValue(f"mip_heuristic_run_{heuristic}", False)
+    h.setOptionValue("mip_pscost_minreliable", 0)
 
     n_cols = [model.n_cols]
 

@@ -195,38 +195,48 @@ def solve(
             phases["heuristic"] = time.perf_counter() - start
             status = SolveStatus.FEASIBLE
         decided = good_enough(inc.bound)
+        cap, mip_arcs = lp.complete, max_mip_arcs
         while method in ("mip", "auto") and time.perf_counter() < deadline and not decided:
-            restricted = model.restrict_for_mip(lp, inc.value, max_arcs=max_mip_arcs)
+            restricted = model.restrict_for_mip(lp, inc.value, mip_arcs, cap=cap)
             if restricted is None:
                 # the MIP would be too large to pay: the cut loop tightens the bound meanwhile
-                if lp.complete:
-                    break
                 more = model.solve_lp(deadline, good_enough=good_enough)
                 if more.bound < lp.bound:
                     lp = more
                 inc.bound = min(inc.bound, lp.bound)
                 phases["lp"] = time.perf_counter() - start
-                if lp.complete:
-                    continue
-                break
-            fixed, added = restricted
-            stats.update(arcs_fixed=fixed, arcs_added=added, mip_arcs=model.n_arcs - fixed)
+                decided = good_enough(inc.bound)
+                cap = True  # next, a MIP over the arcs of highest LP value only
+                continue
+            stats.update(
+                arcs_fixed=restricted.fixed,
+                arcs_added=restricted.added,
+                mip_arcs=model.n_arcs - restricted.fixed,
+                mip_arc_cap=restricted.capped,
+            )
             phases["restrict"] = time.perf_counter() - start
             outcome = solve_mip(model, deadline, inc.offer, inc.best, gap_tolerance)
             phases["mip"] = time.perf_counter() - start
             stats.update(mip_rounds=outcome.rounds, cuts=model.n_cuts)
-            if outcome.status == "INFEASIBLE":
-                # the restricted model holds only paths better than the incumbent: none exists
-                status, inc.bound = SolveStatus.OPTIMAL, inc.value
+            # the restricted model holds the paths better than the incumbent that use only
+            # its arcs; a path using an arc left out is worth at most the outside bound
+            outside = restricted.outside_bound
+            if outcome.status == "INFEASIBLE" or (outcome.proven and prob.integral_objective):
+                inside = inc.value
             else:
-                # a path outside the restricted model is worth no more than the incumbent
-                inc.bound = min(inc.bound, max(outcome.bound, inc.value))
-                if outcome.proven:
+                inside = max(outcome.bound, inc.value)
+            inc.bound = min(inc.bound, max(inside, outside))
+            if outcome.status == "ERROR":
+                status, message = SolveStatus.ERROR, outcome.message
+            elif outcome.status == "INFEASIBLE" or outcome.proven:
+                if not restricted.capped or outside <= inc.value + 1e-9 * max(1.0, abs(inc.value)):
                     status = SolveStatus.OPTIMAL
-                elif outcome.status == "ERROR":
-                    status, message = SolveStatus.ERROR, outcome.message
                 else:
-                    status = SolveStatus.TIME_LIMIT
+                    mip_arcs *= 2  # the capped model is settled: widen it while time is left
+                    decided = good_enough(inc.bound)
+                    continue
+            else:
+                status = SolveStatus.TIME_LIMIT
             break
         if method in ("mip", "auto") and status is SolveStatus.FEASIBLE:
             status = SolveStatus.TIME_LIMIT

@@ -67,6 +67,22 @@ def test_auto_equals_brute_force(seed: int) -> None:
     assert result.objective == pytest.approx(best, abs=1e-6)
 
 
+@pytest.mark.parametrize("seed", SEEDS[2::5])
+def test_capped_mip_bound_holds(seed: int) -> None:
+    """With the MIP capped to a few arcs, the arcs left out are bounded by their reduced
+    costs: the bound never falls below the optimum and OPTIMAL is claimed only when it is."""
+    problem = random_problem(seed)
+    best, _ = brute_force(problem)
+    if best == -math.inf:
+        return
+    result = solve(problem, method="mip", time_limit=20, max_mip_arcs=6)
+    check_path(problem, list(result.path))
+    assert result.objective <= best + 1e-6
+    assert result.bound >= best - 1e-6
+    if result.status is SolveStatus.OPTIMAL:
+        assert result.objective == pytest.approx(best, abs=1e-6)
+
+
 def test_same_seed_same_answer() -> None:
     """One seed fixes the heuristic's answer when it stops on its own criteria (here: it meets
     the LP bound in about a second), not on the clock."""
