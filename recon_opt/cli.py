@@ -106,6 +106,7 @@ def _cmd_mission(args: argparse.Namespace) -> int:
 
     from recon_opt.io import mission_log_to_dict, write_document
     from recon_opt.mission import (
+        BARRIER_STATUS,
         MissionConfig,
         final_knowledge,
         mission_summary,
@@ -130,9 +131,13 @@ def _cmd_mission(args: argparse.Namespace) -> int:
         seed=args.seed,
         threads=args.threads,
         gap_tolerance=args.gap,
+        barrier_check=args.barrier_check,
     )
 
     def progress(record: RoundRecord) -> None:
+        if record.status == BARRIER_STATUS:
+            print(f"round {record.round:3d}: {record.note}", file=sys.stderr)
+            return
         gap = "" if record.gap is None else f", gap {record.gap:.1%}"
         print(
             f"round {record.round:3d}: {record.waypoints:4d} waypoints, {record.hypotheses:4d} "
@@ -356,6 +361,12 @@ def _parser() -> argparse.ArgumentParser:
         type=float,
         default=0.75,
         help="known-flat fraction of a candidate corridor that starts phase 3 (default 0.75)",
+    )
+    mission.add_argument(
+        "--barrier-check",
+        action="store_true",
+        help="before a round, check the smallest open barrier when it is likelier than the "
+        "candidate corridor (an extension of SPEC §6; off by default)",
     )
     _lam_arg(mission)
     mission.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")

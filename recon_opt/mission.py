@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from recon_opt.barrier import barrier_is_likelier, minimum_barrier
 from recon_opt.corridors import (
     candidate_corridor,
     flat_corridor_exists,
@@ -59,6 +60,7 @@ from recon_opt.survey import cells_along, lawnmower_route, observe_route, route_
 from recon_opt.tables import table
 
 __all__ = [
+    "BARRIER_STATUS",
     "BASELINES",
     "PLANNERS",
     "AuditError",
@@ -74,6 +76,8 @@ __all__ = [
 
 PLANNERS = ("auto", "mip", "heuristic", "greedy")
 BASELINES = ("full", "seebyte", "oracle")
+BARRIER_STATUS = "BARRIER"
+"""The status of a round that checked a barrier instead of planning (``barrier_check``)."""
 
 
 class AuditError(RuntimeError):
@@ -106,6 +110,13 @@ class MissionConfig:
         A round's plan is accepted once proven within this relative gap of
         the optimum; default 0.05 (5 %): plans are abandoned after a leg or
         two about as often as not, so a proof to the last percent rarely pays.
+    barrier_check
+        Before planning a round, weigh the smallest open barrier (the fewest
+        unknown cells that, all complex, prove no passage) against the
+        candidate corridor, and if the barrier is likelier to hold, fly to
+        its cells (nearest first) until it holds or one is found flat — an
+        extension of SPEC §6 for seabeds without a corridor; default False
+        (the mission of SPEC §6).
     """
 
     planner: str = "auto"
@@ -117,6 +128,7 @@ class MissionConfig:
     seed: int = 0
     threads: int = 1
     gap_tolerance: float = 0.05
+    barrier_check: bool = False
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -184,6 +196,25 @@ def _traverse(vehicle: _Vehicle, corridor: Corridor) -> bool:
         if any(complex_cells[c] for c in cells):
             return False
     return True
+
+
+def _check_barrier(vehicle: _Vehicle, barrier: tuple[Cell, ...], elapsed: float) -> RoundRecord:
+    """Fly to the barrier's cells, nearest first, until one is found flat or all are known;
+    the round's record has status :data:`BARRIER_STATUS` and ``elapsed`` as planning time."""
+    left = set(barrier)
+    flown: list[Cell] = [vehicle.pos]
+    while left:
+        target = min(left, key=lambda c: (math.dist(c, vehicle.pos), c))
+        vehicle.fly(target, Phase.PLAN)
+        flown.append(target)
+        known = vehicle.knowledge
+        if any(known.at(c) is CellState.FLAT for c in barrier):
+            break
+        left = {c for c in left if known.at(c) is CellState.UNKNOWN}
+    note = f"barrier check of {len(barrier)} cells, {len(flown) - 1} flown to"
+    return RoundRecord(
+        vehicle.round, 0, 0, BARRIER_STATUS, math.nan, None, None, elapsed, tuple(flown), note
+    )
 
 
 def _column_to_survey(layers: AnchorLayers) -> int | None:
@@ -396,6 +427,16 @@ def run_mission(
                     outcome, confirmed = Outcome.CORRIDOR, cand
                     break
                 continue
+            if cfg.barrier_check:
+                t_barrier = time.perf_counter()
+                barrier = minimum_barrier(v.knowledge)
+                if barrier and barrier_is_likelier(v.knowledge, barrier, cand):
+                    v.round += 1
+                    record = _check_barrier(v, barrier, time.perf_counter() - t_barrier)
+                    rounds.append(record)
+                    if on_round is not None:
+                        on_round(record)
+                    continue
             instance = build_instance(v.knowledge, layers, v.pos, cfg.lam, cfg.beta)
             if instance.n_waypoints == 0:
                 col = _column_to_survey(layers)
@@ -429,7 +470,7 @@ def run_mission(
     except _OutOfEnduranceError:
         outcome = Outcome.ENDURANCE
     log = MissionLog(
-        method=cfg.planner,
+        method=cfg.planner + ("+barrier" if cfg.barrier_check else ""),
         n=seabed.n,
         side_m=seabed.side_m,
         legs=tuple(v.legs),

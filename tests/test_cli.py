@@ -174,6 +174,19 @@ def test_mission_baselines(baseline: str, capsys: pytest.CaptureFixture[str]) ->
     assert f"({baseline})" in capsys.readouterr().out
 
 
+def test_mission_barrier_check(capsys: pytest.CaptureFixture[str]) -> None:
+    """`mission --barrier-check` shows its barrier rounds and names the method in the JSON."""
+    argv = ["mission", "--seed", "0", "--planner", "greedy", "--barrier-check"]
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert "barrier check of" in captured.err
+    assert "no passage (greedy+barrier)" in captured.out
+    assert main([*argv, "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["method"] == "greedy+barrier"
+    assert doc["outcome"] == "no_passage"
+
+
 def test_export_then_check(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """From a seabed to checked PDDL files in one command; `check` exits 0 valid, 1 invalid,
     2 unreadable or malformed."""
