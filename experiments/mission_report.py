@@ -32,7 +32,9 @@ def main() -> None:
         "| × full (median) | rounds | replans | planning s per round (median) | right outcome |",
         "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
-    methods = ["auto", "mip", "heuristic", "greedy", "seebyte", "full", "oracle"]
+    seen = {r["method"] for r in rows}
+    order = ["auto", "auto+barrier", "mip", "heuristic", "heuristic+barrier", "greedy"]
+    methods = [m for m in order if m in seen] + ["seebyte", "full", "oracle"]
     for exists in ("True", "False"):
         for m in methods:
             rs = [r for r in rows if r["method"] == m and r["corridor_exists"] == exists]

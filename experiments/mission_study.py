@@ -31,7 +31,11 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=30)
     ap.add_argument("--first-seed", type=int, default=0)
     ap.add_argument("--time-limit", type=float, default=10.0)
-    ap.add_argument("--planners", default=",".join(PLANNERS))
+    ap.add_argument(
+        "--planners",
+        default=",".join([*PLANNERS, "auto+barrier"]),
+        help="planners, comma-separated; a '+barrier' suffix turns the barrier check on",
+    )
     ap.add_argument("--out", type=Path, default=Path("experiments/results/mission_study.csv"))
     args = ap.parse_args()
     args.out.parent.mkdir(parents=True, exist_ok=True)
@@ -62,7 +66,13 @@ def main() -> None:
                     exists = flat_corridor_exists(sb)
                     logs = [run_baseline(sb, b) for b in BASELINES]
                     for planner in args.planners.split(","):
-                        cfg = MissionConfig(planner=planner, time_limit=args.time_limit, seed=seed)
+                        name, _, extra = planner.partition("+")
+                        cfg = MissionConfig(
+                            planner=name,
+                            time_limit=args.time_limit,
+                            seed=seed,
+                            barrier_check=extra == "barrier",
+                        )
                         logs.append(run_mission(sb, cfg))  # audited inside
                     for log in logs:
                         times = [r.planning_time_s for r in log.rounds]

@@ -196,6 +196,7 @@ def solve(
             status = SolveStatus.FEASIBLE
         decided = good_enough(inc.bound)
         cap, mip_arcs = lp.complete, max_mip_arcs
+        mip_margin = min(0.1 * time_limit, 1.0)
         while method in ("mip", "auto") and time.perf_counter() < deadline and not decided:
             restricted = model.restrict_for_mip(lp, inc.value, mip_arcs, cap=cap)
             if restricted is None:
@@ -215,7 +216,11 @@ def solve(
                 mip_arc_cap=restricted.capped,
             )
             phases["restrict"] = time.perf_counter() - start
-            outcome = solve_mip(model, deadline, inc.offer, inc.best, gap_tolerance)
+            # HiGHS's MIP polls its interrupt only between steps (its root LP solve, from
+            # scratch, took up to 1.5 s on 250-node recon rounds): it is stopped a margin early
+            if deadline - mip_margin <= time.perf_counter():
+                break
+            outcome = solve_mip(model, deadline - mip_margin, inc.offer, inc.best, gap_tolerance)
             phases["mip"] = time.perf_counter() - start
             stats.update(mip_rounds=outcome.rounds, cuts=model.n_cuts)
             # the restricted model holds the paths better than the incumbent that use only
