@@ -18,7 +18,10 @@ import numpy as np
 
 from recon_opt.formulation import ArcModel
 
-__all__ = ["STATUS_MAP", "MipOutcome", "solve_mip"]
+__all__ = ["SMALL_MIP_ARCS", "STATUS_MAP", "MipOutcome", "solve_mip"]
+
+SMALL_MIP_ARCS = 1500
+"""Up to this many arcs, HiGHS's sub-MIP heuristics (RINS, RENS, root reduced cost) run."""
 
 STATUS_MAP: dict[highspy.HighsModelStatus, str] = {
     highspy.HighsModelStatus.kOptimal: "OPTIMAL",
@@ -71,9 +74,11 @@ def solve_mip(
     h.setOptionValue("mip_rel_gap", max(1e-7, rel_gap))
     h.setOptionValue("mip_abs_gap", 1 - 1e-6 if p.integral_objective else 1e-6)
     # HiGHS does not poll its interrupt inside sub-MIPs (seconds past the deadline on recon
-    # rounds); incumbents come from our own search, so the sub-MIP heuristics are off
+    # rounds of 5000 arcs): on large models, where our own search supplies the incumbents,
+    # the sub-MIP heuristics are off; small models keep them (they find optima there)
+    small = model.n_arcs <= SMALL_MIP_ARCS
     for heuristic in ("rins", "rens", "root_reduced_cost"):
-        h.setOptionValue(f"mip_heuristic_run_{heuristic}", False)
+        h.setOptionValue(f"mip_heuristic_run_{heuristic}", small)
     h.setOptionValue("mip_pscost_minreliable", 0)
 
     n_cols = [model.n_cols]
