@@ -21,9 +21,16 @@ from scipy.sparse.csgraph import breadth_first_order, maximum_flow
 
 from recon_opt.models import Cell, Corridor, Knowledge
 
-__all__ = ["barrier_is_likelier", "minimum_barrier"]
+__all__ = ["BARRIER_ODDS", "barrier_is_likelier", "minimum_barrier"]
 
 _BIG = 1 << 20
+
+BARRIER_ODDS = 100.0
+"""How many times likelier than the candidate corridor a barrier must be to be checked.
+
+Chosen on seeds 0–2 of the mission study (27 seabeds of 20 × 20, heuristic planner,
+0.5 s rounds): odds 1 / 10 / 100 / 1000 gave a median 1.56 / 1.58 / 1.46 / 1.39 × the
+oracle with a corridor and 1.37 × (p90 2.0 / 2.4 / 2.1 / 2.8) without one."""
 
 
 def minimum_barrier(knowledge: Knowledge) -> tuple[Cell, ...] | None:
@@ -93,24 +100,27 @@ def minimum_barrier(knowledge: Knowledge) -> tuple[Cell, ...] | None:
 
 
 def barrier_is_likelier(
-    knowledge: Knowledge, barrier: tuple[Cell, ...], candidate: Corridor | None
+    knowledge: Knowledge,
+    barrier: tuple[Cell, ...],
+    candidate: Corridor | None,
+    odds: float = BARRIER_ODDS,
 ) -> bool:
-    """Whether the barrier is likelier to hold than the candidate corridor.
+    """Whether the barrier is at least ``odds`` times likelier to hold than the candidate.
 
     With ``p`` the flat fraction of the cells observed so far and cells
     taken as independent, the barrier holds with probability
     ``(1 − p)^b`` (``b`` unknown cells, all complex) and the candidate with
     ``p^u`` (``u`` of its cells unknown, all flat); no candidate has
-    probability 0.
+    probability 0.  The default odds, :data:`BARRIER_ODDS`, keep the check
+    from seabeds with a corridor, where a barrier fails at its first flat cell.
     """
     observed = ~knowledge.unknown_mask
     if not observed.any():
         return False
-    p = float(knowledge.known_flat[observed].mean())
-    p = min(max(p, 1e-6), 1 - 1e-6)
-    log_barrier = len(barrier) * math.log(1 - p)
     if candidate is None:
         return True
+    p = float(knowledge.known_flat[observed].mean())
+    p = min(max(p, 1e-6), 1 - 1e-6)
     unknown = knowledge.unknown_mask
     u = sum(1 for cell in candidate.cells if unknown[cell])
-    return log_barrier > u * math.log(p)
+    return len(barrier) * math.log(1 - p) > u * math.log(p) + math.log(odds)

@@ -365,8 +365,8 @@ def _parser() -> argparse.ArgumentParser:
     mission.add_argument(
         "--barrier-check",
         action="store_true",
-        help="before a round, check the smallest open barrier when it is likelier than the "
-        "candidate corridor (an extension of SPEC §6; off by default)",
+        help="before a round, check the smallest open barrier when it is 100 times likelier "
+        "than the candidate corridor (an extension of SPEC §6; off by default)",
     )
     _lam_arg(mission)
     mission.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")

@@ -113,7 +113,8 @@ class MissionConfig:
     barrier_check
         Before planning a round, weigh the smallest open barrier (the fewest
         unknown cells that, all complex, prove no passage) against the
-        candidate corridor, and if the barrier is likelier to hold, fly to
+        candidate corridor, and if the barrier is at least
+        :data:`~recon_opt.barrier.BARRIER_ODDS` times likelier to hold, fly to
         its cells (nearest first) until it holds or one is found flat — an
         extension of SPEC §6 for seabeds without a corridor; default False
         (the mission of SPEC §6).

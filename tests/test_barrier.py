@@ -77,7 +77,13 @@ def test_barrier_odds() -> None:
     wide = Corridor(((0, 0), (0, 3)), ((0, 0), (0, 1), (0, 2), (0, 3)), 0.25, 300.0)
     assert barrier_is_likelier(kn, one_cell, None)
     # barrier: 1/4; corridor with 3 unknown cells: 27/64 — the corridor is likelier
-    assert not barrier_is_likelier(kn, one_cell, wide)
+    assert not barrier_is_likelier(kn, one_cell, wide, odds=1.0)
+    # against a corridor of 4 unknown cells (0.75^4 ≈ 0.32) the barrier is 0.79 × as likely
+    row_3 = Corridor(((3, 0), (3, 3)), ((3, 0), (3, 1), (3, 2), (3, 3)), 0.0, 300.0)
+    kn_3 = Knowledge.unknown(4).observe([(0, 0), (1, 1), (2, 2), (0, 3)], sb)
+    assert barrier_is_likelier(kn_3, one_cell, row_3, odds=0.75)
+    assert not barrier_is_likelier(kn_3, one_cell, row_3, odds=0.8)
+    assert not barrier_is_likelier(kn_3, one_cell, row_3)  # the default odds: 100
 
 
 @pytest.mark.parametrize("planner", ["greedy", "heuristic", "auto"])
@@ -100,11 +106,11 @@ def test_missions_with_barrier_check_are_right(planner: str) -> None:
 
 
 def test_barrier_check_on_the_default_seabed() -> None:
-    """The CLI's default seabed of seed 0 has no corridor: three barrier rounds prove it
-    (10.9 km; the SPEC §6 mission needs about 50 km there)."""
+    """The CLI's default seabed of seed 0 has no corridor: one greedy leg, then two barrier
+    rounds prove it (10.7 km; the SPEC §6 mission flies 17.8 km there with auto)."""
     sb = random_seabed(20, 0.5, 2.0, 0)
     log = run_mission(sb, MissionConfig(planner="greedy", barrier_check=True))
     assert log.outcome is Outcome.NO_PASSAGE
-    assert [r.status for r in log.rounds] == [BARRIER_STATUS] * 3
-    assert log.distance_m == pytest.approx(10_920, abs=10)
-    assert all(r.note.startswith("barrier check of") for r in log.rounds)
+    assert [r.status for r in log.rounds] == ["FEASIBLE", BARRIER_STATUS, BARRIER_STATUS]
+    assert log.distance_m == pytest.approx(10_703, abs=1)
+    assert all(r.note.startswith("barrier check of") for r in log.rounds[1:])
