@@ -45,7 +45,7 @@ def test_minimum_barrier_equals_brute_force(seed: int) -> None:
     best = _brute_force_size(kn)
     if best is None:
         assert barrier is None
-        assert flat_corridor_exists_in_known(kn)
+        assert connects_sides(kn.known_flat)  # the known flat cells already cross
         return
     assert barrier is not None
     assert len(barrier) == best
@@ -55,10 +55,6 @@ def test_minimum_barrier_equals_brute_force(seed: int) -> None:
         passable[c] = False
     assert not connects_sides(passable)
     assert (barrier == ()) == no_passage_proven(kn)
-
-
-def flat_corridor_exists_in_known(kn: Knowledge) -> bool:
-    return connects_sides(kn.known_flat)
 
 
 def test_barrier_odds() -> None:
