@@ -226,10 +226,10 @@ def solve(
             # the restricted model holds the paths better than the incumbent that use only
             # its arcs; a path using an arc left out is worth at most the outside bound
             outside = restricted.outside_bound
-            if outcome.status == "INFEASIBLE" or (outcome.proven and prob.integral_objective):
-                inside = inc.value
-            else:
-                inside = max(outcome.bound, inc.value)
+            inside = inc.value if outcome.status == "INFEASIBLE" else outcome.bound
+            if prob.integral_objective and math.isfinite(inside):
+                inside = math.floor(inside + 1e-6)  # every path has an integer value
+            inside = max(inside, inc.value)
             inc.bound = min(inc.bound, max(inside, outside))
             if outcome.status == "ERROR":
                 status, message = SolveStatus.ERROR, outcome.message

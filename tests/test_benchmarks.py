@@ -48,6 +48,17 @@ def test_tsiligirides_optimum_reproduced(index: int) -> None:
 
 
 @needs_bench
+@pytest.mark.parametrize("index", SAMPLE[::2])
+def test_bound_with_gap_tolerance_holds(index: int) -> None:
+    """With a 5 % tolerance (integer prizes: bounds are rounded down) the bound stays at or
+    above the published optimum, and the path within 5 % of it."""
+    inst, opt = optima()[index]
+    result = solve(read_op(BENCH / inst), method="mip", time_limit=30, gap_tolerance=0.05)
+    assert result.bound >= opt - 1e-6
+    assert result.objective >= 0.95 * opt - 1e-6
+
+
+@needs_bench
 def test_readers_follow_the_formats() -> None:
     """Tsiligirides: start 0, end 1, Tmax budget; OPLib: closed tour with the depot's score."""
     p = read_op(BENCH / "tsiligirides/set2/tsiligirides_problem_2_budget_15.txt")

@@ -67,15 +67,17 @@ def test_auto_equals_brute_force(seed: int) -> None:
     assert result.objective == pytest.approx(best, abs=1e-6)
 
 
+@pytest.mark.parametrize("gap", [0.0, 0.05])
 @pytest.mark.parametrize("seed", SEEDS[2::5])
-def test_capped_mip_bound_holds(seed: int) -> None:
+def test_capped_mip_bound_holds(seed: int, gap: float) -> None:
     """With the MIP capped to a few arcs, the arcs left out are bounded by their reduced
-    costs: the bound never falls below the optimum and OPTIMAL is claimed only when it is."""
+    costs: the bound never falls below the optimum (with or without a gap tolerance) and
+    OPTIMAL is claimed only when it is."""
     problem = random_problem(seed)
     best, _ = brute_force(problem)
     if best == -math.inf:
         return
-    result = solve(problem, method="mip", time_limit=20, max_mip_arcs=6)
+    result = solve(problem, method="mip", time_limit=20, max_mip_arcs=6, gap_tolerance=gap)
     check_path(problem, list(result.path))
     assert result.objective <= best + 1e-6
     assert result.bound >= best - 1e-6
