@@ -1,7 +1,7 @@
 """Summarise ``mission_study.csv`` as a Markdown table (split by whether a corridor exists).
 
-Run: ``python experiments/mission_report.py [--csv experiments/results/mission_study.csv]``;
-writes ``mission_table.md`` beside the CSV.
+Run: ``python experiments/mission_report.py [--csv experiments/results/mission_study.csv]
+[--table FILE.md]``; writes the table to ``FILE.md`` (default ``mission_table.md`` beside the CSV).
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ def p90(values: list[float]) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--csv", type=Path, default=Path("experiments/results/mission_study.csv"))
+    ap.add_argument("--table", type=Path, help="where to write the table (default: beside the CSV)")
     args = ap.parse_args()
     rows = list(csv.DictReader(args.csv.open()))
     key = lambda r: (r["flat"], r["corr"], r["seed"])  # noqa: E731
@@ -54,7 +55,7 @@ def main() -> None:
                 f"| {median(int(r['replans']) for r in rs):.0f} "
                 f"| {median(per_round) if per_round else 0:.2f} | {100 * right / len(rs):.0f} % |"
             )
-    out = args.csv.parent / "mission_table.md"
+    out = args.table or args.csv.parent / "mission_table.md"
     out.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
