@@ -543,28 +543,25 @@ class ArcModel:
         stays a relaxation (every row left is valid) and a cut dropped too
         early is separated again.  Returns the number of rows deleted.
         """
-        first = len(self.ent_rows) - (self.n_rows - self.n_base_rows)
-        if first >= len(self.ent_rows):
+        # entering rows: one per merged set (kept), then the cuts in rows n_base_rows, …
+        first = self.n_sets
+        if first == len(self.ent_rows):
             return 0
         basic = np.asarray(self.highs.getBasis().row_status) == highspy.HighsBasisStatus.kBasic
-        drop: list[int] = []
-        for k in range(first, len(self.ent_rows)):
-            self.ent_idle[k] = self.ent_idle[k] + 1 if basic[self.ent_rows[k]] else 0
-            if self.ent_idle[k] > max_idle:
-                drop.append(k)
-        if not drop:
+        idle = np.where(
+            basic[self.n_base_rows : self.n_rows], np.array(self.ent_idle[first:]) + 1, 0
+        )
+        drop = np.nonzero(idle > max_idle)[0]
+        self.ent_idle[first:] = idle.tolist()
+        if drop.size == 0:
             return 0
-        rows = np.array([self.ent_rows[k] for k in drop], dtype=np.int32)
-        self.highs.deleteRows(rows.size, rows)
-        gone = set(drop)
-        keep = [k for k in range(len(self.ent_rows)) if k not in gone]
+        self.highs.deleteRows(drop.size, (self.n_base_rows + drop).astype(np.int32))
+        keep = [*range(first), *(first + np.nonzero(idle <= max_idle)[0]).tolist()]
         self.ent_masks = [self.ent_masks[k] for k in keep]
         self.ent_idle = [self.ent_idle[k] for k in keep]
-        n_left = len(keep) - first
-        base = self.n_base_rows
-        self.ent_rows = [*self.ent_rows[:first], *range(base, base + n_left)]
-        self.n_rows -= rows.size
-        return int(rows.size)
+        self.n_rows -= int(drop.size)
+        self.ent_rows = [*self.ent_rows[:first], *range(self.n_base_rows, self.n_rows)]
+        return int(drop.size)
 
     # -------------------------------------------------------------- pricing
     def reduced_costs(self, row_duals: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -725,12 +722,12 @@ class ArcModel:
                 outside = float(worth[order[keep]])
         needed = np.nonzero(~useless & (self.arc_col < 0))[0]
         self.add_arcs(needed)
+        fixed = self.arc_col[useless & (self.arc_col >= 0)]
         for cols, upper in (
-            (self.arc_col[useless & (self.arc_col >= 0)], 0.0),
+            (fixed, 0.0),
             (self.arc_col[~useless & (self.arc_col >= 0)], 1.0),  # fixed by an earlier call
         ):
             self.highs.changeColsBounds(
                 cols.size, cols.astype(np.int32), np.zeros(cols.size), np.full(cols.size, upper)
             )
-        fixed = int((useless & (self.arc_col >= 0)).sum())
-        return Restriction(fixed, int(needed.size), outside)
+        return Restriction(int(fixed.size), int(needed.size), outside)
