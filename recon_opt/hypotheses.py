@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -81,15 +82,23 @@ class HypothesisSet:
         return len(self.hypotheses)
 
 
-def _status(cells: tuple[Cell, ...], knowledge: Knowledge) -> tuple[HypothesisStatus, float]:
-    state = knowledge.state
-    rows = [c[0] for c in cells]
-    cols = [c[1] for c in cells]
-    values = state[rows, cols]
-    frac = float((values == CellState.FLAT).mean())
-    if (values == CellState.COMPLEX).any():
-        return HypothesisStatus.DISCARDED, frac
-    return (HypothesisStatus.CONFIRMED if frac == 1.0 else HypothesisStatus.OPEN), frac
+def _states(
+    cell_sets: list[tuple[Cell, ...]], knowledge: Knowledge
+) -> tuple[list[HypothesisStatus], NDArray[np.float64]]:
+    """Status and known-flat fraction of each cell set, in one pass over the grid."""
+    sizes = np.fromiter(map(len, cell_sets), dtype=np.int64, count=len(cell_sets))
+    cells = np.array([c for cs in cell_sets for c in cs], dtype=np.int64).reshape(-1, 2)
+    values = knowledge.state[cells[:, 0], cells[:, 1]]
+    starts = np.concatenate(([0], np.cumsum(sizes)[:-1]))
+    flat = np.add.reduceat((values == CellState.FLAT).astype(np.int64), starts)
+    complex_ = np.add.reduceat((values == CellState.COMPLEX).astype(np.int64), starts)
+    status = [
+        HypothesisStatus.DISCARDED
+        if c
+        else (HypothesisStatus.CONFIRMED if f == s else HypothesisStatus.OPEN)
+        for c, f, s in zip(complex_.tolist(), flat.tolist(), sizes.tolist(), strict=True)
+    ]
+    return status, flat / sizes
 
 
 def _check_beta(beta: float) -> None:
@@ -128,33 +137,37 @@ def generate_hypotheses(
         pairs.extend((a, b, i) for a in left for b in right)
         pairs.extend((a, g, i) for g in middle for a in left)
         pairs.extend((g, b, i) for g in middle for b in right)
-    hyps: list[Hypothesis] = []
-    for k, (a, b, _) in enumerate(pairs):
-        cells = supercover(a, b)
-        status, frac = _status(cells, knowledge)
-        hyps.append(Hypothesis(k, a, b, cells, status, 1.0 + beta * frac))
+    if not pairs:
+        return HypothesisSet((), ())
+    cell_sets = [supercover(a, b) for a, b, _ in pairs]
+    status, frac = _states(cell_sets, knowledge)
+    weights = (1.0 + beta * frac).tolist()
+    hyps = [
+        Hypothesis(k, a, b, cells, s, w)
+        for k, ((a, b, _), cells, s, w) in enumerate(
+            zip(pairs, cell_sets, status, weights, strict=True)
+        )
+    ]
     return HypothesisSet(tuple(hyps), tuple(p[2] for p in pairs))
 
 
-def _first_per_group(groups: NDArray[np.int64], keys: NDArray[np.float64]) -> NDArray[np.intp]:
-    """Positions of the smallest key within each group."""
-    order = np.lexsort((keys, groups))
-    first = np.ones(order.size, dtype=bool)
-    first[1:] = groups[order][1:] != groups[order][:-1]
-    return order[first]
-
-
-def _interest_cells_of_gap(hyps: list[Hypothesis], n: int) -> set[Cell]:
+def _interest_cells_of_gap(hyps: list[Hypothesis], n: int) -> NDArray[np.int64]:
     """Intersection, nearest-intersection midpoint and lone-midpoint cells of one gap's hypotheses.
 
     Exact integer arithmetic on half-cell coordinates (cell centres are odd).
     Intersections at a hypothesis's own ends and between parallel
     hypotheses are not counted.  A point on a cell border lies in the cell
     below/right of it.
+
+    Returns
+    -------
+    numpy.ndarray
+        The cells as sorted, distinct flat indices ``row * n + col``.
     """
-    ends = np.array(
+    # the m x m pair arrays hold |values| <= 8 n^2 in int16 or int32; points are computed in int64
+    ends: NDArray[np.signedinteger[Any]] = np.array(
         [[2 * h.a[1] + 1, 2 * h.a[0] + 1, 2 * h.b[1] + 1, 2 * h.b[0] + 1] for h in hyps],
-        dtype=np.int64,
+        dtype=np.int16 if 8 * n * n <= np.iinfo(np.int16).max else np.int32,
     )
     px, py = ends[:, 0], ends[:, 1]
     rx, ry = ends[:, 2] - px, ends[:, 3] - py
@@ -164,34 +177,43 @@ def _interest_cells_of_gap(hyps: list[Hypothesis], n: int) -> set[Cell]:
     qy = py[None, :] - py[:, None]
     t_num = qx * ry[None, :] - qy * rx[None, :]
     u_num = qx * ry[:, None] - qy * rx[:, None]
-    sign = np.where(den < 0, -1, 1)
-    den, t_num, u_num = den * sign, t_num * sign, u_num * sign
+    negative = den < 0
+    np.negative(den, out=den, where=negative)
+    np.negative(t_num, out=t_num, where=negative)
+    np.negative(u_num, out=u_num, where=negative)
     hit = (den != 0) & (t_num > 0) & (t_num < den) & (u_num >= 0) & (u_num <= den)
-    cells: set[Cell] = set()
+    px64, py64 = px.astype(np.int64), py.astype(np.int64)
+    rx64, ry64 = rx.astype(np.int64), ry.astype(np.int64)
+    found: list[NDArray[np.int64]] = []
 
     def add(x_num: NDArray[np.int64], y_num: NDArray[np.int64], d: NDArray[np.int64]) -> None:
         cs = np.clip(np.floor_divide(x_num, 2 * d), 0, n - 1)
         rs = np.clip(np.floor_divide(y_num, 2 * d), 0, n - 1)
-        cells.update(zip(rs.tolist(), cs.tolist(), strict=True))
+        found.append(rs * n + cs)
 
+    crossed = hit.any(axis=1)
     ii, jj = np.nonzero(hit)
     if ii.size:
-        d, t = den[ii, jj], t_num[ii, jj]
-        add(px[ii] * d + t * rx[ii], py[ii] * d + t * ry[ii], d)
-        tf = t / d
-        # midpoint of end a and the intersection nearest it: a + (t/2) r
-        s = _first_per_group(ii, tf)
-        h, ds, ts = ii[s], d[s], t[s]
-        add(2 * px[h] * ds + ts * rx[h], 2 * py[h] * ds + ts * ry[h], 2 * ds)
-        # midpoint of end b and the intersection nearest it: a + ((1 + t)/2) r
-        s = _first_per_group(ii, -tf)
-        h, ds, ts = ii[s], d[s], t[s]
-        add(2 * px[h] * ds + (ds + ts) * rx[h], 2 * py[h] * ds + (ds + ts) * ry[h], 2 * ds)
-    lone = ~hit.any(axis=1)
+        d, t = den[ii, jj].astype(np.int64), t_num[ii, jj].astype(np.int64)
+        add(px64[ii] * d + t * rx64[ii], py64[ii] * d + t * ry64[ii], d)
+        # along each crossed hypothesis h, the first and the last intersection (lowest j on ties)
+        tf = np.full(hit.shape, np.inf)
+        np.divide(t_num, den, out=tf, where=hit)
+        h = np.flatnonzero(crossed)
+        first = tf[h].argmin(axis=1)
+        tf[~hit] = -np.inf
+        last = tf[h].argmax(axis=1)
+        for j, offset in ((first, 0), (last, 1)):
+            # midpoint of end a and the first intersection: a + (t/2) r;
+            # of end b and the last one: a + ((1 + t)/2) r
+            ds, ts = den[h, j].astype(np.int64), t_num[h, j].astype(np.int64)
+            ts = ts + offset * ds
+            add(2 * px64[h] * ds + ts * rx64[h], 2 * py64[h] * ds + ts * ry64[h], 2 * ds)
+    lone = ~crossed
     if lone.any():
         two = np.full(int(lone.sum()), 2, dtype=np.int64)
-        add(2 * px[lone] + rx[lone], 2 * py[lone] + ry[lone], two)
-    return cells
+        add(2 * px64[lone] + rx64[lone], 2 * py64[lone] + ry64[lone], two)
+    return np.unique(np.concatenate(found)) if found else np.empty(0, dtype=np.int64)
 
 
 def waypoints_of_interest(hypotheses: HypothesisSet, knowledge: Knowledge) -> tuple[Cell, ...]:
@@ -207,11 +229,13 @@ def waypoints_of_interest(hypotheses: HypothesisSet, knowledge: Knowledge) -> tu
     for h, gap in zip(hypotheses.hypotheses, hypotheses.gaps, strict=True):
         if h.status is not HypothesisStatus.DISCARDED:
             by_gap[gap].append(h)
-    cells: set[Cell] = set()
-    for gap in sorted(by_gap):
-        cells |= _interest_cells_of_gap(by_gap[gap], knowledge.n)
-    unknown = knowledge.unknown_mask
-    return tuple(sorted(c for c in cells if unknown[c]))
+    n = knowledge.n
+    flat = [_interest_cells_of_gap(by_gap[gap], n) for gap in sorted(by_gap)]
+    if not flat:
+        return ()
+    cells = np.unique(np.concatenate(flat))
+    cells = cells[knowledge.unknown_mask.ravel()[cells]]
+    return tuple(zip((cells // n).tolist(), (cells % n).tolist(), strict=True))
 
 
 def build_instance(

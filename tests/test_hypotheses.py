@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import math
+from fractions import Fraction
+
+import numpy as np
 import pytest
 from conftest import knowledge_from_text
 
 from recon_opt.hypotheses import build_instance, generate_hypotheses, waypoints_of_interest
 from recon_opt.models import AnchorLayers, CellState, HypothesisStatus, Knowledge, ReconInputError
-from recon_opt.seabed import supercover
+from recon_opt.seabed import random_seabed, supercover
+from recon_opt.survey import lawnmower_route, observe_route
 
 MAP_LONE = """
     .?.?#
@@ -176,3 +181,49 @@ def test_bad_instance_inputs() -> None:
         generate_hypotheses(kn, AnchorLayers.initial(5), beta=-1.0)
     with pytest.raises(ReconInputError, match="survey_columns must include 0"):
         AnchorLayers(5, (1, 2, 4))
+
+
+def _cell_of(x: Fraction, y: Fraction, n: int) -> tuple[int, int]:
+    """The cell of a point in half-cell coordinates; a border point lies below/right."""
+    return min(max(math.floor(y / 2), 0), n - 1), min(max(math.floor(x / 2), 0), n - 1)
+
+
+def _reference_waypoints(hset, kn):  # type: ignore[no-untyped-def]
+    """SPEC §3's waypoints of interest, pair by pair in exact rational arithmetic."""
+    live = [
+        (h, g)
+        for h, g in zip(hset.hypotheses, hset.gaps, strict=True)
+        if h.status is not HypothesisStatus.DISCARDED
+    ]
+    cells = set()
+    for h, gap in live:
+        p = (Fraction(2 * h.a[1] + 1), Fraction(2 * h.a[0] + 1))
+        r = (2 * h.b[1] + 1 - p[0], 2 * h.b[0] + 1 - p[1])
+        ts = []
+        for g, other_gap in live:
+            q = (2 * g.a[1] + 1, 2 * g.a[0] + 1)
+            s = (2 * g.b[1] + 1 - q[0], 2 * g.b[0] + 1 - q[1])
+            den = r[0] * s[1] - r[1] * s[0]
+            if other_gap != gap or den == 0:
+                continue
+            t = ((q[0] - p[0]) * s[1] - (q[1] - p[1]) * s[0]) / den
+            u = ((q[0] - p[0]) * r[1] - (q[1] - p[1]) * r[0]) / den
+            if 0 < t < 1 and 0 <= u <= 1:
+                ts.append(t)
+        marks = [t for t in ts] + ([min(ts) / 2, (1 + max(ts)) / 2] if ts else [Fraction(1, 2)])
+        cells |= {_cell_of(p[0] + m * r[0], p[1] + m * r[1], kn.n) for m in marks}
+    return tuple(sorted(c for c in cells if kn.unknown_mask[c]))
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_waypoints_of_interest_equal_the_pairwise_rational_reference(seed: int) -> None:
+    """The vectorised computation equals a plain pair-by-pair one on random knowledge maps."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(6, 13))
+    sb = random_seabed(n, float(rng.uniform(0.4, 0.8)), float(rng.uniform(1, 3)), seed)
+    kn = observe_route(Knowledge.unknown(n), sb, lawnmower_route(n))
+    seen = rng.random((n, n)) < 0.2
+    kn = kn.observe([(int(r), int(c)) for r, c in np.argwhere(seen)], sb)
+    layers = AnchorLayers.initial(n)
+    hset = generate_hypotheses(kn, layers)
+    assert waypoints_of_interest(hset, kn) == _reference_waypoints(hset, kn)
