@@ -44,6 +44,7 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import breadth_first_order, maximum_flow
 
 from recon_opt.models import EndRule, OrienteeringProblem
+from recon_opt.shortest import shortest_distances
 
 __all__ = ["ArcModel", "LpRelaxation", "Restriction", "new_highs"]
 
@@ -144,9 +145,12 @@ class ArcModel:
             if p.end is EndRule.CLOSED:
                 d_graph[:n, n] = p.distances[:, s]
         self.terminal, self.n_graph = t, d_graph.shape[0]
-        to_end = d_graph[:, t]
         budget = np.inf if p.budget is None else p.budget * (1 + 1e-9) + 1e-9
-        visit = [i for i in range(n) if i not in (s, t) and d_graph[s, i] + to_end[i] <= budget]
+        # reach tests use shortest-path distances: a detour may be shorter than a direct
+        # arc when the distances break the triangle inequality (rounded TSPLIB distances)
+        reach = d_graph if p.budget is None else shortest_distances(d_graph)
+        to_end = reach[:, t]
+        visit = [i for i in range(n) if i not in (s, t) and reach[s, i] + to_end[i] <= budget]
         self.visit_nodes = np.array(visit, dtype=np.int64)
         vs = self.visit_nodes
         tails = [np.full(vs.size, s), np.array([s])]
@@ -158,7 +162,7 @@ class ArcModel:
             heads += [hj[off], np.full(vs.size, t)]
         tail = np.concatenate(tails).astype(np.int64)
         head = np.concatenate(heads).astype(np.int64)
-        keep = d_graph[s, tail] + d_graph[tail, head] + to_end[head] <= budget
+        keep = reach[s, tail] + d_graph[tail, head] + to_end[head] <= budget
         self.tail, self.head = tail[keep], head[keep]
         self.arc_len = d_graph[self.tail, self.head]
         self.n_all_arcs = int(self.tail.size)
@@ -166,13 +170,16 @@ class ArcModel:
             (int(a), int(b)): i for i, (a, b) in enumerate(zip(self.tail, self.head, strict=True))
         }
         self.arc_col = np.full(self.n_all_arcs, -1, dtype=np.int64)
+        # position columns u (distance travelled on arrival) of the order rows, once added
+        self.u_col: NDArray[np.int64] | None = None
+        self.u_max = budget - to_end
         self.n_cuts = 0
         self.integral = False
         self._interrupt_subscribed = False
         self.highs = new_highs()
         self.highs.setOptionValue("threads", int(threads))
         self.highs.setOptionValue("presolve", "off")  # re-solves start from the last basis
-        self._build_structure()
+        self._build_structure(reach, budget)
         self.add_arcs(self._initial_arcs(neighbours))
 
     # ------------------------------------------------------------------ model
@@ -189,7 +196,7 @@ class ArcModel:
                 near[inner[order[rank < k]]] = True
         return np.nonzero(near)[0]
 
-    def _build_structure(self) -> None:
+    def _build_structure(self, reach: NDArray[np.float64], budget: float) -> None:
         p, h = self.problem, self.highs
         always = {p.start} | (
             {p.end_node} if p.end is EndRule.FIXED and p.end_node is not None else set()
@@ -228,6 +235,7 @@ class ArcModel:
         if p.budget is not None:
             self.row_budget = len(rows)
             rows.append((-_INF, p.budget, [], []))
+            rows += self._conflict_rows(reach, budget)
         self.n_rows = 0
         self._add_rows(rows)
         self.ent_rows: list[int] = []
@@ -238,6 +246,13 @@ class ArcModel:
             inside[list(members)] = True
             self._add_entering([(inside, self.z0 + m)])
         self.n_base_rows = self.n_rows
+
+    def _conflict_rows(self, reach: NDArray[np.float64], budget: float) -> list[Row]:
+        """Rows ``y_i + y_j <= 1`` for the node pairs no path within the budget visits both."""
+        vs, s, t = self.visit_nodes, self.problem.start, self.terminal
+        one_way = reach[s, vs][:, None] + reach[np.ix_(vs, vs)] + reach[vs, t][None, :]
+        apart = np.triu(np.minimum(one_way, one_way.T) > budget, 1)
+        return [(-_INF, 1.0, [i, j], [1.0, 1.0]) for i, j in np.argwhere(apart).tolist()]
 
     def _add_rows(self, rows: list[Row]) -> None:
         if not rows:
@@ -324,9 +339,44 @@ class ArcModel:
             value.astype(np.float64),
         )
         self.arc_col[arcs] = first + np.arange(arcs.size)
+        if self.u_col is not None:
+            self._add_order_rows(arcs)
         if self.integral:
             cols = self.arc_col[arcs].astype(np.int32)
             self.highs.changeColsIntegrality(cols.size, cols, np.ones(cols.size, dtype=np.uint8))
+
+    def add_order_rows(self) -> None:
+        """Budget problems: distance-order rows that no cycle can satisfy, for the MIP.
+
+        A column ``u_i`` in ``[0, B − d(i, t)]`` (distance travelled on
+        arrival at ``i``) and, per arc ``ij`` between visit nodes or from the
+        start, ``u_j ≥ u_i + d_ij`` when ``x_ij = 1``: a cycle of positive
+        length breaks it, so the MIP returns paths without re-solves.  The
+        rows only bind integer points; the LP cut loop does not use them
+        (its reduced costs ignore them), so they are added for the MIP only.
+        """
+        if self.u_col is not None or self.problem.budget is None:
+            return
+        first = self.highs.getNumCol()
+        ub = np.maximum(self.u_max[self.visit_nodes], 0.0)
+        self.highs.addVars(ub.size, np.zeros(ub.size), ub)
+        self.u_col = np.full(self.n_graph, -1, dtype=np.int64)
+        self.u_col[self.visit_nodes] = first + np.arange(ub.size)
+        self._add_order_rows(np.nonzero(self.arc_col >= 0)[0])
+
+    def _add_order_rows(self, arcs: NDArray[np.int64]) -> None:
+        assert self.u_col is not None
+        s = self.problem.start
+        rows: list[Row] = []
+        for a in arcs[self.u_col[self.head[arcs]] >= 0].tolist():
+            i, j, d = int(self.tail[a]), int(self.head[a]), float(self.arc_len[a])
+            x, uj = int(self.arc_col[a]), int(self.u_col[j])
+            if i == s:
+                rows.append((0.0, _INF, [uj, x], [1.0, -d]))  # u_j ≥ d_sj x_sj
+            else:  # u_j − u_i ≥ d_ij − M (1 − x_ij) with M = max u_i
+                big = float(self.u_max[i])
+                rows.append((-big, _INF, [uj, int(self.u_col[i]), x], [1.0, -1.0, -(d + big)]))
+        self._add_rows(rows)
 
     @property
     def n_arcs(self) -> int:
@@ -400,6 +450,10 @@ class ArcModel:
         self.add_arcs(arcs)
         col = np.zeros(self.n_cols)
         col[self.arc_col[arcs]] = 1.0
+        if self.u_col is not None:
+            travelled = np.cumsum(self.arc_len[arcs])
+            inner = self.u_col[self.head[arcs]] >= 0
+            col[self.u_col[self.head[arcs]][inner]] = travelled[inner]
         on = set(path)
         for v, j in self.y_of.items():
             col[j] = 1.0 if v in on else 0.0
@@ -645,6 +699,9 @@ class ArcModel:
         good_enough: Callable[[float], bool] | None = None,
     ) -> LpRelaxation:
         """The LP relaxation, re-solved with cuts and priced arcs until none is left."""
+        if self.u_col is not None:
+            # pricing and idle-cut deletion know the connectivity rows only
+            raise RuntimeError("the LP cut loop cannot run once the order rows are in the model")
         self.set_integrality(False)
         best = LpRelaxation(float("inf"), self.visits_of(np.ones(self.n_cols)), 0, 0, False)
         rounds = 0

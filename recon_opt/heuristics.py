@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from scipy.sparse import csr_matrix
 
 from recon_opt.models import EndRule, OrienteeringProblem
+from recon_opt.shortest import shortest_route
 
 __all__ = ["LocalSearch", "Route"]
 
@@ -324,11 +325,16 @@ class LocalSearch:
         return route
 
     def empty_path(self) -> list[int]:
-        """The feasible path that visits nothing."""
+        """The least path: the start alone, or a shortest path to the fixed end.
+
+        That is the direct leg unless the distances break the triangle
+        inequality and a detour is shorter (then no path at all is within a
+        budget that the detour exceeds).
+        """
         p = self.problem
         if p.end is EndRule.FIXED:
             assert p.end_node is not None
-            return [p.start, p.end_node]
+            return shortest_route(p.distances, p.start, p.end_node)
         return [p.start]
 
     def perturb(self, route: Route) -> Route:
@@ -353,20 +359,22 @@ class LocalSearch:
         initial: tuple[list[int], ...] = (),
         patience: int = 400,
         tolerance: float = 0.0,
+        stall: float = np.inf,
     ) -> list[int]:
         """Construct, improve and perturb until ``deadline``, until the value meets ``bound``,
-        or until ``patience`` perturbations in a row found nothing better.  The value
-        meets the bound when it is within ``tolerance`` (relative) of it.  Each new best
-        path is passed to ``on_best``."""
+        until ``patience`` perturbations in a row found nothing better, or until ``stall``
+        seconds passed without a better path.  The value meets the bound when it is within
+        ``tolerance`` (relative) of it.  Each new best path is passed to ``on_best``."""
         starts = [self.construct_greedy()]
         if visits is not None:
             starts.append(self.construct_from_visits(visits))
         starts.extend(self.route(path) for path in initial)
         best: Route | None = None
         best_val = -np.inf
+        found_at = time.perf_counter()
 
         def consider(r: Route) -> None:
-            nonlocal best, best_val
+            nonlocal best, best_val, found_at
             val = self.value(r)
             if (
                 best is None
@@ -377,6 +385,7 @@ class LocalSearch:
                 )
             ):
                 best, best_val = Route(list(r.nodes), r.counts.copy(), r.length), val
+                found_at = time.perf_counter()
                 on_best(self.path(best))
 
         for r in starts:
@@ -388,6 +397,7 @@ class LocalSearch:
             time.perf_counter() < deadline
             and best_val < bound - max(1e-7 * max(1.0, abs(bound)), tolerance * abs(best_val))
             and since_best < patience
+            and time.perf_counter() - found_at < stall
         ):
             before = best_val
             cand = self.improve(self.perturb(current), deadline)

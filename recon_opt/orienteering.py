@@ -70,16 +70,18 @@ def solve_mip(
     """
     p = model.problem
     h = model.highs
+    model.add_order_rows()
     model.set_integrality(True)
     h.setOptionValue("mip_rel_gap", max(1e-7, rel_gap))
     h.setOptionValue("mip_abs_gap", 1 - 1e-6 if p.integral_objective else 1e-6)
-    # HiGHS does not poll its interrupt inside sub-MIPs (seconds past the deadline on recon
-    # rounds of 5000 arcs): on large models, where our own search supplies the incumbents,
-    # the sub-MIP heuristics are off; small models keep them (they find optima there)
+    # HiGHS does not poll its interrupt inside sub-MIPs or long strong branching (seconds
+    # past the deadline on recon rounds of 5000 arcs): on large models, where our own search
+    # supplies the incumbents, sub-MIP heuristics are off and pseudo-costs are trusted at
+    # once; small models keep both (HiGHS's defaults: they find and prove optima there)
     small = model.n_arcs <= SMALL_MIP_ARCS
     for heuristic in ("rins", "rens", "root_reduced_cost"):
         h.setOptionValue(f"mip_heuristic_run_{heuristic}", small)
-    h.setOptionValue("mip_pscost_minreliable", 0)
+    h.setOptionValue("mip_pscost_minreliable", 8 if small else 0)
 
     n_cols = [model.n_cols]
 

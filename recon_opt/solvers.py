@@ -190,6 +190,8 @@ def solve(
                 inc.offer,
                 (best,) if best is not None else (),
                 tolerance=gap_tolerance,
+                # auto: the MIP takes over once the search stalls
+                stall=np.inf if method == "heuristic" else max(0.05, 0.02 * time_limit),
             )
             inc.offer(path)
             phases["heuristic"] = time.perf_counter() - start

@@ -9,11 +9,15 @@ from recon_opt.models import EndRule, OrienteeringProblem
 
 def random_problem(seed: int) -> OrienteeringProblem:
     """A random problem with n ≤ 8 nodes: node or coverage prizes, with or without a budget,
-    free end, fixed end or closed tour, α ∈ {0, 0.3, 1} (α > 0 when there is no budget)."""
+    free end, fixed end or closed tour, α ∈ {0, 0.3, 1} (α > 0 when there is no budget);
+    every fifth has symmetric distances that break the triangle inequality."""
     rng = np.random.default_rng(seed)
     n = int(rng.integers(2, 9))
     xy = rng.uniform(0, 10, size=(n, 2))
     d = np.sqrt(((xy[:, None] - xy[None]) ** 2).sum(-1))
+    if seed % 5 == 4:  # distances that break the triangle inequality: detours can be shorter
+        stretch = rng.uniform(0.3, 3.0, size=(n, n))
+        d = d * np.triu(stretch, 1) + (d * np.triu(stretch, 1)).T
     end = [EndRule.FREE, EndRule.FIXED, EndRule.CLOSED][seed % 3]
     end_node = 1 if end is EndRule.FIXED else None
     budget = float(rng.uniform(5, 40)) if (seed // 3) % 2 == 0 else None
