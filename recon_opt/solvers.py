@@ -25,7 +25,7 @@ from recon_opt.models import (
     SolveStatus,
 )
 from recon_opt.objectives import PlanError, check_path, mf_value, path_length, path_value
-from recon_opt.orienteering import solve_mip
+from recon_opt.orienteering import SMALL_MIP_ARCS, solve_mip
 
 __all__ = ["METHODS", "solve"]
 
@@ -191,7 +191,7 @@ def solve(
                 (best,) if best is not None else (),
                 tolerance=gap_tolerance,
                 # auto: the MIP takes over once the search stalls
-                stall=np.inf if method == "heuristic" else max(0.05, 0.02 * time_limit),
+                stall=np.inf if method == "heuristic" else max(0.05, 0.05 * time_limit),
             )
             inc.offer(path)
             phases["heuristic"] = time.perf_counter() - start
@@ -219,10 +219,12 @@ def solve(
             )
             phases["restrict"] = time.perf_counter() - start
             # HiGHS's MIP polls its interrupt only between steps (its root LP solve, from
-            # scratch, took up to 1.5 s on 250-node recon rounds): it is stopped a margin early
-            if deadline - mip_margin <= time.perf_counter():
+            # scratch, took up to 1.5 s on 250-node recon rounds): a large MIP is stopped a
+            # margin early; a small one's steps are short
+            stop = deadline - (mip_margin if model.n_arcs > SMALL_MIP_ARCS else 0.0)
+            if stop <= time.perf_counter():
                 break
-            outcome = solve_mip(model, deadline - mip_margin, inc.offer, inc.best, gap_tolerance)
+            outcome = solve_mip(model, stop, inc.offer, inc.best, gap_tolerance)
             phases["mip"] = time.perf_counter() - start
             stats.update(mip_rounds=outcome.rounds, cuts=model.n_cuts)
             # the restricted model holds the paths better than the incumbent that use only
