@@ -6,7 +6,10 @@ with ``y* ≥ ½`` by cheapest insertion and, separately, grows a path by the
 best value per unit of added length; local search then applies the best of
 insert, drop, swap, 2-opt and or-opt moves until none improves, and an
 iterated local search (remove a random stretch, repair, search) runs until
-the time bound or until the path meets the bound.
+the time bound or until the path meets the bound.  A perturbed path becomes
+the current one when it improves on it or lies within 1 % of the best
+(record-to-record travel); after 50 perturbations without an improvement
+the walk returns to the best path.
 """
 
 from __future__ import annotations
@@ -26,6 +29,11 @@ from recon_opt.shortest import shortest_route
 __all__ = ["LocalSearch", "Route"]
 
 _TOL = 1e-9
+_RECORD_SLACK = 0.01
+"""A perturbed path within this fraction of the best value becomes the current one
+(record-to-record travel; on 60-node prize paths it beat strict descent at 1 s)."""
+_DENSE_INCIDENCE = 4_000_000
+"""The node × set incidence is held dense up to this many entries."""
 
 
 @dataclass
@@ -55,16 +63,22 @@ class LocalSearch:
 
     problem: OrienteeringProblem
     rng: np.random.Generator
-    incidence: csr_matrix = field(init=False, repr=False)
+    incidence: csr_matrix | NDArray[np.float64] = field(init=False, repr=False)
+    covers: list[NDArray[np.int64]] = field(init=False, repr=False)
     d: NDArray[np.float64] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         p = self.problem
         rows = [i for i, cov in enumerate(p.covers) for _ in cov]
         cols = [k for cov in p.covers for k in cov]
-        self.incidence = csr_matrix(
+        incidence = csr_matrix(
             (np.ones(len(rows)), (rows, cols)), shape=(p.n_nodes, max(p.n_sets, 1))
         )
+        # row lookups on a sparse matrix cost far more than the arithmetic: a dense
+        # matrix when it is small, and each node's sets as an index array
+        small = p.n_nodes * max(p.n_sets, 1) <= _DENSE_INCIDENCE
+        self.incidence = incidence.toarray() if small else incidence
+        self.covers = [np.array(sorted(set(cov)), dtype=np.int64) for cov in p.covers]
         self.d = p.distances
         self.values = np.zeros(max(p.n_sets, 1))
         self.values[: p.n_sets] = p.set_values
@@ -99,17 +113,17 @@ class LocalSearch:
         return np.asarray(self.incidence[cands] @ (self.values * (counts == 0)), dtype=np.float64)
 
     def _loss(self, counts: NDArray[np.int64], v: int) -> float:
-        row = self.incidence[v]
-        return float(self.values[row.indices][counts[row.indices] == 1].sum())
+        sets = self.covers[v]
+        return float(self.values[sets][counts[sets] == 1].sum())
 
     def _add(self, route: Route, pos: int, v: int, delta_len: float) -> None:
         route.nodes.insert(pos, v)
-        route.counts[self.incidence[v].indices] += 1
+        route.counts[self.covers[v]] += 1
         route.length += delta_len
 
     def _remove(self, route: Route, pos: int) -> None:
         v = route.nodes.pop(pos)
-        route.counts[self.incidence[v].indices] -= 1
+        route.counts[self.covers[v]] -= 1
         route.length = float(
             sum(self.d[a, b] for a, b in zip(route.nodes, route.nodes[1:], strict=False))
         )
@@ -185,63 +199,71 @@ class LocalSearch:
 
     def two_opt(self, route: Route) -> bool:
         """Reverse the stretch that shortens the route most; False if none does."""
-        nodes = route.nodes
-        m = len(nodes)
-        if m < 4 and not (self.open_end and m >= 3):
+        nodes = np.array(route.nodes, dtype=np.int64)
+        m = nodes.size
+        last = m if self.open_end else m - 1  # stretches lie within nodes[1:last]
+        if last - 1 < 2:
             return False
-        arr = np.array(nodes)
-        best, move = 1e-9 * max(1.0, route.length), None
-        last = m if self.open_end else m - 1
-        for i in range(1, last - 1):
-            js = np.arange(i + 1, last)
-            before = self.d[arr[i - 1], arr[i]]
-            after_j = np.where(js + 1 < m, js + 1, js)
-            old = before + np.where(js + 1 < m, self.d[arr[js], arr[after_j]], 0.0)
-            new = self.d[arr[i - 1], arr[js]] + np.where(
-                js + 1 < m, self.d[arr[i], arr[after_j]], 0.0
-            )
-            gain = old - new
-            k = int(np.argmax(gain))
-            if gain[k] > best:
-                best, move = float(gain[k]), (i, int(js[k]))
-        if move is None:
+        d = self.d
+        i = np.arange(1, last - 1)[:, None]
+        j = np.arange(2, last)[None, :]
+        nxt = np.minimum(j + 1, m - 1)
+        has_next = j + 1 < m
+        old = d[nodes[i - 1], nodes[i]] + np.where(has_next, d[nodes[j], nodes[nxt]], 0.0)
+        new = d[nodes[i - 1], nodes[j]] + np.where(has_next, d[nodes[i], nodes[nxt]], 0.0)
+        gain = np.where(j > i, old - new, -np.inf)
+        k = int(np.argmax(gain))
+        r, c = np.unravel_index(k, gain.shape)
+        if gain[r, c] <= 1e-9 * max(1.0, route.length):
             return False
-        i, j = move
-        nodes[i : j + 1] = nodes[i : j + 1][::-1]
-        route.length -= best
+        a, b = int(i[r, 0]), int(j[0, c])
+        route.nodes[a : b + 1] = route.nodes[a : b + 1][::-1]
+        route.length -= float(gain[r, c])
         return True
 
     def or_opt(self, route: Route) -> bool:
         """Move one to three nodes (either way round) to where the route gets shortest."""
-        nodes, d, base = route.nodes, self.d, route.length
-        m = len(nodes)
-        best, move = 1e-9 * max(1.0, base), None
+        nodes = np.array(route.nodes, dtype=np.int64)
+        d, m = self.d, nodes.size
+        step = d[nodes[:-1], nodes[1:]]  # edge k joins nodes k and k + 1
+        csum = np.concatenate([[0.0], np.cumsum(step)])
+        k = np.arange(m - 1)[None, :]
+        best, move = 1e-9 * max(1.0, route.length), None
         for seg in (1, 2, 3):
-            for i in self._removable(route):
-                j = i + seg
-                if j > m or (not self.open_end and j > m - 1):
-                    break
-                piece = nodes[i:j]
-                inner = self._path_len(piece)
-                cut = d[nodes[i - 1], nodes[i]] + inner
-                if j < m:
-                    cut += d[nodes[j - 1], nodes[j]] - d[nodes[i - 1], nodes[j]]
-                rest = np.array(nodes[:i] + nodes[j:], dtype=np.int64)
-                a, b = rest[:-1], rest[1:]
-                for rev in (False, True):
-                    first, last = (piece[-1], piece[0]) if rev else (piece[0], piece[-1])
-                    add = d[a, first] + inner + d[last, b] - d[a, b]
-                    if self.open_end:
-                        add = np.append(add, d[rest[-1], first] + inner)
-                    gain = cut - add
-                    q = int(np.argmax(gain))
-                    if gain[q] > best:
-                        best, move = float(gain[q]), (i, j, q + 1, rev)
+            i = np.array(self._removable(route), dtype=np.int64)
+            j = i + seg  # the piece is nodes[i:j]
+            i, j = i[j <= (m if self.open_end else m - 1)], j[j <= (m if self.open_end else m - 1)]
+            if i.size == 0:
+                break
+            inner = csum[j - 1] - csum[i]
+            has_next = j < m
+            after = nodes[np.minimum(j, m - 1)]
+            cut = d[nodes[i - 1], nodes[i]] + inner
+            cut += np.where(has_next, d[nodes[j - 1], after] - d[nodes[i - 1], after], 0.0)
+            # edges of the route that stay: before the piece's left edge or after its right one
+            stays = (k < (i - 1)[:, None]) | (k >= j[:, None])
+            tail = np.where(has_next, nodes[m - 1], nodes[i - 1])  # last node once it is out
+            for rev in (False, True):
+                first, last = (nodes[j - 1], nodes[i]) if rev else (nodes[i], nodes[j - 1])
+                add = (
+                    d[np.ix_(nodes[:-1], first)].T
+                    + inner[:, None]
+                    + d[np.ix_(last, nodes[1:])]
+                    - step[None, :]
+                )
+                gain = np.where(stays, cut[:, None] - add, -np.inf)
+                if self.open_end:  # or after the last node
+                    gain = np.hstack([gain, (cut - d[tail, first] - inner)[:, None]])
+                r, c = np.unravel_index(int(np.argmax(gain)), gain.shape)
+                if gain[r, c] > best:
+                    # the position in the route without the piece to insert it at
+                    q = m - seg if c == m - 1 else (c + 1 if c < i[r] - 1 else c - seg + 1)
+                    best, move = float(gain[r, c]), (int(i[r]), int(j[r]), int(q), rev)
         if move is None:
             return False
-        i, j, q, rev = move
-        piece = nodes[i:j][::-1] if rev else nodes[i:j]
-        kept = nodes[:i] + nodes[j:]
+        a, b, q, rev = move
+        piece = route.nodes[a:b][::-1] if rev else route.nodes[a:b]
+        kept = route.nodes[:a] + route.nodes[b:]
         route.nodes[:] = kept[:q] + piece + kept[q:]
         route.length = self._path_len(route.nodes)
         return True
@@ -256,7 +278,7 @@ class LocalSearch:
         for pos in self._removable(route):
             v = route.nodes[pos]
             counts = route.counts.copy()
-            counts[self.incidence[v].indices] -= 1
+            counts[self.covers[v]] -= 1
             loss = self._loss(route.counts, v)
             saving = self._removal_saving(route.nodes, pos)
             gains = self._gains(counts, cands)
@@ -404,6 +426,8 @@ class LocalSearch:
             val = self.value(cand)
             if val > self.value(current) + _TOL:
                 current, stale = cand, 0
+            elif val > best_val - _RECORD_SLACK * abs(best_val) and val != self.value(current):
+                current, stale = cand, stale + 1  # a walk near the record, not a descent
             else:
                 stale += 1
             consider(cand)
