@@ -5,6 +5,7 @@ fractions 0.4 / 0.5 / 0.6, correlation 2, 20 seeds each, default λ), the
 Tsiligirides sets, Chao 64 and 66, and OPLib gen1–gen3 up to 100 nodes.
 
 Run: ``python experiments/solver_study.py [--sets recon,tsiligirides,chao,oplib]
+[--runs mip:1,mip:10,heuristic:0.1,heuristic:1,auto:10]
 [--out experiments/results/solver_study.csv]``; then
 ``python experiments/solver_report.py`` writes the table and the figure.
 """
@@ -53,9 +54,15 @@ def instances(sets: list[str]) -> Iterator[tuple[str, str, OrienteeringProblem |
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sets", default="recon,tsiligirides,chao,oplib")
+    ap.add_argument(
+        "--runs",
+        default=",".join(f"{m}:{t:g}" for m, t in RUNS),
+        help="method:seconds pairs, comma-separated (default: %(default)s)",
+    )
     ap.add_argument("--out", type=Path, default=Path("experiments/results/solver_study.csv"))
     args = ap.parse_args()
     sets = args.sets.split(",")
+    runs = [(m, float(t)) for m, _, t in (run.partition(":") for run in args.runs.split(","))]
     args.out.parent.mkdir(parents=True, exist_ok=True)
     fields = [
         "set",
@@ -75,7 +82,7 @@ def main() -> None:
         writer = csv.DictWriter(fh, fieldnames=fields)
         writer.writeheader()
         for k, (group, name, problem) in enumerate(instances(sets)):
-            for method, limit in RUNS:
+            for method, limit in runs:
                 r = solve(problem, method=method, time_limit=limit, seed=0)
                 writer.writerow(
                     {
