@@ -107,6 +107,22 @@ def test_module_entry_point_exit_status() -> None:
     assert "Traceback" not in proc.stderr
 
 
+def test_closed_pipe_ends_quietly() -> None:
+    """Output piped into a reader that stops early (``| head``): no traceback."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "recon_opt", "survey", "--n", "30"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    assert proc.stdout is not None
+    assert proc.stderr is not None
+    proc.stdout.close()  # the reader is gone before anything is written
+    err = proc.stderr.read().decode()
+    proc.wait(timeout=60)
+    assert "Traceback" not in err
+    assert proc.returncode in (0, 141)
+
+
 def test_solve_json_contract(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """`solve --json` prints the named keys; op paths are 0-based, start and end included."""
     f = tmp_path / "tiny.txt"
