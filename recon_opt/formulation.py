@@ -14,7 +14,11 @@ a copy of the start (closed tour) or the end node (fixed end).
 Sets covered by a node that is always visited (the start, a fixed end)
 are a constant; a set covered by one node only becomes a prize ``p_i``;
 sets with the same covering nodes ``C_m`` are merged.  Nodes and arcs that
-no path within the budget can use are left out.
+no path within the budget can use are left out (reach in shortest-path
+distances), and with a budget two more families hold:
+
+               y_i + y_j ≤ 1                  for pairs no path within B visits both
+               u_j ≥ u_i + d_ij − M (1 − x_ij)  (MIP only; ``u`` the distance travelled)
 
 The connectivity rows are separated by maximum flow on fractional points
 and by cycle search on integer ones (HiGHS has no lazy constraints: the
