@@ -229,10 +229,11 @@ class LocalSearch:
         csum = np.concatenate([[0.0], np.cumsum(step)])
         k = np.arange(m - 1)[None, :]
         best, move = 1e-9 * max(1.0, route.length), None
+        end = m if self.open_end else m - 1  # a piece ends at most here
         for seg in (1, 2, 3):
             i = np.array(self._removable(route), dtype=np.int64)
+            i = i[i + seg <= end]
             j = i + seg  # the piece is nodes[i:j]
-            i, j = i[j <= (m if self.open_end else m - 1)], j[j <= (m if self.open_end else m - 1)]
             if i.size == 0:
                 break
             inner = csum[j - 1] - csum[i]
