@@ -94,8 +94,7 @@ class LocalSearch:
             nodes = [p.start, p.start]
         counts = np.zeros(self.values.size, dtype=np.int64)
         for v in set(nodes):
-            for k in p.covers[v]:
-                counts[k] += 1
+            counts[self.covers[v]] += 1
         length = float(sum(self.d[a, b] for a, b in itertools.pairwise(nodes)))
         return Route(nodes, counts, length)
 
@@ -424,10 +423,10 @@ class LocalSearch:
         ):
             before = best_val
             cand = self.improve(self.perturb(current), deadline)
-            val = self.value(cand)
-            if val > self.value(current) + _TOL:
+            val, current_val = self.value(cand), self.value(current)
+            if val > current_val + _TOL:
                 current, stale = cand, 0
-            elif val > best_val - _RECORD_SLACK * abs(best_val) and val != self.value(current):
+            elif val > best_val - _RECORD_SLACK * abs(best_val) and val != current_val:
                 current, stale = cand, stale + 1  # a walk near the record, not a descent
             else:
                 stale += 1

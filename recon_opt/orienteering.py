@@ -18,10 +18,11 @@ import numpy as np
 
 from recon_opt.formulation import ArcModel
 
-__all__ = ["SMALL_MIP_ARCS", "STATUS_MAP", "MipOutcome", "solve_mip"]
+__all__ = ["SMALL_MIP_ARCS", "STATUS_MAP", "MipOutcome", "is_small_mip", "solve_mip"]
 
 SMALL_MIP_ARCS = 1500
-"""Up to this many arcs, HiGHS's sub-MIP heuristics (RINS, RENS, root reduced cost) run."""
+"""Up to this many arcs, HiGHS keeps its sub-MIP heuristics (RINS, RENS, root reduced cost)
+and reliability branching, and the MIP runs to the deadline without a stop margin."""
 
 STATUS_MAP: dict[highspy.HighsModelStatus, str] = {
     highspy.HighsModelStatus.kOptimal: "OPTIMAL",
@@ -43,6 +44,11 @@ class MipOutcome:
     rounds: int
     status: str
     message: str = ""
+
+
+def is_small_mip(model: ArcModel) -> bool:
+    """Whether the model is small enough for HiGHS's defaults (its steps stay short)."""
+    return model.n_arcs <= SMALL_MIP_ARCS
 
 
 def solve_mip(
@@ -78,7 +84,7 @@ def solve_mip(
     # past the deadline on recon rounds of 5000 arcs): on large models, where our own search
     # supplies the incumbents, sub-MIP heuristics are off and pseudo-costs are trusted at
     # once; small models keep both (HiGHS's defaults: they find and prove optima there)
-    small = model.n_arcs <= SMALL_MIP_ARCS
+    small = is_small_mip(model)
     for heuristic in ("rins", "rens", "root_reduced_cost"):
         h.setOptionValue(f"mip_heuristic_run_{heuristic}", small)
     h.setOptionValue("mip_pscost_minreliable", 8 if small else 0)

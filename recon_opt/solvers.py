@@ -25,7 +25,7 @@ from recon_opt.models import (
     SolveStatus,
 )
 from recon_opt.objectives import PlanError, check_path, mf_value, path_length, path_value
-from recon_opt.orienteering import SMALL_MIP_ARCS, solve_mip
+from recon_opt.orienteering import is_small_mip, solve_mip
 
 __all__ = ["METHODS", "solve"]
 
@@ -221,7 +221,7 @@ def solve(
             # HiGHS's MIP polls its interrupt only between steps (its root LP solve, from
             # scratch, took up to 1.5 s on 250-node recon rounds): a large MIP is stopped a
             # margin early; a small one's steps are short
-            stop = deadline - (mip_margin if model.n_arcs > SMALL_MIP_ARCS else 0.0)
+            stop = deadline - (0.0 if is_small_mip(model) else mip_margin)
             if stop <= time.perf_counter():
                 break
             outcome = solve_mip(model, stop, inc.offer, inc.best, gap_tolerance)
