@@ -766,8 +766,9 @@ class ArcModel:
             self.add_arcs(missing)
             return Restriction(0, int(missing.size), -np.inf)
         margin = 1e-6 * max(1.0, abs(incumbent))
-        if self.problem.integral_objective:
-            margin = -(1.0 - 1e-6)  # an improving path is worth at least incumbent + 1
+        if self.problem.objective_step:
+            # an improving path is worth at least the incumbent + a step
+            margin = -(1.0 - 1e-6) * self.problem.objective_step
         worth = np.where(lp.arc_values > 1e-9, np.inf, lp.bound + lp.arc_reduced_costs)
         useless = worth < incumbent - margin
         outside = -np.inf

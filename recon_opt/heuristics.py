@@ -32,6 +32,9 @@ _TOL = 1e-9
 _RECORD_SLACK = 0.01
 """A perturbed path within this fraction of the best value becomes the current one
 (record-to-record travel; on 60-node prize paths it beat strict descent at 1 s)."""
+_MIN_STALL = 0.05
+"""Seconds without a better path after which a search with a stall ratio may end at the
+earliest."""
 _DENSE_INCIDENCE = 4_000_000
 """The node × set incidence is held dense up to this many entries."""
 
@@ -372,6 +375,12 @@ class LocalSearch:
             pass
         return out
 
+    @staticmethod
+    def _stall_limit(stall: float, ratio: float, time_to_best: float) -> float:
+        if not np.isfinite(ratio):
+            return stall
+        return min(stall, max(_MIN_STALL, ratio * time_to_best))
+
     def search(
         self,
         deadline: float,
@@ -382,18 +391,21 @@ class LocalSearch:
         patience: int = 400,
         tolerance: float = 0.0,
         stall: float = np.inf,
+        stall_ratio: float = np.inf,
     ) -> list[int]:
         """Construct, improve and perturb until ``deadline``, until the value meets ``bound``,
         until ``patience`` perturbations in a row found nothing better, or until ``stall``
-        seconds passed without a better path.  The value meets the bound when it is within
-        ``tolerance`` (relative) of it.  Each new best path is passed to ``on_best``."""
+        seconds passed without a better path, or ``stall_ratio`` times as long as the search
+        took to find its best path (but at least 0.05 s).  The value meets the bound when it
+        is within ``tolerance`` (relative) of it.  Each new best path is passed to
+        ``on_best``."""
         starts = [self.construct_greedy()]
         if visits is not None:
             starts.append(self.construct_from_visits(visits))
         starts.extend(self.route(path) for path in initial)
         best: Route | None = None
         best_val = -np.inf
-        found_at = time.perf_counter()
+        begun = found_at = time.perf_counter()
 
         def consider(r: Route) -> None:
             nonlocal best, best_val, found_at
@@ -419,7 +431,8 @@ class LocalSearch:
             time.perf_counter() < deadline
             and best_val < bound - max(1e-7 * max(1.0, abs(bound)), tolerance * abs(best_val))
             and since_best < patience
-            and time.perf_counter() - found_at < stall
+            and time.perf_counter() - found_at
+            < self._stall_limit(stall, stall_ratio, found_at - begun)
         ):
             before = best_val
             cand = self.improve(self.perturb(current), deadline)

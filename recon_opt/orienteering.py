@@ -57,6 +57,7 @@ def solve_mip(
     offer: Callable[[list[int]], bool],
     best_path: Callable[[], list[int] | None],
     rel_gap: float = 0.0,
+    sub_mips: bool = True,
 ) -> MipOutcome:
     """Solve the model as a MIP with subtour cuts added until the optimum is a path.
 
@@ -73,20 +74,24 @@ def solve_mip(
         The best feasible path known, for warm starts.
     rel_gap
         Relative gap at which HiGHS may stop (at least 1e-7).
+    sub_mips
+        Whether HiGHS may run its sub-MIP heuristics on a small model (off
+        when a local search has supplied the incumbent: they cost time there
+        and rarely find better paths); default True.
     """
     p = model.problem
     h = model.highs
     model.add_order_rows()
     model.set_integrality(True)
     h.setOptionValue("mip_rel_gap", max(1e-7, rel_gap))
-    h.setOptionValue("mip_abs_gap", 1 - 1e-6 if p.integral_objective else 1e-6)
+    h.setOptionValue("mip_abs_gap", max(1e-6, (1 - 1e-6) * p.objective_step))
     # HiGHS does not poll its interrupt inside sub-MIPs or long strong branching (seconds
     # past the deadline on recon rounds of 5000 arcs): on large models, where our own search
     # supplies the incumbents, sub-MIP heuristics are off and pseudo-costs are trusted at
     # once; small models keep both (HiGHS's defaults: they find and prove optima there)
     small = is_small_mip(model)
     for heuristic in ("rins", "rens", "root_reduced_cost"):
-        h.setOptionValue(f"mip_heuristic_run_{heuristic}", small)
+        h.setOptionValue(f"mip_heuristic_run_{heuristic}", small and sub_mips)
     h.setOptionValue("mip_pscost_minreliable", 8 if small else 0)
 
     n_cols = [model.n_cols]

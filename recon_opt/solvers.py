@@ -65,6 +65,10 @@ class _Incumbents:
     def best(self) -> list[int] | None:
         return self.path
 
+    def tighten(self, bound: float) -> None:
+        """Take a new upper bound, rounded down to a value a path can have."""
+        self.bound = min(self.bound, self.problem.round_down(bound))
+
 
 def _check_args(method: str, time_limit: float, threads: int) -> None:
     if method not in METHODS:
@@ -164,11 +168,12 @@ def solve(
         lp_share = {"heuristic": 0.5, "auto": 0.65, "mip": 0.8}[method]
 
         def good_enough(bound: float) -> bool:
+            bound = prob.round_down(bound)
             return bound - inc.value <= gap_tolerance * abs(inc.value) + 1e-9 * max(1.0, abs(bound))
 
         lp = model.solve_lp(start + lp_share * time_limit, good_enough=good_enough)
         phases["lp"] = time.perf_counter() - start
-        inc.bound = min(inc.bound, lp.bound)
+        inc.tighten(lp.bound)
         stats.update(
             lp_bound=lp.bound,
             lp_rounds=lp.rounds,
@@ -190,8 +195,10 @@ def solve(
                 inc.offer,
                 (best,) if best is not None else (),
                 tolerance=gap_tolerance,
-                # auto: the MIP takes over once the search stalls
+                # auto: the MIP takes over once the search stalls, for 5 % of the time limit
+                # or for as long as it took to find its best path if that is shorter
                 stall=np.inf if method == "heuristic" else max(0.05, 0.05 * time_limit),
+                stall_ratio=np.inf if method == "heuristic" else 1.0,
             )
             inc.offer(path)
             phases["heuristic"] = time.perf_counter() - start
@@ -206,7 +213,7 @@ def solve(
                 more = model.solve_lp(deadline, good_enough=good_enough)
                 if more.bound < lp.bound:
                     lp = more
-                inc.bound = min(inc.bound, lp.bound)
+                inc.tighten(lp.bound)
                 phases["lp"] = time.perf_counter() - start
                 decided = good_enough(inc.bound)
                 cap = True  # next, a MIP over the arcs of highest LP value only
@@ -224,17 +231,17 @@ def solve(
             stop = deadline - (0.0 if is_small_mip(model) else mip_margin)
             if stop <= time.perf_counter():
                 break
-            outcome = solve_mip(model, stop, inc.offer, inc.best, gap_tolerance)
+            outcome = solve_mip(
+                model, stop, inc.offer, inc.best, gap_tolerance, sub_mips=method == "mip"
+            )
             phases["mip"] = time.perf_counter() - start
             stats.update(mip_rounds=outcome.rounds, cuts=model.n_cuts)
             # the restricted model holds the paths better than the incumbent that use only
             # its arcs; a path using an arc left out is worth at most the outside bound
             outside = restricted.outside_bound
             inside = inc.value if outcome.status == "INFEASIBLE" else outcome.bound
-            if prob.integral_objective and math.isfinite(inside):
-                inside = math.floor(inside + 1e-6)  # every path has an integer value
-            inside = max(inside, inc.value)
-            inc.bound = min(inc.bound, max(inside, outside))
+            inside = max(prob.round_down(inside), inc.value)
+            inc.tighten(max(inside, outside))
             if outcome.status == "ERROR":
                 status, message = SolveStatus.ERROR, outcome.message
             elif outcome.status == "INFEASIBLE" or outcome.proven:

@@ -10,7 +10,8 @@ from recon_opt.models import EndRule, OrienteeringProblem
 def random_problem(seed: int) -> OrienteeringProblem:
     """A random problem with n ≤ 8 nodes: node or coverage prizes, with or without a budget,
     free end, fixed end or closed tour, α ∈ {0, 0.3, 1} (α > 0 when there is no budget);
-    every fifth has symmetric distances that break the triangle inequality."""
+    every fifth has symmetric distances that break the triangle inequality; node prizes are
+    whole numbers, multiples of 5 in every fourth problem (an objective step above 1)."""
     rng = np.random.default_rng(seed)
     n = int(rng.integers(2, 9))
     xy = rng.uniform(0, 10, size=(n, 2))
@@ -25,7 +26,7 @@ def random_problem(seed: int) -> OrienteeringProblem:
         float(rng.choice([0.0, 0.3, 1.0])) if budget is not None else float(rng.choice([0.3, 1.0]))
     )
     if (seed // 6) % 2 == 0:
-        prizes = rng.integers(0, 20, size=n).astype(float)
+        prizes = (rng.integers(0, 20, size=n) * (5 if seed % 4 == 1 else 1)).astype(float)
         return OrienteeringProblem.from_node_prizes(
             d, prizes, 0, alpha=alpha, budget=budget, end=end, end_node=end_node
         )

@@ -71,7 +71,9 @@ class OrienteeringProblem:
     end_node: int | None = None
     labels: tuple[str, ...] = ()
     name: str = ""
-    integral_objective: bool = field(init=False, repr=False, compare=False)
+    objective_step: float = field(init=False, repr=False, compare=False)
+    """Every path's value is a whole multiple of this (0 if no such step is known): the
+    greatest common divisor of the set values when they are whole numbers and ``alpha`` is 0."""
 
     def __post_init__(self) -> None:
         d = np.array(self.distances, dtype=np.float64)
@@ -119,8 +121,23 @@ class OrienteeringProblem:
             raise ReconInputError(f"labels has {len(self.labels)} entries for {n} nodes")
         if not self.labels:
             object.__setattr__(self, "labels", tuple(str(i) for i in range(n)))
-        integral = self.alpha == 0 and bool(np.all(values == np.round(values)))
-        object.__setattr__(self, "integral_objective", integral)
+        step = 0
+        whole = bool(np.all((values == np.round(values)) & (values < 2**53)))
+        if self.alpha == 0 and whole:
+            step = math.gcd(*(int(v) for v in values))
+        object.__setattr__(self, "objective_step", float(step))
+
+    def round_down(self, bound: float) -> float:
+        """The largest value a path may have that is at most ``bound``.
+
+        With an :attr:`objective_step` the bound is rounded down to a whole
+        multiple of it (a tolerance of 1e-6 steps absorbs the solver's own);
+        otherwise it is returned unchanged.
+        """
+        step = self.objective_step
+        if step == 0 or not math.isfinite(bound):
+            return bound
+        return step * math.floor(bound / step + 1e-6)
 
     @property
     def n_nodes(self) -> int:
