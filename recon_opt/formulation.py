@@ -44,15 +44,13 @@ from dataclasses import dataclass
 import highspy
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import breadth_first_order, maximum_flow
 
+from recon_opt.flows import ResidualGraph
 from recon_opt.models import EndRule, OrienteeringProblem
 from recon_opt.shortest import shortest_distances
 
 __all__ = ["ArcModel", "LpRelaxation", "Restriction", "new_highs"]
 
-_FLOW_SCALE = 1_000_000
 _EPS = 1e-6
 _INF = highspy.kHighsInf
 
@@ -174,9 +172,17 @@ class ArcModel:
             (int(a), int(b)): i for i, (a, b) in enumerate(zip(self.tail, self.head, strict=True))
         }
         self.arc_col = np.full(self.n_all_arcs, -1, dtype=np.int64)
-        # position columns u (distance travelled on arrival) of the order rows, once added
-        self.u_col: NDArray[np.int64] | None = None
+        # the order rows, once added: "distance" (a column u per node, the distance
+        # travelled on arrival) or "flow" (a column f per arc, the same on arrival over it)
+        self.order: str | None = None
+        self.u_col = np.full(self.n_graph, -1, dtype=np.int64)
         self.u_max = budget - to_end
+        self.f_col = np.full(self.n_all_arcs, -1, dtype=np.int64)
+        self.f_min = reach[s, self.tail] + self.arc_len
+        self.f_max = np.minimum(
+            budget - to_end[self.head], np.where(self.tail == s, self.arc_len, np.inf)
+        )
+        self.row_flow: dict[int, int] = {}
         self.n_cuts = 0
         self.integral = False
         self._interrupt_subscribed = False
@@ -343,33 +349,51 @@ class ArcModel:
             value.astype(np.float64),
         )
         self.arc_col[arcs] = first + np.arange(arcs.size)
-        if self.u_col is not None:
+        if self.order is not None:
             self._add_order_rows(arcs)
         if self.integral:
             cols = self.arc_col[arcs].astype(np.int32)
             self.highs.changeColsIntegrality(cols.size, cols, np.ones(cols.size, dtype=np.uint8))
 
-    def add_order_rows(self) -> None:
-        """Budget problems: distance-order rows that no cycle can satisfy, for the MIP.
+    def add_order_rows(self, flow: bool = False) -> None:
+        """Budget problems: rows on the distance travelled that no cycle can satisfy, for the MIP.
 
-        A column ``u_i`` in ``[0, B − d(i, t)]`` (distance travelled on
-        arrival at ``i``) and, per arc ``ij`` between visit nodes or from the
-        start, ``u_j ≥ u_i + d_ij`` when ``x_ij = 1``: a cycle of positive
-        length breaks it, so the MIP returns paths without re-solves.  The
-        rows only bind integer points; the LP cut loop does not use them
-        (its reduced costs ignore them), so they are added for the MIP only.
+        A cycle of positive length breaks them, so the MIP returns paths
+        without re-solves.  They are added for the MIP only: the LP cut loop's
+        pricing and cut deletion know the connectivity rows alone.
+
+        Parameters
+        ----------
+        flow
+            False (default): a column ``u_i`` in ``[0, B − d(i, t)]`` per
+            node (distance travelled on arrival) and, per arc ``ij`` between
+            visit nodes or from the start, ``u_j ≥ u_i + d_ij`` when
+            ``x_ij = 1`` (big-M rows: they bind integer points only).  True:
+            a column ``f_ij`` per arc, the distance travelled on arrival over
+            it, with ``(d(s, i) + d_ij) x_ij ≤ f_ij ≤ (B − d(j, t)) x_ij``
+            and at each node the flow out equal to the flow in plus the length
+            out.  A fractional path that runs past the budget breaks these
+            too, so their LP is stronger, at two rows and a column per arc.
         """
-        if self.u_col is not None or self.problem.budget is None:
+        if self.order is not None or self.problem.budget is None:
             return
-        first = self.highs.getNumCol()
-        ub = np.maximum(self.u_max[self.visit_nodes], 0.0)
-        self.highs.addVars(ub.size, np.zeros(ub.size), ub)
-        self.u_col = np.full(self.n_graph, -1, dtype=np.int64)
-        self.u_col[self.visit_nodes] = first + np.arange(ub.size)
+        if flow:
+            self.order = "flow"
+            nodes = [self.problem.start, *self.visit_nodes.tolist()]
+            self.row_flow = {v: self.n_rows + k for k, v in enumerate(nodes)}
+            self._add_rows([(0.0, 0.0, [], []) for _ in nodes])
+        else:
+            self.order = "distance"
+            first = self.highs.getNumCol()
+            ub = np.maximum(self.u_max[self.visit_nodes], 0.0)
+            self.highs.addVars(ub.size, np.zeros(ub.size), ub)
+            self.u_col[self.visit_nodes] = first + np.arange(ub.size)
         self._add_order_rows(np.nonzero(self.arc_col >= 0)[0])
 
     def _add_order_rows(self, arcs: NDArray[np.int64]) -> None:
-        assert self.u_col is not None
+        if self.order == "flow":
+            self._add_flow(arcs)
+            return
         s = self.problem.start
         rows: list[Row] = []
         for a in arcs[self.u_col[self.head[arcs]] >= 0].tolist():
@@ -380,6 +404,37 @@ class ArcModel:
             else:  # u_j − u_i ≥ d_ij − M (1 − x_ij) with M = max u_i
                 big = float(self.u_max[i])
                 rows.append((-big, _INF, [uj, int(self.u_col[i]), x], [1.0, -1.0, -(d + big)]))
+        self._add_rows(rows)
+
+    def _add_flow(self, arcs: NDArray[np.int64]) -> None:
+        """Flow columns of ``arcs`` (whose ``x`` columns exist) and their rows."""
+        h, first = self.highs, self.highs.getNumCol()
+        self.f_col[arcs] = first + np.arange(arcs.size)
+        index: list[int] = []
+        value: list[float] = []
+        starts: list[int] = []
+        for a in arcs.tolist():
+            starts.append(len(index))
+            for node, sign in ((int(self.tail[a]), 1.0), (int(self.head[a]), -1.0)):
+                if node in self.row_flow:
+                    index.append(self.row_flow[node])
+                    value.append(sign)
+        h.addCols(
+            arcs.size,
+            np.zeros(arcs.size),
+            np.zeros(arcs.size),
+            np.maximum(self.f_max[arcs], 0.0),
+            len(index),
+            np.array(starts, dtype=np.int32),
+            np.array(index, dtype=np.int32),
+            np.array(value, dtype=np.float64),
+        )
+        rows: list[Row] = []
+        for a in arcs.tolist():
+            x, fa = int(self.arc_col[a]), int(self.f_col[a])
+            h.changeCoeff(self.row_flow[int(self.tail[a])], x, -float(self.arc_len[a]))
+            rows.append((-_INF, 0.0, [fa, x], [1.0, -float(self.f_max[a])]))
+            rows.append((0.0, _INF, [fa, x], [1.0, -float(self.f_min[a])]))
         self._add_rows(rows)
 
     @property
@@ -454,10 +509,12 @@ class ArcModel:
         self.add_arcs(arcs)
         col = np.zeros(self.n_cols)
         col[self.arc_col[arcs]] = 1.0
-        if self.u_col is not None:
-            travelled = np.cumsum(self.arc_len[arcs])
+        travelled = np.cumsum(self.arc_len[arcs])
+        if self.order == "distance":
             inner = self.u_col[self.head[arcs]] >= 0
             col[self.u_col[self.head[arcs]][inner]] = travelled[inner]
+        elif self.order == "flow":
+            col[self.f_col[arcs]] = travelled
         on = set(path)
         for v, j in self.y_of.items():
             col[j] = 1.0 if v in on else 0.0
@@ -479,41 +536,12 @@ class ArcModel:
         z = col_values[self.z0 : self.z0 + self.n_sets]
         support = x > 1e-9
         tails, heads = self.tail[support], self.head[support]
-        cap = np.round(x[support] * _FLOW_SCALE).astype(np.int32)
-        sink, s = self.n_graph, self.problem.start
-        big = np.int32(4 * _FLOW_SCALE)
+        s = self.problem.start
         cuts: list[tuple[NDArray[np.bool_], int]] = []
-
-        # one graph for every flow of this point: the support, and an arc of capacity 0 from
-        # every node to a super-sink, opened (set to ``big``) for the targets of each flow
-        nodes = np.arange(self.n_graph)
-        rows = np.concatenate([tails, nodes])
-        cols = np.concatenate([heads, np.full(nodes.size, sink)])
-        data = np.concatenate([cap, np.zeros(self.n_graph, dtype=np.int32)])
-        graph = csr_matrix((data, (rows, cols)), shape=(sink + 1, sink + 1))
-        graph.sum_duplicates()
-        graph.sort_indices()
-        to_sink = graph.indptr[1 : self.n_graph + 1] - 1  # the last entry of each row
+        graph = ResidualGraph(self.n_graph, tails, heads, x[support])
 
         def min_cut(targets: list[int], need: float) -> NDArray[np.bool_] | None:
-            open_arcs = to_sink[np.asarray(targets, dtype=np.int64)]
-            graph.data[open_arcs] = big
-            try:
-                res = maximum_flow(graph, s, sink)
-                if res.flow_value / _FLOW_SCALE >= need - _EPS:
-                    return None
-                residual = graph - res.flow
-            finally:
-                graph.data[open_arcs] = 0
-            residual.data[residual.data < 0] = 0
-            residual.eliminate_zeros()
-            # the smallest sink side: the nodes with a residual path to the sink (sparse rows)
-            back = breadth_first_order(
-                residual.T.tocsr(), sink, directed=True, return_predecessors=False
-            )
-            inside = np.zeros(sink + 1, dtype=bool)
-            inside[back] = True
-            return inside[:sink]
+            return graph.min_cut(s, targets, need - _EPS)
 
         reach = self._widest_paths(tails, heads, x[support])
         node_reach = reach[self.visit_nodes]
@@ -703,7 +731,7 @@ class ArcModel:
         good_enough: Callable[[float], bool] | None = None,
     ) -> LpRelaxation:
         """The LP relaxation, re-solved with cuts and priced arcs until none is left."""
-        if self.u_col is not None:
+        if self.order is not None:
             # pricing and idle-cut deletion know the connectivity rows only
             raise RuntimeError("the LP cut loop cannot run once the order rows are in the model")
         self.set_integrality(False)

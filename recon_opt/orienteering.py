@@ -58,6 +58,7 @@ def solve_mip(
     best_path: Callable[[], list[int] | None],
     rel_gap: float = 0.0,
     sub_mips: bool = True,
+    flow_rows: bool = False,
 ) -> MipOutcome:
     """Solve the model as a MIP with subtour cuts added until the optimum is a path.
 
@@ -78,10 +79,13 @@ def solve_mip(
         Whether HiGHS may run its sub-MIP heuristics on a small model (off
         when a local search has supplied the incumbent: they cost time there
         and rarely find better paths); default True.
+    flow_rows
+        Budget problems: order the path by flow rows rather than by
+        distance-order rows (:meth:`ArcModel.add_order_rows`); default False.
     """
     p = model.problem
     h = model.highs
-    model.add_order_rows()
+    model.add_order_rows(flow=flow_rows)
     model.set_integrality(True)
     h.setOptionValue("mip_rel_gap", max(1e-7, rel_gap))
     h.setOptionValue("mip_abs_gap", max(1e-6, (1 - 1e-6) * p.objective_step))

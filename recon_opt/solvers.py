@@ -25,9 +25,12 @@ from recon_opt.models import (
     SolveStatus,
 )
 from recon_opt.objectives import PlanError, check_path, mf_value, path_length, path_value
-from recon_opt.orienteering import is_small_mip, solve_mip
+from recon_opt.orienteering import SMALL_MIP_ARCS, is_small_mip, solve_mip
 
 __all__ = ["METHODS", "solve"]
+
+_FLOW_ROWS_GAP = 0.02
+"""``order_rows="auto"`` takes flow rows on large problems above this relative gap."""
 
 METHODS = ("auto", "mip", "heuristic")
 
@@ -90,6 +93,7 @@ def solve(
     on_best: Callable[[Incumbent], None] | None = None,
     max_mip_arcs: int = 5000,
     gap_tolerance: float = 0.0,
+    order_rows: str = "auto",
 ) -> SolveResult:
     """Solve an orienteering problem or a recon round within ``time_limit`` seconds of wall clock.
 
@@ -116,6 +120,14 @@ def solve(
     gap_tolerance
         Stop once the relative gap is at most this (status FEASIBLE if it is
         not 0); default 0: run until optimal or out of time.
+    order_rows
+        Budget problems: the rows that order the MIP's paths,
+        ``"distance"`` (big-M rows on the distance travelled per node),
+        ``"flow"`` (the distance travelled as a flow on the arcs: a stronger
+        LP at two rows and a column per arc) or ``"auto"`` (default): flow
+        rows when the problem has more than :data:`SMALL_MIP_ARCS` candidate
+        arcs and the gap before the MIP exceeds 2 %, where they paid on
+        Chao's instances; distance rows otherwise.
 
     Examples
     --------
@@ -126,6 +138,10 @@ def solve(
     ('OPTIMAL', (0, 2), 5.0)
     """
     _check_args(method, time_limit, threads)
+    if order_rows not in ("auto", "distance", "flow"):
+        raise ReconInputError(
+            f"order rows must be 'auto', 'distance' or 'flow', got {order_rows!r}"
+        )
     if not (isinstance(gap_tolerance, int | float) and 0 <= gap_tolerance < 1):
         raise ReconInputError(f"gap tolerance must lie in [0, 1), got {gap_tolerance!r}")
     instance = problem if isinstance(problem, ReconInstance) else None
@@ -195,10 +211,13 @@ def solve(
                 inc.offer,
                 (best,) if best is not None else (),
                 tolerance=gap_tolerance,
-                # auto: the MIP takes over once the search stalls, for 5 % of the time limit
-                # or for as long as it took to find its best path if that is shorter
+                # auto: the MIP takes over once the search stalls for 5 % of the time limit,
+                # or on a small problem (which HiGHS proves fast) for as long as the search
+                # took to find its best path, if that is shorter
                 stall=np.inf if method == "heuristic" else max(0.05, 0.05 * time_limit),
-                stall_ratio=np.inf if method == "heuristic" else 1.0,
+                stall_ratio=(
+                    1.0 if method == "auto" and model.n_all_arcs <= SMALL_MIP_ARCS else np.inf
+                ),
             )
             inc.offer(path)
             phases["heuristic"] = time.perf_counter() - start
@@ -231,8 +250,19 @@ def solve(
             stop = deadline - (0.0 if is_small_mip(model) else mip_margin)
             if stop <= time.perf_counter():
                 break
+            flow = order_rows == "flow" or (
+                order_rows == "auto"
+                and model.n_all_arcs > SMALL_MIP_ARCS
+                and inc.bound - inc.value > _FLOW_ROWS_GAP * abs(inc.value)
+            )
             outcome = solve_mip(
-                model, stop, inc.offer, inc.best, gap_tolerance, sub_mips=method == "mip"
+                model,
+                stop,
+                inc.offer,
+                inc.best,
+                gap_tolerance,
+                sub_mips=method == "mip",
+                flow_rows=flow,
             )
             phases["mip"] = time.perf_counter() - start
             stats.update(mip_rounds=outcome.rounds, cuts=model.n_cuts)

@@ -48,6 +48,19 @@ def test_tsiligirides_optimum_reproduced(index: int) -> None:
 
 
 @needs_bench
+@pytest.mark.parametrize("order_rows", ["distance", "flow"])
+@pytest.mark.parametrize("index", [3, 10, 26])
+def test_tsiligirides_optimum_with_each_order_rows(index: int, order_rows: str) -> None:
+    """The MIP (which runs on these: the LP leaves a gap) proves the optimum with either
+    rows that order its paths."""
+    inst, opt = optima()[index]
+    result = solve(read_op(BENCH / inst), method="mip", time_limit=30, order_rows=order_rows)
+    assert result.stats.get("mip_rounds")
+    assert result.status is SolveStatus.OPTIMAL
+    assert result.objective == pytest.approx(opt)
+
+
+@needs_bench
 @pytest.mark.parametrize("index", SAMPLE[::2])
 def test_bound_with_gap_tolerance_holds(index: int) -> None:
     """With a 5 % tolerance (integer prizes: bounds are rounded down) the bound stays at or

@@ -19,12 +19,12 @@ from recon_opt.solvers import solve
 SEEDS = range(216)
 
 
-def against_brute_force(seed: int, method: str, time_limit: float):  # type: ignore[no-untyped-def]
+def against_brute_force(seed: int, method: str, time_limit: float, **options):  # type: ignore[no-untyped-def]
     """The catalogue problem of ``seed``, its brute-force optimum, and ``method``'s result;
     None after checking INFEASIBLE when no path is feasible."""
     problem = random_problem(seed)
     best, _ = brute_force(problem)
-    result = solve(problem, method=method, time_limit=time_limit, seed=seed)
+    result = solve(problem, method=method, time_limit=time_limit, seed=seed, **options)
     if best == -math.inf:
         assert result.status is SolveStatus.INFEASIBLE
         return None
@@ -40,6 +40,22 @@ def test_mip_equals_brute_force(seed: int) -> None:
     assert result.status is SolveStatus.OPTIMAL
     check_path(problem, list(result.path))
     assert result.objective == pytest.approx(path_value(problem, list(result.path)), abs=1e-9)
+    assert result.objective == pytest.approx(best, abs=1e-6)
+    assert result.bound >= best - 1e-6
+
+
+BUDGET_SEEDS = [seed for seed in SEEDS if (seed // 3) % 2 == 0]
+
+
+@pytest.mark.parametrize("order_rows", ["distance", "flow"])
+@pytest.mark.parametrize("seed", BUDGET_SEEDS[::2])
+def test_mip_with_each_order_rows_equals_brute_force(seed: int, order_rows: str) -> None:
+    """With a budget, the MIP proves the brute-force optimum whichever rows order its paths."""
+    if (case := against_brute_force(seed, "mip", 20, order_rows=order_rows)) is None:
+        return
+    problem, best, result = case
+    assert result.status is SolveStatus.OPTIMAL
+    check_path(problem, list(result.path))
     assert result.objective == pytest.approx(best, abs=1e-6)
     assert result.bound >= best - 1e-6
 
@@ -136,6 +152,7 @@ def test_infeasible_fixed_end() -> None:
         ({"time_limit": float("nan")}, "time limit"),
         ({"method": "magic"}, "method must be one of auto, mip, heuristic"),
         ({"threads": 0}, "threads must be an integer >= 1"),
+        ({"order_rows": "mtz"}, "order rows must be"),
     ],
 )
 def test_bad_solver_arguments(kwargs: dict[str, object], message: str) -> None:
