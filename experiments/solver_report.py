@@ -44,15 +44,20 @@ def main() -> None:
         "| set | n | MIP 1 s: optimal | MIP 10 s: optimal | MIP 10 s: decided (gap ≤ 1 %) "
         "| MIP 10 s: median gap | heuristic 0.1 s: median gap | heuristic 1 s: median gap "
         "| heuristic 1 s: at best known | first incumbent (median s) "
-        "| best incumbent, MIP 10 s (median s) | auto 10 s: decided (gap ≤ 1 %) "
-        "| auto 10 s: median gap |",
-        "| --- |" + " ---: |" * 12,
+        "| best incumbent, MIP 10 s (median s) |",
+        "| --- |" + " ---: |" * 10,
+    ]
+    timing = [
+        "| set | n | MIP 10 s: optimal in < 1 s (slowest proof, s) | auto 10 s: optimal "
+        "| auto 10 s: optimal in < 1 s (slowest proof, s) | auto 10 s: decided (gap ≤ 1 %) "
+        "| auto 10 s: median gap | auto 60 s: optimal (slowest proof, s) | most time past the limit (s) |",
+        "| --- |" + " ---: |" * 8,
     ]
     fig_data = {}
     for s in sets:
         m1, m10 = by[(s, "mip", 1.0)], by[(s, "mip", 10.0)]
         h01, h1 = by[(s, "heuristic", 0.1)], by[(s, "heuristic", 1.0)]
-        a10 = by[(s, "auto", 10.0)]
+        a10, a60 = by[(s, "auto", 10.0)], by[(s, "auto", 60.0)]
         n = len(m10)
 
         def pct(rs: list[dict[str, str]], cond) -> str:  # type: ignore[no-untyped-def]
@@ -60,6 +65,14 @@ def main() -> None:
 
         def gaps(rs: list[dict[str, str]]) -> list[float]:
             return [relative_gap(as_float(r["objective"]), best_bound[r["instance"]]) for r in rs]
+
+        def proofs(rs: list[dict[str, str]], within: float = math.inf) -> str:
+            times = [as_float(r["runtime"]) for r in rs if r["status"] == "OPTIMAL"]
+            if not rs:
+                return ""
+            fast = sum(1 for t in times if t < within)
+            slowest = f"{max(times):.2f}" if times else "—"
+            return f"{fast} of {len(rs)} ({slowest})"
 
         at_best = pct(h1, lambda r: as_float(r["objective"]) >= best_value[r["instance"]] - 1e-6)
         g10 = [as_float(r["gap"]) for r in m10]
@@ -70,14 +83,21 @@ def main() -> None:
             f"| {100 * median(g10):.2f} % "
             f"| {100 * median(gaps(h01)):.2f} % | {100 * median(gaps(h1)):.2f} % | {at_best} "
             f"| {median(as_float(r['time_to_first']) for r in m10):.3f} "
-            f"| {median(as_float(r['time_to_best']) for r in m10):.2f} "
+            f"| {median(as_float(r['time_to_best']) for r in m10):.2f} |"
+        )
+        over = max(as_float(r["runtime"]) - float(r["time_limit"]) for r in rows if r["set"] == s)
+        timing.append(
+            f"| {s} | {n} | {proofs(m10, 1.0)} "
+            f"| {sum(1 for r in a10 if r['status'] == 'OPTIMAL')} | {proofs(a10, 1.0)} "
             f"| {pct(a10, lambda r: as_float(r['gap']) <= 0.01)} "
-            f"| {100 * median(as_float(r['gap']) for r in a10):.2f} % |"
+            f"| {100 * median(as_float(r['gap']) for r in a10):.2f} % "
+            f"| {proofs(a60)} | {max(over, 0.0):.3f} |"
         )
         fig_data[s] = (g10, gaps(h1))
+    table = "\n".join([*lines, "", *timing]) + "\n"
     out = args.csv.parent
-    (out / "solver_table.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    (out / "solver_table.md").write_text(table)
+    print(table, end="")
 
     import matplotlib
 
