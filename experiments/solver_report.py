@@ -50,7 +50,8 @@ def main() -> None:
     timing = [
         "| set | n | MIP 10 s: optimal in < 1 s (slowest proof, s) | auto 10 s: optimal "
         "| auto 10 s: optimal in < 1 s (slowest proof, s) | auto 10 s: decided (gap ≤ 1 %) "
-        "| auto 10 s: median gap | auto 60 s: optimal (slowest proof, s) | most time past the limit (s) |",
+        "| auto 10 s: median gap | auto 60 s: optimal (slowest proof, s) "
+        "| most time past the limit (s) |",
         "| --- |" + " ---: |" * 8,
     ]
     fig_data = {}

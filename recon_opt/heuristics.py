@@ -32,7 +32,7 @@ _TOL = 1e-9
 _RECORD_SLACK = 0.01
 """A perturbed path within this fraction of the best value becomes the current one
 (record-to-record travel; on 60-node prize paths it beat strict descent at 1 s)."""
-_MIN_STALL = 0.05
+_MIN_STALL = 0.1
 """Seconds without a better path after which a search with a stall ratio may end at the
 earliest."""
 _DENSE_INCIDENCE = 4_000_000
