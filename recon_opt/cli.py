@@ -297,6 +297,7 @@ def _cmd_solve(args: argparse.Namespace) -> int:
         seed=args.seed,
         threads=args.threads,
         on_best=None if args.json else progress,
+        order_rows=args.order_rows,
     )
     if args.json:
         print(json.dumps(result_to_dict(result, ids=fmt == "recon")))
@@ -449,6 +450,13 @@ def _parser() -> argparse.ArgumentParser:
     )
     solve.add_argument("--seed", type=int, default=0, help="seed of the heuristic (default 0)")
     solve.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")
+    solve.add_argument(
+        "--order-rows",
+        choices=["auto", "distance", "flow"],
+        default="auto",
+        help="budget problems: the MIP rows that order a path (default auto: flow rows on "
+        "large problems with a gap above 2 %%, distance rows otherwise)",
+    )
     solve.add_argument("--json", action="store_true", help="print one JSON object")
     solve.set_defaults(func=_cmd_solve)
     return parser

@@ -20,6 +20,9 @@ distances), and with a budget two more families hold:
                y_i + y_j ≤ 1                  for pairs no path within B visits both
                u_j ≥ u_i + d_ij − M (1 − x_ij)  (MIP only; ``u`` the distance travelled)
 
+or, instead of the last, flow rows on the distance travelled per arc (see
+:meth:`ArcModel.add_order_rows`).
+
 The connectivity rows are separated by maximum flow on fractional points
 and by cycle search on integer ones (HiGHS has no lazy constraints: the
 caller re-solves).  The LP starts on the arcs to each node's nearest

@@ -71,6 +71,7 @@ BAD = [
     (["solve", "@nan.txt:5\t1\n0\tnan\t0\n1\t1\t0\n"], "not a finite number"),
     (["solve", "@ok.txt:5\t1\n0\t0\t0\n1\t1\t0\n", "--time-limit", "0"], "time limit must be"),
     (["solve", "@bad.json:{", "--format", "recon"], "not valid JSON"),
+    (["solve", "@ok2.txt:5\t1\n0\t0\t0\n1\t1\t0\n", "--order-rows", "mtz"], "invalid choice"),
 ]
 
 
@@ -133,6 +134,20 @@ def test_solve_json_contract(tmp_path: Path, capsys: pytest.CaptureFixture[str])
         assert key in doc
     assert doc["status"] == "OPTIMAL"
     assert doc["path"] == [0, 2, 1]
+    assert doc["objective"] == 5.0
+
+
+@pytest.mark.parametrize("order_rows", ["distance", "flow"])
+def test_solve_order_rows(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], order_rows: str
+) -> None:
+    """`--order-rows` reaches the MIP: both rows prove the same optimum."""
+    f = tmp_path / "tiny.txt"
+    f.write_text("4\t1\n0\t0\t0\n2\t0\t0\n1\t0\t5\n1\t3\t9\n")
+    argv = ["solve", str(f), "--json", "--method", "mip", "--order-rows", order_rows]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["status"] == "OPTIMAL"
     assert doc["objective"] == 5.0
 
 
