@@ -30,7 +30,10 @@ from recon_opt.orienteering import SMALL_MIP_ARCS, is_small_mip, solve_mip
 __all__ = ["METHODS", "solve"]
 
 _FLOW_ROWS_GAP = 0.02
-"""``order_rows="auto"`` takes flow rows on large problems above this relative gap."""
+"""``order_rows="auto"`` takes flow rows on large problems above this relative gap..."""
+_FLOW_ROWS_TIME = 3.0
+"""...when at least this many seconds are left for the MIP: HiGHS does not interrupt its root
+LP, which the flow rows make larger (0.7 s on a Chao instance of 2500 arcs)."""
 
 METHODS = ("auto", "mip", "heuristic")
 
@@ -126,7 +129,8 @@ def solve(
         ``"flow"`` (the distance travelled as a flow on the arcs: a stronger
         LP at two rows and a column per arc) or ``"auto"`` (default): flow
         rows when the problem has more than :data:`SMALL_MIP_ARCS` candidate
-        arcs and the gap before the MIP exceeds 2 %, where they paid on
+        arcs, the gap before the MIP exceeds 2 % and at least 3 s are left
+        (HiGHS does not interrupt the MIP's root LP), where they paid on
         Chao's instances; distance rows otherwise.
 
     Examples
@@ -254,6 +258,7 @@ def solve(
                 order_rows == "auto"
                 and model.n_all_arcs > SMALL_MIP_ARCS
                 and inc.bound - inc.value > _FLOW_ROWS_GAP * abs(inc.value)
+                and stop - time.perf_counter() >= _FLOW_ROWS_TIME
             )
             outcome = solve_mip(
                 model,
