@@ -35,6 +35,11 @@ _FLOW_ROWS_TIME = 3.0
 """...when at least this many seconds are left for the MIP: HiGHS does not interrupt its root
 LP, which the flow rows make larger (0.7 s on a Chao instance of 2500 arcs)."""
 
+_ROOT_LP_PER_ARC = 2e-4
+"""Seconds per arc that HiGHS's root LP of a large MIP may take from scratch, uninterrupted
+(0.5-1 s for 5000 arcs on the machine of the studies; flow rows count three times): a MIP
+starts only when it fits."""
+
 METHODS = ("auto", "mip", "heuristic")
 
 
@@ -250,16 +255,23 @@ def solve(
             phases["restrict"] = time.perf_counter() - start
             # HiGHS's MIP polls its interrupt only between steps (its root LP solve, from
             # scratch, took up to 1.5 s on 250-node recon rounds): a large MIP is stopped a
-            # margin early; a small one's steps are short
-            stop = deadline - (0.0 if is_small_mip(model) else mip_margin)
-            if stop <= time.perf_counter():
-                break
+            # margin early, and starts only if its root LP is likely to end in time; a small
+            # one's steps are short
+            small = is_small_mip(model)
+            stop = deadline - (0.0 if small else mip_margin)
             flow = order_rows == "flow" or (
                 order_rows == "auto"
                 and model.n_all_arcs > SMALL_MIP_ARCS
                 and inc.bound - inc.value > _FLOW_ROWS_GAP * abs(inc.value)
                 and stop - time.perf_counter() >= _FLOW_ROWS_TIME
             )
+            root_lp = (
+                0.0
+                if small
+                else _ROOT_LP_PER_ARC * (3 if flow else 1) * (model.n_arcs - restricted.fixed)
+            )
+            if stop - time.perf_counter() <= root_lp:
+                break
             outcome = solve_mip(
                 model,
                 stop,
