@@ -35,10 +35,10 @@ _FLOW_ROWS_TIME = 3.0
 """...when at least this many seconds are left for the MIP: HiGHS does not interrupt its root
 LP, which the flow rows make larger (0.7 s on a Chao instance of 2500 arcs)."""
 
-_ROOT_LP_PER_ARC = 2e-4
-"""Seconds per arc that HiGHS's root LP of a large MIP may take from scratch, uninterrupted
-(0.5-1 s for 5000 arcs on the machine of the studies; flow rows count three times): a MIP
-starts only when it fits."""
+_ROOT_LP_PER_ARC = 1e-4
+"""Seconds per arc that HiGHS's root LP of a large MIP takes from scratch, uninterrupted (0.5 s
+for 5000 arcs on the machine of the studies, some took more; flow rows count three times): a
+MIP starts only when it fits."""
 
 METHODS = ("auto", "mip", "heuristic")
 
