@@ -123,6 +123,7 @@ def main() -> None:
     ax.set_xticks(range(len(labels)), labels)
     ax.set_ylabel("gap (%)")
     ax.set_yscale("symlog", linthresh=0.1)
+    ax.set_ylim(bottom=0)
     ax.legend()
     ax.set_title("Gaps per instance set (2-core VM; each dot one instance)")
     fig.savefig(out / "solver_gaps.png", dpi=120)

@@ -133,7 +133,8 @@ def solve(
         ``"distance"`` (big-M rows on the distance travelled per node),
         ``"flow"`` (the distance travelled as a flow on the arcs: a stronger
         LP at two rows and a column per arc) or ``"auto"`` (default): flow
-        rows when the problem has more than :data:`SMALL_MIP_ARCS` candidate
+        rows when ``method`` is ``"auto"`` (the gap is then to a searched
+        incumbent), the problem has more than :data:`SMALL_MIP_ARCS` candidate
         arcs, the gap before the MIP exceeds 2 % and at least 3 s are left
         (HiGHS does not interrupt the MIP's root LP), where they paid on
         Chao's instances; distance rows otherwise.
@@ -261,6 +262,7 @@ def solve(
             stop = deadline - (0.0 if small else mip_margin)
             flow = order_rows == "flow" or (
                 order_rows == "auto"
+                and method == "auto"  # the gap to a searched incumbent, not to a quick one
                 and model.n_all_arcs > SMALL_MIP_ARCS
                 and inc.bound - inc.value > _FLOW_ROWS_GAP * abs(inc.value)
                 and stop - time.perf_counter() >= _FLOW_ROWS_TIME
