@@ -396,7 +396,7 @@ class LocalSearch:
         """Construct, improve and perturb until ``deadline``, until the value meets ``bound``,
         until ``patience`` perturbations in a row found nothing better, or until ``stall``
         seconds passed without a better path, or ``stall_ratio`` times as long as the search
-        took to find its best path (but at least 0.05 s).  The value meets the bound when it
+        took to find its best path (but at least 0.1 s).  The value meets the bound when it
         is within ``tolerance`` (relative) of it.  Each new best path is passed to
         ``on_best``."""
         starts = [self.construct_greedy()]
