@@ -42,15 +42,15 @@ class ResidualGraph:
         self.n_nodes = n_nodes
         m = int(tails.size)
         # arc 2k runs tail -> head with the capacity, arc 2k + 1 back with none
-        self.head = np.empty(2 * m, dtype=np.int64)
-        self.head[0::2], self.head[1::2] = heads, tails
-        self.tail = np.empty(2 * m, dtype=np.int64)
-        self.tail[0::2], self.tail[1::2] = tails, heads
+        head = np.empty(2 * m, dtype=np.int64)
+        head[0::2], head[1::2] = heads, tails
+        tail = np.empty(2 * m, dtype=np.int64)
+        tail[0::2], tail[1::2] = tails, heads
         cap = np.zeros(2 * m)
         cap[0::2] = capacities
-        self.capacity = cap.tolist()
-        self._head = self.head.tolist()
-        self._tail = self.tail.tolist()
+        self._capacity: list[float] = cap.tolist()
+        self._head: list[int] = head.tolist()
+        self._tail: list[int] = tail.tolist()
         self._out: list[list[int]] = [[] for _ in range(n_nodes)]
         self._in: list[list[int]] = [[] for _ in range(n_nodes)]
         for a, (t, h) in enumerate(zip(self._tail, self._head, strict=True)):
@@ -64,7 +64,7 @@ class ResidualGraph:
         The sink side returned is the smallest one: the nodes with a path to a
         target in the residual graph of a maximum flow.
         """
-        residual = list(self.capacity)
+        residual = list(self._capacity)
         is_target = [False] * self.n_nodes
         for t in targets:
             is_target[t] = True

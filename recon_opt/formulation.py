@@ -396,7 +396,11 @@ class ArcModel:
     def _add_order_rows(self, arcs: NDArray[np.int64]) -> None:
         if self.order == "flow":
             self._add_flow(arcs)
-            return
+        else:
+            self._add_distance_rows(arcs)
+
+    def _add_distance_rows(self, arcs: NDArray[np.int64]) -> None:
+        """Distance-order rows of ``arcs`` (whose ``x`` columns exist) into visit nodes."""
         s = self.problem.start
         rows: list[Row] = []
         for a in arcs[self.u_col[self.head[arcs]] >= 0].tolist():
@@ -543,9 +547,6 @@ class ArcModel:
         cuts: list[tuple[NDArray[np.bool_], int]] = []
         graph = ResidualGraph(self.n_graph, tails, heads, x[support])
 
-        def min_cut(targets: list[int], need: float) -> NDArray[np.bool_] | None:
-            return graph.min_cut(s, targets, need - _EPS)
-
         reach = self._widest_paths(tails, heads, x[support])
         node_reach = reach[self.visit_nodes]
         set_reach = np.array([reach[list(nodes)].max() for nodes, _ in self.merged])
@@ -565,14 +566,14 @@ class ArcModel:
         for j in np.argsort(-y, kind="stable"):
             if not node_open[j]:
                 continue
-            inside = min_cut([int(self.visit_nodes[j])], float(y[j]))
+            inside = graph.min_cut(s, [int(self.visit_nodes[j])], float(y[j]) - _EPS)
             node_open[j] = False
             if inside is not None:
                 record(inside, int(j))
         for m in np.argsort(-z, kind="stable"):
             if not set_open[m]:
                 continue
-            inside = min_cut(list(self.merged[m][0]), float(z[m]))
+            inside = graph.min_cut(s, list(self.merged[m][0]), float(z[m]) - _EPS)
             set_open[m] = False
             if inside is not None:
                 record(inside, self.z0 + int(m))

@@ -186,6 +186,8 @@ def solve(
         stats.update(
             candidate_arcs=model.n_all_arcs, visit_nodes=model.n_visit, merged_sets=model.n_sets
         )
+        # a small problem (its candidate arcs, not the arcs in the model now) proves fast
+        small_problem = model.n_all_arcs <= SMALL_MIP_ARCS
         # a first incumbent at once: greedy construction and local search, no perturbation
         quick = ls.improve(ls.construct_greedy(), start + min(0.05 * time_limit, 0.5))
         inc.offer(ls.path(quick))
@@ -225,9 +227,7 @@ def solve(
                 # or on a small problem (which HiGHS proves fast) for as long as the search
                 # took to find its best path, if that is shorter
                 stall=np.inf if method == "heuristic" else max(0.05, 0.05 * time_limit),
-                stall_ratio=(
-                    1.0 if method == "auto" and model.n_all_arcs <= SMALL_MIP_ARCS else np.inf
-                ),
+                stall_ratio=(1.0 if method == "auto" and small_problem else np.inf),
             )
             inc.offer(path)
             phases["heuristic"] = time.perf_counter() - start
@@ -263,7 +263,7 @@ def solve(
             flow = order_rows == "flow" or (
                 order_rows == "auto"
                 and method == "auto"  # the gap to a searched incumbent, not to a quick one
-                and model.n_all_arcs > SMALL_MIP_ARCS
+                and not small_problem
                 and inc.bound - inc.value > _FLOW_ROWS_GAP * abs(inc.value)
                 and stop - time.perf_counter() >= _FLOW_ROWS_TIME
             )
@@ -289,7 +289,7 @@ def solve(
             # its arcs; a path using an arc left out is worth at most the outside bound
             outside = restricted.outside_bound
             inside = inc.value if outcome.status == "INFEASIBLE" else outcome.bound
-            inside = max(prob.round_down(inside), inc.value)
+            inside = max(inside, inc.value)  # tighten() rounds it down to a path's value
             inc.tighten(max(inside, outside))
             if outcome.status == "ERROR":
                 status, message = SolveStatus.ERROR, outcome.message
