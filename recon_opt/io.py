@@ -26,6 +26,7 @@ from recon_opt.models import (
     Waypoint,
 )
 from recon_opt.models.grid import CellState
+from recon_opt.outputs import write_text_atomically
 from recon_opt.seabed import seabed_from_ascii
 
 __all__ = [
@@ -267,8 +268,7 @@ def write_document(doc: Document, path: str | Path, force: bool = False) -> Path
         raise ReconInputError(f"file {str(p)!r} exists; pass force=True (--force) to overwrite it")
     if p.is_dir():
         raise ReconInputError(f"{str(p)!r} is a directory, not a file")
-    p.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
-    return p
+    return write_text_atomically(p, json.dumps(doc, indent=1, allow_nan=False) + "\n")
 
 
 def read_instance(path: str | Path) -> ReconInstance:
@@ -303,8 +303,8 @@ def result_to_dict(result: SolveResult, ids: bool = False) -> Document:
         **_header("result"),
         "status": result.status.value,
         "method": result.method,
-        "objective": result.objective,
-        "mf_objective": result.mf_objective,
+        "objective": _finite_or_none(result.objective),
+        "mf_objective": _finite_or_none(result.mf_objective),
         "bound": _finite_or_none(result.bound),
         "gap": _finite_or_none(result.gap),
         "path": list(result.labels) if ids else list(result.path),
@@ -360,7 +360,7 @@ def mission_log_to_dict(log: MissionLog) -> Document:
                 "round": r.round,
                 "waypoints": r.waypoints,
                 "hypotheses": r.hypotheses,
-                "status": r.status,
+                "status": r.status.value,
                 "objective": _finite_or_none(r.objective),
                 "bound": r.bound,
                 "gap": r.gap,

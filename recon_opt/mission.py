@@ -18,6 +18,7 @@ from __future__ import annotations
 import itertools
 import math
 import statistics
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -52,15 +53,16 @@ from recon_opt.models import (
     ReconInstance,
     Replan,
     RoundRecord,
+    RoundStatus,
     Seabed,
 )
+from recon_opt.orienteering import DEFAULT_TIME_LIMIT, solve
 from recon_opt.seabed import supercover
-from recon_opt.solvers import solve
+from recon_opt.solver.stop import Stop, StopFlag
 from recon_opt.survey import cells_along, lawnmower_route, observe_route, route_length_m
 from recon_opt.tables import table
 
 __all__ = [
-    "BARRIER_STATUS",
     "BASELINES",
     "PLANNERS",
     "AuditError",
@@ -76,8 +78,13 @@ __all__ = [
 
 PLANNERS = ("auto", "mip", "heuristic", "greedy")
 BASELINES = ("full", "seebyte", "oracle")
-BARRIER_STATUS = "BARRIER"
-"""The status of a round that checked a barrier instead of planning (``barrier_check``)."""
+DEFAULT_ROUND_GAP = 0.05
+"""A round's plan is accepted once proven within this relative gap: plans are abandoned
+after a leg or two about as often as not, so a proof to the last percent rarely pays."""
+DEFAULT_CONFIDENCE = 0.75
+"""Known-flat fraction of a candidate corridor's cells that starts phase 3."""
+DEFAULT_ENDURANCE_M = 100_000.0
+"""Distance a vehicle can travel, in metres."""
 
 
 class AuditError(RuntimeError):
@@ -95,6 +102,10 @@ class MissionConfig:
         with the best reward per metre, one at a time).
     time_limit
         Planning time bound per round in seconds; default 10 (the paper's).
+    iterations
+        Perturbations of the search per round at most (None: no bound, the
+        default); with it, rounds that end before their time bound repeat
+        exactly, and so does the mission.
     endurance_m
         Distance the vehicle can travel; default 100 km.
     lam, beta
@@ -108,8 +119,7 @@ class MissionConfig:
         HiGHS threads; default 1.
     gap_tolerance
         A round's plan is accepted once proven within this relative gap of
-        the optimum; default 0.05 (5 %): plans are abandoned after a leg or
-        two about as often as not, so a proof to the last percent rarely pays.
+        the optimum; default :data:`DEFAULT_ROUND_GAP` (5 %).
     barrier_check
         Before planning a round, weigh the smallest open barrier (the fewest
         unknown cells that, all complex, prove no passage) against the
@@ -121,14 +131,15 @@ class MissionConfig:
     """
 
     planner: str = "auto"
-    time_limit: float = 10.0
-    endurance_m: float = 100_000.0
+    time_limit: float = DEFAULT_TIME_LIMIT
+    iterations: int | None = None
+    endurance_m: float = DEFAULT_ENDURANCE_M
     lam: float = DEFAULT_LAMBDA
     beta: float = DEFAULT_BETA
-    confidence: float = 0.75
+    confidence: float = DEFAULT_CONFIDENCE
     seed: int = 0
     threads: int = 1
-    gap_tolerance: float = 0.05
+    gap_tolerance: float = DEFAULT_ROUND_GAP
     barrier_check: bool = False
 
     def __post_init__(self) -> None:
@@ -144,6 +155,9 @@ class MissionConfig:
             )
         if not 0.0 <= self.confidence <= 1.0:
             raise ReconInputError(f"confidence must lie in [0, 1], got {self.confidence!r}")
+        it = self.iterations
+        if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
+            raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
 
 
 # --------------------------------------------------------------------- the vehicle
@@ -151,11 +165,22 @@ class _OutOfEnduranceError(Exception):
     pass
 
 
+class _InterruptedError(Exception):
+    pass
+
+
 class _Vehicle:
     """The simulated AUV: where it is, what it knows, where it has been."""
 
-    def __init__(self, seabed: Seabed, endurance_m: float, start: Cell = (0, 0)):
+    def __init__(
+        self,
+        seabed: Seabed,
+        endurance_m: float,
+        start: Cell = (0, 0),
+        stop: threading.Event | None = None,
+    ):
         self.seabed = seabed
+        self.stop = stop or threading.Event()
         self.knowledge = Knowledge.unknown(seabed.n, seabed.side_m)
         self.knowledge = self.knowledge.observe([start], seabed)
         self.pos = start
@@ -166,6 +191,8 @@ class _Vehicle:
 
     def fly(self, target: Cell, phase: Phase) -> None:
         """Fly straight to ``target``, observing every cell the leg touches."""
+        if self.stop.is_set():
+            raise _InterruptedError
         if target == self.pos:
             return
         length = route_length_m([self.pos, target], self.seabed.cell_m)
@@ -201,7 +228,7 @@ def _traverse(vehicle: _Vehicle, corridor: Corridor) -> bool:
 
 def _check_barrier(vehicle: _Vehicle, barrier: tuple[Cell, ...], elapsed: float) -> RoundRecord:
     """Fly to the barrier's cells, nearest first, until one is found flat or all are known;
-    the round's record has status :data:`BARRIER_STATUS` and ``elapsed`` as planning time."""
+    the round's record has status :attr:`RoundStatus.BARRIER` and ``elapsed`` as planning time."""
     left = set(barrier)
     flown: list[Cell] = [vehicle.pos]
     while left:
@@ -214,7 +241,7 @@ def _check_barrier(vehicle: _Vehicle, barrier: tuple[Cell, ...], elapsed: float)
         left = {c for c in left if known.at(c) is CellState.UNKNOWN}
     note = f"barrier check of {len(barrier)} cells, {len(flown) - 1} flown to"
     return RoundRecord(
-        vehicle.round, 0, 0, BARRIER_STATUS, math.nan, None, None, elapsed, tuple(flown), note
+        vehicle.round, 0, 0, RoundStatus.BARRIER, math.nan, None, None, elapsed, tuple(flown), note
     )
 
 
@@ -236,25 +263,27 @@ def _greedy_target(instance: ReconInstance) -> int:
 
 
 def _plan(
-    instance: ReconInstance, config: MissionConfig, round_no: int
+    instance: ReconInstance, config: MissionConfig, round_no: int, stop: threading.Event
 ) -> tuple[list[int], RoundRecord]:
     """Plan one round; returns node indices of the path (start first) and the round's record."""
     t = time.perf_counter()
     note = ""
     if config.planner == "greedy":
         path = [0, _greedy_target(instance)]
-        status, objective, bound, gap = "FEASIBLE", float("nan"), None, None
+        status, objective, bound, gap = RoundStatus.FEASIBLE, float("nan"), None, None
     else:
         result = solve(
             instance,
             method=config.planner,
+            stop=Stop(StopFlag(stop)),
             time_limit=config.time_limit,
+            iterations=config.iterations,
+            gap_tolerance=config.gap_tolerance,
             seed=config.seed + round_no,
             threads=config.threads,
-            gap_tolerance=config.gap_tolerance,
         )
         path = list(result.path)
-        status, objective = result.status.value, result.objective
+        status, objective = RoundStatus.of(result.status), result.objective
         bound = result.bound if math.isfinite(result.bound) else None
         gap = result.gap if math.isfinite(result.gap) else None
         if len(path) < 2:
@@ -386,6 +415,7 @@ def run_mission(
     seabed: Seabed,
     config: MissionConfig | None = None,
     on_round: Callable[[RoundRecord], None] | None = None,
+    stop: threading.Event | None = None,
 ) -> MissionLog:
     """Fly the three-phase mission over ``seabed`` and audit it.
 
@@ -397,6 +427,10 @@ def run_mission(
         How to fly; default :class:`MissionConfig()`.
     on_round
         Called after each round is planned (for progress displays).
+    stop
+        Once set (by a signal handler, another thread), the mission stops
+        before its next leg — a round being planned stops within about a
+        second — with the outcome :attr:`Outcome.INTERRUPTED`.
 
     Examples
     --------
@@ -408,85 +442,110 @@ def run_mission(
     """
     cfg = config or MissionConfig()
     t0 = time.perf_counter()
-    v = _Vehicle(seabed, cfg.endurance_m)
-    layers = AnchorLayers.initial(seabed.n)
-    rounds: list[RoundRecord] = []
-    replans: list[Replan] = []
-    outcome, confirmed, attempts = Outcome.ENDURANCE, None, 0
-    try:
-        v.fly_route(list(lawnmower_route(seabed.n))[1:], Phase.SURVEY)
-        while True:
-            if no_passage_proven(v.knowledge):
-                outcome = Outcome.NO_PASSAGE
-                break
-            hyps = generate_hypotheses(v.knowledge, layers, cfg.beta)
-            cand = candidate_corridor(v.knowledge, layers, hyps)
-            if cand is not None and cand.known_flat_fraction >= cfg.confidence:
-                attempts += 1
-                v.round += 1
-                if _traverse(v, cand):
-                    outcome, confirmed = Outcome.CORRIDOR, cand
-                    break
-                continue
-            if cfg.barrier_check:
-                t_barrier = time.perf_counter()
-                barrier = minimum_barrier(v.knowledge)
-                if barrier and barrier_is_likelier(v.knowledge, barrier, cand):
-                    v.round += 1
-                    record = _check_barrier(v, barrier, time.perf_counter() - t_barrier)
-                    rounds.append(record)
-                    if on_round is not None:
-                        on_round(record)
-                    continue
-            instance = build_instance(v.knowledge, layers, v.pos, cfg.lam, cfg.beta)
-            if instance.n_waypoints == 0:
-                col = _column_to_survey(layers)
-                if col is None:
-                    raise AuditError(
-                        "every column is surveyed, yet neither a corridor nor no passage"
-                    )
-                v.round += 1
-                ends = [(0, col), (seabed.n - 1, col)]
-                ends.sort(key=lambda c: math.dist(c, v.pos))
-                v.fly_route(ends, Phase.SURVEY)
-                layers = layers.with_survey_column(col)
-                continue
-            v.round += 1
-            path, record = _plan(instance, cfg, v.round)
-            rounds.append(record)
-            if on_round is not None:
-                on_round(record)
-            for node in path[1:]:
-                cell = instance.nodes[node].cell
-                seen_before = v.knowledge.at(cell) is not CellState.UNKNOWN
-                if not seen_before:
-                    v.fly(cell, Phase.PLAN)
-                if v.knowledge.at(cell) is CellState.FLAT:
-                    # the plan assumed it complex: a new anchor, and plan again
-                    layers = layers.with_anchor(cell)
-                    how = "seen flat on the way" if seen_before else "found flat"
-                    replans.append(Replan(v.round, f"{instance.nodes[node].id} {how}", cell))
-                    break
-                # complex (found, or seen on the way): its hypotheses are disproved
-    except _OutOfEnduranceError:
-        outcome = Outcome.ENDURANCE
+    flight = _Flight(seabed, cfg, on_round, stop or threading.Event())
+    outcome, confirmed = flight.fly()
+    v = flight.vehicle
     log = MissionLog(
         method=cfg.planner + ("+barrier" if cfg.barrier_check else ""),
         n=seabed.n,
         side_m=seabed.side_m,
         legs=tuple(v.legs),
-        rounds=tuple(rounds),
-        replans=tuple(replans),
+        rounds=tuple(flight.rounds),
+        replans=tuple(flight.replans),
         outcome=outcome,
         corridor=confirmed.vertices if confirmed else (),
         corridor_cells=confirmed.cells if confirmed else (),
         corridor_length_m=confirmed.length_m if confirmed else 0.0,
         observed_fraction=v.knowledge.observed_fraction,
-        phase3_attempts=attempts,
+        phase3_attempts=flight.attempts,
         wall_time_s=time.perf_counter() - t0,
     )
     audit(log, seabed)
     return log
+
+
+class _Flight:
+    """One mission in the air: the vehicle, its anchor layers, and the rounds so far."""
+
+    def __init__(
+        self,
+        seabed: Seabed,
+        cfg: MissionConfig,
+        on_round: Callable[[RoundRecord], None] | None,
+        stop: threading.Event,
+    ):
+        self.seabed, self.cfg, self.on_round, self.stop = seabed, cfg, on_round, stop
+        self.vehicle = _Vehicle(seabed, cfg.endurance_m, stop=stop)
+        self.layers = AnchorLayers.initial(seabed.n)
+        self.rounds: list[RoundRecord] = []
+        self.replans: list[Replan] = []
+        self.attempts = 0
+
+    def fly(self) -> tuple[Outcome, Corridor | None]:
+        """Phase 1, then rounds until a decision, the endurance or the stop."""
+        v = self.vehicle
+        try:
+            v.fly_route(list(lawnmower_route(self.seabed.n))[1:], Phase.SURVEY)
+            while not no_passage_proven(v.knowledge):
+                hyps = generate_hypotheses(v.knowledge, self.layers, self.cfg.beta)
+                cand = candidate_corridor(v.knowledge, self.layers, hyps)
+                v.round += 1
+                if cand is not None and cand.known_flat_fraction >= self.cfg.confidence:
+                    self.attempts += 1
+                    if _traverse(v, cand):
+                        return Outcome.CORRIDOR, cand
+                elif not self._barrier_round(cand):
+                    self._plan_round()
+            return Outcome.NO_PASSAGE, None
+        except _OutOfEnduranceError:
+            return Outcome.ENDURANCE, None
+        except _InterruptedError:
+            return Outcome.INTERRUPTED, None
+
+    def _record(self, record: RoundRecord) -> None:
+        self.rounds.append(record)
+        if self.on_round is not None:
+            self.on_round(record)
+
+    def _barrier_round(self, cand: Corridor | None) -> bool:
+        """With the barrier check, check the smallest barrier if it is likelier than ``cand``;
+        returns whether it did."""
+        if not self.cfg.barrier_check:
+            return False
+        began = time.perf_counter()
+        barrier = minimum_barrier(self.vehicle.knowledge)
+        if not (barrier and barrier_is_likelier(self.vehicle.knowledge, barrier, cand)):
+            return False
+        self._record(_check_barrier(self.vehicle, barrier, time.perf_counter() - began))
+        return True
+
+    def _plan_round(self) -> None:
+        """Plan a round and fly it until a planned waypoint is flat; with no waypoint left,
+        survey one more column."""
+        v, cfg = self.vehicle, self.cfg
+        instance = build_instance(v.knowledge, self.layers, v.pos, cfg.lam, cfg.beta)
+        if instance.n_waypoints == 0:
+            col = _column_to_survey(self.layers)
+            if col is None:
+                raise AuditError("every column is surveyed, yet neither a corridor nor no passage")
+            ends = sorted([(0, col), (self.seabed.n - 1, col)], key=lambda c: math.dist(c, v.pos))
+            v.fly_route(ends, Phase.SURVEY)
+            self.layers = self.layers.with_survey_column(col)
+            return
+        path, record = _plan(instance, cfg, v.round, self.stop)
+        self._record(record)
+        for node in path[1:]:
+            cell = instance.nodes[node].cell
+            seen_before = v.knowledge.at(cell) is not CellState.UNKNOWN
+            if not seen_before:
+                v.fly(cell, Phase.PLAN)
+            if v.knowledge.at(cell) is CellState.FLAT:
+                # the plan assumed it complex: a new anchor, and plan again
+                self.layers = self.layers.with_anchor(cell)
+                how = "seen flat on the way" if seen_before else "found flat"
+                self.replans.append(Replan(v.round, f"{instance.nodes[node].id} {how}", cell))
+                return
+            # complex (found, or seen on the way): its hypotheses are disproved
 
 
 # ---------------------------------------------------------------------- baselines
@@ -630,7 +689,8 @@ def mission_summary(log: MissionLog, oracle: MissionLog | None = None) -> str:
     km = log.distance_m / 1000
     lines = [f"outcome     {log.outcome.value.replace('_', ' ')} ({log.method})"]
     ratio = ""
-    if oracle is not None and oracle.distance_m > 0:
+    decided = log.outcome in (Outcome.CORRIDOR, Outcome.NO_PASSAGE)
+    if oracle is not None and oracle.distance_m > 0 and decided:
         times_oracle = log.distance_m / oracle.distance_m
         ratio = f", {times_oracle:.2f} × the oracle's {oracle.distance_m / 1000:.1f} km"
     lines.append(f"distance    {km:.2f} km{ratio}")

@@ -1,146 +1,195 @@
-"""The exact MIP on HiGHS: a solve-and-cut loop over the arc formulation.
+"""The orienteering solver's front door: ``solve(problem, method, params, stop)``.
 
-HiGHS has no lazy constraints, so integer solutions are checked here: a
-solution with subtours gets the cuts that forbid them and the model is
-solved again, warm-started from the best path known.  Every bound reported
-is the dual bound of a relaxation of the problem (the LP with cuts, or the
-MIP with fewer cuts than the full model), so it is a valid bound.
+Three methods, each a recipe of stages (:mod:`recon_opt.solver.stages`):
+
+- ``"heuristic"``: a quick path; the LP cut loop with the search between its
+  rounds (as much search time as LP time); the search until it meets the
+  bound or goes :attr:`~SolveParams.patience` perturbations without a better
+  path.
+- ``"auto"`` (default): the same start, with less search during the LP
+  (:attr:`~SolveParams.exact_search_share`); the search until it stalls;
+  then the MIP warm-started by it; then the search for whatever time the MIP
+  leaves.
+- ``"mip"``: as ``auto`` but straight from the LP to the MIP, with HiGHS's
+  own sub-MIP heuristics on small models and distance rows.
+
+Every path a method finds is checked and valued again by
+:mod:`recon_opt.objectives`; every bound is a proven one.  The time limit,
+iterations, gap tolerance and a stop flag are stopping criteria
+(:mod:`recon_opt.solver.stop`) that every loop asks.  SIGINT during a solve
+in the main thread sets its stop flag: the solve returns within about a
+second with status ``INTERRUPTED``.
 """
 
 from __future__ import annotations
 
-import time
+import dataclasses
+import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from typing import Any
 
-import highspy
-import numpy as np
+from recon_opt.models import (
+    Incumbent,
+    OrienteeringProblem,
+    ReconInputError,
+    ReconInstance,
+    SolveResult,
+    SolveStatus,
+)
+from recon_opt.objectives import PlanError, check_path, mf_value, path_length, path_value
+from recon_opt.solver.interrupt import sigint_sets
+from recon_opt.solver.params import SolveParams
+from recon_opt.solver.run import Run
+from recon_opt.solver.stages import (
+    auto_stalled,
+    lp_phase,
+    mip_phase,
+    never,
+    patience_spent,
+    quick_phase,
+    search_phase,
+)
+from recon_opt.solver.stop import (
+    DEFAULT_TIME_LIMIT,
+    GapReached,
+    MaxIterations,
+    MaxRuntime,
+    Stop,
+    StopFlag,
+)
 
-from recon_opt.formulation import ArcModel
-
-__all__ = ["SMALL_MIP_ARCS", "STATUS_MAP", "MipOutcome", "is_small_mip", "solve_mip"]
-
-SMALL_MIP_ARCS = 1500
-"""Up to this many arcs, HiGHS keeps its sub-MIP heuristics (RINS, RENS, root reduced cost)
-and reliability branching, and the MIP runs to the deadline without a stop margin."""
-
-STATUS_MAP: dict[highspy.HighsModelStatus, str] = {
-    highspy.HighsModelStatus.kOptimal: "OPTIMAL",
-    highspy.HighsModelStatus.kInfeasible: "INFEASIBLE",
-    highspy.HighsModelStatus.kTimeLimit: "TIME_LIMIT",
-    highspy.HighsModelStatus.kInterrupt: "TIME_LIMIT",
-    highspy.HighsModelStatus.kSolutionLimit: "TIME_LIMIT",
-    highspy.HighsModelStatus.kIterationLimit: "TIME_LIMIT",
-}
-"""HiGHS model statuses as recon_opt statuses; any other is ``ERROR``."""
-
-
-@dataclass
-class MipOutcome:
-    """What the solve-and-cut loop found."""
-
-    bound: float
-    proven: bool
-    rounds: int
-    status: str
-    message: str = ""
-
-
-def is_small_mip(model: ArcModel) -> bool:
-    """Whether the model is small enough for HiGHS's defaults (its steps stay short)."""
-    return model.n_arcs <= SMALL_MIP_ARCS
+__all__ = ["DEFAULT_TIME_LIMIT", "METHODS", "SolveParams", "solve"]
 
 
-def solve_mip(
-    model: ArcModel,
-    deadline: float,
-    offer: Callable[[list[int]], bool],
-    best_path: Callable[[], list[int] | None],
-    rel_gap: float = 0.0,
-    sub_mips: bool = True,
-    flow_rows: bool = False,
-) -> MipOutcome:
-    """Solve the model as a MIP with subtour cuts added until the optimum is a path.
+def _heuristic(run: Run) -> None:
+    quick_phase(run)
+    lp_phase(run, share=run.params.search_share)
+    search_phase(run, until=patience_spent)
 
-    Parameters
-    ----------
-    model
-        The arc model (its LP cuts, if any, are kept).
-    deadline
-        Wall-clock time (``time.perf_counter``) to stop at.
-    offer
-        Called with every path found (from HiGHS's incumbents, repaired by
-        dropping subtours); returns whether it became the incumbent.
-    best_path
-        The best feasible path known, for warm starts.
-    rel_gap
-        Relative gap at which HiGHS may stop (at least 1e-7).
-    sub_mips
-        Whether HiGHS may run its sub-MIP heuristics on a small model (off
-        when a local search has supplied the incumbent: they cost time there
-        and rarely find better paths); default True.
-    flow_rows
-        Budget problems: order the path by flow rows rather than by
-        distance-order rows (:meth:`ArcModel.add_order_rows`); default False.
+
+def _auto(run: Run) -> None:
+    quick_phase(run)
+    lp_phase(run, share=run.params.exact_search_share)
+    search_phase(run, until=auto_stalled)
+    mip_phase(run, sub_mips=False, flow_rule=True)
+    search_phase(run, until=never)
+
+
+def _mip(run: Run) -> None:
+    quick_phase(run)
+    lp_phase(run, share=run.params.exact_search_share)
+    mip_phase(run, sub_mips=True, flow_rule=False)
+    search_phase(run, until=never)
+
+
+METHODS: dict[str, Callable[[Run], None]] = {"auto": _auto, "mip": _mip, "heuristic": _heuristic}
+"""Each method's recipe of stages."""
+
+
+def _criteria(
+    stop: Stop | None, time_limit: float | None, iterations: int | None, gap: float | None
+) -> Stop:
+    """The solve's stopping criteria: a stop flag first (SIGINT sets it), then the given."""
+    criteria = Stop(StopFlag()) | (stop or Stop())
+    if time_limit is not None or not any(isinstance(c, MaxRuntime) for c in criteria.criteria):
+        criteria |= MaxRuntime(DEFAULT_TIME_LIMIT if time_limit is None else time_limit)
+    if iterations is not None:
+        criteria |= MaxIterations(iterations)
+    if gap is not None:
+        criteria |= GapReached(gap)
+    return criteria
+
+
+def _result(run: Run, method: str, instance: ReconInstance | None) -> SolveResult:
+    """The result of a finished run, valued again; a bound below the value is an error."""
+    prob, inc = run.problem, run.incumbents
+    path = inc.best() or run.routes.empty_path()
+    value, bound = path_value(prob, path), inc.bound
+    if bound < value - 1e-6 * max(1.0, abs(value)):
+        run.error = f"bound {bound} below the value {value}" + (f"; {run.error}" * bool(run.error))
+    run.stats["perturbations"] = run.progress.perturbations
+    return SolveResult(
+        status=run.status(),
+        path=tuple(path),
+        objective=value,
+        bound=max(bound, value),
+        length=path_length(prob.distances, path),
+        runtime=run.progress.elapsed(),
+        method=method,
+        trace=tuple(inc.trace),
+        labels=tuple(prob.labels[v] for v in path),
+        mf_objective=mf_value(instance, path) if instance is not None else None,
+        stats=run.stats,
+        message=run.error,
+    )
+
+
+def solve(
+    problem: OrienteeringProblem | ReconInstance,
+    method: str = "auto",
+    params: SolveParams | None = None,
+    stop: Stop | None = None,
+    *,
+    time_limit: float | None = None,
+    iterations: int | None = None,
+    gap_tolerance: float | None = None,
+    seed: int = 0,
+    on_best: Callable[[Incumbent], None] | None = None,
+    **settings: Any,
+) -> SolveResult:
+    """Solve an orienteering problem or a recon round (whose result carries the mf value too).
+
+    ``method`` is ``"auto"`` (default), ``"mip"`` or ``"heuristic"``; ``params`` the
+    tunables (default :class:`SolveParams()`), and ``settings`` fields of it to change
+    (``threads=2``, ``order_rows="flow"``, …).  The solve stops on ``stop``'s criteria
+    (:mod:`recon_opt.solver.stop`) and on these: ``time_limit`` seconds of wall clock (default
+    10 unless ``stop`` has a :class:`MaxRuntime`), ``iterations`` perturbations of the search
+    (with a seed, a solve that ends before its time limit then repeats exactly), and a proof
+    within ``gap_tolerance``.  ``seed`` seeds the search (default 0); ``on_best`` is called
+    with each new incumbent.
+
+    Examples
+    --------
+    >>> p = OrienteeringProblem.from_node_prizes(
+    ...     [[0, 2, 2], [2, 0, 3], [2, 3, 0]], [0, 4, 5], budget=4)
+    >>> r = solve(p, method="mip", time_limit=5)
+    >>> r.status.value, r.path, r.objective
+    ('OPTIMAL', (0, 2), 5.0)
     """
-    p = model.problem
-    h = model.highs
-    model.add_order_rows(flow=flow_rows)
-    model.set_integrality(True)
-    h.setOptionValue("mip_rel_gap", max(1e-7, rel_gap))
-    h.setOptionValue("mip_abs_gap", max(1e-6, (1 - 1e-6) * p.objective_step))
-    # HiGHS does not poll its interrupt inside sub-MIPs or long strong branching (seconds
-    # past the deadline on recon rounds of 5000 arcs): on large models, where our own search
-    # supplies the incumbents, sub-MIP heuristics are off and pseudo-costs are trusted at
-    # once; small models keep both (HiGHS's defaults: they find and prove optima there) and
-    # are presolved (it drops the arcs fixed against the incumbent: Tsiligirides proofs took
-    # 15 % less time; large models keep it off, as the LP re-solves do)
-    small = is_small_mip(model)
-    for heuristic in ("rins", "rens", "root_reduced_cost"):
-        h.setOptionValue(f"mip_heuristic_run_{heuristic}", small and sub_mips)
-    h.setOptionValue("mip_pscost_minreliable", 8 if small else 0)
-    h.setOptionValue("presolve", "on" if small else "off")
+    if method not in METHODS:
+        raise ReconInputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    unknown = sorted(set(settings) - {f.name for f in dataclasses.fields(SolveParams)})
+    if unknown:
+        raise ReconInputError(f"unknown solver setting {unknown[0]!r}")
+    params = dataclasses.replace(params or SolveParams(), **settings)
+    criteria = _criteria(stop, time_limit, iterations, gap_tolerance)
+    instance = problem if isinstance(problem, ReconInstance) else None
+    prob = OrienteeringProblem.from_recon(instance) if instance is not None else problem
+    assert isinstance(prob, OrienteeringProblem)
+    flag = next(c for c in criteria.criteria if isinstance(c, StopFlag))
+    with sigint_sets(flag.event):
+        run = Run.start(prob, params, criteria, seed, on_best)
+        _follow(run, METHODS[method])
+    if run.infeasible:
+        return SolveResult(
+            SolveStatus.INFEASIBLE, (), -math.inf, -math.inf, 0.0, 0.0, method, message=run.error
+        )
+    return _result(run, method, instance)
 
-    n_cols = [model.n_cols]
 
-    def improving(event: object) -> None:
-        sol = np.asarray(event.data_out.mip_solution)  # type: ignore[attr-defined]
-        if sol.size == n_cols[0]:
-            path, _ = model.path_from(sol)
-            offer(path)
-
-    h.cbMipImprovingSolution.subscribe(improving)
-    bound, rounds, status_text = float("inf"), 0, "TIME_LIMIT"
+def _follow(run: Run, recipe: Callable[[Run], None]) -> None:
+    """Run a method's recipe from the least path; a failure is reported, not raised."""
+    empty = run.routes.empty_path()
     try:
-        while time.perf_counter() < deadline:
-            warm = best_path()
-            if warm is not None:
-                cols = model.columns_of(warm)
-                h.setSolution(cols.size, np.arange(cols.size, dtype=np.int32), cols)
-            n_cols[0] = model.n_cols
-            status = model.run(deadline)
-            rounds += 1
-            info = h.getInfo()
-            if status == highspy.HighsModelStatus.kInfeasible:
-                # with arcs fixed against an incumbent: nothing beats the incumbent
-                return MipOutcome(bound, False, rounds, "INFEASIBLE")
-            dual = float(info.mip_dual_bound)
-            if np.isfinite(dual):
-                bound = min(bound, dual)
-            status_text = STATUS_MAP.get(status, "ERROR")
-            if status_text == "ERROR":
-                return MipOutcome(bound, False, rounds, "ERROR", h.modelStatusToString(status))
-            if info.primal_solution_status != 2:  # no feasible point
-                break
-            sol = np.asarray(h.getSolution().col_value)
-            path, cycles = model.path_from(sol)
-            offer(path)
-            if cycles:
-                model.add_cuts(model.cycle_cuts(cycles))
-                continue
-            if status == highspy.HighsModelStatus.kOptimal:
-                return MipOutcome(bound, True, rounds, "OPTIMAL")
-            break
+        check_path(run.problem, empty)
+    except PlanError as exc:
+        run.infeasible, run.error = True, str(exc)
+        return
+    run.incumbents.offer(empty)
+    try:
+        recipe(run)
+    except Exception as exc:
+        run.error = f"{type(exc).__name__}: {exc}"
     finally:
-        h.cbMipImprovingSolution.unsubscribe(improving)
-    return MipOutcome(bound, False, rounds, status_text)
+        run.finish()
+        run.close()

@@ -23,14 +23,17 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Sequence
+from enum import Enum
 from pathlib import Path
 
 from recon_opt.models import OrienteeringProblem, ReconInputError, ReconInstance, Schedule
 from recon_opt.objectives import mf_value, path_value
+from recon_opt.outputs import write_text_atomically
 from recon_opt.temporal_lp import DEFAULT_EPSILON, schedule
 
 __all__ = [
     "DOMAINS",
+    "DomainKind",
     "domain_text",
     "expected_metric",
     "plan_text",
@@ -38,12 +41,34 @@ __all__ = [
     "write_export",
 ]
 
-DOMAINS = ("recon", "coverage", "coverage-numeric")
-_NAMES = {
-    "recon": "recon",
-    "coverage": "recon-coverage",
-    "coverage-numeric": "recon-coverage-numeric",
-}
+
+class DomainKind(Enum):
+    """The PDDL domains of an export (the module docstring says what each is)."""
+
+    RECON = "recon"
+    COVERAGE = "coverage"
+    COVERAGE_NUMERIC = "coverage-numeric"
+
+    @property
+    def domain_name(self) -> str:
+        """The name in ``(define (domain …))``."""
+        return "recon" if self is DomainKind.RECON else f"recon-{self.value}"
+
+    @classmethod
+    def of(cls, kind: DomainKind | str) -> DomainKind:
+        """The kind named ``kind``; a :class:`ReconInputError` for an unknown name."""
+        if isinstance(kind, DomainKind):
+            return kind
+        try:
+            return cls(kind)
+        except ValueError:
+            raise ReconInputError(
+                f"domain must be one of {', '.join(DOMAINS)}, got {kind!r}"
+            ) from None
+
+
+DOMAINS = tuple(k.value for k in DomainKind)
+"""The names of the domain kinds, as the command line takes them."""
 FINISH_DURATION = 1.0
 
 
@@ -54,11 +79,6 @@ def _num(x: float) -> str:
 def _fine(x: float) -> str:
     """Rewards, values and factors: nine decimals keep the metric within 1e-9 relative."""
     return f"{x:.9f}"
-
-
-def _check_kind(kind: str) -> None:
-    if kind not in DOMAINS:
-        raise ReconInputError(f"domain must be one of {', '.join(DOMAINS)}, got {kind!r}")
 
 
 _LEG_HEAD = """  (:durative-action doLeg
@@ -76,12 +96,12 @@ _FINISH = f"""  (:durative-action finish
 """
 
 
-def domain_text(kind: str = "coverage", planner_goal: bool = False) -> str:
+def domain_text(kind: DomainKind | str = DomainKind.COVERAGE, planner_goal: bool = False) -> str:
     """The domain of ``kind``; with ``planner_goal``, a ``finish`` action making ``(done)``."""
-    _check_kind(kind)
+    kind = DomainKind.of(kind)
     extra_preds = " (done) (notDone)" if planner_goal else ""
     finish = _FINISH if planner_goal else ""
-    if kind == "recon":
+    if kind is DomainKind.RECON:
         return (
             "(define (domain recon)\n"
             "  (:requirements :typing :durative-actions :fluents :timed-initial-literals "
@@ -97,7 +117,7 @@ def domain_text(kind: str = "coverage", planner_goal: bool = False) -> str:
             "      (forall (?w - waypoint) (at end (assign (rewardof ?w) "
             "(* (rewardof ?w) (mf ?to ?w)))))))\n" + finish + ")\n"
         )
-    if kind == "coverage":
+    if kind is DomainKind.COVERAGE:
         return (
             "(define (domain recon-coverage)\n"
             "  (:requirements :typing :durative-actions :fluents :conditional-effects :equality)\n"
@@ -135,21 +155,23 @@ def _hyp(k: int) -> str:
 
 
 def problem_text(
-    instance: ReconInstance, kind: str = "coverage", planner_goal: bool = False
+    instance: ReconInstance,
+    kind: DomainKind | str = DomainKind.COVERAGE,
+    planner_goal: bool = False,
 ) -> str:
     """The problem for ``kind``: objects named from cells, a distance for every ordered pair."""
-    _check_kind(kind)
+    kind = DomainKind.of(kind)
     nodes = instance.nodes
     names = [w.id for w in nodes]
     n = len(nodes)
     d = instance.distances
     out = [
         f"(define (problem recon-round-{names[0]})",
-        f"  (:domain {_NAMES[kind]})",
+        f"  (:domain {kind.domain_name})",
         "  (:objects",
     ]
     out.append("    " + " ".join(names) + " - waypoint")
-    if kind != "recon" and instance.hypotheses:
+    if kind is not DomainKind.RECON and instance.hypotheses:
         out.append("    " + " ".join(_hyp(h.id) for h in instance.hypotheses) + " - hypothesis")
     out.append("  )")
     out.append("  (:init")
@@ -161,7 +183,7 @@ def problem_text(
         for j in range(n):
             if i != j:
                 out.append(f"    (= (distance {names[i]} {names[j]}) {_num(d[i, j])})")
-    if kind == "recon":
+    if kind is DomainKind.RECON:
         out.append("    (= (reward) 0)")
         for i in range(n):
             out.append(f"    (= (rewardof {names[i]}) {_fine(instance.reward(i))})")
@@ -169,7 +191,7 @@ def problem_text(
             for j in range(n):
                 out.append(f"    (= (mf {names[i]} {names[j]}) {_fine(instance.mf(i, j))})")
         metric = "(:metric maximize (reward))"
-    elif kind == "coverage":
+    elif kind is DomainKind.COVERAGE:
         out.append("    (= (reward) 0)")
         for h in instance.hypotheses:
             out.append(f"    (open {_hyp(h.id)})")
@@ -232,13 +254,13 @@ def plan_text(
     return "\n".join(lines) + ("\n" if lines else ""), sched
 
 
-def expected_metric(instance: ReconInstance, path: Sequence[int], kind: str) -> float:
+def expected_metric(instance: ReconInstance, path: Sequence[int], kind: DomainKind | str) -> float:
     """What the PDDL metric of ``path`` is, by our own evaluation (for cross-checks)."""
-    _check_kind(kind)
-    if kind == "recon":
+    kind = DomainKind.of(kind)
+    if kind is DomainKind.RECON:
         return mf_value(instance, path)
     value = path_value(OrienteeringProblem.from_recon(instance), path)
-    if kind == "coverage":
+    if kind is DomainKind.COVERAGE:
         return value
     return float(instance.lam * instance.weights.sum()) - value
 
@@ -247,7 +269,7 @@ def write_export(
     directory: str | Path,
     instance: ReconInstance,
     path: Sequence[int],
-    kind: str = "coverage",
+    kind: DomainKind | str = DomainKind.COVERAGE,
     epsilon: float = DEFAULT_EPSILON,
     planner_goal: bool = False,
     force: bool = False,
@@ -265,7 +287,7 @@ def write_export(
         raise ReconInputError(f"{clash[0]!r} exists; pass --force to overwrite it")
     out.mkdir(parents=True, exist_ok=True)
     plan, _ = plan_text(instance, path, epsilon, planner_goal)
-    files["domain"].write_text(domain_text(kind, planner_goal))
-    files["problem"].write_text(problem_text(instance, kind, planner_goal))
-    files["plan"].write_text(plan)
+    write_text_atomically(files["domain"], domain_text(kind, planner_goal))
+    write_text_atomically(files["problem"], problem_text(instance, kind, planner_goal))
+    write_text_atomically(files["plan"], plan)
     return files

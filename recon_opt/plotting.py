@@ -5,7 +5,7 @@ Every drawing function takes ``ax=None`` (a new figure) and returns the axes.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -20,6 +20,7 @@ from recon_opt.models import (
     ReconInstance,
     Seabed,
 )
+from recon_opt.outputs import replacing, staging_directory
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -197,8 +198,13 @@ def save_figure(fig: Any, path: str | Path) -> Path:
 
     from recon_opt import __version__
 
-    fig.savefig(path, dpi=130, metadata={"Software": f"{FIGURE_TAG} {__version__}"})
-    plt.close(fig)
+    try:
+        with replacing(path) as tmp:
+            fig.savefig(
+                tmp, format="png", dpi=130, metadata={"Software": f"{FIGURE_TAG} {__version__}"}
+            )
+    finally:
+        plt.close(fig)
     return Path(path)
 
 
@@ -318,13 +324,38 @@ def mission_figure(log: MissionLog, seabed: Seabed, knowledge: Knowledge) -> Any
     return fig
 
 
-def mission_frames(log: MissionLog, seabed: Seabed, directory: str | Path) -> list[Path]:
-    """One PNG per round (what was known and flown by then) and an animated GIF of them."""
+def mission_frames(
+    log: MissionLog,
+    seabed: Seabed,
+    directory: str | Path,
+    should_stop: Callable[[], bool] = lambda: False,
+) -> list[Path] | None:
+    """One PNG per round (what was known and flown by then) and an animated GIF of them.
+
+    The frames are drawn into a temporary directory and moved into ``directory``
+    once all are drawn; if ``should_stop()`` holds between two frames, nothing is
+    written and None is returned.
+    """
+    try:
+        with staging_directory(directory) as stage:
+            frames = _draw_frames(log, seabed, stage, should_stop)
+            if frames is None:
+                raise _FramesStoppedError
+    except _FramesStoppedError:
+        return None
+    return [Path(directory) / p.name for p in frames]
+
+
+class _FramesStoppedError(Exception):
+    pass
+
+
+def _draw_frames(
+    log: MissionLog, seabed: Seabed, out: Path, should_stop: Callable[[], bool]
+) -> list[Path] | None:
     import matplotlib.pyplot as plt
     from matplotlib.animation import PillowWriter
 
-    out = Path(directory)
-    out.mkdir(parents=True, exist_ok=True)
     state = np.zeros((log.n, log.n), dtype=int)
     ends: list[tuple[int, int]] = []  # (round, number of legs flown by its end)
     for i, leg in enumerate(log.legs):
@@ -338,6 +369,9 @@ def mission_frames(log: MissionLog, seabed: Seabed, directory: str | Path) -> li
     with writer.saving(fig, str(out / "mission.gif"), dpi=90):
         done = 0
         for k, (rnd, upto) in enumerate(ends):
+            if should_stop():
+                plt.close(fig)
+                return None
             for leg in log.legs[done:upto]:
                 for c in leg.observed:
                     state[c] = 1 if seabed.flat[c] else 2

@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import highspy
 import numpy as np
 
-from recon_opt.formulation import new_highs
 from recon_opt.models import ReconInputError, SolveStatus
 from recon_opt.models.schedule import Happening, Rendezvous, Schedule, Window
+from recon_opt.solver.highs import new_highs
 
 __all__ = ["DEFAULT_EPSILON", "schedule"]
 

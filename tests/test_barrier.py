@@ -9,8 +9,8 @@ import pytest
 
 from recon_opt.barrier import barrier_is_likelier, minimum_barrier
 from recon_opt.corridors import connects_sides, flat_corridor_exists, no_passage_proven
-from recon_opt.mission import BARRIER_STATUS, MissionConfig, audit, run_mission
-from recon_opt.models import Corridor, Knowledge, Outcome
+from recon_opt.mission import MissionConfig, audit, run_mission
+from recon_opt.models import Corridor, Knowledge, Outcome, RoundStatus
 from recon_opt.seabed import random_seabed, seabed_from_ascii
 
 
@@ -82,23 +82,23 @@ def test_barrier_odds() -> None:
     assert not barrier_is_likelier(kn_3, one_cell, row_3)  # the default odds: 100
 
 
+@pytest.mark.parametrize("seed", range(30))
 @pytest.mark.parametrize("planner", ["greedy", "heuristic", "auto"])
-def test_missions_with_barrier_check_are_right(planner: str) -> None:
+def test_missions_with_barrier_check_are_right(planner: str, seed: int) -> None:
     """90 seeded missions with the barrier check: each ends, passes its audit and is right."""
-    for seed in range(30):
-        rng = np.random.default_rng(seed)
-        sb = random_seabed(
-            int(rng.integers(8, 13)),
-            float(rng.uniform(0.3, 0.8)),
-            float(rng.uniform(0.5, 2.5)),
-            seed,
-        )
-        cfg = MissionConfig(planner=planner, time_limit=0.1, seed=seed, barrier_check=True)
-        log = run_mission(sb, cfg)
-        want = Outcome.CORRIDOR if flat_corridor_exists(sb) else Outcome.NO_PASSAGE
-        assert log.outcome is want, (planner, seed)
-        assert log.method == f"{planner}+barrier"
-        audit(log, sb)
+    rng = np.random.default_rng(seed)
+    sb = random_seabed(
+        int(rng.integers(8, 13)),
+        float(rng.uniform(0.3, 0.8)),
+        float(rng.uniform(0.5, 2.5)),
+        seed,
+    )
+    cfg = MissionConfig(planner=planner, time_limit=0.1, seed=seed, barrier_check=True)
+    log = run_mission(sb, cfg)
+    want = Outcome.CORRIDOR if flat_corridor_exists(sb) else Outcome.NO_PASSAGE
+    assert log.outcome is want
+    assert log.method == f"{planner}+barrier"
+    audit(log, sb)
 
 
 def test_barrier_check_on_the_default_seabed() -> None:
@@ -107,6 +107,7 @@ def test_barrier_check_on_the_default_seabed() -> None:
     sb = random_seabed(20, 0.5, 2.0, 0)
     log = run_mission(sb, MissionConfig(planner="greedy", barrier_check=True))
     assert log.outcome is Outcome.NO_PASSAGE
-    assert [r.status for r in log.rounds] == ["FEASIBLE", BARRIER_STATUS, BARRIER_STATUS]
+    barrier = RoundStatus.BARRIER
+    assert [r.status for r in log.rounds] == [RoundStatus.FEASIBLE, barrier, barrier]
     assert log.distance_m == pytest.approx(10_703, abs=1)
     assert all(r.note.startswith("barrier check of") for r in log.rounds[1:])

@@ -11,10 +11,7 @@ from recon_opt.benchmarks import read_op, read_oplib, tsplib_distances
 from recon_opt.models import EndRule, ReconInputError, SolveStatus
 from recon_opt.solvers import solve
 
-BENCH = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "orienteering"
-needs_bench = pytest.mark.skipif(
-    not BENCH.is_dir(), reason="shared/benchmarks is not beside the repo"
-)
+BENCH = Path(__file__).resolve().parent / "data" / "orienteering"
 
 
 def optima() -> list[tuple[str, float]]:
@@ -28,7 +25,6 @@ def optima() -> list[tuple[str, float]]:
     return rows
 
 
-@needs_bench
 def test_there_are_49_optima() -> None:
     """The table holds 49 instances."""
     assert len(optima()) == 49
@@ -37,7 +33,6 @@ def test_there_are_49_optima() -> None:
 SAMPLE = [0, 7, 17, 20, 26, 29, 35, 48]
 
 
-@needs_bench
 @pytest.mark.parametrize("index", SAMPLE)
 def test_tsiligirides_optimum_reproduced(index: int) -> None:
     """A sample of the Tsiligirides optima, proven (all 49 run in experiments/)."""
@@ -47,7 +42,6 @@ def test_tsiligirides_optimum_reproduced(index: int) -> None:
     assert result.objective == pytest.approx(opt)
 
 
-@needs_bench
 @pytest.mark.parametrize("order_rows", ["distance", "flow"])
 @pytest.mark.parametrize("index", [3, 10, 26])
 def test_tsiligirides_optimum_with_each_order_rows(index: int, order_rows: str) -> None:
@@ -60,7 +54,6 @@ def test_tsiligirides_optimum_with_each_order_rows(index: int, order_rows: str) 
     assert result.objective == pytest.approx(opt)
 
 
-@needs_bench
 @pytest.mark.parametrize("index", SAMPLE[::2])
 def test_bound_with_gap_tolerance_holds(index: int) -> None:
     """With a 5 % tolerance (integer prizes: bounds are rounded down) the bound stays at or
@@ -71,7 +64,6 @@ def test_bound_with_gap_tolerance_holds(index: int) -> None:
     assert result.objective >= 0.95 * opt - 1e-6
 
 
-@needs_bench
 def test_readers_follow_the_formats() -> None:
     """Tsiligirides: start 0, end 1, Tmax budget; OPLib: closed tour with the depot's score."""
     p = read_op(BENCH / "tsiligirides/set2/tsiligirides_problem_2_budget_15.txt")

@@ -192,7 +192,12 @@ def test_mission_json_contract(tmp_path: Path, capsys: pytest.CaptureFixture[str
         "observed_fraction",
     ):
         assert key in doc
-    assert doc["outcome"] in ("corridor", "no_passage", "endurance")
+    from recon_opt.corridors import flat_corridor_exists
+    from recon_opt.seabed import random_seabed
+
+    truth = flat_corridor_exists(random_seabed(10, 0.5, 2.0, 3))
+    assert doc["outcome"] == ("corridor" if truth else "no_passage")
+    assert (doc["corridor"] != []) is truth
     assert json.loads(log.read_text())["schema"] == "recon_opt.mission"
     assert fig.read_bytes().startswith(b"\x89PNG")
     assert (frames / "mission.gif").exists()
@@ -242,3 +247,42 @@ def test_export_then_check(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     assert main(["check", str(tmp_path / "none.pddl"), files[1], files[2]]) == 2
     # nothing is overwritten without --force, and nothing is solved before that is known
     assert main(["export", "--n", "8", "--out", str(out)]) == 2
+
+
+@pytest.mark.parametrize("method", ["heuristic", "auto", "mip"])
+def test_solve_iterations_repeat(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], method: str
+) -> None:
+    """`solve --iterations N --seed S` gives the same path twice."""
+    inst = tmp_path / "i.json"
+    assert main(["survey", "--n", "12", "--seed", "5", "--out", str(inst)]) == 0
+    capsys.readouterr()
+    argv = ["solve", str(inst), "--json", "--method", method, "--iterations", "25"]
+    paths = []
+    for _ in range(2):
+        assert main([*argv, "--seed", "7", "--time-limit", "60"]) == 0
+        doc = json.loads(capsys.readouterr().out)
+        assert doc["status"] in ("OPTIMAL", "FEASIBLE")
+        paths.append(doc["path"])
+    assert paths[0] == paths[1]
+
+
+def test_choices_come_from_the_code() -> None:
+    """The command line's choices are the code's own tuples."""
+    from recon_opt.commands import _parser
+    from recon_opt.mission import BASELINES, PLANNERS
+    from recon_opt.orienteering import METHODS
+    from recon_opt.pddl_export import DOMAINS
+
+    sub = next(a for a in _parser()._actions if a.dest == "command")
+    choices = {
+        (name, action.dest): action.choices
+        for name, p in sub.choices.items()  # type: ignore[union-attr]
+        for action in p._actions
+        if action.choices is not None
+    }
+    assert list(choices[("solve", "method")]) == list(METHODS)
+    assert list(choices[("export", "method")]) == list(METHODS)
+    assert list(choices[("export", "domain")]) == list(DOMAINS)
+    assert list(choices[("mission", "planner")]) == list(PLANNERS)
+    assert list(choices[("mission", "baseline")]) == list(BASELINES)

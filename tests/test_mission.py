@@ -30,29 +30,29 @@ def _random(seed: int):  # type: ignore[no-untyped-def]
 
 
 SEEDS = {"greedy": range(120), "heuristic": range(30), "auto": range(30), "mip": range(30)}
+PLANNER_SEEDS = [(planner, seed) for planner in sorted(SEEDS) for seed in SEEDS[planner]]
 
 
-@pytest.mark.parametrize("planner", sorted(SEEDS))
-def test_missions_are_audited_and_right(planner: str) -> None:
+@pytest.mark.parametrize(("planner", "seed"), PLANNER_SEEDS)
+def test_missions_are_audited_and_right(planner: str, seed: int) -> None:
     """Seeded missions on small seabeds (210 in all, with the 180 baseline missions below 390):
     each ends, passes its audit and reports what the truth says."""
-    for seed in SEEDS[planner]:
-        sb = _random(seed)
-        log = run_mission(sb, MissionConfig(planner=planner, time_limit=0.1, seed=seed))
-        assert log.outcome is expected(flat_corridor_exists(sb)), (planner, seed)
-        audit(log, sb)
+    sb = _random(seed)
+    log = run_mission(sb, MissionConfig(planner=planner, time_limit=0.1, seed=seed))
+    assert log.outcome is expected(flat_corridor_exists(sb))
+    audit(log, sb)
 
 
+@pytest.mark.parametrize("seed", range(60))
 @pytest.mark.parametrize("kind", ["full", "seebyte", "oracle"])
-def test_baselines_are_right(kind: str) -> None:
+def test_baselines_are_right(kind: str, seed: int) -> None:
     """60 seeded baseline missions each: the outcome agrees with the truth."""
-    for seed in range(60):
-        sb = _random(seed)
-        log = run_baseline(sb, kind)
-        assert log.outcome is expected(flat_corridor_exists(sb))
-        audit(log, sb)
-        if kind != "oracle":
-            assert log.observed_fraction == 1.0
+    sb = _random(seed)
+    log = run_baseline(sb, kind)
+    assert log.outcome is expected(flat_corridor_exists(sb))
+    audit(log, sb)
+    if kind != "oracle":
+        assert log.observed_fraction == 1.0
 
 
 def test_baseline_distances_on_20x20() -> None:
@@ -177,12 +177,12 @@ def test_fallback_column_survey() -> None:
 
 def test_planted_flat_waypoint_triggers_one_replan() -> None:
     """A flat cell planted at the first planned waypoint: exactly one replan in that round,
-    naming it, and the next round's instance joins the new anchor to its layers."""
-    for seed in range(100):
-        base = random_seabed(12, 0.5, 1.5, seed)
-        log = run_mission(base, MissionConfig(planner="greedy"))
-        if len(log.rounds) >= 2 and not base.flat[log.rounds[0].plan[1]]:
-            break
+    naming it, and the next round's instance joins the new anchor to its layers.  Seed 9 is
+    the first whose greedy mission has two rounds and a complex first waypoint."""
+    base = random_seabed(12, 0.5, 1.5, 9)
+    log = run_mission(base, MissionConfig(planner="greedy"))
+    assert len(log.rounds) >= 2
+    assert not base.flat[log.rounds[0].plan[1]]
     first = log.rounds[0].plan[1]
     flat = np.array(base.flat)
     flat[first] = True
@@ -235,6 +235,7 @@ def test_endurance_ends_the_mission() -> None:
         ({"endurance_m": -5.0}, "endurance must be a positive distance"),
         ({"time_limit": 0.0}, "time limit must be positive"),
         ({"confidence": 1.5}, "confidence must lie in"),
+        ({"iterations": 0}, "iterations must be a whole number >= 1"),
     ],
 )
 def test_bad_config(kwargs: dict[str, object], message: str) -> None:
@@ -243,12 +244,36 @@ def test_bad_config(kwargs: dict[str, object], message: str) -> None:
         MissionConfig(**kwargs)  # type: ignore[arg-type]
 
 
-def test_one_seed_fixes_a_mission() -> None:
-    """The same seabed and seed give the same mission (greedy; auto with rounds that end on
-    their proof)."""
+@pytest.mark.parametrize(
+    "config",
+    [
+        MissionConfig(planner="greedy"),
+        MissionConfig(planner="auto", time_limit=30),
+        MissionConfig(planner="heuristic", iterations=40, time_limit=60, seed=3),
+        MissionConfig(planner="auto", iterations=40, time_limit=60, seed=3),
+    ],
+    ids=["greedy", "auto-proof", "heuristic-iterations", "auto-iterations"],
+)
+def test_one_seed_fixes_a_mission(config: MissionConfig) -> None:
+    """The same seabed and seed give the same mission: greedy; auto when its rounds end on a
+    proof; heuristic and auto with iterations."""
     sb = random_seabed(10, 0.55, 1.5, 11)
-    for planner in ("greedy", "auto"):
-        a = run_mission(sb, MissionConfig(planner=planner, time_limit=30))
-        b = run_mission(sb, MissionConfig(planner=planner, time_limit=30))
-        assert [leg.end for leg in a.legs] == [leg.end for leg in b.legs]
-        assert a.outcome is b.outcome
+    a = run_mission(sb, config)
+    b = run_mission(sb, config)
+    assert [leg.end for leg in a.legs] == [leg.end for leg in b.legs]
+    assert a.outcome is b.outcome
+    assert all(r.status.value != "TIME_LIMIT" for r in a.rounds)
+
+
+def test_a_set_stop_flag_interrupts_the_mission() -> None:
+    """A stop flag already set: the mission stops before its first leg, outcome interrupted,
+    and the audit (which has no claim to check) passes."""
+    import threading
+
+    flag = threading.Event()
+    flag.set()
+    sb = random_seabed(10, 0.55, 1.5, 11)
+    log = run_mission(sb, MissionConfig(planner="greedy"), stop=flag)
+    assert log.outcome is Outcome.INTERRUPTED
+    assert log.legs == ()
+    audit(log, sb)

@@ -151,7 +151,7 @@ def test_infeasible_fixed_end() -> None:
         ({"time_limit": -1}, "time limit must be a positive number"),
         ({"time_limit": float("nan")}, "time limit"),
         ({"method": "magic"}, "method must be one of auto, mip, heuristic"),
-        ({"threads": 0}, "threads must be an integer >= 1"),
+        ({"threads": 0}, "threads must be a whole number >= 1"),
         ({"order_rows": "mtz"}, "order rows must be"),
     ],
 )

@@ -6,8 +6,16 @@ from recon_opt.models.errors import ReconInputError
 from recon_opt.models.grid import DEFAULT_SIDE_M, Cell, CellState, Knowledge, Seabed
 from recon_opt.models.hypothesis import Hypothesis, HypothesisStatus
 from recon_opt.models.instance import ReconInstance, Waypoint, cell_centre, waypoint_id
-from recon_opt.models.mission_log import Leg, MissionLog, Outcome, Phase, Replan, RoundRecord
-from recon_opt.models.orienteering import EndRule, OrienteeringProblem
+from recon_opt.models.mission_log import (
+    Leg,
+    MissionLog,
+    Outcome,
+    Phase,
+    Replan,
+    RoundRecord,
+    RoundStatus,
+)
+from recon_opt.models.problem import EndRule, OrienteeringProblem
 from recon_opt.models.result import Incumbent, SolveResult, SolveStatus
 from recon_opt.models.schedule import Happening, Rendezvous, Schedule, Window
 
@@ -33,6 +41,7 @@ __all__ = [
     "Rendezvous",
     "Replan",
     "RoundRecord",
+    "RoundStatus",
     "Schedule",
     "Seabed",
     "SolveResult",

@@ -6,8 +6,9 @@ from dataclasses import dataclass, field
 from enum import Enum
 
 from recon_opt.models.grid import Cell
+from recon_opt.models.result import SolveStatus
 
-__all__ = ["Leg", "MissionLog", "Outcome", "Phase", "Replan", "RoundRecord"]
+__all__ = ["Leg", "MissionLog", "Outcome", "Phase", "Replan", "RoundRecord", "RoundStatus"]
 
 
 class Phase(Enum):
@@ -29,6 +30,8 @@ class Outcome(Enum):
     CORRIDOR = "corridor"
     NO_PASSAGE = "no_passage"
     ENDURANCE = "endurance"
+    INTERRUPTED = "interrupted"
+    """A signal stopped the mission before a decision; the log holds what was flown."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -43,6 +46,25 @@ class Leg:
     observed: tuple[Cell, ...]
 
 
+class RoundStatus(Enum):
+    """How a phase-2 round ended: its solve's status, or a barrier check instead of a plan."""
+
+    OPTIMAL = "OPTIMAL"
+    FEASIBLE = "FEASIBLE"
+    """Also a greedy round (one waypoint, no proof)."""
+    TIME_LIMIT = "TIME_LIMIT"
+    INTERRUPTED = "INTERRUPTED"
+    INFEASIBLE = "INFEASIBLE"
+    ERROR = "ERROR"
+    BARRIER = "BARRIER"
+    """The round checked the smallest barrier instead of planning."""
+
+    @classmethod
+    def of(cls, status: SolveStatus) -> RoundStatus:
+        """The round status of a solve status."""
+        return cls(status.value)
+
+
 @dataclass(frozen=True, slots=True)
 class RoundRecord:
     """One phase-2 round: the instance it planned and what the solver said."""
@@ -50,7 +72,7 @@ class RoundRecord:
     round: int
     waypoints: int
     hypotheses: int
-    status: str
+    status: RoundStatus
     objective: float
     bound: float | None
     gap: float | None

@@ -16,9 +16,13 @@ class SolveStatus(Enum):
     OPTIMAL = "OPTIMAL"
     """The path is proven optimal."""
     FEASIBLE = "FEASIBLE"
-    """A path, not proven optimal, and the method stopped on its own (a heuristic's end)."""
+    """A path, not proven optimal, ended by a criterion other than the clock: iterations,
+    patience, or the gap tolerance."""
     TIME_LIMIT = "TIME_LIMIT"
-    """The time bound ran out; the path is the best found."""
+    """The clock stopped the solve before a proof; the path is the best found."""
+    INTERRUPTED = "INTERRUPTED"
+    """A signal (Ctrl-C, SIGTERM) or the caller's stop flag ended the solve; the path is the
+    best found and the bound the best proven by then."""
     INFEASIBLE = "INFEASIBLE"
     """No path satisfies the constraints."""
     ERROR = "ERROR"
@@ -27,7 +31,12 @@ class SolveStatus(Enum):
     @property
     def has_solution(self) -> bool:
         """Whether a path comes with this status."""
-        return self in (SolveStatus.OPTIMAL, SolveStatus.FEASIBLE, SolveStatus.TIME_LIMIT)
+        return self in (
+            SolveStatus.OPTIMAL,
+            SolveStatus.FEASIBLE,
+            SolveStatus.TIME_LIMIT,
+            SolveStatus.INTERRUPTED,
+        )
 
 
 @dataclass(frozen=True, slots=True)

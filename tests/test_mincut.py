@@ -7,7 +7,7 @@ import pytest
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import maximum_flow
 
-from recon_opt.flows import ResidualGraph
+from recon_opt.solver.mincut import ResidualGraph
 
 SCALE = 10**6
 

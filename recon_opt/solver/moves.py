@@ -1,0 +1,182 @@
+"""Local search: insert, drop, swap, 2-opt and or-opt, each applying its best move in place.
+
+Every move returns whether it changed the route; 2-opt and or-opt price
+every move of a pass in one array expression.  :func:`descend` applies
+them until none improves.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from recon_opt.solver.route import TOL, Route, Routes
+
+__all__ = ["MOVES", "best_drop", "best_insert", "best_swap", "descend", "or_opt", "two_opt"]
+
+
+def best_insert(routes: Routes, route: Route, ratio: bool = False) -> bool:
+    """Insert the node where value (or, with ``ratio``, value per added length) grows most."""
+    cands = routes.outside(route)
+    if cands.size == 0:
+        return False
+    gains = routes.gains(route.counts, cands)
+    useful = gains > TOL
+    if not useful.any():
+        return False
+    cands, gains = cands[useful], gains[useful]
+    cost = routes.insertion_costs(route.nodes, cands)
+    feasible = route.length + cost <= routes.budget
+    net = gains[None, :] - routes.alpha * cost
+    if ratio:
+        score = gains[None, :] / (cost + 1e-9 * (1 + cost.max(initial=0)))
+        score = np.where(feasible & (net > TOL), score, -np.inf)
+    else:
+        score = np.where(feasible & (net > TOL), net, -np.inf)
+    if not np.isfinite(score).any():
+        return False
+    pos, j = np.unravel_index(int(np.argmax(score)), score.shape)
+    routes.insert(route, int(pos) + 1, int(cands[j]), float(cost[pos, j]))
+    return True
+
+
+def best_drop(routes: Routes, route: Route) -> bool:
+    """Drop the node whose removal adds most value."""
+    best, where = TOL, -1
+    for pos in routes.removable(route):
+        saving = routes.removal_saving(route.nodes, pos)
+        delta = routes.alpha * saving - routes.loss(route.counts, route.nodes[pos])
+        if delta > best:
+            best, where = delta, pos
+    if where < 0:
+        return False
+    routes.remove(route, where)
+    return True
+
+
+def two_opt(routes: Routes, route: Route) -> bool:
+    """Reverse the stretch that shortens the route most."""
+    nodes = np.array(route.nodes, dtype=np.int64)
+    m = nodes.size
+    last = m if routes.open_end else m - 1  # stretches lie within nodes[1:last]
+    if last - 1 < 2:
+        return False
+    d = routes.d
+    i = np.arange(1, last - 1)[:, None]
+    j = np.arange(2, last)[None, :]
+    nxt = np.minimum(j + 1, m - 1)
+    has_next = j + 1 < m
+    old = d[nodes[i - 1], nodes[i]] + np.where(has_next, d[nodes[j], nodes[nxt]], 0.0)
+    new = d[nodes[i - 1], nodes[j]] + np.where(has_next, d[nodes[i], nodes[nxt]], 0.0)
+    gain = np.where(j > i, old - new, -np.inf)
+    r, c = np.unravel_index(int(np.argmax(gain)), gain.shape)
+    if gain[r, c] <= 1e-9 * max(1.0, route.length):
+        return False
+    a, b = int(i[r, 0]), int(j[0, c])
+    route.nodes[a : b + 1] = route.nodes[a : b + 1][::-1]
+    route.length -= float(gain[r, c])
+    return True
+
+
+def or_opt(routes: Routes, route: Route) -> bool:
+    """Move one to three nodes (either way round) to where the route gets shortest."""
+    nodes = np.array(route.nodes, dtype=np.int64)
+    d, m = routes.d, nodes.size
+    step = d[nodes[:-1], nodes[1:]]  # edge k joins nodes k and k + 1
+    csum = np.concatenate([[0.0], np.cumsum(step)])
+    k = np.arange(m - 1)[None, :]
+    best, move = 1e-9 * max(1.0, route.length), None
+    end = m if routes.open_end else m - 1  # a piece ends at most here
+    for seg in (1, 2, 3):
+        i = np.array(routes.removable(route), dtype=np.int64)
+        i = i[i + seg <= end]
+        j = i + seg  # the piece is nodes[i:j]
+        if i.size == 0:
+            break
+        inner = csum[j - 1] - csum[i]
+        has_next = j < m
+        after = nodes[np.minimum(j, m - 1)]
+        cut = d[nodes[i - 1], nodes[i]] + inner
+        cut += np.where(has_next, d[nodes[j - 1], after] - d[nodes[i - 1], after], 0.0)
+        # edges of the route that stay: before the piece's left edge or after its right one
+        stays = (k < (i - 1)[:, None]) | (k >= j[:, None])
+        tail = np.where(has_next, nodes[m - 1], nodes[i - 1])  # last node once it is out
+        for rev in (False, True):
+            first, last = (nodes[j - 1], nodes[i]) if rev else (nodes[i], nodes[j - 1])
+            add = (
+                d[np.ix_(nodes[:-1], first)].T
+                + inner[:, None]
+                + d[np.ix_(last, nodes[1:])]
+                - step[None, :]
+            )
+            gain = np.where(stays, cut[:, None] - add, -np.inf)
+            if routes.open_end:  # or after the last node
+                gain = np.hstack([gain, (cut - d[tail, first] - inner)[:, None]])
+            r, c = np.unravel_index(int(np.argmax(gain)), gain.shape)
+            if gain[r, c] > best:
+                # the position in the route without the piece to insert it at
+                q = m - seg if c == m - 1 else (c + 1 if c < i[r] - 1 else c - seg + 1)
+                best, move = float(gain[r, c]), (int(i[r]), int(j[r]), int(q), rev)
+    if move is None:
+        return False
+    a, b, q, rev = move
+    piece = route.nodes[a:b][::-1] if rev else route.nodes[a:b]
+    kept = route.nodes[:a] + route.nodes[b:]
+    route.nodes[:] = kept[:q] + piece + kept[q:]
+    route.length = routes.length_of(route.nodes)
+    return True
+
+
+def best_swap(routes: Routes, route: Route) -> bool:
+    """Replace one node of the route by one outside it where that adds most value."""
+    cands = routes.outside(route)
+    if cands.size == 0:
+        return False
+    best, move = TOL, None
+    for pos in routes.removable(route):
+        v = route.nodes[pos]
+        counts = route.counts.copy()
+        counts[routes.covers[v]] -= 1
+        loss = routes.loss(route.counts, v)
+        saving = routes.removal_saving(route.nodes, pos)
+        gains = routes.gains(counts, cands)
+        useful = gains > loss - routes.alpha * saving + TOL
+        if not useful.any():
+            continue
+        sub = cands[useful]
+        rest = route.nodes[:pos] + route.nodes[pos + 1 :]
+        cost = routes.insertion_costs(rest, sub)
+        delta = gains[useful][None, :] - loss - routes.alpha * (cost - saving)
+        delta = np.where(route.length - saving + cost <= routes.budget, delta, -np.inf)
+        r, c = np.unravel_index(int(np.argmax(delta)), delta.shape)
+        if delta[r, c] > best:
+            best, move = float(delta[r, c]), (pos, int(r) + 1, int(sub[c]))
+    if move is None:
+        return False
+    pos, at, w = move
+    routes.remove(route, pos)
+    cost = routes.insertion_costs(route.nodes, np.array([w]))[at - 1, 0]
+    routes.insert(route, at, w, float(cost))
+    return True
+
+
+MOVES: tuple[Callable[[Routes, Route], bool], ...] = (
+    two_opt,
+    or_opt,
+    best_insert,
+    best_drop,
+    best_swap,
+)
+"""The moves of a descent, in the order it applies them."""
+
+
+def descend(routes: Routes, route: Route, should_stop: Callable[[], bool]) -> Route:
+    """Apply improving moves until none helps or ``should_stop()`` holds; returns ``route``."""
+    improved = True
+    while improved and not should_stop():
+        improved = False
+        for move in MOVES:
+            while not should_stop() and move(routes, route):
+                improved = True
+    return route

@@ -1,0 +1,176 @@
+"""Every tunable of the solver, in one frozen object, each with what chose its value.
+
+The figures quoted are from the solver studies in the README (2-core Intel
+Xeon VM, HiGHS 1.16, one thread).
+
+Examples
+--------
+>>> SolveParams().patience
+400
+>>> SolveParams(threads=0)
+Traceback (most recent call last):
+...
+recon_opt.models.errors.ReconInputError: threads must be a whole number >= 1, got 0
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from enum import Enum
+
+from recon_opt.models import ReconInputError
+
+__all__ = ["OrderRows", "SolveParams"]
+
+
+class OrderRows(Enum):
+    """The MIP rows that order a path on budget problems."""
+
+    AUTO = "auto"
+    """Flow rows where they paid (see :attr:`SolveParams.flow_rows_gap`), else distance rows."""
+    DISTANCE = "distance"
+    """Big-M rows on the distance travelled on arrival at each node."""
+    FLOW = "flow"
+    """The distance travelled as a flow on the arcs: a stronger LP at two rows and a column
+    per arc."""
+
+
+@dataclass(frozen=True, slots=True)
+class SolveParams:
+    """The solver's tunables; the run's limits are its stopping criteria, not these.
+
+    Parameters
+    ----------
+    threads
+        Threads HiGHS may use; default 1 (the studies' setting).
+    order_rows
+        Budget problems: the rows that order the MIP's paths; default
+        :attr:`OrderRows.AUTO`.
+    max_mip_arcs
+        The MIP runs once reduced-cost fixing leaves at most this many arcs;
+        beyond, it runs over the arcs of highest LP value only (bounded by the
+        best left out) and widens while time is left. Default 5000: larger
+        recon MIPs did not move HiGHS's dual bound within 10 s.
+    neighbours
+        The LP starts on the arcs to and from each node's this many nearest
+        nodes; the others enter by pricing. Default 6.
+    max_new_arcs
+        Arcs that enter the LP per pricing round at most; default 2000.
+    max_idle_rounds
+        A cut whose slack stays basic for more LP solves than this is
+        deleted (it is separated again if needed); default 2.
+    search_share
+        While the LP cut loop runs, the search gets this many seconds per
+        second of LP (``heuristic``); default 1.
+    exact_search_share
+        The same for ``auto`` and ``mip``, whose MIP needs the LP's bound and
+        reduced costs early; default 0.25 (``auto`` gave the LP about 65 % and
+        the search 15 % of a 10 s limit before).
+    slice_perturbations
+        When iterations bound the search (the solve then counts work, not
+        seconds), the perturbations the search makes after each LP round;
+        default 8.
+    patience
+        The ``heuristic`` search ends after this many perturbations in a row
+        without a better path; default 400.
+    auto_stall_s
+        ``auto``'s search hands over to the MIP after this many seconds of
+        search without a better path; default 0.5 (5 % of the 10 s limit it was
+        tuned at: 0.2 s lost incumbents on Chao, 0.5 s kept them).
+    small_stall_ratio
+        On problems of at most :attr:`small_problem_arcs` candidate arcs,
+        whose MIP proves fast, ``auto``'s search ends already after this many
+        times as long without a better path as it took to find its best;
+        default 1 (Tsiligirides proofs within 1 s: 46 of 49 with it, 40
+        without).
+    min_stall_s
+        ...but not before this many seconds without a better path; default 0.1.
+    record_slack
+        A perturbed path within this fraction of the best value becomes the
+        current one (record-to-record travel); default 0.01 (on 60-node prize
+        paths it beat strict descent at 1 s).
+    restart_after
+        After this many perturbations without a better current path the walk
+        returns to the best path; default 50.
+    small_problem_arcs
+        Up to this many candidate arcs a problem is small: its MIP keeps
+        HiGHS's defaults (presolve, reliability branching, sub-MIP heuristics
+        when no search supplied the incumbent) and runs to the deadline; larger
+        ones turn off what HiGHS does not interrupt. Default 1500.
+    flow_rows_gap
+        With :attr:`OrderRows.AUTO` and ``method="auto"``, flow rows on problems
+        of more than :attr:`small_problem_arcs` candidate arcs whose gap before
+        the MIP is above this; default 0.02 (Chao set 66 small budgets: proofs in
+        1–2 s instead of 10 % gaps at 10 s; Tsiligirides twice slower with them).
+    flow_rows_min_s
+        ...and at least this many seconds left: HiGHS does not interrupt the
+        MIP's root LP, which flow rows make larger (0.7 s on a 2500-arc Chao
+        MIP); default 3.
+    root_lp_s_per_arc
+        A large MIP starts only if its root LP, which HiGHS solves without
+        polling its interrupt, is expected to end in time: this many seconds
+        per arc (flow rows count :attr:`flow_root_lp_factor` times); default
+        1e-4 (0.5 s for 5000 arcs here; 2e-4 skipped recon MIPs that proved
+        within 1 s).
+    flow_root_lp_factor
+        Default 3.
+    mip_margin
+        A large MIP stops this fraction of the time limit early (at most
+        :attr:`max_mip_margin_s`): HiGHS polls its interrupt only between steps.
+        Default 0.1.
+    max_mip_margin_s
+        Default 1.
+    dense_incidence
+        The search holds the node × set incidence dense up to this many
+        entries (sparse row lookups dominated its time); default 4,000,000.
+    """
+
+    threads: int = 1
+    order_rows: OrderRows = OrderRows.AUTO
+    max_mip_arcs: int = 5000
+    neighbours: int = 6
+    max_new_arcs: int = 2000
+    max_idle_rounds: int = 2
+    search_share: float = 1.0
+    exact_search_share: float = 0.25
+    slice_perturbations: int = 8
+    patience: int = 400
+    auto_stall_s: float = 0.5
+    small_stall_ratio: float = 1.0
+    min_stall_s: float = 0.1
+    record_slack: float = 0.01
+    restart_after: int = 50
+    small_problem_arcs: int = 1500
+    flow_rows_gap: float = 0.02
+    flow_rows_min_s: float = 3.0
+    root_lp_s_per_arc: float = 1e-4
+    flow_root_lp_factor: float = 3.0
+    mip_margin: float = 0.1
+    max_mip_margin_s: float = 1.0
+    dense_incidence: int = 4_000_000
+
+    def __post_init__(self) -> None:
+        if isinstance(self.order_rows, str):
+            try:
+                object.__setattr__(self, "order_rows", OrderRows(self.order_rows))
+            except ValueError:
+                names = ", ".join(repr(o.value) for o in OrderRows)
+                raise ReconInputError(
+                    f"order rows must be one of {names}, got {self.order_rows!r}"
+                ) from None
+        if not isinstance(self.order_rows, OrderRows):
+            raise ReconInputError(f"order rows must be an OrderRows, got {self.order_rows!r}")
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.type == "int":
+                if not (isinstance(value, int) and not isinstance(value, bool) and value >= 1):
+                    raise ReconInputError(
+                        f"{f.name.replace('_', ' ')} must be a whole number >= 1, got {value!r}"
+                    )
+            elif f.type == "float" and not (
+                isinstance(value, int | float) and math.isfinite(value) and value >= 0
+            ):
+                raise ReconInputError(
+                    f"{f.name.replace('_', ' ')} must be a finite number >= 0, got {value!r}"
+                )

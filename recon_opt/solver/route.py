@@ -1,0 +1,164 @@
+"""Routes of one problem: a path with its covered-set counts, and the arithmetic the moves share.
+
+A :class:`Route` holds the start first, and the end node (fixed end) or the
+start again (closed tour) last, so that every leg is a pair of neighbours;
+``counts[k]`` is how many of its nodes cover set ``k`` and ``length`` its
+length.  :class:`Routes` builds, values and edits routes of one problem and
+keeps those three in step (the tests check it after every move).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse import csr_matrix
+
+from recon_opt.models import EndRule, OrienteeringProblem
+from recon_opt.shortest import shortest_route
+
+__all__ = ["TOL", "Route", "Routes"]
+
+TOL = 1e-9
+"""A change of value above this counts as a gain."""
+
+
+@dataclass
+class Route:
+    """A path with its covered-set counts and its length, kept in step by the moves."""
+
+    nodes: list[int]
+    counts: NDArray[np.int64]
+    length: float
+
+    def copy(self) -> Route:
+        """An independent copy."""
+        return Route(list(self.nodes), self.counts.copy(), self.length)
+
+
+class Routes:
+    """Building, valuing and editing routes of ``problem``.
+
+    Parameters
+    ----------
+    problem
+        The problem.
+    dense_incidence
+        The node × set incidence is held dense up to this many entries
+        (sparse row lookups cost far more than the arithmetic); default
+        4,000,000.
+    """
+
+    def __init__(self, problem: OrienteeringProblem, dense_incidence: int = 4_000_000):
+        p = self.problem = problem
+        rows = [i for i, cov in enumerate(p.covers) for _ in cov]
+        cols = [k for cov in p.covers for k in cov]
+        incidence = csr_matrix(
+            (np.ones(len(rows)), (rows, cols)), shape=(p.n_nodes, max(p.n_sets, 1))
+        )
+        small = p.n_nodes * max(p.n_sets, 1) <= dense_incidence
+        self.incidence: csr_matrix | NDArray[np.float64] = (
+            incidence.toarray() if small else incidence
+        )
+        self.covers = [np.array(sorted(set(cov)), dtype=np.int64) for cov in p.covers]
+        self.d = p.distances
+        self.alpha = p.alpha
+        self.values = np.zeros(max(p.n_sets, 1))
+        self.values[: p.n_sets] = p.set_values
+        self.budget = np.inf if p.budget is None else p.budget * (1 + 1e-12)
+        self.open_end = p.end is EndRule.FREE
+
+    # -------------------------------------------------------------- paths
+    def empty_path(self) -> list[int]:
+        """The least path: the start alone, or a shortest path to the fixed end.
+
+        That is the direct leg unless the distances break the triangle
+        inequality and a detour is shorter (then no path at all is within a
+        budget that the detour exceeds).
+        """
+        p = self.problem
+        if p.end is EndRule.FIXED:
+            assert p.end_node is not None
+            return shortest_route(p.distances, p.start, p.end_node)
+        return [p.start]
+
+    def route(self, path: list[int]) -> Route:
+        """A route over a feasible path in the problem's convention."""
+        nodes = list(path)
+        if self.problem.end is EndRule.CLOSED and len(nodes) == 1:
+            nodes = [self.problem.start, self.problem.start]
+        counts = np.zeros(self.values.size, dtype=np.int64)
+        for v in set(nodes):
+            counts[self.covers[v]] += 1
+        return Route(nodes, counts, self.length_of(nodes))
+
+    def path(self, route: Route) -> list[int]:
+        """The route as a path in the problem's convention."""
+        if self.problem.end is EndRule.CLOSED and len(route.nodes) == 2:
+            return [route.nodes[0]]
+        return list(route.nodes)
+
+    def length_of(self, nodes: list[int]) -> float:
+        """Length of a node sequence."""
+        return float(sum(self.d[a, b] for a, b in itertools.pairwise(nodes)))
+
+    def value(self, route: Route) -> float:
+        """The route's objective."""
+        return float(self.values[route.counts > 0].sum()) - self.alpha * route.length
+
+    # ---------------------------------------------------------- arithmetic
+    def gains(self, counts: NDArray[np.int64], cands: NDArray[np.int64]) -> NDArray[np.float64]:
+        """Value each candidate node would add to a route with set counts ``counts``."""
+        return np.asarray(self.incidence[cands] @ (self.values * (counts == 0)), dtype=np.float64)
+
+    def loss(self, counts: NDArray[np.int64], v: int) -> float:
+        """Value lost by taking node ``v`` out of a route with set counts ``counts``."""
+        sets = self.covers[v]
+        return float(self.values[sets][counts[sets] == 1].sum())
+
+    def outside(self, route: Route) -> NDArray[np.int64]:
+        """Nodes not on the route."""
+        inside = np.zeros(self.problem.n_nodes, dtype=bool)
+        inside[route.nodes] = True
+        return np.nonzero(~inside)[0]
+
+    def insertion_costs(self, nodes: list[int], cands: NDArray[np.int64]) -> NDArray[np.float64]:
+        """Added length of each candidate (columns) at each position (rows: before index
+        1, 2, …, and after the last node on an open path)."""
+        a = np.array(nodes[:-1], dtype=np.int64)
+        b = np.array(nodes[1:], dtype=np.int64)
+        cost = self.d[np.ix_(a, cands)] + self.d[np.ix_(cands, b)].T - self.d[a, b][:, None]
+        if self.open_end:
+            cost = np.vstack([cost, self.d[nodes[-1], cands][None, :]])
+        return cost
+
+    def removable(self, route: Route) -> range:
+        """Positions of the nodes that may leave the route (not the start or a fixed end)."""
+        last = len(route.nodes) if self.open_end else len(route.nodes) - 1
+        return range(1, last)
+
+    def removal_saving(self, nodes: list[int], pos: int) -> float:
+        """Length saved by taking out the node at ``pos``."""
+        v = nodes[pos]
+        if pos == len(nodes) - 1:
+            return float(self.d[nodes[pos - 1], v])
+        return float(
+            self.d[nodes[pos - 1], v]
+            + self.d[v, nodes[pos + 1]]
+            - self.d[nodes[pos - 1], nodes[pos + 1]]
+        )
+
+    # -------------------------------------------------------------- edits
+    def insert(self, route: Route, pos: int, v: int, added_length: float) -> None:
+        """Put ``v`` at position ``pos``; ``added_length`` is what that adds."""
+        route.nodes.insert(pos, v)
+        route.counts[self.covers[v]] += 1
+        route.length += added_length
+
+    def remove(self, route: Route, pos: int) -> None:
+        """Take out the node at position ``pos``."""
+        v = route.nodes.pop(pos)
+        route.counts[self.covers[v]] -= 1
+        route.length = self.length_of(route.nodes)

@@ -1,0 +1,177 @@
+"""One solve in progress: its problem, settings and criteria, the best checked path and bound.
+
+Every path any stage finds is offered to :class:`Incumbents`, which checks it
+and values it again with :mod:`recon_opt.objectives` (code the solver does
+not share) before it can become the incumbent; every bound passes through
+:meth:`Incumbents.tighten`, which keeps the least.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from recon_opt.models import Incumbent, OrienteeringProblem, SolveStatus
+from recon_opt.objectives import PlanError, check_path, path_value
+from recon_opt.solver.lp import CutAndPrice
+from recon_opt.solver.model import ArcModel
+from recon_opt.solver.params import SolveParams
+from recon_opt.solver.route import Routes
+from recon_opt.solver.search import IteratedLocalSearch
+from recon_opt.solver.stop import Criterion, Progress, Stop
+
+__all__ = ["Incumbents", "Run"]
+
+
+class Incumbents:
+    """The best checked path so far, the best proven bound, and the trace of improvements.
+
+    Parameters
+    ----------
+    problem
+        The problem the paths are checked against.
+    progress
+        The solve's progress, whose ``value`` and ``bound`` this keeps.
+    on_best
+        Called with each new incumbent.
+    """
+
+    def __init__(
+        self,
+        problem: OrienteeringProblem,
+        progress: Progress,
+        on_best: Callable[[Incumbent], None] | None = None,
+    ):
+        self.problem, self.progress, self.on_best = problem, progress, on_best
+        self.path: list[int] | None = None
+        self.trace: list[Incumbent] = []
+
+    @property
+    def value(self) -> float:
+        """The incumbent's value (``-inf`` without one)."""
+        return self.progress.value
+
+    @property
+    def bound(self) -> float:
+        """The best proven upper bound (``inf`` without one)."""
+        return self.progress.bound
+
+    def offer(self, path: list[int]) -> bool:
+        """Take ``path`` as the incumbent if it is feasible and better; returns whether it was."""
+        try:
+            check_path(self.problem, path)
+        except PlanError:
+            return False
+        value = path_value(self.problem, path)
+        if value <= self.value + 1e-9 * max(1.0, abs(self.value)):
+            return False
+        self.path, self.progress.value = list(path), value
+        point = Incumbent(self.progress.elapsed(), value, self.bound)
+        self.trace.append(point)
+        if self.on_best is not None:
+            self.on_best(point)
+        return True
+
+    def best(self) -> list[int] | None:
+        """The incumbent path, if any."""
+        return self.path
+
+    def tighten(self, bound: float) -> None:
+        """Take a new upper bound, rounded down to a value a path can have."""
+        self.progress.bound = min(self.bound, self.problem.round_down(bound))
+
+
+@dataclass
+class Run:
+    """The state one solve's stages share (see :mod:`recon_opt.solver.stages`).
+
+    Built by :meth:`start`; ``model`` and ``lp`` exist once the LP stage began.
+    """
+
+    problem: OrienteeringProblem
+    params: SolveParams
+    stop: Stop
+    progress: Progress
+    incumbents: Incumbents
+    routes: Routes
+    search: IteratedLocalSearch
+    model: ArcModel | None = None
+    lp: CutAndPrice | None = None
+    search_debt: float = 0.0
+    """Seconds of search owed to the interleaving of the LP stage."""
+    error: str = ""
+    infeasible: bool = False
+    """Whether the least path breaks the budget: then no path is feasible."""
+    ended_by: Criterion | None = None
+    """The criterion that held when the stages ended (None: they ended on their own)."""
+    stats: dict[str, Any] = field(default_factory=dict)
+
+    @classmethod
+    def start(
+        cls,
+        problem: OrienteeringProblem,
+        params: SolveParams,
+        stop: Stop,
+        seed: int,
+        on_best: Callable[[Incumbent], None] | None = None,
+    ) -> Run:
+        """A run at its start (the clock starts now)."""
+        progress = Progress()
+        incumbents = Incumbents(problem, progress, on_best)
+        routes = Routes(problem, params.dense_incidence)
+        search = IteratedLocalSearch(
+            routes,
+            np.random.default_rng(seed),
+            progress,
+            incumbents.offer,
+            params.record_slack,
+            params.restart_after,
+        )
+        stats: dict[str, Any] = {"nodes": problem.n_nodes, "sets": problem.n_sets}
+        stats["phase_end_s"] = {}
+        return cls(problem, params, stop, progress, incumbents, routes, search, stats=stats)
+
+    @property
+    def deadline(self) -> float:
+        """Wall-clock time (``time.perf_counter``) the solve must end by."""
+        return self.progress.started + self.stop.time_limit
+
+    def stopped(self) -> bool:
+        """Whether the solve should stop (every loop but the search asks this)."""
+        return self.stop(self.progress)
+
+    def search_stopped(self) -> bool:
+        """Whether the search should stop (the solve's criteria and the search's own)."""
+        return self.stop(self.progress, search=True)
+
+    def mark(self, stage: str) -> None:
+        """Record the end of a stage (seconds since the start) in the stats."""
+        self.stats["phase_end_s"][stage] = self.progress.elapsed()
+
+    def remaining(self) -> float:
+        """Seconds left until the deadline."""
+        return self.deadline - time.perf_counter()
+
+    def finish(self) -> None:
+        """Note which criterion, if any, ended the stages."""
+        self.ended_by = self.stop.first_holding(self.progress)
+
+    def status(self) -> SolveStatus:
+        """The status the run has earned: a proof, the criterion that stopped it, or
+        FEASIBLE when its stages ended on their own."""
+        if self.error:
+            return SolveStatus.ERROR
+        value, bound = self.incumbents.value, self.incumbents.bound
+        if math.isfinite(bound) and bound - value <= 1e-6 * max(1.0, abs(value)):
+            return SolveStatus.OPTIMAL
+        return self.ended_by.status if self.ended_by is not None else SolveStatus.FEASIBLE
+
+    def close(self) -> None:
+        """Release HiGHS."""
+        if self.model is not None:
+            self.model.close()

@@ -1,0 +1,198 @@
+"""The stages a method's recipe is made of; each ends on its own criterion or the solve's.
+
+No stage reads the time limit to decide what to do: a limit only cuts a run
+short, so a run with a longer limit does the same until the shorter one
+would have stopped.  (The one place the time left matters is the start of a
+large MIP, whose root LP HiGHS cannot interrupt: it starts only if it is
+expected to end in time, and otherwise the search uses that time.)
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+from recon_opt.solver.construction import construct_from_visits, construct_greedy
+from recon_opt.solver.fixing import restrict_for_mip
+from recon_opt.solver.lp import CutAndPrice
+from recon_opt.solver.mip import MipOutcome, MipStatus, solve_mip
+from recon_opt.solver.model import ArcModel
+from recon_opt.solver.params import OrderRows
+from recon_opt.solver.run import Run
+
+__all__ = [
+    "auto_stalled",
+    "lp_phase",
+    "mip_phase",
+    "never",
+    "patience_spent",
+    "quick_phase",
+    "search_phase",
+]
+
+
+def quick_phase(run: Run) -> None:
+    """A first incumbent at once: greedy construction and a descent to a local optimum."""
+    route = construct_greedy(run.routes)
+    run.search.start_from(route, run.search_stopped)
+    run.mark("quick")
+
+
+def _search_slice(run: Run, lp_seconds: float, share: float) -> None:
+    """The search's turn after an LP round: ``share`` times the round's seconds (paid as a
+    debt, so short rounds add up), or a fixed number of perturbations when the solve
+    counts work."""
+    if run.stop.counts_work:
+        target = run.progress.perturbations + run.params.slice_perturbations
+        run.search.run(
+            lambda: run.search_stopped() or run.progress.perturbations >= target,
+            run.search_stopped,
+        )
+        return
+    run.search_debt += share * lp_seconds
+    if run.search_debt <= 0:
+        return
+    before = run.search.clock
+    run.search.run(
+        lambda: run.search_stopped() or run.search.clock - before >= run.search_debt,
+        run.search_stopped,
+    )
+    run.search_debt -= run.search.clock - before
+
+
+def lp_phase(run: Run, share: float) -> None:
+    """The LP cut-and-price loop to its end, each round followed by a slice of search; then
+    the search also starts from the path the LP's visits suggest."""
+    p = run.params
+    began = time.perf_counter()
+    model = run.model = ArcModel(run.problem, p.threads, p.neighbours, p.max_idle_rounds)
+    lp = run.lp = CutAndPrice(model, p.max_new_arcs)
+    run.stats.update(
+        candidate_arcs=model.arcs.size, visit_nodes=model.n_visit, merged_sets=model.n_sets
+    )
+
+    def on_bound(bound: float) -> bool:
+        run.incumbents.tighten(bound)
+        return run.stopped()
+
+    while not lp.done and not run.stopped():
+        lp.step(run.deadline, run.stopped, on_bound)
+        _search_slice(run, time.perf_counter() - began, share)
+        began = time.perf_counter()
+    best = lp.best
+    run.stats.update(
+        lp_bound=best.bound,
+        lp_rounds=lp.rounds,
+        lp_cuts=best.cuts,
+        lp_complete=best.complete,
+        lp_arcs=model.n_arcs,
+    )
+    run.mark("lp")
+    if best.arc_values is not None and not run.search_stopped():
+        run.search.start_from(construct_from_visits(run.routes, best.visits), run.search_stopped)
+
+
+def search_phase(run: Run, until: Callable[[Run], bool]) -> None:
+    """The search until ``until(run)`` holds or a criterion ends it."""
+    run.search.run(lambda: run.search_stopped() or until(run), run.search_stopped)
+    run.mark("search")
+
+
+def never(run: Run) -> bool:
+    """A search stage that only the solve's criteria end."""
+    return False
+
+
+def patience_spent(run: Run) -> bool:
+    """The ``heuristic``'s end: :attr:`SolveParams.patience` perturbations without a better
+    path."""
+    return run.progress.since_improvement >= run.params.patience
+
+
+def _small_problem(run: Run) -> bool:
+    return run.model is not None and run.model.arcs.size <= run.params.small_problem_arcs
+
+
+def auto_stalled(run: Run) -> bool:
+    """``auto``'s hand-over to the MIP: :attr:`SolveParams.auto_stall_s` of search without a
+    better path (on small problems already after :attr:`SolveParams.small_stall_ratio` times
+    as long as the search took to find its best, at least :attr:`SolveParams.min_stall_s`);
+    when the solve counts work, patience instead."""
+    p, search = run.params, run.search
+    if run.stop.counts_work:
+        return patience_spent(run)
+    limit = p.auto_stall_s
+    if _small_problem(run):
+        limit = min(limit, max(p.min_stall_s, p.small_stall_ratio * search.found_at))
+    return search.stalled_for >= limit
+
+
+def _flow_rows(run: Run, stop_at: float, flow_rule: bool) -> bool:
+    """Whether the MIP orders its paths with flow rows (see :class:`OrderRows`)."""
+    p, inc = run.params, run.incumbents
+    if p.order_rows is not OrderRows.AUTO:
+        return p.order_rows is OrderRows.FLOW
+    return (
+        flow_rule
+        and not _small_problem(run)
+        and inc.bound - inc.value > p.flow_rows_gap * abs(inc.value)
+        and stop_at - time.perf_counter() >= p.flow_rows_min_s
+    )
+
+
+def _mip_once(
+    run: Run, model: ArcModel, fixed: int, sub_mips: bool, flow_rule: bool
+) -> MipOutcome | None:
+    """One MIP over the model as restricted, or None if its root LP would not end in time."""
+    p = run.params
+    small = model.n_arcs <= p.small_problem_arcs
+    margin = min(p.mip_margin * run.stop.time_limit, p.max_mip_margin_s)
+    stop_at = run.deadline - (0.0 if small else margin)
+    flow = _flow_rows(run, stop_at, flow_rule)
+    factor = p.flow_root_lp_factor if flow else 1.0
+    root_lp = 0.0 if small else p.root_lp_s_per_arc * factor * (model.n_arcs - fixed)
+    if stop_at - time.perf_counter() <= root_lp:
+        return None
+    gap = run.stop.gap_tolerance
+    inc = run.incumbents
+    return solve_mip(model, stop_at, run.stopped, inc.offer, inc.best, gap, small, sub_mips, flow)
+
+
+def mip_phase(run: Run, sub_mips: bool, flow_rule: bool) -> None:
+    """The MIP over the arcs reduced-cost fixing leaves, warm-started by the incumbent; a
+    model capped to the arcs of highest LP value widens while it is proven and time is
+    left.  ``sub_mips``: HiGHS's sub-MIP heuristics on small models; ``flow_rule``: flow
+    rows where :attr:`OrderRows.AUTO` takes them."""
+    model, lp, inc = run.model, run.lp, run.incumbents
+    if model is None or lp is None:
+        return
+    cap, mip_arcs = lp.best.complete, run.params.max_mip_arcs
+    while not run.stopped():
+        restricted = restrict_for_mip(model, lp.best, inc.value, mip_arcs, cap=cap)
+        if restricted is None:
+            if cap:
+                break  # too large, and without reduced costs to cap it by
+            cap = True  # next, a MIP over the arcs of highest LP value only
+            continue
+        run.stats.update(
+            arcs_fixed=restricted.fixed,
+            arcs_added=restricted.added,
+            mip_arcs=model.n_arcs - restricted.fixed,
+            mip_arc_cap=restricted.capped,
+        )
+        outcome = _mip_once(run, model, restricted.fixed, sub_mips, flow_rule)
+        if outcome is None:
+            break
+        run.stats.update(mip_rounds=outcome.rounds, cuts=model.cuts.n_added)
+        # the restricted model holds the paths better than the incumbent that use only its
+        # arcs; a path using an arc left out is worth at most the outside bound
+        inside = inc.value if outcome.status is MipStatus.NO_BETTER else outcome.bound
+        inc.tighten(max(inside, inc.value, restricted.outside_bound))
+        if outcome.status is MipStatus.ERROR:
+            run.error = outcome.message
+            break
+        settled = outcome.status in (MipStatus.OPTIMAL, MipStatus.NO_BETTER)
+        if not (settled and restricted.capped):
+            break
+        mip_arcs *= 2  # the capped model is settled: widen it while time is left
+    run.mark("mip")
