@@ -3,6 +3,7 @@ final bound never below the optimum; reduced-cost fixing keeps the optimum."""
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 
@@ -92,7 +93,7 @@ def test_loop_bound_and_fixing_keep_the_optimum(seed: int) -> None:
         elif problem.end.value == "closed":
             nodes = [*(nodes[:-1] if len(nodes) > 1 else nodes), model.terminal]
         lp_model = model.highs.getLp()
-        for a, b in zip(nodes, nodes[1:], strict=False):
+        for a, b in itertools.pairwise(nodes):
             arc = model.arc_index[(a, b)]
             assert model.arc_col[arc] >= 0
             assert lp_model.col_upper_[model.arc_col[arc]] == 1.0

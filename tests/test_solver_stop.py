@@ -58,9 +58,11 @@ def test_criteria_scopes() -> None:
     flag = StopFlag()
     stop = Stop(flag, MaxIterations(5), NoImprovement(3), GapReached(0.1))
     progress = Progress()
-    assert not stop(progress) and not stop(progress, search=True)
+    assert not stop(progress)
+    assert not stop(progress, search=True)
     progress.perturbations = 5
-    assert not stop(progress) and stop(progress, search=True)
+    assert not stop(progress)
+    assert stop(progress, search=True)
     progress.value, progress.bound = 100.0, 105.0
     assert stop(progress)  # within 10 %
     progress.bound = 120.0
