@@ -10,8 +10,9 @@ Three methods, each a recipe of stages (:mod:`recon_opt.solver.stages`):
   (:attr:`~SolveParams.exact_search_share`); the search until it stalls;
   then the MIP warm-started by it; then the search for whatever time the MIP
   leaves.
-- ``"mip"``: as ``auto`` but straight from the LP to the MIP, with HiGHS's
-  own sub-MIP heuristics on small models and distance rows.
+- ``"mip"``: as ``auto`` (the same short search before the MIP, so that its
+  incumbent is never the greedy path alone), with HiGHS's own sub-MIP
+  heuristics on small models.
 
 Every path a method finds is checked and valued again by
 :mod:`recon_opt.objectives`; every bound is a proven one.  The time limit,
@@ -71,14 +72,15 @@ def _auto(run: Run) -> None:
     quick_phase(run)
     lp_phase(run, share=run.params.exact_search_share)
     search_phase(run, until=auto_stalled)
-    mip_phase(run, sub_mips=False, flow_rule=True)
+    mip_phase(run, sub_mips=False)
     search_phase(run, until=never)
 
 
 def _mip(run: Run) -> None:
     quick_phase(run)
     lp_phase(run, share=run.params.exact_search_share)
-    mip_phase(run, sub_mips=True, flow_rule=False)
+    search_phase(run, until=auto_stalled)
+    mip_phase(run, sub_mips=True)
     search_phase(run, until=never)
 
 

@@ -99,10 +99,12 @@ class SolveParams:
         when no search supplied the incumbent) and runs to the deadline; larger
         ones turn off what HiGHS does not interrupt. Default 1500.
     flow_rows_gap
-        With :attr:`OrderRows.AUTO` and ``method="auto"``, flow rows on problems
-        of more than :attr:`small_problem_arcs` candidate arcs whose gap before
-        the MIP is above this; default 0.02 (Chao set 66 small budgets: proofs in
-        1–2 s instead of 10 % gaps at 10 s; Tsiligirides twice slower with them).
+        With :attr:`OrderRows.AUTO`, flow rows on problems of more than
+        :attr:`small_problem_arcs` candidate arcs whose gap before the MIP (to a
+        searched incumbent) is above this; default 0.02 (Chao set 66 small
+        budgets: proofs in 1–2 s instead of 10 % gaps at 10 s; Tsiligirides twice
+        slower with them; ``chao_set_66_1_030`` with ``mip``: no proof in 60 s with
+        distance rows, 4.5 s with flow rows).
     flow_rows_min_s
         ...and at least this many seconds left: HiGHS does not interrupt the
         MIP's root LP, which flow rows make larger (0.7 s on a 2500-arc Chao

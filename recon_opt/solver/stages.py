@@ -127,28 +127,25 @@ def auto_stalled(run: Run) -> bool:
     return search.stalled_for >= limit
 
 
-def _flow_rows(run: Run, stop_at: float, flow_rule: bool) -> bool:
+def _flow_rows(run: Run, stop_at: float) -> bool:
     """Whether the MIP orders its paths with flow rows (see :class:`OrderRows`)."""
     p, inc = run.params, run.incumbents
     if p.order_rows is not OrderRows.AUTO:
         return p.order_rows is OrderRows.FLOW
     return (
-        flow_rule
-        and not _small_problem(run)
+        not _small_problem(run)
         and inc.bound - inc.value > p.flow_rows_gap * abs(inc.value)
         and stop_at - time.perf_counter() >= p.flow_rows_min_s
     )
 
 
-def _mip_once(
-    run: Run, model: ArcModel, fixed: int, sub_mips: bool, flow_rule: bool
-) -> MipOutcome | None:
+def _mip_once(run: Run, model: ArcModel, fixed: int, sub_mips: bool) -> MipOutcome | None:
     """One MIP over the model as restricted, or None if its root LP would not end in time."""
     p = run.params
     small = model.n_arcs <= p.small_problem_arcs
     margin = min(p.mip_margin * run.stop.time_limit, p.max_mip_margin_s)
     stop_at = run.deadline - (0.0 if small else margin)
-    flow = _flow_rows(run, stop_at, flow_rule)
+    flow = _flow_rows(run, stop_at)
     factor = p.flow_root_lp_factor if flow else 1.0
     root_lp = 0.0 if small else p.root_lp_s_per_arc * factor * (model.n_arcs - fixed)
     if stop_at - time.perf_counter() <= root_lp:
@@ -158,11 +155,10 @@ def _mip_once(
     return solve_mip(model, stop_at, run.stopped, inc.offer, inc.best, gap, small, sub_mips, flow)
 
 
-def mip_phase(run: Run, sub_mips: bool, flow_rule: bool) -> None:
+def mip_phase(run: Run, sub_mips: bool) -> None:
     """The MIP over the arcs reduced-cost fixing leaves, warm-started by the incumbent; a
     model capped to the arcs of highest LP value widens while it is proven and time is
-    left.  ``sub_mips``: HiGHS's sub-MIP heuristics on small models; ``flow_rule``: flow
-    rows where :attr:`OrderRows.AUTO` takes them."""
+    left.  ``sub_mips``: HiGHS's sub-MIP heuristics on small models."""
     model, lp, inc = run.model, run.lp, run.incumbents
     if model is None or lp is None:
         return
@@ -180,7 +176,7 @@ def mip_phase(run: Run, sub_mips: bool, flow_rule: bool) -> None:
             mip_arcs=model.n_arcs - restricted.fixed,
             mip_arc_cap=restricted.capped,
         )
-        outcome = _mip_once(run, model, restricted.fixed, sub_mips, flow_rule)
+        outcome = _mip_once(run, model, restricted.fixed, sub_mips)
         if outcome is None:
             break
         run.stats.update(mip_rounds=outcome.rounds, cuts=model.cuts.n_added)
