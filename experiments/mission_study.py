@@ -24,6 +24,8 @@ from recon_opt.seabed import random_seabed
 
 PLANNERS = ("auto", "mip", "heuristic", "greedy")
 BASELINES = ("full", "seebyte", "oracle")
+RUNS = Path("experiments/results/runs")
+"""Where a study writes unless told: never over the committed results."""
 
 
 def main() -> None:
@@ -36,8 +38,17 @@ def main() -> None:
         default=",".join([*PLANNERS, "auto+barrier"]),
         help="planners, comma-separated; a '+barrier' suffix turns the barrier check on",
     )
-    ap.add_argument("--out", type=Path, default=Path("experiments/results/mission_study.csv"))
+    ap.add_argument(
+        "--out",
+        type=Path,
+        default=Path("experiments/results/runs")
+        / f"mission_study-{time.strftime('%Y%m%d-%H%M%S')}.csv",
+        help="the CSV to write (default: a new file in experiments/results/runs/; an existing "
+        "file is never overwritten)",
+    )
     args = ap.parse_args()
+    if args.out.exists():
+        sys.exit(f"{args.out} exists: give another --out")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     fields = [
         "flat",

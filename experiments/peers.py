@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import csv
 import itertools
+import sys
 import time
 from pathlib import Path
 
@@ -26,6 +27,8 @@ from recon_opt.objectives import check_path, path_value
 from recon_opt.solvers import solve
 
 SCALE = 10  # decimetres
+RUNS = Path("experiments/results/runs")
+"""Where a study writes unless told: never over the committed results."""
 
 
 def instance(seed: int, n: int = 60) -> tuple[OrienteeringProblem, np.ndarray]:
@@ -102,8 +105,16 @@ def pyvrp_path(p: OrienteeringProblem, xy: np.ndarray, seconds: float, seed: int
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--instances", type=int, default=10)
-    ap.add_argument("--out", type=Path, default=Path("experiments/results/peers.csv"))
+    ap.add_argument(
+        "--out",
+        type=Path,
+        default=RUNS / f"peers-{time.strftime('%Y%m%d-%H%M%S')}.csv",
+        help="the CSV to write (default: a new file in experiments/results/runs/; an existing "
+        "file is never overwritten)",
+    )
     args = ap.parse_args()
+    if args.out.exists():
+        sys.exit(f"{args.out} exists: give another --out")
     rows = []
     for seed in range(args.instances):
         p, xy = instance(seed)

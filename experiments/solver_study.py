@@ -28,6 +28,8 @@ from recon_opt.solvers import solve
 
 BENCH = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "orienteering"
 RUNS = [("mip", 1.0), ("mip", 10.0), ("heuristic", 0.1), ("heuristic", 1.0), ("auto", 10.0)]
+RUNS = Path("experiments/results/runs")
+"""Where a study writes unless told: never over the committed results."""
 
 
 def instances(sets: list[str]) -> Iterator[tuple[str, str, OrienteeringProblem | ReconInstance]]:
@@ -59,8 +61,17 @@ def main() -> None:
         default=",".join(f"{m}:{t:g}" for m, t in RUNS),
         help="method:seconds pairs, comma-separated (default: %(default)s)",
     )
-    ap.add_argument("--out", type=Path, default=Path("experiments/results/solver_study.csv"))
+    ap.add_argument(
+        "--out",
+        type=Path,
+        default=Path("experiments/results/runs")
+        / f"solver_study-{time.strftime('%Y%m%d-%H%M%S')}.csv",
+        help="the CSV to write (default: a new file in experiments/results/runs/; an existing "
+        "file is never overwritten)",
+    )
     args = ap.parse_args()
+    if args.out.exists():
+        sys.exit(f"{args.out} exists: give another --out")
     sets = args.sets.split(",")
     runs = [(m, float(t)) for m, _, t in (run.partition(":") for run in args.runs.split(","))]
     args.out.parent.mkdir(parents=True, exist_ok=True)
