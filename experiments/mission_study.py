@@ -24,7 +24,7 @@ from recon_opt.seabed import random_seabed
 
 PLANNERS = ("auto", "mip", "heuristic", "greedy")
 BASELINES = ("full", "seebyte", "oracle")
-RUNS = Path("experiments/results/runs")
+OUT_DIR = Path("experiments/results/runs")
 """Where a study writes unless told: never over the committed results."""
 
 

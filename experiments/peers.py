@@ -27,7 +27,7 @@ from recon_opt.objectives import check_path, path_value
 from recon_opt.solvers import solve
 
 SCALE = 10  # decimetres
-RUNS = Path("experiments/results/runs")
+OUT_DIR = Path("experiments/results/runs")
 """Where a study writes unless told: never over the committed results."""
 
 
@@ -108,7 +108,7 @@ def main() -> None:
     ap.add_argument(
         "--out",
         type=Path,
-        default=RUNS / f"peers-{time.strftime('%Y%m%d-%H%M%S')}.csv",
+        default=OUT_DIR / f"peers-{time.strftime('%Y%m%d-%H%M%S')}.csv",
         help="the CSV to write (default: a new file in experiments/results/runs/; an existing "
         "file is never overwritten)",
     )

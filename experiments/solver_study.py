@@ -28,7 +28,7 @@ from recon_opt.solvers import solve
 
 BENCH = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "orienteering"
 RUNS = [("mip", 1.0), ("mip", 10.0), ("heuristic", 0.1), ("heuristic", 1.0), ("auto", 10.0)]
-RUNS = Path("experiments/results/runs")
+OUT_DIR = Path("experiments/results/runs")
 """Where a study writes unless told: never over the committed results."""
 
 
