@@ -58,6 +58,12 @@ def read_op(path: str | Path) -> OrienteeringProblem:
     tmax = _number(head[0], f"{name} line 1")
     if tmax < 0:
         raise ReconInputError(f"{name} line 1: budget Tmax must be >= 0, got {tmax}")
+    paths = _number(head[1], f"{name} line 1")
+    if paths != 1:
+        raise ReconInputError(
+            f"{name} line 1: P = {head[1]} paths; a single-path orienteering file has P = 1 "
+            "(several paths are a team problem)"
+        )
     xy, score = [], []
     for i, line in enumerate(lines[1:], start=2):
         parts = line.split()

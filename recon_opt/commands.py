@@ -101,31 +101,32 @@ def _seabed(args: argparse.Namespace) -> Seabed:
 
     if args.map is not None:
         return read_seabed(args.map)
+    if isinstance(args.n, int) and args.n >= 3 and 0 <= args.flat <= 1:
+        from recon_opt.sizes import check_hypotheses_fit, check_waypoints_fit
+
+        # before the seabed is made: its survey columns hold about flat · n anchors each,
+        # and the first round's waypoints are some of the cells the lawnmower left unknown
+        check_hypotheses_fit([(args.flat * args.n) ** 2] * 2, args.n)
+        check_waypoints_fit(args.n * (args.n - 3))
     return random_seabed(args.n, args.flat, args.corr, args.seed, args.side)
 
 
-def _check_output(path: Path | None, force: bool, figure: bool = False) -> None:
-    """Refuse to overwrite a file unless asked; a PNG this program wrote may be refreshed."""
-    if path is None:
-        return
-    if path.is_dir():
-        raise ReconInputError(f"{str(path)!r} is a directory, not a file")
-    if not path.exists() or force:
-        return
-    if figure:
-        from recon_opt.plotting import is_own_figure
+def _figure_arg(args: argparse.Namespace) -> None:
+    """Check ``--figure`` before any work; a name without a suffix gets ``.png``."""
+    from recon_opt.outputs import check_file, figure_path, is_own_file
 
-        if is_own_figure(path):
-            return
-    raise ReconInputError(f"{str(path)!r} exists; pass --force to overwrite it")
+    if args.figure is not None:
+        args.figure = figure_path(args.figure)
+        check_file(args.figure, args.force, "--figure", own=is_own_file)
 
 
 def _cmd_survey(args: argparse.Namespace) -> int:
     from recon_opt.io import instance_to_dict, write_document
     from recon_opt.mission import run_phase1
+    from recon_opt.outputs import check_file
 
-    _check_output(args.out, args.force)
-    _check_output(args.figure, args.force, figure=True)
+    check_file(args.out, args.force, "--out")
+    _figure_arg(args)
     result = run_phase1(_seabed(args), lam=args.lam, beta=args.beta)
     print(result.summary())
     if args.out is not None:
@@ -137,8 +138,8 @@ def _cmd_survey(args: argparse.Namespace) -> int:
         matplotlib.use("Agg")
         from recon_opt.plotting import save_figure, survey_figure
 
-        save_figure(survey_figure(result), args.figure)
-        print(f"figure      written to {args.figure}")
+        written = save_figure(survey_figure(result), args.figure)
+        print(f"figure      written to {written}")
     return 0
 
 
@@ -196,11 +197,13 @@ def _fly(args: argparse.Namespace, seabed: Seabed) -> Any:
 def _cmd_mission(args: argparse.Namespace) -> int:
     from recon_opt.io import mission_log_to_dict, write_document
     from recon_opt.mission import mission_summary, run_baseline
+    from recon_opt.outputs import check_directory, check_file
 
-    _check_output(args.log, args.force)
-    _check_output(args.figure, args.force, figure=True)
-    if args.frames is not None and args.frames.exists() and not args.frames.is_dir():
-        raise ReconInputError(f"--frames {str(args.frames)!r} exists and is not a directory")
+    if args.json and args.log is not None and str(args.log) == "-":
+        raise ReconInputError("--log - and --json both write to standard output: choose one")
+    check_file(args.log, args.force, "--log")
+    _figure_arg(args)
+    check_directory(args.frames, args.force, ("round_*.png", "mission.gif"), "--frames")
     if args.endurance <= 0:
         raise ReconInputError(f"endurance must be a positive distance, got {args.endurance}")
     seabed = _seabed(args)
@@ -213,7 +216,9 @@ def _cmd_mission(args: argparse.Namespace) -> int:
         )
     else:
         print(mission_summary(log, oracle))
-    if args.log is not None:
+    if args.log is not None and str(args.log) == "-":
+        print(_dumps(doc))
+    elif args.log is not None:
         write_document(doc, args.log, force=True)
         if not args.json:
             print(f"\nlog         written to {args.log}")
@@ -235,13 +240,13 @@ def _draw_mission(args: argparse.Namespace, log: Any, seabed: Seabed) -> None:
 
     say = (lambda text: None) if args.json else print
     if args.figure is not None:
-        save_figure(mission_figure(log, seabed, final_knowledge(log, seabed)), args.figure)
-        say(f"figure      written to {args.figure}")
+        figure = mission_figure(log, seabed, final_knowledge(log, seabed))
+        say(f"figure      written to {save_figure(figure, args.figure)}")
     if args.frames is not None and not args.stop.is_set():
         frames = mission_frames(log, seabed, args.frames, args.stop.is_set)
         if frames is None:
             say(f"frames      not written to {args.frames} (interrupted)")
-        else:
+        elif frames:
             say(f"frames      {len(frames) - 1} PNGs and {frames[-1].name} in {args.frames}")
 
 
@@ -253,8 +258,10 @@ def _cmd_export(args: argparse.Namespace) -> int:
 
     if not (args.epsilon > 0):
         raise ReconInputError(f"epsilon must be a positive number, got {args.epsilon}")
-    for name in ("domain", "problem", "plan"):
-        _check_output(args.out / f"{name}.pddl", args.force)
+    from recon_opt.outputs import check_directory
+
+    pddl = ("domain.pddl", "problem.pddl", "plan.pddl")
+    check_directory(args.out, args.force, pddl, "--out")
     if args.instance is not None:
         instance = read_instance(args.instance)
     else:

@@ -21,7 +21,9 @@ from recon_opt.models import (
     ReconInstance,
     Waypoint,
 )
+from recon_opt.models.checks import check_positive
 from recon_opt.seabed import supercover
+from recon_opt.sizes import check_hypotheses_fit, check_waypoints_fit
 
 __all__ = [
     "DEFAULT_BETA",
@@ -129,11 +131,19 @@ def generate_hypotheses(
     if knowledge.n != layers.n:
         raise ReconInputError(f"knowledge has n={knowledge.n}, layers have n={layers.n}")
     cols = layers.survey_columns
+    gaps = [
+        (
+            layers.column_anchors(knowledge, cols[i]),
+            layers.column_anchors(knowledge, cols[i + 1]),
+            layers.gap_anchors(knowledge, i),
+        )
+        for i in range(len(cols) - 1)
+    ]
+    check_hypotheses_fit(
+        [len(a) * len(b) + len(g) * (len(a) + len(b)) for a, b, g in gaps], knowledge.n
+    )
     pairs: list[tuple[Cell, Cell, int]] = []
-    for i in range(len(cols) - 1):
-        left = layers.column_anchors(knowledge, cols[i])
-        right = layers.column_anchors(knowledge, cols[i + 1])
-        middle = layers.gap_anchors(knowledge, i)
+    for i, (left, right, middle) in enumerate(gaps):
         pairs.extend((a, b, i) for a in left for b in right)
         pairs.extend((a, g, i) for g in middle for a in left)
         pairs.extend((g, b, i) for g in middle for b in right)
@@ -282,6 +292,8 @@ def build_instance(
     n = knowledge.n
     if not (0 <= start[0] < n and 0 <= start[1] < n):
         raise ReconInputError(f"start {start} is outside the {n}x{n} grid")
+    check_positive(lam, "lam (λ)")
+    check_waypoints_fit(int(knowledge.unknown_mask.sum()))
     hset = generate_hypotheses(knowledge, layers, beta)
     cells = [c for c in waypoints_of_interest(hset, knowledge) if c != start]
     where = {c: i for i, c in enumerate(cells)}

@@ -1,4 +1,5 @@
-"""The three-phase mission (SPEC §6) and the baselines it is compared with (SPEC §7).
+"""The three-phase mission (SPEC §6); the baselines it is compared with are in
+:mod:`recon_opt.baselines`.
 
 Phase 1 flies the coarse lawnmower.  Phase 2 repeats rounds: hypotheses and
 waypoints from what is known; if a candidate corridor is confident enough
@@ -17,7 +18,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import statistics
 import threading
 import time
 from collections.abc import Callable
@@ -25,12 +25,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from recon_opt.audit import AuditError, audit
 from recon_opt.barrier import barrier_is_likelier, minimum_barrier
+from recon_opt.baselines import BASELINES, run_baseline
 from recon_opt.corridors import (
     candidate_corridor,
     flat_corridor_exists,
     no_passage_proven,
-    shortest_corridor,
 )
 from recon_opt.hypotheses import (
     DEFAULT_BETA,
@@ -45,7 +46,6 @@ from recon_opt.models import (
     CellState,
     Corridor,
     Knowledge,
-    Leg,
     MissionLog,
     Outcome,
     Phase,
@@ -56,11 +56,13 @@ from recon_opt.models import (
     RoundStatus,
     Seabed,
 )
+from recon_opt.models.checks import check_positive, check_seed
 from recon_opt.orienteering import DEFAULT_TIME_LIMIT, solve
-from recon_opt.seabed import supercover
 from recon_opt.solver.stop import Stop, StopFlag
-from recon_opt.survey import cells_along, lawnmower_route, observe_route, route_length_m
+from recon_opt.summaries import final_knowledge, mission_summary
+from recon_opt.survey import lawnmower_route, observe_route, route_length_m
 from recon_opt.tables import table
+from recon_opt.vehicle import EnduranceSpentError, StoppedError, Vehicle
 
 __all__ = [
     "BASELINES",
@@ -77,7 +79,6 @@ __all__ = [
 ]
 
 PLANNERS = ("auto", "mip", "heuristic", "greedy")
-BASELINES = ("full", "seebyte", "oracle")
 DEFAULT_ROUND_GAP = 0.05
 """A round's plan is accepted once proven within this relative gap: plans are abandoned
 after a leg or two about as often as not, so a proof to the last percent rarely pays."""
@@ -85,10 +86,6 @@ DEFAULT_CONFIDENCE = 0.75
 """Known-flat fraction of a candidate corridor's cells that starts phase 3."""
 DEFAULT_ENDURANCE_M = 100_000.0
 """Distance a vehicle can travel, in metres."""
-
-
-class AuditError(RuntimeError):
-    """A mission's outcome disagrees with the ground truth: a bug, never a result."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -155,63 +152,14 @@ class MissionConfig:
             )
         if not 0.0 <= self.confidence <= 1.0:
             raise ReconInputError(f"confidence must lie in [0, 1], got {self.confidence!r}")
+        check_seed(self.seed)
+        check_positive(self.lam, "lam (λ)")
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
 
 
-# --------------------------------------------------------------------- the vehicle
-class _OutOfEnduranceError(Exception):
-    pass
-
-
-class _InterruptedError(Exception):
-    pass
-
-
-class _Vehicle:
-    """The simulated AUV: where it is, what it knows, where it has been."""
-
-    def __init__(
-        self,
-        seabed: Seabed,
-        endurance_m: float,
-        start: Cell = (0, 0),
-        stop: threading.Event | None = None,
-    ):
-        self.seabed = seabed
-        self.stop = stop or threading.Event()
-        self.knowledge = Knowledge.unknown(seabed.n, seabed.side_m)
-        self.knowledge = self.knowledge.observe([start], seabed)
-        self.pos = start
-        self.endurance_m = endurance_m
-        self.legs: list[Leg] = []
-        self.distance = 0.0
-        self.round = 0
-
-    def fly(self, target: Cell, phase: Phase) -> None:
-        """Fly straight to ``target``, observing every cell the leg touches."""
-        if self.stop.is_set():
-            raise _InterruptedError
-        if target == self.pos:
-            return
-        length = route_length_m([self.pos, target], self.seabed.cell_m)
-        if self.distance + length > self.endurance_m + 1e-9:
-            raise _OutOfEnduranceError
-        cells = cells_along([self.pos, target])
-        unknown = self.knowledge.unknown_mask
-        new = tuple(c for c in cells if unknown[c])
-        self.knowledge = self.knowledge.observe(new, self.seabed)
-        self.legs.append(Leg(self.pos, target, length, phase, self.round, new))
-        self.distance += length
-        self.pos = target
-
-    def fly_route(self, route: list[Cell], phase: Phase) -> None:
-        for cell in route:
-            self.fly(cell, phase)
-
-
-def _traverse(vehicle: _Vehicle, corridor: Corridor) -> bool:
+def _traverse(vehicle: Vehicle, corridor: Corridor) -> bool:
     """Phase 3: fly to the nearer end of ``corridor`` and along it; False at a complex cell."""
     verts = list(corridor.vertices)
     pos = vehicle.pos
@@ -226,7 +174,7 @@ def _traverse(vehicle: _Vehicle, corridor: Corridor) -> bool:
     return True
 
 
-def _check_barrier(vehicle: _Vehicle, barrier: tuple[Cell, ...], elapsed: float) -> RoundRecord:
+def _check_barrier(vehicle: Vehicle, barrier: tuple[Cell, ...], elapsed: float) -> RoundRecord:
     """Fly to the barrier's cells, nearest first, until one is found flat or all are known;
     the round's record has status :attr:`RoundStatus.BARRIER` and ``elapsed`` as planning time."""
     left = set(barrier)
@@ -475,7 +423,7 @@ class _Flight:
         stop: threading.Event,
     ):
         self.seabed, self.cfg, self.on_round, self.stop = seabed, cfg, on_round, stop
-        self.vehicle = _Vehicle(seabed, cfg.endurance_m, stop=stop)
+        self.vehicle = Vehicle(seabed, cfg.endurance_m, stop=stop)
         self.layers = AnchorLayers.initial(seabed.n)
         self.rounds: list[RoundRecord] = []
         self.replans: list[Replan] = []
@@ -497,9 +445,9 @@ class _Flight:
                 elif not self._barrier_round(cand):
                     self._plan_round()
             return Outcome.NO_PASSAGE, None
-        except _OutOfEnduranceError:
+        except EnduranceSpentError:
             return Outcome.ENDURANCE, None
-        except _InterruptedError:
+        except StoppedError:
             return Outcome.INTERRUPTED, None
 
     def _record(self, record: RoundRecord) -> None:
@@ -546,174 +494,3 @@ class _Flight:
                 self.replans.append(Replan(v.round, f"{instance.nodes[node].id} {how}", cell))
                 return
             # complex (found, or seen on the way): its hypotheses are disproved
-
-
-# ---------------------------------------------------------------------- baselines
-def boustrophedon_route(n: int) -> list[Cell]:
-    """Every row in turn, alternating direction: full coverage with a 100 m swath."""
-    route: list[Cell] = []
-    for r in range(n):
-        row = [(r, 0), (r, n - 1)]
-        route.extend(row if r % 2 == 0 else row[::-1])
-    return route
-
-
-def _seebyte_lanes(n: int) -> list[list[Cell]]:
-    """Diagonal lanes of the SeeByte scheme, in flying order: d1, d2, then both shifted by 3."""
-    lanes: list[list[Cell]] = []
-    for k in sorted(range(-(n - 1), n, 3), key=lambda k: (abs(k), -k)):
-        # parallel to d1 (top-left to bottom-right): cells with c − r = k
-        r0 = max(0, -k)
-        r1 = min(n - 1, n - 1 - k)
-        lanes.append([(r0, r0 + k), (r1, r1 + k)])
-        # parallel to d2 (bottom-left to top-right): cells with r + c = n − 1 + k
-        s = n - 1 + k
-        c0 = max(0, s - (n - 1))
-        c1 = min(n - 1, s)
-        lanes.append([(s - c0, c0), (s - c1, c1)])
-    return lanes
-
-
-def run_baseline(seabed: Seabed, kind: str, endurance_m: float = 100_000.0) -> MissionLog:
-    """A baseline mission: ``full`` (boustrophedon), ``seebyte`` (diagonal / side / diagonal)
-    or ``oracle`` (knows the seabed), each followed by the shortest flat corridor.
-
-    Full coverage flies every row.  SeeByte's scheme (paper §1, Figure 2) is
-    read as: fly diagonal d1, a leg to the next lane along the side, diagonal
-    d2, and so on with lanes shifted by three cells (a diagonal's supercover
-    is three cells wide), skipping lanes with nothing new; cells the lanes
-    left unseen are then visited nearest first, until every cell is
-    classified.  Both then fly from where they are to the nearer end of
-    the shortest flat corridor (fewest cells, 4-connected) and along it.  The
-    oracle flies the lawnmower, then the corridor: a lower bound, not a
-    competitor.  Without a corridor, full and SeeByte end with "no passage"
-    once all is classified; the oracle after the lawnmower.
-    """
-    if kind not in BASELINES:
-        raise ReconInputError(f"baseline must be one of {', '.join(BASELINES)}, got {kind!r}")
-    t0 = time.perf_counter()
-    n = seabed.n
-    v = _Vehicle(seabed, endurance_m)
-    outcome = Outcome.ENDURANCE
-    corridor = shortest_corridor(seabed.flat, seabed.cell_m)
-    try:
-        if kind == "full":
-            v.fly_route(boustrophedon_route(n)[1:], Phase.COVERAGE)
-        elif kind == "seebyte":
-            for lane in _seebyte_lanes(n):
-                if not v.knowledge.unknown_mask.any():
-                    break
-                cover = set(cells_along(lane))
-                if not any(v.knowledge.unknown_mask[c] for c in cover):
-                    continue
-                if math.dist(v.pos, lane[1]) < math.dist(v.pos, lane[0]):
-                    lane = lane[::-1]
-                v.fly_route(lane, Phase.COVERAGE)
-            # cells the lanes' ends left unseen, nearest first
-            while v.knowledge.unknown_mask.any():
-                left = [(int(r), int(c)) for r, c in np.argwhere(v.knowledge.unknown_mask)]
-                v.fly(min(left, key=lambda c: math.dist(c, v.pos)), Phase.COVERAGE)
-        else:
-            v.fly_route(list(lawnmower_route(n))[1:], Phase.SURVEY)
-        if corridor is None:
-            outcome = Outcome.NO_PASSAGE
-        else:
-            verts = list(corridor.vertices)
-            if math.dist(v.pos, verts[-1]) < math.dist(v.pos, verts[0]):
-                verts.reverse()
-            v.fly_route(_corners(verts), Phase.CONFIRM)
-            outcome = Outcome.CORRIDOR
-    except _OutOfEnduranceError:
-        outcome = Outcome.ENDURANCE
-    log = MissionLog(
-        method=kind,
-        n=n,
-        side_m=seabed.side_m,
-        legs=tuple(v.legs),
-        rounds=(),
-        replans=(),
-        outcome=outcome,
-        corridor=corridor.vertices if corridor and outcome is Outcome.CORRIDOR else (),
-        corridor_cells=corridor.cells if corridor and outcome is Outcome.CORRIDOR else (),
-        corridor_length_m=corridor.length_m if corridor and outcome is Outcome.CORRIDOR else 0.0,
-        observed_fraction=v.knowledge.observed_fraction,
-        wall_time_s=time.perf_counter() - t0,
-    )
-    if kind != "oracle":
-        audit(log, seabed)
-    return log
-
-
-def _corners(cells: list[Cell]) -> list[Cell]:
-    """The turning points of a cell path (collinear runs merged into one leg)."""
-    if len(cells) <= 2:
-        return cells
-    out = [cells[0]]
-    for a, b, c in zip(cells, cells[1:], cells[2:], strict=False):
-        if (b[0] - a[0], b[1] - a[1]) != (c[0] - b[0], c[1] - b[1]):
-            out.append(b)
-    out.append(cells[-1])
-    return out
-
-
-# -------------------------------------------------------------------------- audit
-def audit(log: MissionLog, seabed: Seabed) -> None:
-    """Check a mission's outcome against the ground truth; raise :class:`AuditError` if it is wrong.
-
-    A confirmed corridor must join column 0 to column n − 1 and every cell
-    its segments touch must be flat in truth; "no passage" must be true.
-    """
-    n = seabed.n
-    if log.outcome is Outcome.CORRIDOR:
-        verts = log.corridor
-        if not verts or {verts[0][1], verts[-1][1]} != {0, n - 1}:
-            raise AuditError(f"the corridor does not join column 0 to column {n - 1}: {verts}")
-        touched = {c for a, b in itertools.pairwise(verts) for c in supercover(a, b)}
-        touched.add(verts[0])
-        bad = sorted(c for c in touched if not seabed.flat[c])
-        if bad:
-            raise AuditError(f"the confirmed corridor touches complex cells {bad[:5]}")
-    elif log.outcome is Outcome.NO_PASSAGE and flat_corridor_exists(seabed):
-        raise AuditError("the mission reported no passage, but a flat corridor exists")
-
-
-def final_knowledge(log: MissionLog, seabed: Seabed) -> Knowledge:
-    """What the vehicle knew at the end of ``log``: the start and every cell its legs observed."""
-    cells: list[Cell] = [log.legs[0].start] if log.legs else [(0, 0)]
-    cells.extend(c for leg in log.legs for c in leg.observed)
-    return Knowledge.unknown(seabed.n, seabed.side_m).observe(cells, seabed)
-
-
-def mission_summary(log: MissionLog, oracle: MissionLog | None = None) -> str:
-    """A readable account of a mission: outcome, distance, rounds, replans, planning time."""
-    km = log.distance_m / 1000
-    lines = [f"outcome     {log.outcome.value.replace('_', ' ')} ({log.method})"]
-    ratio = ""
-    decided = log.outcome in (Outcome.CORRIDOR, Outcome.NO_PASSAGE)
-    if oracle is not None and oracle.distance_m > 0 and decided:
-        times_oracle = log.distance_m / oracle.distance_m
-        ratio = f", {times_oracle:.2f} × the oracle's {oracle.distance_m / 1000:.1f} km"
-    lines.append(f"distance    {km:.2f} km{ratio}")
-    if log.corridor:
-        lines.append(
-            f"corridor    {len(log.corridor_cells)} cells, {log.corridor_length_m / 1000:.2f} km, "
-            f"from {log.corridor[0]} to {log.corridor[-1]}"
-        )
-    times = sorted(r.planning_time_s for r in log.rounds)
-    if times:
-        median = statistics.median(times)
-        lines.append(
-            f"rounds      {len(log.rounds)} planned, {len(log.replans)} replans, "
-            f"{log.phase3_attempts} corridor attempts; planning {log.planning_time_s:.1f} s "
-            f"(median {median:.2f} s, max {times[-1]:.2f} s per round)"
-        )
-    lines.append(
-        f"observed    {log.observed_fraction:.1%} of the area; wall time {log.wall_time_s:.1f} s"
-    )
-    lines.append("")
-    lines.append(
-        table(
-            ["phase", "km"], [[p, round(d / 1000, 2)] for p, d in log.distance_by_phase().items()]
-        )
-    )
-    return "\n".join(lines)

@@ -37,6 +37,7 @@ from recon_opt.models import (
     SolveResult,
     SolveStatus,
 )
+from recon_opt.models.checks import check_seed
 from recon_opt.objectives import PlanError, check_path, mf_value, path_length, path_value
 from recon_opt.solver.interrupt import sigint_sets
 from recon_opt.solver.params import SolveParams
@@ -164,6 +165,7 @@ def solve(
     if unknown:
         raise ReconInputError(f"unknown solver setting {unknown[0]!r}")
     params = dataclasses.replace(params or SolveParams(), **settings)
+    check_seed(seed)
     criteria = _criteria(stop, time_limit, iterations, gap_tolerance)
     instance = problem if isinstance(problem, ReconInstance) else None
     prob = OrienteeringProblem.from_recon(instance) if instance is not None else problem

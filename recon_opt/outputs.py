@@ -1,8 +1,12 @@
-"""Files written whole or not at all: every output goes to a temporary name, then is renamed.
+"""Output files: checked before any work starts, written whole or not at all, never over a
+user's file.
 
-A reader (or a user who pressed Ctrl-C) never sees a half-written log,
-figure or PDDL file: the rename is atomic on one file system, and a
-temporary file left by a failure is removed.
+Every output goes to a temporary name beside its target and is renamed when complete (atomic
+on one file system), so no reader — nor a user who pressed Ctrl-C — sees half a log, figure
+or PDDL file.  Before a command does any work, :func:`check_file` and
+:func:`check_directory` make sure its outputs can be written there, and that nothing they
+would replace is a user's own file: only files this package wrote (figures and GIFs carry
+:data:`TAG`) may be refreshed without ``force``.
 """
 
 from __future__ import annotations
@@ -11,10 +15,118 @@ import contextlib
 import os
 import shutil
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
-__all__ = ["replacing", "staging_directory", "write_text_atomically"]
+from recon_opt.models import ReconInputError
+
+__all__ = [
+    "FIGURE_FORMATS",
+    "TAG",
+    "check_directory",
+    "check_file",
+    "figure_path",
+    "is_own_file",
+    "replacing",
+    "staging_directory",
+    "write_text_atomically",
+]
+
+TAG = "recon_opt"
+"""Written into the metadata of every figure and GIF this package saves."""
+
+FIGURE_FORMATS = ("png", "svg", "pdf")
+"""The figure formats the command line writes (the file's suffix chooses)."""
+
+_OWN_SCAN_BYTES = 4_000_000
+"""How much of a file :func:`is_own_file` reads to find the tag (PDFs keep it at the end)."""
+
+
+def figure_path(path: str | Path) -> Path:
+    """The file a figure given as ``path`` is written to: its suffix names the format, and a
+    name without one gets ``.png``.
+
+    Examples
+    --------
+    >>> figure_path("mission"), figure_path("m.PDF")
+    (PosixPath('mission.png'), PosixPath('m.PDF'))
+    """
+    p = Path(path)
+    if not p.suffix:
+        return p.with_name(p.name + ".png")
+    if p.suffix[1:].lower() not in FIGURE_FORMATS:
+        raise ReconInputError(
+            f"figure {str(p)!r}: the format {p.suffix!r} is not one of "
+            f"{', '.join('.' + f for f in FIGURE_FORMATS)}"
+        )
+    return p
+
+
+def is_own_file(path: str | Path) -> bool:
+    """Whether ``path`` is a figure, frame or GIF this package wrote (it carries :data:`TAG`)."""
+    p = Path(path)
+    if not p.is_file():
+        return False
+    with p.open("rb") as fh:
+        head = fh.read(8)
+        fh.seek(0)
+        body = fh.read(_OWN_SCAN_BYTES)
+    magic = (b"\x89PNG", b"GIF8", b"%PDF", b"<?xml")
+    return head.startswith(magic) and TAG.encode() in body
+
+
+def _probe(directory: Path, what: str) -> None:
+    """Make sure a file can be created in ``directory`` (by creating and removing one)."""
+    try:
+        fd, name = tempfile.mkstemp(prefix=".recon-opt-probe-", dir=directory)
+        os.close(fd)
+        os.unlink(name)
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise ReconInputError(f"{what}: cannot write in {str(directory)!r} ({reason})") from None
+
+
+def check_file(
+    path: Path | None, force: bool, what: str = "output", own: Callable[[Path], bool] | None = None
+) -> None:
+    """Refuse, before any work, an output file that cannot be written or would replace a file
+    the user wrote (unless ``force``; files ``own(path)`` accepts may be refreshed)."""
+    if path is None or str(path) == "-":
+        return
+    if path.is_dir():
+        raise ReconInputError(f"{what} {str(path)!r} is a directory, not a file")
+    parent = path.parent
+    if not parent.exists():
+        raise ReconInputError(f"{what} {str(path)!r}: directory {str(parent)!r} does not exist")
+    if not parent.is_dir():
+        raise ReconInputError(f"{what} {str(path)!r}: {str(parent)!r} is not a directory")
+    _probe(parent, f"{what} {str(path)!r}")
+    if path.exists() and not force and not (own is not None and own(path)):
+        raise ReconInputError(f"{what} {str(path)!r} exists; pass --force to overwrite it")
+
+
+def check_directory(path: Path | None, force: bool, replaces: tuple[str, ...], what: str) -> None:
+    """Refuse, before any work, an output directory that cannot be created or written, or
+    in which files matching the ``replaces`` patterns exist that this package did not write
+    (unless ``force``)."""
+    if path is None:
+        return
+    if path.exists() and not path.is_dir():
+        raise ReconInputError(f"{what} {str(path)!r} exists and is not a directory")
+    existing = path
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise ReconInputError(f"{what} {str(path)!r}: {str(existing)!r} is not a directory")
+    _probe(existing, f"{what} {str(path)!r}")
+    if path.exists() and not force:
+        for pattern in replaces:
+            for f in sorted(path.glob(pattern)):
+                if not is_own_file(f):
+                    raise ReconInputError(
+                        f"{what}: {str(f)!r} exists and was not written by recon-opt; "
+                        "pass --force to overwrite it"
+                    )
 
 
 @contextlib.contextmanager
@@ -32,7 +144,7 @@ def replacing(path: str | Path) -> Iterator[Path]:
     'whole'
     """
     target = Path(path)
-    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent or ".")
+    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     os.close(fd)
     tmp = Path(name)
     try:

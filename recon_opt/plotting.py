@@ -20,7 +20,7 @@ from recon_opt.models import (
     ReconInstance,
     Seabed,
 )
-from recon_opt.outputs import replacing, staging_directory
+from recon_opt.outputs import TAG, figure_path, replacing, staging_directory
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -37,7 +37,6 @@ __all__ = [
     "draw_seabed",
     "draw_trajectory",
     "draw_waypoints",
-    "is_own_figure",
     "mission_figure",
     "mission_frames",
     "save_figure",
@@ -188,34 +187,22 @@ def draw_corridor(corridor: Corridor, n: int, side_m: float, ax: Axes | None = N
     return ax
 
 
-FIGURE_TAG = "recon_opt"
-"""Written into the ``Software`` field of every PNG this package saves."""
-
-
 def save_figure(fig: Any, path: str | Path) -> Path:
-    """Write ``fig`` as a PNG tagged as this package's, and close it."""
+    """Write ``fig`` (PNG, SVG or PDF by the suffix; PNG without one), tagged as this
+    package's, whole or not at all, and close it; returns the path written."""
     import matplotlib.pyplot as plt
 
     from recon_opt import __version__
 
+    target = figure_path(path)
+    fmt = target.suffix[1:].lower()
+    key = "Software" if fmt == "png" else "Creator"
     try:
-        with replacing(path) as tmp:
-            fig.savefig(
-                tmp, format="png", dpi=130, metadata={"Software": f"{FIGURE_TAG} {__version__}"}
-            )
+        with replacing(target) as tmp:
+            fig.savefig(tmp, format=fmt, dpi=130, metadata={key: f"{TAG} {__version__}"})
     finally:
         plt.close(fig)
-    return Path(path)
-
-
-def is_own_figure(path: str | Path) -> bool:
-    """Whether ``path`` is a PNG that :func:`save_figure` wrote (so it may be refreshed)."""
-    p = Path(path)
-    if not p.is_file():
-        return False
-    with p.open("rb") as fh:
-        head = fh.read(4096)
-    return head.startswith(b"\x89PNG") and FIGURE_TAG.encode() in head
+    return target
 
 
 def survey_figure(result: Phase1Result) -> Any:
@@ -354,7 +341,9 @@ def _draw_frames(
     log: MissionLog, seabed: Seabed, out: Path, should_stop: Callable[[], bool]
 ) -> list[Path] | None:
     import matplotlib.pyplot as plt
-    from matplotlib.animation import PillowWriter
+    from PIL import Image
+
+    from recon_opt import __version__
 
     state = np.zeros((log.n, log.n), dtype=int)
     ends: list[tuple[int, int]] = []  # (round, number of legs flown by its end)
@@ -365,34 +354,39 @@ def _draw_frames(
             ends.append((leg.round, i + 1))
     paths: list[Path] = []
     fig, ax = plt.subplots(figsize=(6.4, 6.6), layout="constrained")
-    writer = PillowWriter(fps=2)
-    with writer.saving(fig, str(out / "mission.gif"), dpi=90):
-        done = 0
-        for k, (rnd, upto) in enumerate(ends):
-            if should_stop():
-                plt.close(fig)
-                return None
-            for leg in log.legs[done:upto]:
-                for c in leg.observed:
-                    state[c] = 1 if seabed.flat[c] else 2
-            done = upto
-            flown = sum(leg.length_m for leg in log.legs[:upto])
-            ax.clear()
-            if log.legs:
-                state[log.legs[0].start] = 1 if seabed.flat[log.legs[0].start] else 2
-            draw_knowledge(
-                Knowledge(state.astype(np.int8), log.side_m),
-                ax,
-                title=f"round {rnd}: {flown / 1000:.1f} km",
-            )
-            draw_trajectory(log, ax, upto=upto)
-            plans = [r for r in log.rounds if r.round == rnd]
-            if plans and len(plans[0].plan) > 1:
-                x, y = _xy(plans[0].plan, log.n, log.side_m)
-                ax.plot(x, y, ":", color="black", linewidth=1.2)
-            writer.grab_frame()
-            path = out / f"round_{k:03d}.png"
-            fig.savefig(path, dpi=90, metadata={"Software": FIGURE_TAG})
-            paths.append(path)
+    tag = f"{TAG} {__version__}"
+    done = 0
+    for k, (rnd, upto) in enumerate(ends):
+        if should_stop():
+            plt.close(fig)
+            return None
+        for leg in log.legs[done:upto]:
+            for c in leg.observed:
+                state[c] = 1 if seabed.flat[c] else 2
+        done = upto
+        flown = sum(leg.length_m for leg in log.legs[:upto])
+        ax.clear()
+        if log.legs:
+            state[log.legs[0].start] = 1 if seabed.flat[log.legs[0].start] else 2
+        draw_knowledge(
+            Knowledge(state.astype(np.int8), log.side_m),
+            ax,
+            title=f"round {rnd}: {flown / 1000:.1f} km",
+        )
+        draw_trajectory(log, ax, upto=upto)
+        plans = [r for r in log.rounds if r.round == rnd]
+        if plans and len(plans[0].plan) > 1:
+            x, y = _xy(plans[0].plan, log.n, log.side_m)
+            ax.plot(x, y, ":", color="black", linewidth=1.2, label="plan of the round")
+        ax.legend(loc="upper left", bbox_to_anchor=(0, -0.06), ncol=3, frameon=False, fontsize=7)
+        path = out / f"round_{k:03d}.png"
+        fig.savefig(path, dpi=90, metadata={"Software": tag})
+        paths.append(path)
     plt.close(fig)
-    return [*paths, out / "mission.gif"]
+    gif = out / "mission.gif"
+    if paths:
+        images = [Image.open(p).convert("P", palette=Image.Palette.ADAPTIVE) for p in paths]
+        images[0].save(
+            gif, save_all=True, append_images=images[1:], duration=500, loop=0, comment=tag
+        )
+    return [*paths, gif] if paths else []

@@ -11,6 +11,7 @@ from numpy.typing import ArrayLike
 from scipy.ndimage import gaussian_filter
 
 from recon_opt.models import DEFAULT_SIDE_M, Cell, ReconInputError, Seabed
+from recon_opt.models.checks import check_seed
 
 __all__ = [
     "random_seabed",
@@ -63,7 +64,7 @@ def random_seabed(
         isinstance(correlation, int | float) and math.isfinite(correlation) and correlation >= 0
     ):
         raise ReconInputError(f"correlation length must be finite and >= 0, got {correlation!r}")
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(check_seed(seed))
     noise = rng.standard_normal((n, n))
     if correlation > 0:
         noise = gaussian_filter(noise, sigma=float(correlation), mode="reflect")
