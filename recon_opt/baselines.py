@@ -8,10 +8,10 @@ import time
 import numpy as np
 
 from recon_opt.audit import audit
-from recon_opt.corridors import shortest_corridor
+from recon_opt.corridors import corners, known_corridor, shortest_corridor
 from recon_opt.models import Cell, MissionLog, Outcome, Phase, ReconInputError, Seabed
 from recon_opt.survey import cells_along, lawnmower_route
-from recon_opt.vehicle import EnduranceSpentError, Vehicle, corners
+from recon_opt.vehicle import EnduranceSpentError, Vehicle
 
 __all__ = ["BASELINES", "boustrophedon_route", "run_baseline", "seebyte_lanes"]
 
@@ -94,6 +94,7 @@ def run_baseline(seabed: Seabed, kind: str, endurance_m: float = 100_000.0) -> M
             outcome = Outcome.CORRIDOR
     except EnduranceSpentError:
         outcome = Outcome.ENDURANCE
+    known = known_corridor(v.knowledge) if outcome is Outcome.CORRIDOR else None
     log = MissionLog(
         method=kind,
         n=n,
@@ -106,6 +107,8 @@ def run_baseline(seabed: Seabed, kind: str, endurance_m: float = 100_000.0) -> M
         corridor_cells=corridor.cells if corridor and outcome is Outcome.CORRIDOR else (),
         corridor_length_m=corridor.length_m if corridor and outcome is Outcome.CORRIDOR else 0.0,
         observed_fraction=v.knowledge.observed_fraction,
+        known_corridor=known.vertices if known else (),
+        known_corridor_length_m=known.length_m if known else 0.0,
         wall_time_s=time.perf_counter() - t0,
     )
     if kind != "oracle":

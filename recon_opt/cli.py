@@ -1,9 +1,9 @@
 """The ``recon-opt`` command line's entry point: signals first, then the commands.
 
-SIGINT and SIGTERM are handled before anything heavy is imported: from then
-on they only set a stop flag, which every solve and mission asks; the
-command stops within a second or two, prints what it has, writes no half
-file, and exits with 130.  The commands are in :mod:`recon_opt.commands`.
+SIGINT and SIGTERM are handled before anything heavy is imported: until a command starts
+its work they end the program at once (status 130); from then on they only set a stop flag,
+which every solve and mission asks: the command stops within a second or two, prints what it
+has, writes no half file, and exits with 130.  The commands are in :mod:`recon_opt.commands`.
 """
 
 from __future__ import annotations
@@ -25,11 +25,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     >>> main(["survey", "--n", "2"])
     2
     """
-    stop = threading.Event()
-    with signals_set(stop):
+    stop, working = threading.Event(), threading.Event()
+    with signals_set(stop, working=working):
         from recon_opt.commands import run
 
-        return run(argv, stop)
+        return run(argv, stop, working)
 
 
 if __name__ == "__main__":  # pragma: no cover

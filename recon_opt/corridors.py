@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import heapq
 import itertools
+import math
 from collections import deque
 
 import networkx as nx
@@ -25,7 +27,9 @@ from recon_opt.survey import route_length_m
 __all__ = [
     "candidate_corridor",
     "connects_sides",
+    "corners",
     "flat_corridor_exists",
+    "known_corridor",
     "no_passage_proven",
     "shortest_corridor",
 ]
@@ -131,3 +135,77 @@ def candidate_corridor(
     flat = knowledge.known_flat
     fraction = sum(1 for c in cells if flat[c]) / len(cells)
     return Corridor(vertices, tuple(cells), fraction, route_length_m(vertices, knowledge.cell_m))
+
+
+def corners(cells: list[Cell]) -> list[Cell]:
+    """The turning points of a cell path (collinear runs merged into one leg)."""
+    if len(cells) <= 2:
+        return cells
+    out = [cells[0]]
+    for a, b, c in zip(cells, cells[1:], cells[2:], strict=False):
+        if (b[0] - a[0], b[1] - a[1]) != (c[0] - b[0], c[1] - b[1]):
+            out.append(b)
+    out.append(cells[-1])
+    return out
+
+
+def known_corridor(knowledge: Knowledge) -> Corridor | None:
+    """A short corridor through cells known flat, or None if they do not join the sides.
+
+    The least-length path over the cells known flat, moving to the 8 neighbours (a diagonal
+    step only where both cells beside it are known flat too, as its segment touches them),
+    then straightened: from each turning point the leg goes to the farthest later point of
+    the path whose segment touches known-flat cells only.  Its cells are every cell its legs
+    touch.
+    """
+    flat = knowledge.known_flat
+    path = _least_path(flat)
+    if path is None:
+        return None
+    legs = [path[0]]
+    i = 0
+    while i < len(path) - 1:
+        j = next(
+            j
+            for j in range(len(path) - 1, i, -1)
+            if j == i + 1 or all(flat[c] for c in supercover(path[i], path[j]))
+        )
+        legs.append(path[j])
+        i = j
+    cells = sorted({c for a, b in itertools.pairwise(legs) for c in supercover(a, b)} | {legs[0]})
+    return Corridor(tuple(legs), tuple(cells), 1.0, route_length_m(legs, knowledge.cell_m))
+
+
+def _least_path(passable: NDArray[np.bool_]) -> list[Cell] | None:
+    """The least-length 8-connected path of passable cells from column 0 to the last column
+    (a diagonal step needs both cells beside it passable), by Dijkstra from every start."""
+    n = passable.shape[0]
+    dist: dict[Cell, float] = {}
+    prev: dict[Cell, Cell | None] = {}
+    heap: list[tuple[float, Cell]] = []
+    for r in range(n):
+        if passable[r, 0]:
+            dist[(r, 0)], prev[(r, 0)] = 0.0, None
+            heap.append((0.0, (r, 0)))
+    heapq.heapify(heap)
+    steps = [(dr, dc) for dr in (-1, 0, 1) for dc in (-1, 0, 1) if (dr, dc) != (0, 0)]
+    while heap:
+        d, (r, c) = heapq.heappop(heap)
+        if d > dist[(r, c)]:
+            continue
+        if c == n - 1:
+            out: list[Cell] = [(r, c)]
+            while (p := prev[out[-1]]) is not None:
+                out.append(p)
+            return out[::-1]
+        for dr, dc in steps:
+            nr, nc = r + dr, c + dc
+            if not (0 <= nr < n and 0 <= nc < n and passable[nr, nc]):
+                continue
+            if dr and dc and not (passable[r, nc] and passable[nr, c]):
+                continue
+            nd = d + math.hypot(dr, dc)
+            if nd < dist.get((nr, nc), math.inf) - 1e-12:
+                dist[(nr, nc)], prev[(nr, nc)] = nd, (r, c)
+                heapq.heappush(heap, (nd, (nr, nc)))
+    return None

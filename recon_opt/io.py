@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from recon_opt.models import (
+    DEFAULT_SIDE_M,
     Hypothesis,
     HypothesisStatus,
     Knowledge,
@@ -31,6 +32,8 @@ from recon_opt.seabed import seabed_from_ascii
 
 __all__ = [
     "SCHEMA_VERSION",
+    "check_header",
+    "header",
     "instance_from_dict",
     "instance_to_dict",
     "knowledge_from_dict",
@@ -51,11 +54,12 @@ SCHEMA_VERSION = 1
 Document = dict[str, Any]
 
 
-def _header(kind: str) -> Document:
+def header(kind: str) -> Document:
+    """The schema and version fields of a ``recon_opt.<kind>`` document."""
     return {"schema": f"recon_opt.{kind}", "version": SCHEMA_VERSION}
 
 
-def _check_header(doc: object, kind: str) -> Document:
+def check_header(doc: object, kind: str) -> Document:
     if not isinstance(doc, dict):
         raise ReconInputError(f"a {kind} document must be a JSON object, got {type(doc).__name__}")
     schema = doc.get("schema")
@@ -112,12 +116,12 @@ def _rows(doc: Document, chars: str) -> list[str]:
 
 def seabed_to_dict(seabed: Seabed) -> Document:
     """A seabed as a JSON-ready dict: ``rows`` of ``.`` (flat) and ``#`` (complex)."""
-    return {**_header("seabed"), "side_m": seabed.side_m, "rows": seabed.to_ascii().splitlines()}
+    return {**header("seabed"), "side_m": seabed.side_m, "rows": seabed.to_ascii().splitlines()}
 
 
 def seabed_from_dict(doc: object) -> Seabed:
     """The seabed of a ``recon_opt.seabed`` document."""
-    d = _check_header(doc, "seabed")
+    d = check_header(doc, "seabed")
     side = float(_field(d, "side_m", (int, float)))
     return seabed_from_ascii("\n".join(_rows(d, ".#")), side)
 
@@ -125,7 +129,7 @@ def seabed_from_dict(doc: object) -> Seabed:
 def knowledge_to_dict(knowledge: Knowledge) -> Document:
     """Knowledge as a JSON-ready dict: ``rows`` of ``.`` flat, ``#`` complex, ``?`` unknown."""
     return {
-        **_header("knowledge"),
+        **header("knowledge"),
         "side_m": knowledge.side_m,
         "rows": knowledge.to_ascii().splitlines(),
     }
@@ -133,7 +137,7 @@ def knowledge_to_dict(knowledge: Knowledge) -> Document:
 
 def knowledge_from_dict(doc: object) -> Knowledge:
     """The knowledge of a ``recon_opt.knowledge`` document."""
-    d = _check_header(doc, "knowledge")
+    d = check_header(doc, "knowledge")
     side = float(_field(d, "side_m", (int, float)))
     rows = _rows(d, ".#?")
     code = {"?": CellState.UNKNOWN, ".": CellState.FLAT, "#": CellState.COMPLEX}
@@ -160,7 +164,7 @@ def _waypoint_from_dict(d: object, where: str) -> Waypoint:
 def instance_to_dict(instance: ReconInstance) -> Document:
     """A recon instance as a JSON-ready dict (distances are derived from x, y and not stored)."""
     return {
-        **_header("instance"),
+        **header("instance"),
         "n": instance.n,
         "side_m": instance.side_m,
         "lam": instance.lam,
@@ -187,7 +191,7 @@ def instance_to_dict(instance: ReconInstance) -> Document:
 
 def instance_from_dict(doc: object) -> ReconInstance:
     """The recon instance of a ``recon_opt.instance`` document."""
-    d = _check_header(doc, "instance")
+    d = check_header(doc, "instance")
     budget = d.get("budget")
     if budget is not None and (isinstance(budget, bool) or not isinstance(budget, int | float)):
         raise ReconInputError(f"field 'budget' must be a number or null, got {budget!r}")
@@ -276,14 +280,15 @@ def read_instance(path: str | Path) -> ReconInstance:
     return instance_from_dict(read_document(path))
 
 
-def read_seabed(path: str | Path) -> Seabed:
-    """Read a seabed: an ASCII map (``.`` flat, ``#`` complex) or ``recon_opt.seabed`` JSON."""
+def read_seabed(path: str | Path, side_m: float = DEFAULT_SIDE_M) -> Seabed:
+    """Read a seabed: an ASCII map (``.`` flat, ``#`` complex) of an area ``side_m`` metres
+    across (default 2000), or ``recon_opt.seabed`` JSON (which holds its side)."""
     p = Path(path)
     text = read_text(p, "map file")
     if text.lstrip().startswith("{"):
         return seabed_from_dict(read_document(p))
     try:
-        return seabed_from_ascii(text)
+        return seabed_from_ascii(text, side_m)
     except ReconInputError as exc:
         raise ReconInputError(f"map file {str(p)!r}: {exc}") from None
 
@@ -300,7 +305,7 @@ def result_to_dict(result: SolveResult, ids: bool = False) -> Document:
     bounds and gaps are ``null``.
     """
     return {
-        **_header("result"),
+        **header("result"),
         "status": result.status.value,
         "method": result.method,
         "objective": _finite_or_none(result.objective),
@@ -323,11 +328,12 @@ def result_to_dict(result: SolveResult, ids: bool = False) -> Document:
     }
 
 
-def mission_log_to_dict(log: MissionLog) -> Document:
-    """A mission log as a JSON-ready dict (documented in ``docs/json.md``)."""
+def mission_log_to_dict(log: MissionLog, replay: Document | None = None) -> Document:
+    """A mission log as a JSON-ready dict (documented in ``docs/json.md``); ``replay`` is
+    what flies it again (:func:`recon_opt.replay.spec_to_dict`)."""
     times = [r.planning_time_s for r in log.rounds]
     return {
-        **_header("mission"),
+        **header("mission"),
         "method": log.method,
         "n": log.n,
         "side_m": log.side_m,
@@ -340,6 +346,8 @@ def mission_log_to_dict(log: MissionLog) -> Document:
         "corridor": [list(c) for c in log.corridor],
         "corridor_cells": [list(c) for c in log.corridor_cells],
         "corridor_length_m": log.corridor_length_m,
+        "known_corridor": [list(c) for c in log.known_corridor],
+        "known_corridor_length_m": log.known_corridor_length_m,
         "planning_time_s": log.planning_time_s,
         "planning_time_per_round_s": times,
         "observed_fraction": log.observed_fraction,
@@ -373,4 +381,5 @@ def mission_log_to_dict(log: MissionLog) -> Document:
         "replan_log": [
             {"round": p.round, "cause": p.cause, "cell": list(p.cell)} for p in log.replans
         ],
+        "replay": replay,
     }

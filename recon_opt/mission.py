@@ -31,6 +31,7 @@ from recon_opt.baselines import BASELINES, run_baseline
 from recon_opt.corridors import (
     candidate_corridor,
     flat_corridor_exists,
+    known_corridor,
     no_passage_proven,
 )
 from recon_opt.hypotheses import (
@@ -86,6 +87,11 @@ DEFAULT_CONFIDENCE = 0.75
 """Known-flat fraction of a candidate corridor's cells that starts phase 3."""
 DEFAULT_ENDURANCE_M = 100_000.0
 """Distance a vehicle can travel, in metres."""
+DEFAULT_ROUND_ITERATIONS = 200
+"""Perturbations of the search per round at most: missions count the search's work, not its
+seconds, so that one seed fixes a mission on any machine (a round that reaches its time
+bound first is the exception, and its record says TIME_LIMIT).  On the quick start's
+seabed 100 and 200 fly the same mission as a search bounded by the clock alone."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -100,9 +106,10 @@ class MissionConfig:
     time_limit
         Planning time bound per round in seconds; default 10 (the paper's).
     iterations
-        Perturbations of the search per round at most (None: no bound, the
-        default); with it, rounds that end before their time bound repeat
-        exactly, and so does the mission.
+        Perturbations of the search per round at most; default
+        :data:`DEFAULT_ROUND_ITERATIONS` (None: only the clock bounds the
+        search, and missions no longer repeat exactly).  Rounds that end
+        before their time bound repeat exactly, and so does the mission.
     endurance_m
         Distance the vehicle can travel; default 100 km.
     lam, beta
@@ -122,14 +129,14 @@ class MissionConfig:
         unknown cells that, all complex, prove no passage) against the
         candidate corridor, and if the barrier is at least
         :data:`~recon_opt.barrier.BARRIER_ODDS` times likelier to hold, fly to
-        its cells (nearest first) until it holds or one is found flat — an
-        extension of SPEC §6 for seabeds without a corridor; default False
-        (the mission of SPEC §6).
+        its cells (nearest first) until it holds or one is found flat (SPEC §6:
+        the loop runs until it concludes that no passage exists); default True.
+        False gives the paper's literal loop.
     """
 
     planner: str = "auto"
     time_limit: float = DEFAULT_TIME_LIMIT
-    iterations: int | None = None
+    iterations: int | None = DEFAULT_ROUND_ITERATIONS
     endurance_m: float = DEFAULT_ENDURANCE_M
     lam: float = DEFAULT_LAMBDA
     beta: float = DEFAULT_BETA
@@ -137,7 +144,7 @@ class MissionConfig:
     seed: int = 0
     threads: int = 1
     gap_tolerance: float = DEFAULT_ROUND_GAP
-    barrier_check: bool = False
+    barrier_check: bool = True
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -393,6 +400,7 @@ def run_mission(
     flight = _Flight(seabed, cfg, on_round, stop or threading.Event())
     outcome, confirmed = flight.fly()
     v = flight.vehicle
+    known = known_corridor(v.knowledge) if outcome is Outcome.CORRIDOR else None
     log = MissionLog(
         method=cfg.planner + ("+barrier" if cfg.barrier_check else ""),
         n=seabed.n,
@@ -406,6 +414,8 @@ def run_mission(
         corridor_length_m=confirmed.length_m if confirmed else 0.0,
         observed_fraction=v.knowledge.observed_fraction,
         phase3_attempts=flight.attempts,
+        known_corridor=known.vertices if known else (),
+        known_corridor_length_m=known.length_m if known else 0.0,
         wall_time_s=time.perf_counter() - t0,
     )
     audit(log, seabed)

@@ -2,7 +2,8 @@
 
 It reads domain, problem and plan files and simulates the plan's happenings
 with VAL's rules: each durative action has a start and an end happening;
-its duration must match the duration constraint (read at its start);
+its duration must match the duration constraint (read at its start) to less
+than ``epsilon``, as VAL's ``-t epsilon`` asks;
 ``at start`` and ``at end`` conditions hold in the state before their
 happening, ``over all`` conditions in every state while it runs; all
 effects of a happening read the state before it (deletes before adds,
@@ -511,8 +512,11 @@ def check_texts(
                 if _t(act.duration[0]) != "=" or _t(act.duration[1]) != "?duration":
                     raise _FailError("only (= ?duration EXPR) durations are supported")
                 want = _value(act.duration[2], b, state, None)
-                if abs(want - st.duration) > max(1e-6, 1e-9 * abs(want)):
-                    raise _FailError(f"duration {st.duration} differs from {want}")
+                if not abs(want - st.duration) < epsilon:  # VAL: |d - want| < -t
+                    raise _FailError(
+                        f"duration {st.duration} differs from {want} by "
+                        f"{abs(want - st.duration):.6g}, not less than the tolerance {epsilon:g}"
+                    )
             adds, dels = set(), set()
             updates: dict[tuple[str, ...], float] = {}
             assigns: dict[tuple[str, ...], float] = {}

@@ -81,12 +81,17 @@ def _fine(x: float) -> str:
     return f"{x:.9f}"
 
 
-_LEG_HEAD = """  (:durative-action doLeg
+def _leg_head(planner_goal: bool) -> str:
+    """doLeg's parameters, duration and condition; with a ``finish`` action, a leg also needs
+    the mission unfinished throughout, so that ``finish`` ends it."""
+    unfinished = "\n                    (at start (notDone)) (over all (notDone))" * planner_goal
+    return f"""  (:durative-action doLeg
     :parameters (?from ?to - waypoint)
     :duration (= ?duration (distance ?from ?to))
     :condition (and (at start (at ?from)) (over all (not (= ?from ?to)))
-                    (at start (notVisited ?to)))
+                    (at start (notVisited ?to)){unfinished})
 """
+
 
 _FINISH = f"""  (:durative-action finish
     :parameters ()
@@ -105,12 +110,12 @@ def domain_text(kind: DomainKind | str = DomainKind.COVERAGE, planner_goal: bool
         return (
             "(define (domain recon)\n"
             "  (:requirements :typing :durative-actions :fluents :timed-initial-literals "
-            ":conditional-effects)\n"
+            ":conditional-effects :equality)\n"
             "  (:types waypoint hypothesis)\n"
             f"  (:predicates (at ?p - waypoint) (notVisited ?p - waypoint){extra_preds})\n"
             "  (:functions (reward) (rewardof ?w - waypoint) (distance ?p1 ?p2 - waypoint) "
             "(mf ?w1 ?w2 - waypoint))\n"
-            + _LEG_HEAD
+            + _leg_head(planner_goal)
             + "    :effect (and (at end (at ?to)) (at start (not (at ?from))) "
             "(at start (not (notVisited ?to)))\n"
             "      (at end (increase (reward) (- (rewardof ?to) (distance ?from ?to))))\n"
@@ -125,7 +130,7 @@ def domain_text(kind: DomainKind | str = DomainKind.COVERAGE, planner_goal: bool
             "  (:predicates (at ?p - waypoint) (notVisited ?p - waypoint) "
             f"(covers ?w - waypoint ?h - hypothesis) (open ?h - hypothesis){extra_preds})\n"
             "  (:functions (reward) (distance ?p1 ?p2 - waypoint) (value ?h - hypothesis))\n"
-            + _LEG_HEAD
+            + _leg_head(planner_goal)
             + "    :effect (and (at start (not (at ?from))) (at start (not (notVisited ?to))) "
             "(at end (at ?to))\n"
             "      (at end (decrease (reward) (distance ?from ?to)))\n"
@@ -136,12 +141,12 @@ def domain_text(kind: DomainKind | str = DomainKind.COVERAGE, planner_goal: bool
         )
     return (
         "(define (domain recon-coverage-numeric)\n"
-        "  (:requirements :typing :durative-actions :fluents :equality)\n"
+        "  (:requirements :typing :durative-actions :fluents :conditional-effects :equality)\n"
         "  (:types waypoint hypothesis)\n"
         f"  (:predicates (at ?p - waypoint) (notVisited ?p - waypoint){extra_preds})\n"
         "  (:functions (dist) (distance ?p1 ?p2 - waypoint) (open ?h - hypothesis) "
         "(cv ?w - waypoint ?h - hypothesis))\n"
-        + _LEG_HEAD
+        + _leg_head(planner_goal)
         + "    :effect (and (at start (not (at ?from))) (at start (not (notVisited ?to))) "
         "(at end (at ?to))\n"
         "      (at end (increase (dist) (distance ?from ?to)))\n"

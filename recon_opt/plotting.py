@@ -29,6 +29,8 @@ if TYPE_CHECKING:
     from recon_opt.mission import Phase1Result
 
 __all__ = [
+    "barrier_cells",
+    "draw_barrier",
     "draw_corridor",
     "draw_hypotheses",
     "draw_knowledge",
@@ -93,10 +95,18 @@ def _grid(ax: Axes, image: np.ndarray, colours: list[str], side_m: float, title:
     ax.set_title(title)
 
 
+def _shading_legend(ax: Axes, unknown: bool) -> None:
+    """Legend entries for the cell shading (empty patches that only the legend shows)."""
+    shades = [(FLAT, "flat"), (COMPLEX, "complex")] + [(UNKNOWN, "unknown")] * unknown
+    for colour, label in shades:
+        ax.fill([], [], color=colour, edgecolor="#999999", label=f"{label} cell")
+
+
 def draw_seabed(seabed: Seabed, ax: Axes | None = None, title: str = "Seabed (truth)") -> Axes:
     """Flat cells light, complex cells dark."""
     ax = _axes(ax)
     _grid(ax, np.where(seabed.flat, 0, 1), [FLAT, COMPLEX], seabed.side_m, title)
+    _shading_legend(ax, unknown=False)
     return ax
 
 
@@ -105,6 +115,41 @@ def draw_knowledge(knowledge: Knowledge, ax: Axes | None = None, title: str = "K
     ax = _axes(ax)
     image = np.asarray(knowledge.state, dtype=int)
     _grid(ax, image, [UNKNOWN, FLAT, COMPLEX], knowledge.side_m, title)
+    _shading_legend(ax, unknown=True)
+    return ax
+
+
+def barrier_cells(knowledge: Knowledge) -> list[Cell]:
+    """The known-complex cells that wall off column 0: those next to a cell that the cells not
+    known complex 4-connect to column 0 (once no passage is proven, they are its proof)."""
+    from scipy.ndimage import binary_dilation, label
+
+    passable = ~knowledge.known_complex
+    parts, _ = label(passable, structure=[[0, 1, 0], [1, 1, 1], [0, 1, 0]])
+    left = np.isin(parts, np.unique(parts[:, 0][parts[:, 0] > 0]))
+    wall = binary_dilation(left, structure=[[0, 1, 0], [1, 1, 1], [0, 1, 0]]) & ~passable
+    return [(int(r), int(c)) for r, c in np.argwhere(wall)]
+
+
+def draw_barrier(cells: Sequence[Cell], n: int, side_m: float, ax: Axes | None = None) -> Axes:
+    """Barrier cells outlined in red."""
+    from matplotlib.patches import Rectangle
+
+    ax = _axes(ax)
+    size = side_m / n
+    for k, (r, c) in enumerate(cells):
+        ax.add_patch(
+            Rectangle(
+                (c * size, (n - r - 1) * size),
+                size,
+                size,
+                fill=False,
+                edgecolor=OPEN,
+                linewidth=1.6,
+                zorder=4,
+                label="barrier (proof of no passage)" if k == 0 else None,
+            )
+        )
     return ax
 
 
@@ -228,6 +273,8 @@ def survey_figure(result: Phase1Result) -> Any:
     draw_knowledge(kn, right, title="Hypotheses and waypoints of interest")
     draw_hypotheses(result.hypotheses, n, side, right)
     draw_waypoints(inst, right)
+    if result.candidate is not None:
+        draw_corridor(result.candidate, n, side, right)
     right.legend(loc="upper left", bbox_to_anchor=(0, -0.08), ncol=2, frameon=False)
     fig.suptitle(
         f"{n}×{n} seabed, {sb.flat_fraction:.0%} flat: "
@@ -246,19 +293,40 @@ PHASE_COLOURS = {
 
 
 def draw_trajectory(log: MissionLog, ax: Axes | None = None, upto: int | None = None) -> Axes:
-    """The legs flown, coloured by phase (the first ``upto`` legs if given)."""
+    """The legs flown, coloured by phase (the first ``upto`` legs if given), with the start and
+    the end marked; legs of corridor attempts that failed are red and dashed."""
     from matplotlib.collections import LineCollection
 
     ax = _axes(ax)
     legs = log.legs if upto is None else log.legs[:upto]
-    by_phase: dict[str, list[list[tuple[float, float]]]] = {}
+    confirmed_round = max(
+        (leg.round for leg in log.legs if leg.phase.value == "confirm"), default=None
+    )
+    if log.outcome.value != "corridor":
+        confirmed_round = None
+    by_kind: dict[str, list[list[tuple[float, float]]]] = {}
     for leg in legs:
+        kind = leg.phase.value
+        if kind == "confirm" and leg.round != confirmed_round:
+            kind = "failed"
         x, y = _xy([leg.start, leg.end], log.n, log.side_m)
-        by_phase.setdefault(leg.phase.value, []).append(list(zip(x, y, strict=True)))
-    for phase, segs in by_phase.items():
+        by_kind.setdefault(kind, []).append(list(zip(x, y, strict=True)))
+    for kind, segs in by_kind.items():
+        failed = kind == "failed"
         ax.add_collection(
-            LineCollection(segs, colors=PHASE_COLOURS[phase], linewidths=2.2, label=f"{phase} legs")
+            LineCollection(
+                segs,
+                colors=OPEN if failed else PHASE_COLOURS[kind],
+                linewidths=2.2,
+                linestyles="--" if failed else "-",
+                label="failed corridor attempt" if failed else f"{kind} legs",
+            )
         )
+    if legs:
+        sx, sy = _xy([legs[0].start], log.n, log.side_m)
+        ex, ey = _xy([legs[-1].end], log.n, log.side_m)
+        ax.scatter(sx, sy, marker="o", s=70, c="white", edgecolors="black", zorder=6, label="start")
+        ax.scatter(ex, ey, marker="X", s=90, c="black", edgecolors="white", zorder=6, label="end")
     return ax
 
 
@@ -266,9 +334,8 @@ def draw_plans(log: MissionLog, ax: Axes | None = None, rounds: int | None = Non
     """Each round's plan as a thin dotted line (the last ``rounds`` rounds if given)."""
     ax = _axes(ax)
     records = log.rounds if rounds is None else log.rounds[-rounds:]
-    for k, rec in enumerate(records):
-        if len(rec.plan) < 2:
-            continue
+    drawn = [rec for rec in records if len(rec.plan) >= 2]
+    for k, rec in enumerate(drawn):
         x, y = _xy(rec.plan, log.n, log.side_m)
         ax.plot(
             x,
@@ -277,7 +344,7 @@ def draw_plans(log: MissionLog, ax: Axes | None = None, rounds: int | None = Non
             color="#444444",
             linewidth=0.9,
             alpha=0.6,
-            label="planned" if k == 0 else None,
+            label="plan of a round" if k == 0 else None,
         )
     return ax
 
@@ -292,17 +359,34 @@ def mission_figure(log: MissionLog, seabed: Seabed, knowledge: Knowledge) -> Any
     import matplotlib.pyplot as plt
 
     n, side = log.n, log.side_m
-    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 7.6), layout="constrained")
-    draw_seabed(seabed, left, title="Truth, legs by phase, corridor")
+    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 8.2), layout="constrained")
+    no_passage = log.outcome.value == "no_passage"
+    what = ", corridor" if log.corridor else (", barrier" if no_passage else "")
+    draw_seabed(seabed, left, title=f"Truth, legs by phase{what}")
     draw_trajectory(log, left)
     if log.corridor:
         x, y = _xy(log.corridor, n, side)
-        left.plot(x, y, color=CONFIRMED, linewidth=5, alpha=0.55, label="corridor", zorder=4)
-    left.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=2, frameon=False)
+        left.plot(
+            x, y, color=CONFIRMED, linewidth=5, alpha=0.55, label="confirmed corridor", zorder=4
+        )
+    if log.known_corridor and list(log.known_corridor) != list(log.corridor):
+        x, y = _xy(log.known_corridor, n, side)
+        left.plot(
+            x,
+            y,
+            color="#0b7d6e",
+            linewidth=2,
+            linestyle="-.",
+            zorder=4,
+            label="shortest known corridor",
+        )
+    if no_passage:
+        draw_barrier(barrier_cells(knowledge), n, side, left)
+    left.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=3, frameon=False)
     draw_knowledge(knowledge, right, title=f"Observed ({log.observed_fraction:.0%}) and plans")
     draw_plans(log, right)
     draw_trajectory(log, right)
-    right.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=2, frameon=False)
+    right.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=3, frameon=False)
     fig.suptitle(
         f"{log.method}: {log.outcome.value.replace('_', ' ')} "
         f"after {log.distance_m / 1000:.1f} km, "
@@ -316,16 +400,17 @@ def mission_frames(
     seabed: Seabed,
     directory: str | Path,
     should_stop: Callable[[], bool] = lambda: False,
+    on_frame: Callable[[int, int], None] | None = None,
 ) -> list[Path] | None:
     """One PNG per round (what was known and flown by then) and an animated GIF of them.
 
     The frames are drawn into a temporary directory and moved into ``directory``
     once all are drawn; if ``should_stop()`` holds between two frames, nothing is
-    written and None is returned.
+    written and None is returned.  ``on_frame(k, total)`` is called after each frame.
     """
     try:
         with staging_directory(directory) as stage:
-            frames = _draw_frames(log, seabed, stage, should_stop)
+            frames = _draw_frames(log, seabed, stage, should_stop, on_frame)
             if frames is None:
                 raise _FramesStoppedError
     except _FramesStoppedError:
@@ -338,7 +423,11 @@ class _FramesStoppedError(Exception):
 
 
 def _draw_frames(
-    log: MissionLog, seabed: Seabed, out: Path, should_stop: Callable[[], bool]
+    log: MissionLog,
+    seabed: Seabed,
+    out: Path,
+    should_stop: Callable[[], bool],
+    on_frame: Callable[[int, int], None] | None,
 ) -> list[Path] | None:
     import matplotlib.pyplot as plt
     from PIL import Image
@@ -382,6 +471,8 @@ def _draw_frames(
         path = out / f"round_{k:03d}.png"
         fig.savefig(path, dpi=90, metadata={"Software": tag})
         paths.append(path)
+        if on_frame is not None:
+            on_frame(k + 1, len(ends))
     plt.close(fig)
     gif = out / "mission.gif"
     if paths:

@@ -32,6 +32,12 @@ def mission_summary(log: MissionLog, oracle: MissionLog | None = None) -> str:
             f"corridor    {len(log.corridor_cells)} cells, {log.corridor_length_m / 1000:.2f} km, "
             f"from {log.corridor[0]} to {log.corridor[-1]}"
         )
+    if log.known_corridor:
+        lines.append(
+            f"shortest    {log.known_corridor_length_m / 1000:.2f} km through cells known flat, "
+            f"from {log.known_corridor[0]} to {log.known_corridor[-1]} "
+            f"({len(log.known_corridor)} turning points)"
+        )
     times = sorted(r.planning_time_s for r in log.rounds)
     if times:
         median = statistics.median(times)
@@ -41,7 +47,7 @@ def mission_summary(log: MissionLog, oracle: MissionLog | None = None) -> str:
             f"(median {median:.2f} s, max {times[-1]:.2f} s per round)"
         )
     lines.append(
-        f"observed    {log.observed_fraction:.1%} of the area; wall time {log.wall_time_s:.1f} s"
+        f"observed    {log.observed_fraction:.1%} of the area; wall time {log.wall_time_s:.2f} s"
     )
     lines.append("")
     lines.append(

@@ -12,7 +12,7 @@ import threading
 from recon_opt.models import Cell, Knowledge, Leg, Phase, Seabed
 from recon_opt.survey import cells_along, route_length_m
 
-__all__ = ["EnduranceSpentError", "StoppedError", "Vehicle", "corners"]
+__all__ = ["EnduranceSpentError", "StoppedError", "Vehicle"]
 
 
 class EnduranceSpentError(Exception):
@@ -64,15 +64,3 @@ class Vehicle:
         """Fly through every cell of ``route`` in turn."""
         for cell in route:
             self.fly(cell, phase)
-
-
-def corners(cells: list[Cell]) -> list[Cell]:
-    """The turning points of a cell path (collinear runs merged into one leg)."""
-    if len(cells) <= 2:
-        return cells
-    out = [cells[0]]
-    for a, b, c in zip(cells, cells[1:], cells[2:], strict=False):
-        if (b[0] - a[0], b[1] - a[1]) != (c[0] - b[0], c[1] - b[1]):
-            out.append(b)
-    out.append(cells[-1])
-    return out

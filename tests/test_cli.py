@@ -57,7 +57,32 @@ BAD = [
     (["survey", "--map", '@v9.json:{"schema": "recon_opt.seabed", "version": 9}'], "version 9"),
     (["survey", "--out", "@exists.json:{}"], "exists; pass --force"),
     (["survey", "--figure", "@mine.png:not a png"], "exists; pass --force"),
-    (["survey", "--lam", "-3"], "lam must be finite and >= 0"),
+    (["survey", "--lam", "-3"], "lam (λ) must be a finite number > 0"),
+    (["mission", "--lam", "0"], "lam (λ) must be a finite number > 0"),
+    (["survey", "--seed", "-1"], "seed must be a whole number in [0, 2**63 - 1], got -1"),
+    (["mission", "--seed", "-1"], "seed must be a whole number in [0, 2**63 - 1], got -1"),
+    (["mission", "--planner-seed", "-2"], "seed must be a whole number"),
+    (["survey", "--n", "10000"], "GB of memory, more than the"),
+    (["survey", "--n", "200"], "GB of memory, more than the"),
+    (["survey", "--figure", "{tmp}/s.jpg"], "the format '.jpg' is not one of .png, .svg, .pdf"),
+    (
+        ["survey", "--figure", "@afile.txt:x", "--figure", "{tmp}/afile.txt/m.png"],
+        "not a directory",
+    ),
+    (["survey", "--out", "{tmp}/no/such/dir/i.json"], "does not exist"),
+    (["survey", "--out", "/proc/x.json"], "cannot write in '/proc'"),
+    (["survey", "--save-map", "@map.txt:..."], "exists; pass --force"),
+    (["mission", "--figure", "/proc/x.png"], "cannot write in '/proc'"),
+    (["mission", "--log", "/proc/x.json"], "cannot write in '/proc'"),
+    (["mission", "--frames", "/proc/xdir"], "cannot write in '/proc'"),
+    (["mission", "--frames", "@notadir:x"], "exists and is not a directory"),
+    (["mission", "--json", "--log", "-"], "both write to standard output"),
+    (["mission", "--planner", "greedy", "--baseline", "full"], "exclude each other"),
+    (["mission", "--iterations", "0"], "iterations must be a whole number >= 1"),
+    (["mission", "--replay", "{tmp}/none.json"], "does not exist"),
+    (["export", "--out", "/proc/x"], "cannot write in '/proc'"),
+    (["solve", "@p2.txt:10\t2\n0\t0\t0\n3\t0\t0\n1\t1\t5\n"], "P = 2 paths"),
+    (["solve", "@ok3.txt:5\t1\n0\t0\t0\n1\t1\t0\n", "--seed", "-1"], "seed must be"),
     (["frobnicate"], "invalid choice"),
     (["mission", "--planner", "astar"], "invalid choice"),
     (["mission", "--endurance", "0"], "endurance must be a positive distance"),
@@ -269,7 +294,7 @@ def test_solve_iterations_repeat(
 
 def test_choices_come_from_the_code() -> None:
     """The command line's choices are the code's own tuples."""
-    from recon_opt.commands import _parser
+    from recon_opt.commands import parser as _parser
     from recon_opt.mission import BASELINES, PLANNERS
     from recon_opt.orienteering import METHODS
     from recon_opt.pddl_export import DOMAINS

@@ -1,7 +1,8 @@
 """Ctrl-C at random moments: no crash, no traceback, exit 0 or 130, nothing half-written.
 
-Fifty SIGINTs at seeded random times across ``solve``, ``export`` and ``mission``, two
-processes at a time.  A command that finished first exits 0; one that was stopped exits 130
+Fifty SIGINTs at seeded random times (0.5–4 s after the start) across ``solve``, ``export``
+and ``mission``, two processes at a time.  A command that finished first exits 0; one that
+was stopped exits 130
 within a few seconds, prints what it has (strict JSON with ``--json``) and leaves every output
 either whole or absent, and no temporary file behind.
 """
@@ -58,7 +59,7 @@ def interrupt_once(argv: list[str], at: float, work: Path) -> tuple[int, str, st
     """Run ``recon-opt argv`` in ``work``, send SIGINT after ``at`` s; exit status, output,
     errors and the seconds from the signal to the exit (0 if it ended before)."""
     proc = subprocess.Popen(
-        [sys.executable, "-m", "recon_opt", *argv],
+        [sys.executable, "-X", "faulthandler", "-m", "recon_opt", *argv],
         cwd=work,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
@@ -69,7 +70,11 @@ def interrupt_once(argv: list[str], at: float, work: Path) -> tuple[int, str, st
     stopping = proc.poll() is None
     if stopping:
         proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=120)
+    try:
+        out, err = proc.communicate(timeout=STOP_WITHIN_S + 5 if stopping else 120)
+    except subprocess.TimeoutExpired:  # still running: where it is goes to stderr
+        proc.send_signal(signal.SIGABRT)
+        out, err = proc.communicate()
     return proc.returncode, out, err, (time.perf_counter() - sent) if stopping else 0.0
 
 
@@ -108,12 +113,14 @@ def test_sigint_at_random_moments(round_file: Path, tmp_path: Path) -> None:
         work = tmp_path / f"run{k:02d}"
         work.mkdir()
         argv = commands(round_file, work)[k % 5]
-        jobs.append((argv, float(rng.uniform(0.2, 4.0)), work))
+        # from 0.5 s: before that the interpreter itself is starting, and Ctrl-C there is
+        # Python's own KeyboardInterrupt (recon-opt's handlers are the first thing it sets)
+        jobs.append((argv, float(rng.uniform(0.5, 4.0)), work))
     with ThreadPoolExecutor(max_workers=2) as pool:
         results = list(pool.map(lambda job: interrupt_once(*job), jobs))
     for (argv, at, work), (code, out, err, took) in zip(jobs, results, strict=True):
         what = f"{' '.join(argv[:2])} at {at:.2f} s"
         assert code in (0, 130), f"{what}: exit {code}\n{err}"
         assert "Traceback" not in err, f"{what}:\n{err}"
-        assert took <= STOP_WITHIN_S, f"{what}: {took:.2f} s to stop"
+        assert took <= STOP_WITHIN_S, f"{what}: {took:.2f} s to stop\n{err[-3000:]}"
         check_outputs(argv, code, out, work)

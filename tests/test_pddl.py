@@ -168,3 +168,66 @@ def test_epsilon_gap_rule() -> None:
     for gap, valid in ((0.01, True), (0.002, True), (0.001, False), (0.0, False)):
         res = check_texts(dom, prob, _lines(inst, _legs(inst, path, gap=gap)), epsilon=0.01)
         assert res.valid is valid, (gap, res.summary())
+
+
+def _timed(inst, path: list[int], gap: float, written) -> str:  # type: ignore[no-untyped-def]
+    """A plan whose durations are ``written(distance)`` and whose legs start ``gap`` after
+    the written end of the one before (as a planner writes them)."""
+    ids = [w.id for w in inst.nodes]
+    t, lines = 0.0, []
+    for a, b in itertools.pairwise(path):
+        d = written(float(inst.distances[a, b]))
+        lines.append(f"{t:.6f}: (doLeg {ids[a]} {ids[b]}) [{d:.6f}]")
+        t += d + gap
+    return "\n".join(lines)
+
+
+@pytest.mark.parametrize(
+    ("what", "gap", "written", "valid"),
+    [
+        ("3-decimal durations, as POPF writes them", 0.001, lambda d: round(d, 3), True),
+        ("durations off by 0.0009 (< -t)", 0.001, lambda d: d + 0.0009, True),
+        ("durations off by 0.0011 (> -t)", 0.001, lambda d: d + 0.0011, False),
+        ("durations short by 0.0011", 0.002, lambda d: d - 0.0011, False),
+        ("gap 0.0009", 0.0009, lambda d: d, True),
+        ("gap 0.00011, just above -t/10", 0.00011, lambda d: d, True),
+        ("gap 0.00009, just below -t/10", 0.00009, lambda d: d, False),
+    ],
+)
+def test_judged_as_val_judges(what: str, gap: float, written, valid: bool) -> None:  # type: ignore[no-untyped-def]
+    """At -t 0.001, as VAL: a duration within the tolerance of the written one is accepted
+    (|d - want| < t), and dependent happenings must be more than t/10 apart."""
+    inst = _instance(8)
+    path = list(solve(inst, method="heuristic", iterations=20).path)[:4]
+    assert len(path) == 4
+    dom, prob = domain_text("coverage"), problem_text(inst, "coverage")
+    res = check_texts(dom, prob, _timed(inst, path, gap, written), epsilon=0.001)
+    assert res.valid is valid, (what, res.summary())
+
+
+def test_finish_ends_the_mission() -> None:
+    """With the planner goal, no leg may start after finish (nor run while it starts): a
+    finish at 0 beside the legs, as POPF-TIF put it, is rejected; after the last leg it is
+    valid."""
+    inst = _instance(8)
+    path = list(solve(inst, method="heuristic", iterations=20).path)[:3]
+    dom, prob = domain_text("coverage", True), problem_text(inst, "coverage", True)
+    legs = _timed(inst, path, 0.001, lambda d: d)
+    early = "0.000000: (finish) [1.000000]\n" + legs
+    assert not check_texts(dom, prob, early).valid
+    good, _ = plan_text(inst, path, planner_goal=True)
+    assert check_texts(dom, prob, good).valid
+
+
+@pytest.mark.parametrize(
+    ("kind", "needs"),
+    [
+        ("recon", ":equality"),
+        ("coverage-numeric", ":conditional-effects"),
+        ("coverage", ":equality"),
+    ],
+)
+def test_domains_declare_what_they_use(kind: str, needs: str) -> None:
+    """Each domain declares the requirements it uses (= needs :equality, forall effects
+    :conditional-effects)."""
+    assert needs in domain_text(kind).split(":types")[0]

@@ -44,8 +44,21 @@ def test_quickstart_main_job_runs(tmp_path: Path) -> None:
     assert "outcome" in proc.stdout
     figure = argv[argv.index("--figure") + 1]
     assert (tmp_path / figure).read_bytes().startswith(b"\x89PNG")
-    # the quick-start transcript in the README is this output
-    assert proc.stdout.splitlines()[0] in README.read_text(encoding="utf-8")
+    # the quick-start transcript in the README is this output, but for the seconds taken
+    shown = _transcript(" ".join(argv[1:]))
+    assert _untimed(proc.stdout) == _untimed(shown)
+
+
+def _transcript(args: str) -> str:
+    """The output the README shows for ``recon-opt <args>``."""
+    text = README.read_text(encoding="utf-8")
+    block = text.split(f"$ .venv/bin/recon-opt {args}\n", 1)[1]
+    return block.split("```", 1)[0]
+
+
+def _untimed(text: str) -> list[str]:
+    """Lines with every number of seconds masked (they differ from run to run)."""
+    return [re.sub(r"[0-9.]+ s\b", "<t> s", line).rstrip() for line in text.strip().splitlines()]
 
 
 def test_readme_python_example() -> None:

@@ -119,6 +119,12 @@ class MissionLog:
         Fraction of the area observed at the end.
     phase3_attempts
         How many candidate corridors were traversed (the last one confirmed).
+    known_corridor
+        After a confirmed corridor: the turning points of the shortest corridor (fewest
+        cells, 4-connected) through cells known flat at the end — what a ship would take,
+        often shorter than the one confirmed; else empty.
+    known_corridor_length_m
+        Its length.
     """
 
     method: str
@@ -133,6 +139,8 @@ class MissionLog:
     corridor_length_m: float = 0.0
     observed_fraction: float = 0.0
     phase3_attempts: int = 0
+    known_corridor: tuple[Cell, ...] = ()
+    known_corridor_length_m: float = 0.0
     wall_time_s: float = field(default=0.0, compare=False)
 
     @property

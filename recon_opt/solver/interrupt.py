@@ -10,6 +10,7 @@ for SIGINT and SIGTERM) keeps it, and passes its own flag to the solve.
 
 from __future__ import annotations
 
+import os
 import signal
 import threading
 from collections.abc import Iterator
@@ -35,15 +36,24 @@ def sigint_sets(event: threading.Event) -> Iterator[None]:
 
 @contextmanager
 def signals_set(
-    event: threading.Event, signals: tuple[signal.Signals, ...] = (signal.SIGINT, signal.SIGTERM)
+    event: threading.Event,
+    signals: tuple[signal.Signals, ...] = (signal.SIGINT, signal.SIGTERM),
+    working: threading.Event | None = None,
 ) -> Iterator[None]:
     """Within the block, each of ``signals`` sets ``event``; the previous handlers come back
-    afterwards.  Outside the main thread (where handlers cannot be set) nothing changes."""
+    afterwards.  Outside the main thread (where handlers cannot be set) nothing changes.
+
+    With ``working``, a signal that comes before ``working`` is set (while a program is still
+    importing and reading its arguments, with nothing started or written) ends the process at
+    once with status 130 instead (``os._exit``: an exception raised there could surface inside
+    an extension module's import as an ImportError)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
 
     def handler(signum: int, frame: FrameType | None) -> None:
+        if working is not None and not working.is_set():
+            os._exit(130)
         event.set()
 
     previous = {s: signal.signal(s, handler) for s in signals}

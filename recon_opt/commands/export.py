@@ -1,0 +1,155 @@
+"""``recon-opt export`` and ``recon-opt check``: PDDL of a recon round, and the own checker."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from recon_opt.commands.shared import (
+    INTERRUPTED_EXIT,
+    dumps,
+    iterations_arg,
+    make_seabed,
+    seabed_args,
+    solver_stop,
+    time_limit_arg,
+)
+from recon_opt.models import ReconInputError
+
+__all__ = ["add_check_parser", "add_export_parser"]
+
+
+def add_export_parser(sub: Any) -> None:
+    from recon_opt.orienteering import METHODS
+    from recon_opt.pddl_export import DOMAINS
+    from recon_opt.temporal_lp import DEFAULT_EPSILON
+
+    export = sub.add_parser(
+        "export",
+        help="write PDDL domain, problem and plan of a recon round, and check them",
+        description="Solve a recon instance (or take a plan), write domain.pddl, problem.pddl "
+        "and plan.pddl, check them with the own PDDL checker and print the VAL command. "
+        "Without an instance file, the seabed options make one: seabed to PDDL in one command.",
+    )
+    export.add_argument(
+        "instance",
+        type=Path,
+        nargs="?",
+        help="a recon instance (JSON from 'survey --out'); without it, the first round after "
+        "the lawnmower on the seabed the seabed options describe",
+    )
+    seabed_args(export)
+    export.add_argument("--out", type=Path, required=True, help="directory for the three files")
+    export.add_argument(
+        "--domain",
+        choices=DOMAINS,
+        default="coverage",
+        help="recon (the paper's Figure 8), coverage (exact metric; default), coverage-numeric",
+    )
+    export.add_argument("--method", choices=tuple(METHODS), default="auto")
+    time_limit_arg(export, "seconds")
+    iterations_arg(export)
+    export.add_argument(
+        "--epsilon",
+        type=float,
+        default=DEFAULT_EPSILON,
+        help=f"separation (default {DEFAULT_EPSILON:g})",
+    )
+    export.add_argument(
+        "--planner-goal",
+        action="store_true",
+        help="add a finish action and a (done) goal (POPF-family planners need a goal to reach)",
+    )
+    export.add_argument("--plan", type=Path, help="a solve result JSON whose 'path' to export")
+    export.add_argument("--force", action="store_true", help="overwrite existing files")
+    export.set_defaults(func=run_export)
+
+
+def add_check_parser(sub: Any) -> None:
+    from recon_opt.temporal_lp import DEFAULT_EPSILON
+
+    check = sub.add_parser(
+        "check",
+        help="check a PDDL temporal plan (exit 0 valid, 1 invalid, 2 unreadable)",
+        description="Simulate a plan's happenings against a domain and problem with VAL's rules.",
+    )
+    check.add_argument("domain", type=Path)
+    check.add_argument("problem", type=Path)
+    check.add_argument("plan", type=Path)
+    check.add_argument(
+        "--epsilon",
+        type=float,
+        default=DEFAULT_EPSILON,
+        help=f"as Validate -t (default {DEFAULT_EPSILON:g})",
+    )
+    check.add_argument("--json", action="store_true", help="print one JSON object")
+    check.set_defaults(func=run_check)
+
+
+def _path(args: argparse.Namespace, instance: Any) -> list[int] | None:
+    """The path to export: from ``--plan``, or solved (None once interrupted)."""
+    from recon_opt.io import read_document
+    from recon_opt.orienteering import solve
+
+    if args.plan is not None:
+        doc = read_document(args.plan)
+        ids = doc.get("path")
+        if not isinstance(ids, list) or not all(isinstance(i, str) for i in ids):
+            raise ReconInputError(f"{str(args.plan)!r}: field 'path' must list waypoint ids")
+        return [instance.node_index(i) for i in ids]
+    result = solve(
+        instance,
+        method=args.method,
+        stop=solver_stop(args),
+        time_limit=args.time_limit,
+        iterations=args.iterations,
+        seed=args.seed,
+    )
+    print(f"plan        {len(result.path) - 1} legs from {args.method} ({result.status.value})")
+    return None if args.stop.is_set() else list(result.path)
+
+
+def run_export(args: argparse.Namespace) -> int:
+    from recon_opt.io import read_instance
+    from recon_opt.mission import run_phase1
+    from recon_opt.outputs import check_directory
+    from recon_opt.pddl_check import check_files
+    from recon_opt.pddl_export import expected_metric, write_export
+
+    if not (args.epsilon > 0):
+        raise ReconInputError(f"epsilon must be a positive number, got {args.epsilon}")
+    check_directory(args.out, args.force, ("domain.pddl", "problem.pddl", "plan.pddl"), "--out")
+    if args.instance is not None:
+        instance = read_instance(args.instance)
+    else:
+        instance = run_phase1(make_seabed(args)).instance
+    path = _path(args, instance)
+    if path is None:
+        print("interrupted: nothing written", file=sys.stderr)
+        return INTERRUPTED_EXIT
+    kind = args.domain
+    files = write_export(args.out, instance, path, kind, args.epsilon, args.planner_goal, True)
+    verdict = check_files(files["domain"], files["problem"], files["plan"], args.epsilon)
+    want = expected_metric(instance, path, kind)
+    print(f"written     {files['domain']}, {files['problem']}, {files['plan']}")
+    print(f"check       {verdict.summary()}")
+    print(f"metric      {verdict.metric} (our evaluation: {want:.9f})")
+    triple = f"{files['domain']} {files['problem']} {files['plan']}"
+    print(f"VAL         Validate -t {args.epsilon:g} {triple}")
+    return 0 if verdict.valid else 1
+
+
+def run_check(args: argparse.Namespace) -> int:
+    from recon_opt.pddl_check import check_files
+
+    if not (args.epsilon > 0):
+        raise ReconInputError(f"epsilon must be a positive number, got {args.epsilon}")
+    verdict = check_files(args.domain, args.problem, args.plan, args.epsilon)
+    if args.json:
+        keys = ("valid", "metric", "error", "time", "action")
+        print(dumps({k: getattr(verdict, k) for k in keys}))
+    else:
+        print(verdict.summary())
+    return 0 if verdict.valid else 1
