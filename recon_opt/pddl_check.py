@@ -410,12 +410,29 @@ def check_texts(
     epsilon: float = 0.001,
     names: tuple[str, str, str] = ("domain", "problem", "plan"),
 ) -> CheckResult:
-    """Check a plan given as texts; see :func:`check_files`."""
+    """Check a plan given as texts; see :func:`check_files`.
+
+    Input of any shape gives a verdict or a :class:`ReconInputError`: an expression whose
+    form the checker cannot read is reported as malformed PDDL.
+    """
     if not (math.isfinite(epsilon) and epsilon > 0):
         raise ReconInputError(f"epsilon must be a positive number, got {epsilon!r}")
-    dom = parse_domain(domain, names[0])
-    prob = parse_problem(problem, names[1])
-    steps = parse_plan(plan, names[2])
+    try:
+        dom = parse_domain(domain, names[0])
+        prob = parse_problem(problem, names[1])
+        steps = parse_plan(plan, names[2])
+        return _simulate(dom, prob, steps, epsilon)
+    except (TypeError, IndexError, KeyError, AttributeError, ValueError, RecursionError) as exc:
+        if isinstance(exc, ReconInputError):
+            raise
+        raise ReconInputError(
+            f"{names[0]}, {names[1]}, {names[2]}: malformed PDDL: an expression does not have "
+            f"the form it needs ({type(exc).__name__}: {exc})"
+        ) from None
+
+
+def _simulate(dom: Domain, prob: Problem, steps: list[Step], epsilon: float) -> CheckResult:
+    """The plan's happenings simulated with VAL's rules (the module docstring)."""
     state = State(set(prob.facts), dict(prob.fluents))
     # happenings: (time, order, step index, "start" | "end")
     haps = []
