@@ -4,6 +4,7 @@ hang (Hypothesis's deadline bounds each call)."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import tempfile
 from collections.abc import Callable
@@ -46,10 +47,8 @@ def _with_file(text: str | bytes, suffix: str, read: Callable[[Path], Any]) -> N
             p.write_bytes(text)
         else:
             p.write_text(text, encoding="utf-8", errors="surrogatepass")
-        try:
+        with contextlib.suppress(ReconInputError):
             read(p)
-        except ReconInputError:
-            pass
 
 
 def _instance_text() -> str:
@@ -157,10 +156,8 @@ def test_pddl_mutations(part: int, where: float, what: str, span: int) -> None:
     texts = list(PDDL)
     at = int(where * len(texts[part]))
     texts[part] = texts[part][:at] + what + texts[part][at + span :]
-    try:
+    with contextlib.suppress(ReconInputError):
         check_texts(*texts)
-    except ReconInputError:
-        pass
 
 
 @pytest.mark.parametrize("part", [0, 1, 2])
@@ -170,7 +167,5 @@ def test_pddl_random_text(part: int, data: str) -> None:
     """Random text in place of a domain, problem or plan."""
     texts = list(PDDL)
     texts[part] = data
-    try:
+    with contextlib.suppress(ReconInputError):
         check_texts(*texts)
-    except ReconInputError:
-        pass

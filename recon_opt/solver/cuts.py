@@ -11,14 +11,13 @@ valid, and a row dropped too early is separated again).
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import TYPE_CHECKING
+from typing import Any, Protocol
 
 import highspy
 import numpy as np
 from numpy.typing import NDArray
 
-if TYPE_CHECKING:
-    from recon_opt.solver.model import ArcModel
+from recon_opt.solver.arcs import CandidateArcs
 
 __all__ = ["Cut", "CutPool", "Row", "add_rows"]
 
@@ -53,6 +52,18 @@ def add_rows(highs: highspy.Highs, rows: list[Row]) -> None:
     )
 
 
+class _Model(Protocol):
+    """What the pool needs of its model (:class:`recon_opt.solver.model.ArcModel`)."""
+
+    arcs: CandidateArcs
+    arc_col: NDArray[np.int64]
+    n_rows: int
+    highs: highspy.Highs
+    order: Any
+
+    def add_rows(self, rows: list[Row]) -> None: ...
+
+
 class CutPool:
     """The connectivity rows of one model, in the order of their rows.
 
@@ -61,7 +72,7 @@ class CutPool:
     cut loop runs.
     """
 
-    def __init__(self, model: ArcModel, max_idle_rounds: int = 2):
+    def __init__(self, model: _Model, max_idle_rounds: int = 2):
         self.model = model
         self.max_idle = max_idle_rounds
         self.rows: list[int] = []
