@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-__all__ = ["table"]
+__all__ = ["markdown_table", "table"]
 
 
 def table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
@@ -35,3 +35,23 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
     return "\n".join(
         [line(list(headers)), "  ".join("-" * w for w in widths), *(line(r) for r in cells)]
     )
+
+
+def markdown_table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
+    """A Markdown table (as the README's); numeric columns are right-aligned.
+
+    Examples
+    --------
+    >>> print(markdown_table(["set", "n"], [["chao", 40]]))
+    | set | n |
+    | --- | ---: |
+    | chao | 40 |
+    """
+    numeric = [
+        bool(rows) and all(isinstance(row[i], int | float) for row in rows)
+        for i in range(len(headers))
+    ]
+    rule = " | ".join("---:" if num else "---" for num in numeric)
+    lines = [f"| {' | '.join(headers)} |", f"| {rule} |"]
+    lines += [f"| {' | '.join(str(v) for v in row)} |" for row in rows]
+    return "\n".join(lines)

@@ -1,6 +1,6 @@
 """The ``recon-opt`` commands: argparse subcommands over the library, no logic of their own.
 
-One module a command (``survey``, ``mission``, ``export`` with ``check``, ``solve``);
+One module a command (``survey``, ``mission``, ``export`` with ``check``, ``solve``, ``study``);
 :func:`recon_opt.cli.main` installs the signal handlers and then calls :func:`run`.
 """
 
@@ -13,7 +13,7 @@ import threading
 from collections.abc import Sequence
 
 from recon_opt import __version__
-from recon_opt.commands import export, mission, solve, survey
+from recon_opt.commands import export, mission, solve, study, survey
 from recon_opt.commands.shared import INTERRUPTED_EXIT
 from recon_opt.models import ReconInputError
 
@@ -34,6 +34,7 @@ def parser() -> argparse.ArgumentParser:
         export.add_export_parser,
         export.add_check_parser,
         solve.add_parser,
+        study.add_parser,
     ):
         build(sub)
     return p

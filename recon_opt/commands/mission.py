@@ -23,7 +23,7 @@ from recon_opt.commands.shared import (
 )
 from recon_opt.models import ReconInputError
 
-__all__ = ["JSON_KEYS", "add_parser"]
+__all__ = ["JSON_KEYS", "add_parser", "spec_of"]
 
 JSON_KEYS = (
     "outcome",
@@ -143,7 +143,7 @@ def _check_outputs(args: argparse.Namespace) -> None:
     check_directory(args.frames, args.force, ("round_*.png", "mission.gif"), "--frames")
 
 
-def _spec(args: argparse.Namespace) -> Any:
+def spec_of(args: argparse.Namespace) -> Any:
     """What to fly: the arguments' mission, or a log's with ``--replay``."""
     from recon_opt.io import read_document
     from recon_opt.mission import MissionConfig
@@ -202,7 +202,7 @@ def run(args: argparse.Namespace) -> int:
 
     began = time.perf_counter()
     _check_outputs(args)
-    spec = _spec(args)
+    spec = spec_of(args)
     say = (lambda text: None) if args.json else print
     progress = None if args.json else (lambda r: print(_round_line(r), file=sys.stderr))
     log = fly(spec, on_round=progress, stop=args.stop)

@@ -18,7 +18,7 @@ from recon_opt.commands.shared import (
 )
 from recon_opt.models import OrienteeringProblem, ReconInputError, ReconInstance
 
-__all__ = ["READERS", "add_parser"]
+__all__ = ["READERS", "add_parser", "problem_of"]
 
 
 def _read_recon(path: Path) -> ReconInstance:
@@ -99,15 +99,21 @@ def _format(path: Path, given: str | None) -> str:
     return _SUFFIXES[suffix]
 
 
+def problem_of(args: argparse.Namespace) -> OrienteeringProblem | ReconInstance:
+    """The problem in ``args.file``, read by its format."""
+    fmt = _format(args.file, args.format)
+    if not args.file.exists():
+        raise ReconInputError(f"file {str(args.file)!r} does not exist")
+    return READERS[fmt](args.file)
+
+
 def run(args: argparse.Namespace) -> int:
     from recon_opt.io import result_to_dict
     from recon_opt.models import Incumbent
     from recon_opt.orienteering import solve
 
+    problem = problem_of(args)
     fmt = _format(args.file, args.format)
-    if not args.file.exists():
-        raise ReconInputError(f"file {str(args.file)!r} does not exist")
-    problem = READERS[fmt](args.file)
 
     def progress(point: Incumbent) -> None:
         bound = "∞" if math.isinf(point.bound) else f"{point.bound:,.3f}"

@@ -1,0 +1,198 @@
+"""A study's tables and figures, from its store: missions by seabed kind and method, solver
+runs by set, method and time limit.
+
+Mission rows: distance to a decision (median and 90th percentile), its ratio to the oracle and
+to full coverage on the same seabed (both flown by each task), rounds, replans, planning time
+per round, and how often the outcome is the truth's.  Solver rows: how often a run proves the
+optimum (and within 1 s), how often it decides (a gap of at most 1 %), the median gap to its own
+bound and to the best bound of any run of the instance, how often it reaches the best value of
+any run, its first incumbent, and the most time it took past its limit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from collections.abc import Iterable
+from pathlib import Path
+from statistics import median
+from typing import Any
+
+from recon_opt.tables import markdown_table, table
+
+__all__ = ["mission_table", "solver_table", "write_figures"]
+
+
+def _p90(values: list[float]) -> float:
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, math.ceil(0.9 * len(ordered)) - 1)]
+
+
+def _num(row: dict[str, Any], key: str) -> float:
+    value = row.get(key)
+    return (
+        float(value) if isinstance(value, int | float) and not isinstance(value, bool) else math.nan
+    )
+
+
+def _method(row: dict[str, Any]) -> str:
+    return str(row.get("method") or row.get("baseline") or row.get("planner") or "?")
+
+
+def mission_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:
+    """The missions table (for people; with ``markdown``, as the README has it)."""
+    missions = [r for r in rows if r.get("kind") == "mission" and r.get("error") is None]
+    groups: dict[tuple[bool, str], list[dict[str, Any]]] = defaultdict(list)
+    for r in missions:
+        groups[(bool(r["corridor_exists"]), _method(r))].append(r)
+    head = [
+        "seabeds",
+        "method",
+        "n",
+        "distance km (median / p90)",
+        "× oracle (median)",
+        "× full (median)",
+        "rounds",
+        "replans",
+        "planning s per round (median)",
+        "right outcome",
+    ]
+    body = []
+    for (exists, method), rs in sorted(groups.items(), key=lambda kv: (not kv[0][0], kv[0][1])):
+        km = [_num(r, "distance_m") / 1000 for r in rs]
+        oracle = [_num(r, "distance_m") / _num(r, "oracle_distance_m") for r in rs]
+        full = [_num(r, "distance_m") / _num(r, "full_distance_m") for r in rs]
+        want = "corridor" if exists else "no_passage"
+        right = sum(r["outcome"] == want for r in rs)
+        planned = [_num(r, "planning_median_s") for r in rs if _num(r, "rounds") > 0]
+        body.append(
+            [
+                "with corridor" if exists else "without corridor",
+                method,
+                len(rs),
+                f"{median(km):.1f} / {_p90(km):.1f}",
+                f"{median(oracle):.2f}",
+                f"{median(full):.2f}",
+                f"{median(_num(r, 'rounds') for r in rs):.0f}",
+                f"{median(_num(r, 'replans') for r in rs):.0f}",
+                f"{median(planned) if planned else 0:.2f}",
+                f"{100 * right / len(rs):.0f} %",
+            ]
+        )
+    return (markdown_table if markdown else table)(head, body)
+
+
+def _gap(value: float, bound: float) -> float:
+    if not (math.isfinite(value) and math.isfinite(bound)):
+        return math.inf
+    diff = max(bound - value, 0.0)
+    if diff <= 1e-9 * max(1.0, abs(bound)):
+        return 0.0
+    return diff / abs(value) if value else math.inf
+
+
+def _instance(row: dict[str, Any]) -> str:
+    """The instance a solver row ran: its file, or the generated round's seabed."""
+    if row.get("kind") == "round":
+        return "round " + ",".join(
+            f"{k}={row.get(k)}" for k in ("seed", "n", "flat", "corr", "lam")
+        )
+    return str(row.get("file") or row["key"])
+
+
+def solver_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:
+    """The solver runs table: one row per set, method and time limit (``markdown``: as the
+    README has it)."""
+    runs = [r for r in rows if r.get("kind") in ("solve", "round") and r.get("error") is None]
+    best_value: dict[str, float] = defaultdict(lambda: -math.inf)
+    best_bound: dict[str, float] = defaultdict(lambda: math.inf)
+    name = _instance
+    for r in runs:
+        best_value[name(r)] = max(best_value[name(r)], _num(r, "objective"))
+        b = _num(r, "bound")
+        best_bound[name(r)] = min(best_bound[name(r)], b if math.isfinite(b) else math.inf)
+    groups: dict[tuple[str, str, float], list[dict[str, Any]]] = defaultdict(list)
+    for r in runs:
+        groups[(str(r.get("set")), str(r.get("method", "auto")), _num(r, "time_limit"))].append(r)
+    head = [
+        "set",
+        "method",
+        "limit s",
+        "n",
+        "optimal",
+        "optimal < 1 s (slowest proof s)",
+        "decided (gap ≤ 1 %)",
+        "median gap",
+        "median gap to best bound",
+        "at best known",
+        "first incumbent s (median)",
+        "most s past the limit",
+    ]
+    body = []
+    for (s, method, limit), rs in sorted(groups.items()):
+        optimal = [r for r in rs if r.get("status") == "OPTIMAL"]
+        quick = [r for r in optimal if _num(r, "runtime") < 1.0]
+        slowest = max((_num(r, "runtime") for r in optimal), default=math.nan)
+        own = [_gap(_num(r, "objective"), _num(r, "bound")) for r in rs]
+        to_best = [_gap(_num(r, "objective"), best_bound[name(r)]) for r in rs]
+        at_best = [r for r in rs if _num(r, "objective") >= best_value[name(r)] - 1e-6]
+        first = [_num(r, "time_to_first") for r in rs if math.isfinite(_num(r, "time_to_first"))]
+        past = max((_num(r, "runtime") - limit for r in rs), default=0.0)
+        body.append(
+            [
+                s,
+                method,
+                f"{limit:g}",
+                len(rs),
+                f"{100 * len(optimal) / len(rs):.0f} %",
+                f"{len(quick)} of {len(rs)} ({slowest:.2f})",
+                f"{100 * sum(g <= 0.01 for g in own) / len(rs):.0f} %",
+                f"{100 * median(own):.2f} %",
+                f"{100 * median(to_best):.2f} %",
+                f"{100 * len(at_best) / len(rs):.0f} %",
+                f"{median(first):.3f}" if first else "",
+                f"{max(past, 0.0):.3f}",
+            ]
+        )
+    return (markdown_table if markdown else table)(head, body)
+
+
+def write_figures(rows: list[dict[str, Any]], directory: Path) -> list[Path]:
+    """Figures of the tables: missions' ratio to the oracle, solver gaps; returns the paths."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from recon_opt.plotting import save_figure
+
+    written = []
+    missions = [r for r in rows if r.get("kind") == "mission" and r.get("error") is None]
+    if missions:
+        fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), layout="constrained")
+        for ax, exists in zip(axes, (True, False), strict=True):
+            by: dict[str, list[float]] = defaultdict(list)
+            for r in missions:
+                if bool(r["corridor_exists"]) is exists:
+                    by[_method(r)].append(_num(r, "distance_m") / _num(r, "oracle_distance_m"))
+            names = sorted(by)
+            if names:
+                ax.boxplot([by[m] for m in names], tick_labels=names, showfliers=False)
+            ax.set_title(("with" if exists else "without") + " a corridor")
+            ax.set_ylabel("distance / the oracle's")
+            ax.tick_params(axis="x", rotation=30)
+        written.append(save_figure(fig, directory / "missions.png"))
+    runs = [r for r in rows if r.get("kind") in ("solve", "round") and r.get("error") is None]
+    if runs:
+        fig, ax = plt.subplots(figsize=(12, 4.5), layout="constrained")
+        groups: dict[str, list[float]] = defaultdict(list)
+        for r in runs:
+            label = f"{r.get('set')}\n{r.get('method', 'auto')} {_num(r, 'time_limit'):g}s"
+            gap = _gap(_num(r, "objective"), _num(r, "bound"))
+            groups[label].append(min(gap, 1.0) * 100)
+        names = sorted(groups)
+        ax.boxplot([groups[g] for g in names], tick_labels=names, showfliers=False)
+        ax.set_ylabel("gap to its own bound (%)")
+        ax.tick_params(axis="x", labelsize=7)
+        written.append(save_figure(fig, directory / "solver_gaps.png"))
+    return written

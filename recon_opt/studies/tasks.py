@@ -1,0 +1,183 @@
+"""One task of a study, as a worker runs it: a mission, or a solve, turned into a row.
+
+A task is the command line that runs it; the worker parses it with the command line's own
+parser, so a study's option means exactly what the command's option means.  A task never
+raises: its row carries the error instead.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import math
+import os
+import socket
+import statistics
+import threading
+import time
+import traceback
+from typing import Any
+
+from recon_opt.models import ReconInputError
+from recon_opt.studies.spec import OUTPUT_OPTIONS, Task
+
+__all__ = ["check_argv", "mission_options", "run_task"]
+
+MISSION_FIELDS = (
+    "outcome",
+    "distance_m",
+    "rounds",
+    "replans",
+    "phase3_attempts",
+    "planning_time_s",
+    "observed_fraction",
+    "corridor_length_m",
+    "method",
+    "wall_time_s",
+)
+SOLVE_FIELDS = ("status", "objective", "bound", "gap", "runtime", "time_to_first", "time_to_best")
+
+
+def _parse(argv: list[str]) -> argparse.Namespace:
+    """``argv`` parsed by the command line's parser; its complaint as a ReconInputError."""
+    from recon_opt.commands import parser
+
+    err = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(err):
+            args = parser().parse_args(argv)
+    except SystemExit:
+        lines = [ln for ln in err.getvalue().splitlines() if ln.strip()]
+        message = lines[-1].split("error: ", 1)[-1] if lines else "bad arguments"
+        raise ReconInputError(message) from None
+    args.stop = threading.Event()
+    return args
+
+
+def mission_options() -> set[str]:
+    """The long names of ``recon-opt mission``'s options a study may set."""
+    from recon_opt.commands import parser
+
+    sub = next(a for a in parser()._actions if a.dest == "command")
+    mission = sub.choices["mission"]  # type: ignore[index]
+    names = {a.dest for a in mission._actions if a.option_strings and a.dest != "help"}
+    return names - OUTPUT_OPTIONS
+
+
+def _split_round(argv: list[str]) -> tuple[list[str], list[str]]:
+    at = argv.index("--")
+    return ["survey", *argv[1:at]], argv[at + 1 :]
+
+
+def _round_settings(words: list[str]) -> argparse.Namespace:
+    """The solve options of a round, parsed (with a stand-in file name) and checked."""
+    from recon_opt.models.checks import check_seed
+    from recon_opt.solver.params import SolveParams
+    from recon_opt.solver.stop import MaxIterations, MaxRuntime
+
+    args = _parse(["solve", "round.json", *words])
+    MaxRuntime(args.time_limit)
+    if args.iterations is not None:
+        MaxIterations(args.iterations)
+    SolveParams(threads=args.threads, order_rows=args.order_rows)
+    check_seed(args.seed)
+    return args
+
+
+def check_argv(argv: list[str]) -> None:
+    """Parse ``argv`` and settle its settings (seabed, mission config, solve criteria) without
+    running anything; raises :class:`ReconInputError` naming what is wrong."""
+    from recon_opt.commands.mission import spec_of
+
+    if argv[0] == "round":
+        survey, solve = _split_round(argv)
+        args = _parse(survey)
+        from recon_opt.commands.shared import make_seabed
+        from recon_opt.models.checks import check_positive
+
+        make_seabed(args)
+        check_positive(args.lam, "lam (λ)")
+        _round_settings(solve)
+        return
+    args = _parse(argv)
+    if argv[0] == "mission":
+        spec_of(args)
+    elif argv[0] == "solve":
+        from recon_opt.commands.solve import problem_of
+
+        problem_of(args)
+
+
+def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
+    from recon_opt.baselines import run_baseline
+    from recon_opt.commands.mission import spec_of
+    from recon_opt.corridors import flat_corridor_exists
+    from recon_opt.io import mission_log_to_dict
+    from recon_opt.replay import fly
+
+    spec = spec_of(args)
+    log = fly(spec)
+    doc = mission_log_to_dict(log)
+    times = [r.planning_time_s for r in log.rounds]
+    return {
+        **{k: doc[k] for k in MISSION_FIELDS},
+        "corridor_exists": flat_corridor_exists(spec.seabed),
+        "oracle_distance_m": run_baseline(spec.seabed, "oracle", spec.endurance_m).distance_m,
+        "full_distance_m": run_baseline(spec.seabed, "full", spec.endurance_m).distance_m,
+        "planning_median_s": statistics.median(times) if times else 0.0,
+    }
+
+
+def _solve_row(problem: Any, args: argparse.Namespace) -> dict[str, Any]:
+    from recon_opt.orienteering import solve
+
+    r = solve(
+        problem,
+        method=args.method,
+        time_limit=args.time_limit,
+        iterations=args.iterations,
+        seed=args.seed,
+        threads=args.threads,
+        order_rows=args.order_rows,
+    )
+    row = {k: getattr(r, k) for k in SOLVE_FIELDS}
+    row["status"] = r.status.value
+    row["nodes"] = r.stats.get("nodes")
+    return {
+        k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in row.items()
+    }
+
+
+def _run(task: Task) -> dict[str, Any]:
+    argv = list(task.argv)
+    if task.kind == "mission":
+        return _mission_row(_parse(argv))
+    if task.kind == "round":
+        from recon_opt.commands.shared import make_seabed
+        from recon_opt.mission import run_phase1
+
+        survey, solve = _split_round(argv)
+        args = _parse(survey)
+        instance = run_phase1(make_seabed(args), lam=args.lam, beta=args.beta).instance
+        return _solve_row(instance, _round_settings(solve))
+    from recon_opt.commands.solve import problem_of
+
+    args = _parse(argv)
+    return _solve_row(problem_of(args), args)
+
+
+def run_task(task: Task) -> dict[str, Any]:
+    """Run ``task`` and return its row: key, kind, every option, the summary fields, the
+    worker, the wall time, and ``error`` (None, or what went wrong)."""
+    began = time.perf_counter()
+    row: dict[str, Any] = {"key": task.key, "kind": task.kind, **dict(task.options)}
+    try:
+        row.update(_run(task))
+        row["error"] = None
+    except Exception as exc:  # a task that raises is a row with its error, not a lost study
+        row["error"] = f"{type(exc).__name__}: {exc}"
+        row["traceback"] = traceback.format_exc(limit=8)
+    row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
+    row["wall_s"] = time.perf_counter() - began
+    return row

@@ -1,0 +1,180 @@
+"""Studies on dask.distributed: a spec checked before anything runs, every task once, resumed
+after an interrupt, a raising task kept as a row, a killed worker's task retried."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from recon_opt.cli import main
+from recon_opt.models import ReconInputError
+from recon_opt.studies.runner import run_study
+from recon_opt.studies.spec import read_spec
+from recon_opt.studies.store import ResultStore
+
+TSILIGIRIDES = Path(__file__).resolve().parent / "data" / "orienteering" / "tsiligirides"
+
+TINY = f"""
+[[grid]]
+seed = [0, 1, 2, 3]
+n = [8]
+planner = ["greedy"]
+
+[[grid]]
+seed = [0]
+n = [8]
+baseline = ["full"]
+
+[solve]
+files = {{tsil = "{TSILIGIRIDES}/set2/*_budget_[12]5.txt"}}
+method = ["heuristic"]
+iterations = [20]
+time_limit = [30]
+"""
+
+
+def spec(tmp_path: Path, text: str = TINY, name: str = "s.toml") -> Path:
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+BAD = [
+    ("[grid]\nseed = [0]\ncolour = ['red']\n", "s.toml line 3: [grid] has no option 'colour'"),
+    ("[grid]\nseed = [0]\nflat = [0.5, 1.5]\n", "s.toml line 3: [grid] flat = 1.5"),
+    ("[grid]\nseed = [-1]\n", "s.toml line 2: [grid] seed = -1"),
+    ("[grid]\nplanner = ['astar']\n", "line 2: [grid] planner = 'astar': argument --planner"),
+    ("[grid]\nlog = ['x.json']\n", "line 2: [grid] has no option 'log'"),
+    ("[grid]\nplanner = ['greedy']\nbaseline = ['full']\n", "line 2: [grid] planner = 'greedy'"),
+    ("[grid]\nseed = []\n", "[grid] seed lists no value"),
+    ("[solve]\nfiles = {x = 'none/*.txt'}\nmethod = ['auto']\n", "files 'x' match no file"),
+    ("[solve]\nmethod = ['auto']\n", "files must map set names to globs"),
+    ("[rounds]\nseed = [0]\ntime_limit = [0]\n", "line 3: [rounds] time_limit = 0"),
+    ("[study]\nx = 1\n", "unknown table [study]"),
+    ("", "the spec has no tasks"),
+    ("[grid\nseed = 1", "not valid TOML"),
+]
+
+
+@pytest.mark.parametrize(("text", "message"), BAD)
+def test_bad_specs_are_refused_before_anything_runs(
+    tmp_path: Path, text: str, message: str
+) -> None:
+    """An unknown option, a bad value, a bad table or bad TOML: an error naming the line."""
+    with pytest.raises(ReconInputError) as info:
+        read_spec(spec(tmp_path, text))
+    assert message in str(info.value)
+
+
+def test_a_spec_spans_its_grids(tmp_path: Path) -> None:
+    """Each table's cartesian product: 4 greedy missions, 1 baseline, 2 files × 1 method."""
+    tasks = read_spec(spec(tmp_path))
+    assert [t.kind for t in tasks].count("mission") == 5
+    assert [t.kind for t in tasks].count("solve") == 2
+    assert len({t.key for t in tasks}) == 7
+
+
+def test_two_workers_run_every_task_once_and_resume(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """On a 2-worker LocalCluster every task runs once and its row has the task's options and
+    summary; the same command again runs nothing; the report prints both tables."""
+    out = tmp_path / "out"
+    assert main(["study", str(spec(tmp_path)), "--out", str(out), "--workers", "2"]) == 0
+    rows = ResultStore(out).rows()
+    assert len(rows) == 7
+    assert all(r["error"] is None for r in rows)
+    missions = [r for r in rows if r["kind"] == "mission"]
+    assert {r["outcome"] for r in missions} <= {"corridor", "no_passage"}
+    assert all(r["worker"] and r["wall_s"] > 0 for r in rows)
+    assert not list((out / "parts").iterdir())
+    capsys.readouterr()
+    assert main(["study", str(spec(tmp_path)), "--out", str(out), "--workers", "2"]) == 0
+    assert "7 already in" in capsys.readouterr().out
+    assert main(["study", "report", str(out), "--markdown"]) == 0
+    printed = capsys.readouterr().out
+    assert "| with corridor |" in printed or "| without corridor |" in printed
+    assert "| tsil | heuristic |" in printed
+    assert (out / "missions.png").read_bytes().startswith(b"\x89PNG")
+
+
+def _deterministic(rows: list[dict[str, object]]) -> dict[str, tuple[object, ...]]:
+    fields = ("outcome", "distance_m", "rounds", "status", "objective")
+    return {str(r["key"]): tuple(r.get(f) for f in fields) for r in rows}
+
+
+def test_interrupt_then_resume_gives_every_task_once(tmp_path: Path) -> None:
+    """Ctrl-C after the first rows: exit 130 within a few seconds, what finished is kept; the
+    same command again finishes the rest; the results equal a 1-worker run's."""
+    more = TINY.replace("seed = [0, 1, 2, 3]", "seed = [0, 1, 2, 3, 4, 5, 6, 7]")
+    s = spec(tmp_path, more)
+    out = tmp_path / "out"
+    argv = [sys.executable, "-m", "recon_opt", "study", str(s), "--out", str(out), "--workers", "2"]
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and not list((out / "parts").glob("*.parquet")):
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGINT)
+    sent = time.perf_counter()
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert time.perf_counter() - sent < 15
+    kept = ResultStore(out).rows()
+    assert 1 <= len(kept) < 11
+    assert subprocess.run(argv, capture_output=True, timeout=300).returncode == 0
+    rows = ResultStore(out).rows()
+    assert len(rows) == 11
+    single = tmp_path / "single"
+    assert run_study(read_spec(s), ResultStore(single), workers=1).finished == 11
+    assert _deterministic(rows) == _deterministic(ResultStore(single).rows())
+
+
+def test_a_raising_task_is_a_row_with_its_error(tmp_path: Path) -> None:
+    """A task whose map file is gone when it runs: its row says why; the others run."""
+    chart = tmp_path / "chart.txt"
+    chart.write_text("....\n.##.\n....\n####\n")
+    s = spec(tmp_path, f"[grid]\nmap = ['{chart}']\nplanner = ['greedy', 'auto']\n")
+    tasks = read_spec(s)
+    chart.unlink()
+    outcome = run_study(tasks, ResultStore(tmp_path / "out"), workers=1)
+    assert outcome.failed == 2
+    rows = ResultStore(tmp_path / "out").rows()
+    assert all("does not exist" in str(r["error"]) for r in rows)
+
+
+def test_a_killed_worker_has_its_task_retried(tmp_path: Path) -> None:
+    """A worker process killed while it runs a task: Dask retries the task elsewhere, and every
+    task ends with a row and no error."""
+    from distributed import Client, LocalCluster
+
+    text = "[grid]\nseed = [0, 1, 2, 3]\nn = [14]\nplanner = ['heuristic']\niterations = [200]\n"
+    tasks = read_spec(spec(tmp_path, text))
+    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster:
+        with Client(cluster) as client:
+            store = ResultStore(tmp_path / "out")
+            result: list[object] = []
+            runner = threading.Thread(
+                target=lambda: result.append(
+                    run_study(tasks, store, scheduler=cluster.scheduler_address)
+                )
+            )
+            runner.start()
+            deadline = time.time() + 60
+            while time.time() < deadline and not client.processing().get(
+                next(iter(client.scheduler_info()["workers"]), ""), ()
+            ):
+                time.sleep(0.05)
+            pids = client.run(os.getpid)
+            os.kill(next(iter(pids.values())), signal.SIGKILL)
+            runner.join(timeout=300)
+    assert result, "the study did not end"
+    rows = store.rows()
+    assert len(rows) == 4
+    assert all(r["error"] is None for r in rows)
