@@ -156,24 +156,24 @@ def test_a_killed_worker_has_its_task_retried(tmp_path: Path) -> None:
 
     text = "[grid]\nseed = [0, 1, 2, 3]\nn = [14]\nplanner = ['heuristic']\niterations = [200]\n"
     tasks = read_spec(spec(tmp_path, text))
-    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster:
-        with Client(cluster) as client:
-            store = ResultStore(tmp_path / "out")
-            result: list[object] = []
-            runner = threading.Thread(
-                target=lambda: result.append(
-                    run_study(tasks, store, scheduler=cluster.scheduler_address)
-                )
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None)
+    with cluster, Client(cluster) as client:
+        store = ResultStore(tmp_path / "out")
+        result: list[object] = []
+        runner = threading.Thread(
+            target=lambda: result.append(
+                run_study(tasks, store, scheduler=cluster.scheduler_address)
             )
-            runner.start()
-            deadline = time.time() + 60
-            while time.time() < deadline and not client.processing().get(
-                next(iter(client.scheduler_info()["workers"]), ""), ()
-            ):
-                time.sleep(0.05)
-            pids = client.run(os.getpid)
-            os.kill(next(iter(pids.values())), signal.SIGKILL)
-            runner.join(timeout=300)
+        )
+        runner.start()
+        deadline = time.time() + 60
+        while time.time() < deadline and not client.processing().get(
+            next(iter(client.scheduler_info()["workers"]), ""), ()
+        ):
+            time.sleep(0.05)
+        pids = client.run(os.getpid)
+        os.kill(next(iter(pids.values())), signal.SIGKILL)
+        runner.join(timeout=300)
     assert result, "the study did not end"
     rows = store.rows()
     assert len(rows) == 4
