@@ -191,3 +191,16 @@ def test_bad_problems(make: object, message: str) -> None:
     """Invalid problems are refused at construction, naming the field."""
     with pytest.raises(ReconInputError, match=message):
         make()  # type: ignore[operator]
+
+
+def test_thread_counts_can_change_within_a_process() -> None:
+    """HiGHS keeps one scheduler per process: solves with 2 threads, then 1, then a temporal LP,
+    then 1 again all run (a run with another count than the scheduler's used to fail with
+    status "Not Set", which a test collected after a temporal LP showed)."""
+    from recon_opt.temporal_lp import schedule
+
+    p = OrienteeringProblem.from_node_prizes([[0, 2, 2], [2, 0, 3], [2, 3, 0]], [0, 4, 5], budget=4)
+    assert solve(p, method="mip", threads=2).status is SolveStatus.OPTIMAL
+    assert solve(p, method="mip", threads=1).status is SolveStatus.OPTIMAL
+    assert schedule({"auv": [1.0, 2.0]}).status is SolveStatus.OPTIMAL
+    assert solve(p, method="mip").status is SolveStatus.OPTIMAL

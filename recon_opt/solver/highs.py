@@ -22,10 +22,23 @@ import highspy
 __all__ = ["HIGHS_OUTCOMES", "HighsOutcome", "InterruptibleHighs", "new_highs", "outcome_of"]
 
 _banner_muted = False
+_scheduler_threads: int | None = None
+"""The thread count HiGHS's process-wide scheduler was last set up for."""
 
 
-def new_highs() -> highspy.Highs:
-    """A silent HiGHS instance.
+def _use_threads(h: highspy.Highs, threads: int) -> None:
+    """Give ``h`` ``threads`` threads.  HiGHS keeps one scheduler per process, made for the
+    thread count of its first run, and refuses a run with another count (model status
+    "Not Set"); the scheduler is made anew when the count changes."""
+    global _scheduler_threads
+    if _scheduler_threads is not None and _scheduler_threads != threads:
+        highspy.Highs.resetThreadScheduler(True)
+    _scheduler_threads = threads
+    h.setOptionValue("threads", int(threads))
+
+
+def new_highs(threads: int = 1) -> highspy.Highs:
+    """A silent HiGHS instance with ``threads`` threads (default 1).
 
     The first instance of a process prints a banner on file descriptor 1
     while it is constructed; that one construction runs with descriptor 1
@@ -47,6 +60,7 @@ def new_highs() -> highspy.Highs:
             os.close(devnull)
         _banner_muted = True
     h.setOptionValue("output_flag", False)
+    _use_threads(h, threads)
     return h
 
 
@@ -89,8 +103,7 @@ class InterruptibleHighs:
     """
 
     def __init__(self, threads: int = 1):
-        self.highs = new_highs()
-        self.highs.setOptionValue("threads", int(threads))
+        self.highs = new_highs(threads)
         self.deadline = float("inf")
         self.should_stop: Callable[[], bool] = lambda: False
         self._hooks = (

@@ -116,7 +116,7 @@ def tasks_of(doc: dict[str, Any], text: str, base: Path, name: str = "spec") -> 
         raise ReconInputError(
             f"{name}: unknown table [{unknown[0]}] (a spec has [grid], [solve] and [rounds])"
         )
-    if not any(isinstance(doc.get(t), dict) and doc[t] for t in ("grid", "solve", "rounds")):
+    if not any(isinstance(doc.get(t), dict | list) and doc[t] for t in ("grid", "solve", "rounds")):
         raise ReconInputError(f"{name}: the spec has no tasks: give [grid], [solve] or [rounds]")
     tasks: list[Task] = []
     for section, make in (
