@@ -35,13 +35,10 @@ from typing import Any
 
 from recon_opt import __version__
 from recon_opt.models import ReconInputError
+from recon_opt.studies.argv import OUTPUT_OPTIONS, check_argv, mission_options
 
-__all__ = ["OUTPUT_OPTIONS", "Task", "read_spec", "tasks_of"]
+__all__ = ["Task", "read_spec", "tasks_of"]
 
-OUTPUT_OPTIONS = frozenset(
-    {"json", "log", "figure", "frames", "save_map", "force", "replay", "out"}
-)
-"""Options that write files or choose printing: a study's tasks take none of them."""
 
 _SURVEY_OPTIONS = ("seed", "n", "flat", "corr", "side", "lam", "beta")
 _SOLVE_OPTIONS = ("method", "time_limit", "iterations", "threads", "order_rows", "format")
@@ -154,8 +151,6 @@ class _Where:
 
 def _check(argv: list[str]) -> None:
     """Parse and settle ``argv`` as the command line would, without running it."""
-    from recon_opt.studies.tasks import check_argv
-
     check_argv(argv)
 
 
@@ -191,8 +186,6 @@ def _grid(
 
 
 def _mission_tasks(table: dict[str, Any], where: _Where) -> list[Task]:
-    from recon_opt.studies.tasks import mission_options
-
     def argv_of(combo: list[tuple[str, Any]]) -> list[str]:
         return ["mission", *(w for k, v in combo for w in _flag(k, v))]
 

@@ -8,21 +8,18 @@ raises: its row carries the error instead.
 from __future__ import annotations
 
 import argparse
-import contextlib
-import io
 import math
 import os
 import socket
 import statistics
-import threading
 import time
 import traceback
 from typing import Any
 
-from recon_opt.models import ReconInputError
-from recon_opt.studies.spec import OUTPUT_OPTIONS, Task
+from recon_opt.studies.argv import parse, round_settings, split_round
+from recon_opt.studies.spec import Task
 
-__all__ = ["check_argv", "mission_options", "run_task"]
+__all__ = ["run_task"]
 
 MISSION_FIELDS = (
     "outcome",
@@ -37,76 +34,6 @@ MISSION_FIELDS = (
     "wall_time_s",
 )
 SOLVE_FIELDS = ("status", "objective", "bound", "gap", "runtime", "time_to_first", "time_to_best")
-
-
-def _parse(argv: list[str]) -> argparse.Namespace:
-    """``argv`` parsed by the command line's parser; its complaint as a ReconInputError."""
-    from recon_opt.commands import parser
-
-    err = io.StringIO()
-    try:
-        with contextlib.redirect_stderr(err):
-            args = parser().parse_args(argv)
-    except SystemExit:
-        lines = [ln for ln in err.getvalue().splitlines() if ln.strip()]
-        message = lines[-1].split("error: ", 1)[-1] if lines else "bad arguments"
-        raise ReconInputError(message) from None
-    args.stop = threading.Event()
-    return args
-
-
-def mission_options() -> set[str]:
-    """The long names of ``recon-opt mission``'s options a study may set."""
-    from recon_opt.commands import parser
-
-    sub = next(a for a in parser()._actions if a.dest == "command")
-    mission = sub.choices["mission"]  # type: ignore[index]
-    names = {a.dest for a in mission._actions if a.option_strings and a.dest != "help"}
-    return names - OUTPUT_OPTIONS
-
-
-def _split_round(argv: list[str]) -> tuple[list[str], list[str]]:
-    at = argv.index("--")
-    return ["survey", *argv[1:at]], argv[at + 1 :]
-
-
-def _round_settings(words: list[str]) -> argparse.Namespace:
-    """The solve options of a round, parsed (with a stand-in file name) and checked."""
-    from recon_opt.models.checks import check_seed
-    from recon_opt.solver.params import SolveParams
-    from recon_opt.solver.stop import MaxIterations, MaxRuntime
-
-    args = _parse(["solve", "round.json", *words])
-    MaxRuntime(args.time_limit)
-    if args.iterations is not None:
-        MaxIterations(args.iterations)
-    SolveParams(threads=args.threads, order_rows=args.order_rows)
-    check_seed(args.seed)
-    return args
-
-
-def check_argv(argv: list[str]) -> None:
-    """Parse ``argv`` and settle its settings (seabed, mission config, solve criteria) without
-    running anything; raises :class:`ReconInputError` naming what is wrong."""
-    from recon_opt.commands.mission import spec_of
-
-    if argv[0] == "round":
-        survey, solve = _split_round(argv)
-        args = _parse(survey)
-        from recon_opt.commands.shared import make_seabed
-        from recon_opt.models.checks import check_positive
-
-        make_seabed(args)
-        check_positive(args.lam, "lam (λ)")
-        _round_settings(solve)
-        return
-    args = _parse(argv)
-    if argv[0] == "mission":
-        spec_of(args)
-    elif argv[0] == "solve":
-        from recon_opt.commands.solve import problem_of
-
-        problem_of(args)
 
 
 def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
@@ -152,18 +79,18 @@ def _solve_row(problem: Any, args: argparse.Namespace) -> dict[str, Any]:
 def _run(task: Task) -> dict[str, Any]:
     argv = list(task.argv)
     if task.kind == "mission":
-        return _mission_row(_parse(argv))
+        return _mission_row(parse(argv))
     if task.kind == "round":
         from recon_opt.commands.shared import make_seabed
         from recon_opt.mission import run_phase1
 
-        survey, solve = _split_round(argv)
-        args = _parse(survey)
+        survey, solve = split_round(argv)
+        args = parse(survey)
         instance = run_phase1(make_seabed(args), lam=args.lam, beta=args.beta).instance
-        return _solve_row(instance, _round_settings(solve))
+        return _solve_row(instance, round_settings(solve))
     from recon_opt.commands.solve import problem_of
 
-    args = _parse(argv)
+    args = parse(argv)
     return _solve_row(problem_of(args), args)
 
 
