@@ -71,6 +71,13 @@ class SolveParams:
         When iterations bound the search (the solve then counts work, not
         seconds), the perturbations the search makes after each LP round;
         default 8.
+    first_guided_s
+        While the LP cut loop runs, the search starts from the path the LP's visits suggest
+        once the LP has run this many seconds, and again at each doubling of them; default
+        0.05 (on OPLib gen3 the LP-guided start after a complete LP lifted the 10 s values by
+        4–12 %, and at 1 s the LP was not complete).
+    first_guided_rounds
+        The same in LP rounds when the solve counts work; default 4.
     patience
         The ``heuristic`` search ends after this many perturbations in a row
         without a better path; default 400.
@@ -137,6 +144,8 @@ class SolveParams:
     search_share: float = 1.0
     exact_search_share: float = 0.25
     slice_perturbations: int = 8
+    first_guided_s: float = 0.05
+    first_guided_rounds: int = 4
     patience: int = 400
     auto_stall_s: float = 0.5
     small_stall_ratio: float = 1.0

@@ -104,6 +104,10 @@ class Run:
     lp: CutAndPrice | None = None
     search_debt: float = 0.0
     """Seconds of search owed to the interleaving of the LP stage."""
+    lp_work: float = 0.0
+    """The LP stage's work so far: seconds, or rounds when the solve counts work."""
+    next_guided: float = 0.0
+    """The LP work at which the search next starts from the LP's visits."""
     error: str = ""
     infeasible: bool = False
     """Whether the least path breaks the budget: then no path is feasible."""

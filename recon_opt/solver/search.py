@@ -80,6 +80,15 @@ class IteratedLocalSearch:
         self.current, self.stale = self.best.copy(), 0
         self.clock += time.perf_counter() - began
 
+    def offer_start(self, route: Route, should_stop: Callable[[], bool]) -> None:
+        """Descend from ``route`` and consider it, without ending the walk unless it is better
+        than the best path (then the walk goes on from it)."""
+        began = time.perf_counter()
+        if self.consider(descend(self.routes, route, should_stop)):
+            assert self.best is not None
+            self.current, self.stale = self.best.copy(), 0
+        self.clock += time.perf_counter() - began
+
     def perturb(self, route: Route) -> Route:
         """Remove a random stretch of the route, then repair by insertion."""
         out = route.copy()

@@ -38,10 +38,26 @@ def quick_phase(run: Run) -> None:
     run.mark("quick")
 
 
+def _guided_start(run: Run, lp_seconds: float) -> None:
+    """At doubling amounts of LP work (seconds, or rounds when the solve counts work) the
+    search also starts from the path the LP's visits suggest so far: they improve as the LP
+    does, and a few such starts cost little."""
+    run.lp_work += 1.0 if run.stop.counts_work else lp_seconds
+    lp = run.lp
+    if lp is None or lp.best.arc_values is None or run.lp_work < run.next_guided:
+        return
+    first = run.params.first_guided_rounds if run.stop.counts_work else run.params.first_guided_s
+    run.next_guided = max(2 * run.lp_work, first)
+    route = construct_from_visits(run.routes, lp.best.visits)
+    run.search.offer_start(route, run.search_stopped)
+
+
 def _search_slice(run: Run, lp_seconds: float, share: float) -> None:
-    """The search's turn after an LP round: ``share`` times the round's seconds (paid as a
-    debt, so short rounds add up), or a fixed number of perturbations when the solve
-    counts work."""
+    """The search's turn after an LP round: at times a start from the LP's visits, then
+    ``share`` times the round's seconds (paid as a debt, so short rounds add up), or a fixed
+    number of perturbations when the solve counts work."""
+    if not run.search_stopped():
+        _guided_start(run, lp_seconds)
     if run.stop.counts_work:
         target = run.progress.perturbations + run.params.slice_perturbations
         run.search.run(
