@@ -308,6 +308,7 @@ def result_to_dict(result: SolveResult, ids: bool = False) -> Document:
         **header("result"),
         "status": result.status.value,
         "method": result.method,
+        "objective_kind": result.objective_kind,
         "objective": _finite_or_none(result.objective),
         "mf_objective": _finite_or_none(result.mf_objective),
         "bound": _finite_or_none(result.bound),

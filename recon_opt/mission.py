@@ -132,6 +132,9 @@ class MissionConfig:
         its cells (nearest first) until it holds or one is found flat (SPEC §6:
         the loop runs until it concludes that no passage exists); default True.
         False gives the paper's literal loop.
+    objective
+        What the rounds' plans maximise: ``"coverage"`` (default: each hypothesis disproved
+        counts once) or ``"mf"`` (the paper's decaying rewards, Figure 8).
     """
 
     planner: str = "auto"
@@ -145,6 +148,7 @@ class MissionConfig:
     threads: int = 1
     gap_tolerance: float = DEFAULT_ROUND_GAP
     barrier_check: bool = True
+    objective: str = "coverage"
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -160,6 +164,10 @@ class MissionConfig:
         if not 0.0 <= self.confidence <= 1.0:
             raise ReconInputError(f"confidence must lie in [0, 1], got {self.confidence!r}")
         check_seed(self.seed)
+        if self.objective not in ("coverage", "mf"):
+            raise ReconInputError(
+                f"objective must be one of 'coverage', 'mf', got {self.objective!r}"
+            )
         check_positive(self.lam, "lam (λ)")
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
@@ -236,6 +244,7 @@ def _plan(
             gap_tolerance=config.gap_tolerance,
             seed=config.seed + round_no,
             threads=config.threads,
+            objective=config.objective,
         )
         path = list(result.path)
         status, objective = RoundStatus.of(result.status), result.objective
@@ -402,7 +411,9 @@ def run_mission(
     v = flight.vehicle
     known = known_corridor(v.knowledge) if outcome is Outcome.CORRIDOR else None
     log = MissionLog(
-        method=cfg.planner + ("+barrier" if cfg.barrier_check else ""),
+        method=cfg.planner
+        + ("+barrier" if cfg.barrier_check else "")
+        + ("+mf" if cfg.objective == "mf" else ""),
         n=seabed.n,
         side_m=seabed.side_m,
         legs=tuple(v.legs),

@@ -11,12 +11,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from recon_opt.models import EndRule, OrienteeringProblem, ReconInstance
+from recon_opt.models import EndRule, Objective, OrienteeringProblem, ReconInstance
 
 __all__ = [
     "PlanError",
     "check_path",
     "coverage_value",
+    "decay_factors",
     "mf_value",
     "path_length",
     "path_value",
@@ -76,7 +77,8 @@ def coverage_value(problem: OrienteeringProblem, path: Sequence[int]) -> float:
 
 
 def path_value(problem: OrienteeringProblem, path: Sequence[int]) -> float:
-    """The exact objective: covered value minus ``alpha`` times the length.
+    """The exact value of ``path`` under the problem's objective: the covered value minus
+    ``alpha`` times the length, or the mf value (:func:`mf_value`).
 
     Examples
     --------
@@ -84,20 +86,56 @@ def path_value(problem: OrienteeringProblem, path: Sequence[int]) -> float:
     >>> path_value(p, [0, 1])
     2.0
     """
+    if problem.objective is Objective.MF:
+        return mf_value(problem, path)
     return coverage_value(problem, path) - problem.alpha * path_length(problem.distances, path)
 
 
-def mf_value(instance: ReconInstance, path: Sequence[int]) -> float:
+def decay_factors(problem: OrienteeringProblem) -> tuple[np.ndarray, np.ndarray]:
+    """Each node's reward ``r_w`` (the value of the sets it covers) and the factors
+    ``mf[v, w] = 1 − value(C(v) ∩ C(w)) / r_w`` (``mf[w, w] = 0``; 1 where ``r_w = 0``)."""
+    n, values = problem.n_nodes, problem.set_values
+    incidence = np.zeros((n, max(problem.n_sets, 1)))
+    for i, cov in enumerate(problem.covers):
+        incidence[i, sorted(set(cov))] = 1.0
+    weighted = incidence * np.concatenate([values, np.zeros(incidence.shape[1] - values.size)])
+    rewards = weighted.sum(axis=1)
+    shared = incidence @ weighted.T  # shared[v, w] = value(C(v) ∩ C(w))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        factors = np.where(rewards[None, :] > 0, 1.0 - shared / rewards[None, :], 1.0)
+    np.fill_diagonal(factors, 0.0)
+    return rewards, np.clip(factors, 0.0, 1.0)
+
+
+def _visits(problem: OrienteeringProblem, path: Sequence[int]) -> list[int]:
+    """The nodes a path visits, in order, once each (a closed tour's return is not a visit)."""
+    nodes = list(path)
+    if problem.end is EndRule.CLOSED and len(nodes) > 1 and nodes[-1] == nodes[0]:
+        nodes = nodes[:-1]
+    return nodes
+
+
+def mf_value(problem: OrienteeringProblem | ReconInstance, path: Sequence[int]) -> float:
     """The paper's order-dependent metric (SPEC §4, Figure 8) of a path of node indices.
 
-    ``Σ_k [rewardof_k(w_k) − d(w_{k−1}, w_k)]`` with ``rewardof_k(x) =
-    rewardof(x) · Π_{j<k} mf(w_j, x)``, the product over the waypoints
-    visited before (the start included, whose factor is 1 as it covers
-    nothing).
+    ``Σ_k [rewardof_k(w_k) − α · d(w_{k−1}, w_k)]`` with ``rewardof_k(x) =
+    rewardof(x) · Π_{j<k} mf(w_j, x)``, the product over the nodes visited before (the
+    start's reward counts too; a recon round's start covers nothing).  A recon instance is
+    valued as its problem (:meth:`OrienteeringProblem.from_recon`).
+
+    Examples
+    --------
+    >>> p = OrienteeringProblem(np.zeros((3, 3)), 0, ((), (0, 1), (1,)), np.array([2.0, 4.0]))
+    >>> mf_value(p, [0, 1, 2])  # node 2's reward 4 decays by 1 − 4/4: it adds nothing
+    6.0
+    >>> mf_value(p, [0, 2, 1])  # node 1's reward 6 decays by 1 − 4/6
+    6.0
     """
+    if isinstance(problem, ReconInstance):
+        problem = OrienteeringProblem.from_recon(problem)
+    rewards, factors = decay_factors(problem)
+    nodes = _visits(problem, path)
     total = 0.0
-    for k in range(1, len(path)):
-        w = path[k]
-        factor = math.prod(instance.mf(path[j], w) for j in range(1, k))
-        total += instance.reward(w) * factor - float(instance.distances[path[k - 1], w])
-    return total
+    for k, w in enumerate(nodes):
+        total += float(rewards[w]) * math.prod(float(factors[nodes[j], w]) for j in range(k))
+    return total - problem.alpha * path_length(problem.distances, path)

@@ -31,6 +31,7 @@ from typing import Any
 
 from recon_opt.models import (
     Incumbent,
+    Objective,
     OrienteeringProblem,
     ReconInputError,
     ReconInstance,
@@ -45,6 +46,9 @@ from recon_opt.solver.run import Run
 from recon_opt.solver.stages import (
     auto_stalled,
     lp_phase,
+    mf_bound_phase,
+    mf_mip_phase,
+    mf_search_spent,
     mip_phase,
     never,
     patience_spent,
@@ -85,8 +89,30 @@ def _mip(run: Run) -> None:
     search_phase(run, until=never)
 
 
+def _mf_heuristic(run: Run) -> None:
+    quick_phase(run)
+    mf_bound_phase(run)
+    search_phase(run, until=patience_spent)
+
+
+def _mf_exact(run: Run) -> None:
+    quick_phase(run)
+    mf_bound_phase(run)
+    search_phase(run, until=mf_search_spent)
+    mf_mip_phase(run)
+    search_phase(run, until=auto_stalled)
+
+
 METHODS: dict[str, Callable[[Run], None]] = {"auto": _auto, "mip": _mip, "heuristic": _heuristic}
-"""Each method's recipe of stages."""
+"""Each method's recipe of stages (for the coverage objective)."""
+
+MF_METHODS: dict[str, Callable[[Run], None]] = {
+    "auto": _mf_exact,
+    "mip": _mf_exact,
+    "heuristic": _mf_heuristic,
+}
+"""The recipes for the mf objective: its own model (:mod:`recon_opt.solver.mf_model`) gives
+the bound and the MIP; the search values every move by the exact mf value."""
 
 
 def _criteria(
@@ -121,9 +147,12 @@ def _result(run: Run, method: str, instance: ReconInstance | None) -> SolveResul
         method=method,
         trace=tuple(inc.trace),
         labels=tuple(prob.labels[v] for v in path),
-        mf_objective=mf_value(instance, path) if instance is not None else None,
+        mf_objective=mf_value(prob, path)
+        if instance is not None or prob.objective is Objective.MF
+        else None,
         stats=run.stats,
         message=run.error,
+        objective_kind=prob.objective.value,
     )
 
 
@@ -138,11 +167,13 @@ def solve(
     gap_tolerance: float | None = None,
     seed: int = 0,
     on_best: Callable[[Incumbent], None] | None = None,
+    objective: Objective | str | None = None,
     **settings: Any,
 ) -> SolveResult:
     """Solve an orienteering problem or a recon round (whose result carries the mf value too).
 
-    ``method`` is ``"auto"`` (default), ``"mip"`` or ``"heuristic"``; ``params`` the
+    ``objective`` (``"coverage"`` or ``"mf"``) replaces the problem's; ``method`` is
+    ``"auto"`` (default), ``"mip"`` or ``"heuristic"``; ``params`` the
     tunables (default :class:`SolveParams()`), and ``settings`` fields of it to change
     (``threads=2``, ``order_rows="flow"``, …).  The solve stops on ``stop``'s criteria
     (:mod:`recon_opt.solver.stop`) and on these: ``time_limit`` seconds of wall clock (default
@@ -168,17 +199,27 @@ def solve(
     check_seed(seed)
     criteria = _criteria(stop, time_limit, iterations, gap_tolerance)
     instance = problem if isinstance(problem, ReconInstance) else None
-    prob = OrienteeringProblem.from_recon(instance) if instance is not None else problem
-    assert isinstance(prob, OrienteeringProblem)
+    prob = _problem_of(problem, objective)
     flag = next(c for c in criteria.criteria if isinstance(c, StopFlag))
     with sigint_sets(flag.event):
         run = Run.start(prob, params, criteria, seed, on_best)
-        _follow(run, METHODS[method])
+        _follow(run, (MF_METHODS if prob.objective is Objective.MF else METHODS)[method])
     if run.infeasible:
         return SolveResult(
             SolveStatus.INFEASIBLE, (), -math.inf, -math.inf, 0.0, 0.0, method, message=run.error
         )
     return _result(run, method, instance)
+
+
+def _problem_of(
+    problem: OrienteeringProblem | ReconInstance, objective: Objective | str | None
+) -> OrienteeringProblem:
+    """The problem to solve: a recon round as a problem, under ``objective`` if given."""
+    if isinstance(problem, ReconInstance):
+        return OrienteeringProblem.from_recon(problem, objective or Objective.COVERAGE)
+    if objective is None:
+        return problem
+    return dataclasses.replace(problem, objective=objective)  # type: ignore[arg-type]
 
 
 def _follow(run: Run, recipe: Callable[[Run], None]) -> None:

@@ -6,7 +6,26 @@ import itertools
 
 import numpy as np
 
-from recon_opt.models import EndRule, OrienteeringProblem
+from recon_opt.models import EndRule, Objective, OrienteeringProblem
+
+
+def mf_reward(problem: OrienteeringProblem, path: list[int]) -> float:
+    """The paper's decayed rewards of a path, computed set by set (independent of the
+    package's evaluator): node ``w`` is worth the value of its sets, times, for each node ``v``
+    before it, one minus the value they share over its own."""
+    nodes = list(path)
+    if problem.end is EndRule.CLOSED and len(nodes) > 1 and nodes[-1] == nodes[0]:
+        nodes = nodes[:-1]
+    total = 0.0
+    for k, w in enumerate(nodes):
+        own = set(problem.covers[w])
+        reward = sum(problem.set_values[h] for h in own)
+        factor = 1.0
+        for v in nodes[:k]:
+            shared = sum(problem.set_values[h] for h in own & set(problem.covers[v]))
+            factor *= 1.0 - shared / reward if reward > 0 else 1.0
+        total += reward * factor
+    return total
 
 
 def brute_force(problem: OrienteeringProblem) -> tuple[float, list[int] | None]:
@@ -19,8 +38,10 @@ def brute_force(problem: OrienteeringProblem) -> tuple[float, list[int] | None]:
     best: list[float | list[int] | None] = [-np.inf, None]
 
     def value(path: list[int]) -> float:
-        covered = {k for v in path for k in problem.covers[v]}
         length = sum(d[a, b] for a, b in itertools.pairwise(path))
+        if problem.objective is Objective.MF:
+            return mf_reward(problem, path) - problem.alpha * length
+        covered = {k for v in path for k in problem.covers[v]}
         return sum(problem.set_values[k] for k in covered) - problem.alpha * length
 
     def close(path: list[int], length: float) -> None:

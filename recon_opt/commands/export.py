@@ -12,6 +12,7 @@ from recon_opt.commands.shared import (
     dumps,
     iterations_arg,
     make_seabed,
+    objective_arg,
     seabed_args,
     solver_stop,
     time_limit_arg,
@@ -51,6 +52,7 @@ def add_export_parser(sub: Any) -> None:
     export.add_argument("--method", choices=tuple(METHODS), default="auto")
     time_limit_arg(export, "seconds")
     iterations_arg(export)
+    objective_arg(export)
     export.add_argument(
         "--epsilon",
         type=float,
@@ -106,6 +108,7 @@ def _path(args: argparse.Namespace, instance: Any) -> list[int] | None:
         time_limit=args.time_limit,
         iterations=args.iterations,
         seed=args.seed,
+        objective=args.objective,
     )
     print(f"plan        {len(result.path) - 1} legs from {args.method} ({result.status.value})")
     return None if args.stop.is_set() else list(result.path)

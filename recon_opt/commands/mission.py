@@ -13,6 +13,7 @@ from recon_opt.commands.shared import (
     dumps,
     figure_arg,
     make_seabed,
+    objective_arg,
     reward_args,
     save_map,
     save_map_arg,
@@ -58,6 +59,7 @@ _FLIGHT_OPTIONS = (
     "beta",
     "planner_seed",
     "threads",
+    "objective",
 )
 """The options that say what to fly: a replay takes them all from its log."""
 
@@ -113,6 +115,7 @@ def add_parser(sub: Any) -> None:
         "--no-barrier-check flies the paper's literal loop)",
     )
     reward_args(p)
+    objective_arg(p)
     p.add_argument(
         "--planner-seed", type=int, help="seed of the planner's search (default: --seed)"
     )
@@ -176,6 +179,7 @@ def spec_of(args: argparse.Namespace) -> Any:
         threads=args.threads,
         gap_tolerance=args.gap,
         barrier_check=args.barrier_check,
+        objective=args.objective,
     )
     return MissionSpec(seabed, config, source=source)
 

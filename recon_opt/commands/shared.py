@@ -16,6 +16,7 @@ __all__ = [
     "figure_arg",
     "iterations_arg",
     "make_seabed",
+    "objective_arg",
     "reward_args",
     "save_map",
     "save_map_arg",
@@ -58,6 +59,19 @@ def iterations_arg(p: argparse.ArgumentParser) -> None:
         type=int,
         help="perturbations of the search at most (per round): with --seed, runs that end "
         "before the time limit repeat exactly",
+    )
+
+
+def objective_arg(p: argparse.ArgumentParser) -> None:
+    """``--objective coverage|mf``: what a plan is worth."""
+    from recon_opt.models import Objective
+
+    p.add_argument(
+        "--objective",
+        choices=[o.value for o in Objective],
+        default=Objective.COVERAGE.value,
+        help="what a plan is worth: coverage (each hypothesis disproved counts once; default) "
+        "or mf (the paper's decaying rewards, its Figure 8)",
     )
 
 

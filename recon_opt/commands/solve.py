@@ -13,6 +13,7 @@ from recon_opt.commands.shared import (
     INTERRUPTED_EXIT,
     dumps,
     iterations_arg,
+    objective_arg,
     solver_stop,
     time_limit_arg,
 )
@@ -73,6 +74,7 @@ def add_parser(sub: Any) -> None:
     )
     time_limit_arg(solve, "wall-clock seconds")
     iterations_arg(solve)
+    objective_arg(solve)
     solve.add_argument("--seed", type=int, default=0, help="seed of the heuristic (default 0)")
     solve.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")
     gap = SolveParams().flow_rows_gap
@@ -129,6 +131,7 @@ def run(args: argparse.Namespace) -> int:
         on_best=None if args.json else progress,
         threads=args.threads,
         order_rows=args.order_rows,
+        objective=args.objective,
     )
     if args.json:
         print(dumps(result_to_dict(result, ids=fmt == "recon")))

@@ -15,7 +15,7 @@ from recon_opt.models.mission_log import (
     RoundRecord,
     RoundStatus,
 )
-from recon_opt.models.problem import EndRule, OrienteeringProblem
+from recon_opt.models.problem import EndRule, Objective, OrienteeringProblem
 from recon_opt.models.result import Incumbent, SolveResult, SolveStatus
 from recon_opt.models.schedule import Happening, Rendezvous, Schedule, Window
 
@@ -33,6 +33,7 @@ __all__ = [
     "Knowledge",
     "Leg",
     "MissionLog",
+    "Objective",
     "OrienteeringProblem",
     "Outcome",
     "Phase",

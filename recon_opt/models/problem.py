@@ -12,7 +12,19 @@ from numpy.typing import ArrayLike, NDArray
 from recon_opt.models.errors import ReconInputError
 from recon_opt.models.instance import ReconInstance
 
-__all__ = ["EndRule", "OrienteeringProblem"]
+__all__ = ["EndRule", "Objective", "OrienteeringProblem"]
+
+
+class Objective(Enum):
+    """What a path is worth (SPEC §4)."""
+
+    COVERAGE = "coverage"
+    """The values of the sets its nodes cover, each counted once, minus α · length: exact
+    and linear (the default)."""
+    MF = "mf"
+    """The paper's metric (its Figure 8): each node's reward — the value of the sets it covers
+    — decayed by the factor ``mf(v, w) = 1 − value(C(v) ∩ C(w)) / value(C(w))`` of every node
+    ``v`` visited before it, minus α · length; order-dependent."""
 
 
 class EndRule(Enum):
@@ -59,6 +71,9 @@ class OrienteeringProblem:
         A name for each node (default ``"0"``, ``"1"``, ...).
     name
         Name of the instance.
+    objective
+        What a path is worth: :attr:`Objective.COVERAGE` (default) or :attr:`Objective.MF`
+        (or their names).
     """
 
     distances: NDArray[np.float64]
@@ -71,6 +86,7 @@ class OrienteeringProblem:
     end_node: int | None = None
     labels: tuple[str, ...] = ()
     name: str = ""
+    objective: Objective = Objective.COVERAGE
     objective_step: float = field(init=False, repr=False, compare=False)
     """Every path's value is a whole multiple of this (0 if no such step is known): the
     greatest common divisor of the set values when they are whole numbers and ``alpha`` is 0."""
@@ -121,9 +137,17 @@ class OrienteeringProblem:
             raise ReconInputError(f"labels has {len(self.labels)} entries for {n} nodes")
         if not self.labels:
             object.__setattr__(self, "labels", tuple(str(i) for i in range(n)))
+        if not isinstance(self.objective, Objective):
+            try:
+                object.__setattr__(self, "objective", Objective(self.objective))
+            except ValueError:
+                names = ", ".join(repr(o.value) for o in Objective)
+                raise ReconInputError(
+                    f"objective must be one of {names}, got {self.objective!r}"
+                ) from None
         step = 0
         whole = bool(np.all((values == np.round(values)) & (values < 2**53)))
-        if self.alpha == 0 and whole:
+        if self.alpha == 0 and whole and self.objective is Objective.COVERAGE:
             step = math.gcd(*(int(v) for v in values))
         object.__setattr__(self, "objective_step", float(step))
 
@@ -192,9 +216,11 @@ class OrienteeringProblem:
         )
 
     @classmethod
-    def from_recon(cls, instance: ReconInstance) -> OrienteeringProblem:
+    def from_recon(
+        cls, instance: ReconInstance, objective: Objective | str = Objective.COVERAGE
+    ) -> OrienteeringProblem:
         """The recon round as a problem: node 0 the vehicle, sets the hypotheses worth λ·weight,
-        α = 1, a free end and the instance's budget."""
+        α = 1, a free end and the instance's budget; ``objective`` coverage (default) or mf."""
         return cls(
             distances=instance.distances,
             start=0,
@@ -205,4 +231,5 @@ class OrienteeringProblem:
             end=EndRule.FREE,
             labels=tuple(w.id for w in instance.nodes),
             name="recon",
+            objective=Objective(objective) if isinstance(objective, str) else objective,
         )

@@ -69,7 +69,7 @@ class SolveResult:
     path
         Node indices from the start (end included); empty without a solution.
     objective
-        The path's value under the exact (coverage) objective.
+        The path's exact value under the objective solved (``objective_kind``).
     bound
         A proven upper bound on the optimum (``inf`` if none).
     length
@@ -88,6 +88,8 @@ class SolveResult:
         Method-specific counts (cuts, rounds, nodes, ...).
     message
         A note, e.g. the error of an ERROR status.
+    objective_kind
+        What ``objective`` measures: ``"coverage"`` or ``"mf"``.
     """
 
     status: SolveStatus
@@ -102,6 +104,7 @@ class SolveResult:
     mf_objective: float | None = None
     stats: dict[str, Any] = field(default_factory=dict)
     message: str = ""
+    objective_kind: str = "coverage"
 
     @property
     def gap(self) -> float:
@@ -128,7 +131,8 @@ class SolveResult:
         gap = "∞" if math.isinf(self.gap) else f"{self.gap:.3%}"
         lines = [
             f"status      {self.status.value} ({self.method}, {self.runtime:.2f} s)",
-            f"objective   {self.objective:,.3f}   bound {self.bound:,.3f}   gap {gap}",
+            f"objective   {self.objective:,.3f} ({self.objective_kind})   "
+            f"bound {self.bound:,.3f}   gap {gap}",
             f"path        {len(self.path)} nodes, length {self.length:,.3f}",
         ]
         if self.mf_objective is not None:

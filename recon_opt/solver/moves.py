@@ -21,16 +21,16 @@ def best_insert(routes: Routes, route: Route, ratio: bool = False) -> bool:
     cands = routes.outside(route)
     if cands.size == 0:
         return False
-    gains = routes.gains(route.counts, cands)
-    useful = gains > TOL
+    gains = routes.insertion_gains(route.nodes, route.counts, cands)
+    useful = (gains > TOL).any(axis=0)
     if not useful.any():
         return False
-    cands, gains = cands[useful], gains[useful]
+    cands, gains = cands[useful], gains[:, useful]
     cost = routes.insertion_costs(route.nodes, cands)
     feasible = route.length + cost <= routes.budget
-    net = gains[None, :] - routes.alpha * cost
+    net = gains - routes.alpha * cost
     if ratio:
-        score = gains[None, :] / (cost + 1e-9 * (1 + cost.max(initial=0)))
+        score = gains / (cost + 1e-9 * (1 + cost.max(initial=0)))
         score = np.where(feasible & (net > TOL), score, -np.inf)
     else:
         score = np.where(feasible & (net > TOL), net, -np.inf)
@@ -46,7 +46,7 @@ def best_drop(routes: Routes, route: Route) -> bool:
     best, where = TOL, -1
     for pos in routes.removable(route):
         saving = routes.removal_saving(route.nodes, pos)
-        delta = routes.alpha * saving - routes.loss(route.counts, route.nodes[pos])
+        delta = routes.alpha * saving - routes.removal_loss(route.nodes, route.counts, pos)
         if delta > best:
             best, where = delta, pos
     if where < 0:
@@ -74,9 +74,22 @@ def two_opt(routes: Routes, route: Route) -> bool:
     if gain[r, c] <= 1e-9 * max(1.0, route.length):
         return False
     a, b = int(i[r, 0]), int(j[0, c])
-    route.nodes[a : b + 1] = route.nodes[a : b + 1][::-1]
+    nodes_after = route.nodes[:a] + route.nodes[a : b + 1][::-1] + route.nodes[b + 1 :]
+    if not _keeps_value(routes, route, nodes_after, float(gain[r, c])):
+        return False
+    route.nodes[:] = nodes_after
     route.length -= float(gain[r, c])
     return True
+
+
+def _keeps_value(routes: Routes, route: Route, nodes: list[int], shorter_by: float) -> bool:
+    """Whether reordering ``route`` into ``nodes`` (``shorter_by`` shorter) does not lower
+    its value: always under coverage, checked exactly under the order-dependent mf metric."""
+    if routes.decay is None:
+        return True
+    before = routes.decay.reward(route.nodes) - routes.alpha * route.length
+    after = routes.decay.reward(nodes) - routes.alpha * (route.length - shorter_by)
+    return after >= before - TOL * max(1.0, abs(before))
 
 
 def or_opt(routes: Routes, route: Route) -> bool:
@@ -123,7 +136,10 @@ def or_opt(routes: Routes, route: Route) -> bool:
     a, b, q, rev = move
     piece = route.nodes[a:b][::-1] if rev else route.nodes[a:b]
     kept = route.nodes[:a] + route.nodes[b:]
-    route.nodes[:] = kept[:q] + piece + kept[q:]
+    nodes_after = kept[:q] + piece + kept[q:]
+    if not _keeps_value(routes, route, nodes_after, best):
+        return False
+    route.nodes[:] = nodes_after
     route.length = routes.length_of(route.nodes)
     return True
 
@@ -138,16 +154,16 @@ def best_swap(routes: Routes, route: Route) -> bool:
         v = route.nodes[pos]
         counts = route.counts.copy()
         counts[routes.covers[v]] -= 1
-        loss = routes.loss(route.counts, v)
+        loss = routes.removal_loss(route.nodes, route.counts, pos)
         saving = routes.removal_saving(route.nodes, pos)
-        gains = routes.gains(counts, cands)
-        useful = gains > loss - routes.alpha * saving + TOL
+        rest = route.nodes[:pos] + route.nodes[pos + 1 :]
+        gains = routes.insertion_gains(rest, counts, cands)
+        useful = (gains > loss - routes.alpha * saving + TOL).any(axis=0)
         if not useful.any():
             continue
         sub = cands[useful]
-        rest = route.nodes[:pos] + route.nodes[pos + 1 :]
         cost = routes.insertion_costs(rest, sub)
-        delta = gains[useful][None, :] - loss - routes.alpha * (cost - saving)
+        delta = gains[:, useful] - loss - routes.alpha * (cost - saving)
         delta = np.where(route.length - saving + cost <= routes.budget, delta, -np.inf)
         r, c = np.unravel_index(int(np.argmax(delta)), delta.shape)
         if delta[r, c] > best:

@@ -130,6 +130,11 @@ class SolveParams:
         Default 0.1.
     max_mip_margin_s
         Default 1.
+    max_mf_arcs
+        The mf objective's model (:mod:`~recon_opt.solver.mf_model`, every arc at once, no
+        pricing) is built only up to this many candidate arcs; larger problems are searched
+        without a bound. Default 5000 (a 12 × 12 round of 3,782 arcs: its LP in 0.7 s here;
+        a 20 × 20 one of 25,441 arcs took 9 s to build and solve).
     dense_incidence
         The search holds the node × set incidence dense up to this many
         entries (sparse row lookups dominated its time); default 4,000,000.
@@ -159,6 +164,7 @@ class SolveParams:
     flow_root_lp_factor: float = 3.0
     mip_margin: float = 0.1
     max_mip_margin_s: float = 1.0
+    max_mf_arcs: int = 5000
     dense_incidence: int = 4_000_000
 
     def __post_init__(self) -> None:

@@ -16,8 +16,9 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.sparse import csr_matrix
 
-from recon_opt.models import EndRule, OrienteeringProblem
+from recon_opt.models import EndRule, Objective, OrienteeringProblem
 from recon_opt.shortest import shortest_route
+from recon_opt.solver.decay import Decay
 
 __all__ = ["TOL", "Route", "Routes"]
 
@@ -69,6 +70,8 @@ class Routes:
         self.values[: p.n_sets] = p.set_values
         self.budget = np.inf if p.budget is None else p.budget * (1 + 1e-12)
         self.open_end = p.end is EndRule.FREE
+        self.decay = Decay(p) if p.objective is Objective.MF else None
+        """The mf metric's arithmetic when the objective is mf (order-dependent)."""
 
     # -------------------------------------------------------------- paths
     def empty_path(self) -> list[int]:
@@ -106,12 +109,35 @@ class Routes:
 
     def value(self, route: Route) -> float:
         """The route's objective."""
-        return float(self.values[route.counts > 0].sum()) - self.alpha * route.length
+        return self.reward(route.nodes, route.counts) - self.alpha * route.length
+
+    def reward(self, nodes: list[int], counts: NDArray[np.int64]) -> float:
+        """The value of a route before its length term: the covered set values (``counts``
+        says which), or the decayed rewards of its nodes in order."""
+        if self.decay is not None:
+            return self.decay.reward(nodes)
+        return float(self.values[counts > 0].sum())
 
     # ---------------------------------------------------------- arithmetic
     def gains(self, counts: NDArray[np.int64], cands: NDArray[np.int64]) -> NDArray[np.float64]:
         """Value each candidate node would add to a route with set counts ``counts``."""
         return np.asarray(self.incidence[cands] @ (self.values * (counts == 0)), dtype=np.float64)
+
+    def insertion_gains(
+        self, nodes: list[int], counts: NDArray[np.int64], cands: NDArray[np.int64]
+    ) -> NDArray[np.float64]:
+        """Value each candidate (columns) adds at each position (rows, as
+        :meth:`insertion_costs`) before the length term."""
+        if self.decay is not None:
+            return self.decay.insertion_gains(nodes, cands)
+        rows = len(nodes) - 1 + int(self.open_end)
+        return np.broadcast_to(self.gains(counts, cands)[None, :], (rows, cands.size))
+
+    def removal_loss(self, nodes: list[int], counts: NDArray[np.int64], pos: int) -> float:
+        """Value lost, before the length term, by taking out the node at ``pos``."""
+        if self.decay is not None:
+            return self.decay.reward(nodes) - self.decay.reward(nodes[:pos] + nodes[pos + 1 :])
+        return self.loss(counts, nodes[pos])
 
     def loss(self, counts: NDArray[np.int64], v: int) -> float:
         """Value lost by taking node ``v`` out of a route with set counts ``counts``."""

@@ -19,6 +19,7 @@ import numpy as np
 from recon_opt.models import Incumbent, OrienteeringProblem, SolveStatus
 from recon_opt.objectives import PlanError, check_path, path_value
 from recon_opt.solver.lp import CutAndPrice
+from recon_opt.solver.mf_model import MfModel
 from recon_opt.solver.model import ArcModel
 from recon_opt.solver.params import SolveParams
 from recon_opt.solver.route import Routes
@@ -102,6 +103,7 @@ class Run:
     search: IteratedLocalSearch
     model: ArcModel | None = None
     lp: CutAndPrice | None = None
+    mf_model: MfModel | None = None
     search_debt: float = 0.0
     """Seconds of search owed to the interleaving of the LP stage."""
     lp_work: float = 0.0
@@ -179,3 +181,5 @@ class Run:
         """Release HiGHS."""
         if self.model is not None:
             self.model.close()
+        if self.mf_model is not None:
+            self.mf_model.close()

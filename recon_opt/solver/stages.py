@@ -9,6 +9,7 @@ expected to end in time, and otherwise the search uses that time.)
 
 from __future__ import annotations
 
+import contextlib
 import time
 from collections.abc import Callable
 
@@ -23,6 +24,9 @@ from recon_opt.solver.run import Run
 __all__ = [
     "auto_stalled",
     "lp_phase",
+    "mf_bound_phase",
+    "mf_mip_phase",
+    "mf_search_spent",
     "mip_phase",
     "never",
     "patience_spent",
@@ -125,6 +129,12 @@ def patience_spent(run: Run) -> bool:
     return run.progress.since_improvement >= run.params.patience
 
 
+def mf_search_spent(run: Run) -> bool:
+    """The mf objective's search before its MIP: until it stalls when a MIP follows, else
+    (the problem too large for the mf model) until its patience is spent."""
+    return auto_stalled(run) if run.mf_model is not None else patience_spent(run)
+
+
 def _small_problem(run: Run) -> bool:
     return run.model is not None and run.model.arcs.size <= run.params.small_problem_arcs
 
@@ -207,4 +217,65 @@ def mip_phase(run: Run, sub_mips: bool) -> None:
         if not (settled and restricted.capped):
             break
         mip_arcs *= 2  # the capped model is settled: widen it while time is left
+    run.mark("mip")
+
+
+def mf_bound_phase(run: Run) -> None:
+    """The mf objective: the LP relaxation of the mf model (:mod:`~recon_opt.solver.mf_model`),
+    whose value bounds the best exact mf value."""
+    from recon_opt.solver.arcs import CandidateArcs
+    from recon_opt.solver.highs import HighsOutcome
+    from recon_opt.solver.mf_model import MfModel
+
+    arcs = CandidateArcs.of(run.problem).size
+    run.stats["candidate_arcs"] = arcs
+    if arcs > run.params.max_mf_arcs or run.stopped():
+        return  # no model, no bound: the search alone (a bound of inf is none)
+    began = time.perf_counter()
+    model = run.mf_model = MfModel(run.problem, run.params.threads)
+    model.set_integrality(False)
+    if model.engine.run(run.deadline, run.stopped) is HighsOutcome.OPTIMAL:
+        run.incumbents.tighten(float(model.highs.getInfo().objective_function_value))
+    run.stats.update(mf_pairs=len(model.pairs), mf_lp_s=time.perf_counter() - began)
+    run.mark("lp")
+
+
+def mf_mip_phase(run: Run) -> None:
+    """The mf objective: the mf model as a MIP, warm-started by the incumbent; every path it
+    finds is valued exactly, and its dual bound is a bound on the best exact mf value."""
+    import numpy as np
+
+    from recon_opt.solver.highs import HighsOutcome
+
+    model, inc = run.mf_model, run.incumbents
+    if model is None or run.stopped():
+        return
+    if run.remaining() < 2 * run.stats.get("mf_lp_s", 0.0):
+        return  # HiGHS's presolve and root LP, which it does not interrupt, would overrun
+    h = model.highs
+    model.set_integrality(True)
+    h.setOptionValue("mip_rel_gap", max(1e-7, run.stop.gap_tolerance))
+    warm = inc.best()
+    if warm is not None:
+        cols = model.columns_of(warm)
+        h.setSolution(cols.size, np.arange(cols.size, dtype=np.int32), cols)
+
+    def improving(event: object) -> None:
+        # runs inside HiGHS: a point that cannot be read is not offered, nothing is raised
+        with contextlib.suppress(Exception):
+            sol = np.asarray(event.data_out.mip_solution)  # type: ignore[attr-defined]
+            inc.offer(model.path_from(sol))
+
+    h.cbMipImprovingSolution.subscribe(improving)
+    try:
+        outcome = model.engine.run(run.deadline, run.stopped)
+    finally:
+        h.cbMipImprovingSolution.unsubscribe(improving)
+    info = h.getInfo()
+    if outcome is HighsOutcome.ERROR:
+        run.error = h.modelStatusToString(h.getModelStatus())
+    if outcome is not HighsOutcome.ERROR and np.isfinite(float(info.mip_dual_bound)):
+        run.incumbents.tighten(max(float(info.mip_dual_bound), inc.value))
+    if info.primal_solution_status == 2:
+        inc.offer(model.path_from(np.asarray(h.getSolution().col_value)))
     run.mark("mip")

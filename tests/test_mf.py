@@ -1,0 +1,136 @@
+"""The paper's mf metric as an objective: exact values, the search on it, and the MIP's bound
+against brute force over every order of small problems."""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+
+import numpy as np
+import pytest
+from brute import brute_force, mf_reward
+from catalogue import random_problem
+
+from recon_opt.mission import run_phase1
+from recon_opt.models import Objective, OrienteeringProblem, ReconInputError, SolveStatus
+from recon_opt.objectives import check_path, mf_value, path_value
+from recon_opt.orienteering import solve
+from recon_opt.seabed import random_seabed
+
+SEEDS = range(0, 216, 3)
+
+
+def mf_problem(seed: int) -> OrienteeringProblem:
+    """A catalogue problem under the mf objective, with overlapping covers most of the time."""
+    return dataclasses.replace(random_problem(seed), objective=Objective.MF)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_mf_value_matches_an_independent_evaluation(seed: int) -> None:
+    """The package's mf value of random orders equals the set-by-set evaluation."""
+    p = mf_problem(seed)
+    rng = np.random.default_rng(seed)
+    for _ in range(5):
+        inner = [v for v in rng.permutation(p.n_nodes).tolist() if v != p.start][
+            : rng.integers(0, p.n_nodes)
+        ]
+        path = [p.start, *inner]
+        length = sum(float(p.distances[a, b]) for a, b in itertools.pairwise(path))
+        want = mf_reward(p, path) - p.alpha * length
+        assert mf_value(p, path) == pytest.approx(want, abs=1e-9)
+
+
+@pytest.mark.parametrize("method", ["heuristic", "auto"])
+@pytest.mark.parametrize("seed", SEEDS)
+def test_mf_solves_against_brute_force(seed: int, method: str) -> None:
+    """Every order of every path: the solve's path is feasible and valued exactly, never above
+    the optimum, and its bound is never below it; OPTIMAL only at the optimum."""
+    p = mf_problem(seed)
+    best, _ = brute_force(p)
+    r = solve(p, method=method, time_limit=20, seed=seed)
+    if best == -math.inf:
+        assert r.status is SolveStatus.INFEASIBLE
+        return
+    check_path(p, list(r.path))
+    assert r.objective == pytest.approx(path_value(p, list(r.path)), abs=1e-9)
+    assert r.objective <= best + 1e-6
+    assert r.bound >= best - 1e-6
+    assert r.mf_objective == pytest.approx(r.objective)
+    if r.status is SolveStatus.OPTIMAL:
+        assert r.objective == pytest.approx(best, abs=1e-6)
+
+
+def test_mip_is_exact_without_overlaps() -> None:
+    """With node prizes nothing overlaps: the mf value is the coverage value, and the mf MIP
+    proves the same optimum as the coverage MIP."""
+    for seed in range(0, 60, 6):
+        base = random_problem(seed)
+        if any(len(c) > 1 for c in base.covers) or len({k for c in base.covers for k in c}) < sum(
+            len(c) for c in base.covers
+        ):
+            continue
+        coverage = solve(base, method="mip", time_limit=20)
+        mf = solve(base, method="auto", time_limit=20, objective="mf")
+        if coverage.status is SolveStatus.OPTIMAL:
+            assert mf.status is SolveStatus.OPTIMAL
+            assert mf.objective == pytest.approx(coverage.objective, abs=1e-6)
+
+
+def _round(seed: int, n: int = 6):  # type: ignore[no-untyped-def]
+    return run_phase1(random_seabed(n, 0.55, 1.0, seed)).instance
+
+
+def test_a_round_where_mf_and_coverage_optima_differ() -> None:
+    """On small recon rounds the mf objective is optimised for itself: its value is at least
+    that of the coverage optimum's path under mf, and some round tells the two apart."""
+    differ = 0
+    for seed in range(30):
+        inst = _round(seed)
+        if not 2 <= inst.n_waypoints <= 7:
+            continue
+        p = OrienteeringProblem.from_recon(inst, "mf")
+        best, _path = brute_force(p)
+        cov = solve(inst, method="mip", time_limit=20)
+        mf = solve(inst, method="auto", time_limit=20, objective="mf", seed=seed)
+        assert mf.objective == pytest.approx(best, abs=1e-6) or mf.objective <= best
+        assert mf.objective >= mf_value(inst, list(cov.path)) - 1e-6
+        differ += mf_value(inst, list(cov.path)) < best - 1e-6
+    assert differ >= 1
+
+
+def test_bad_objective() -> None:
+    """An unknown objective is refused, naming it."""
+    with pytest.raises(ReconInputError, match="objective must be one of 'coverage', 'mf'"):
+        solve(random_problem(0), objective="reward")
+
+
+def test_command_line_objective(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """`solve --objective mf` optimises the mf value and says so; `export --objective mf`
+    exports the plan it found; a mission's method names the objective."""
+    import json
+
+    from recon_opt.cli import main
+
+    inst = tmp_path / "round.json"
+    assert main(["survey", "--n", "8", "--seed", "3", "--out", str(inst)]) == 0
+    capsys.readouterr()
+    assert main(["solve", str(inst), "--objective", "mf", "--json", "--iterations", "20"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["objective_kind"] == "mf"
+    assert doc["objective"] == pytest.approx(doc["mf_objective"])
+    out = tmp_path / "pddl"
+    argv = ["export", str(inst), "--objective", "mf", "--domain", "recon", "--out", str(out)]
+    assert main([*argv, "--iterations", "20"]) == 0
+    assert "Plan valid" in capsys.readouterr().out
+    argv = ["mission", "--n", "8", "--planner", "greedy", "--objective", "mf", "--json"]
+    assert main(argv) == 0
+    assert json.loads(capsys.readouterr().out)["method"].endswith("+mf")
+
+
+def test_mission_objective_is_checked() -> None:
+    """A mission objective other than coverage or mf is refused."""
+    from recon_opt.mission import MissionConfig
+
+    with pytest.raises(ReconInputError, match="objective must be one of"):
+        MissionConfig(objective="reward")
