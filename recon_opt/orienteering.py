@@ -27,6 +27,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable
+from functools import partial
 from typing import Any
 
 from recon_opt.models import (
@@ -73,19 +74,11 @@ def _heuristic(run: Run) -> None:
     search_phase(run, until=patience_spent)
 
 
-def _auto(run: Run) -> None:
+def _exact(run: Run, *, sub_mips: bool) -> None:
     quick_phase(run)
     lp_phase(run, share=run.params.exact_search_share)
     search_phase(run, until=auto_stalled)
-    mip_phase(run, sub_mips=False)
-    search_phase(run, until=never)
-
-
-def _mip(run: Run) -> None:
-    quick_phase(run)
-    lp_phase(run, share=run.params.exact_search_share)
-    search_phase(run, until=auto_stalled)
-    mip_phase(run, sub_mips=True)
+    mip_phase(run, sub_mips=sub_mips)
     search_phase(run, until=never)
 
 
@@ -103,8 +96,13 @@ def _mf_exact(run: Run) -> None:
     search_phase(run, until=auto_stalled)
 
 
-METHODS: dict[str, Callable[[Run], None]] = {"auto": _auto, "mip": _mip, "heuristic": _heuristic}
-"""Each method's recipe of stages (for the coverage objective)."""
+METHODS: dict[str, Callable[[Run], None]] = {
+    "auto": partial(_exact, sub_mips=False),
+    "mip": partial(_exact, sub_mips=True),
+    "heuristic": _heuristic,
+}
+"""Each method's recipe of stages (for the coverage objective): ``mip`` is ``auto`` with
+HiGHS's sub-MIP heuristics on."""
 
 MF_METHODS: dict[str, Callable[[Run], None]] = {
     "auto": _mf_exact,

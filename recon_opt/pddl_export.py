@@ -27,6 +27,7 @@ from enum import Enum
 from pathlib import Path
 
 from recon_opt.models import OrienteeringProblem, ReconInputError, ReconInstance, Schedule
+from recon_opt.models.checks import check_choice
 from recon_opt.objectives import mf_value, path_value
 from recon_opt.outputs import write_text_atomically
 from recon_opt.temporal_lp import DEFAULT_EPSILON, schedule
@@ -57,14 +58,7 @@ class DomainKind(Enum):
     @classmethod
     def of(cls, kind: DomainKind | str) -> DomainKind:
         """The kind named ``kind``; a :class:`ReconInputError` for an unknown name."""
-        if isinstance(kind, DomainKind):
-            return kind
-        try:
-            return cls(kind)
-        except ValueError:
-            raise ReconInputError(
-                f"domain must be one of {', '.join(DOMAINS)}, got {kind!r}"
-            ) from None
+        return check_choice(cls, kind, "domain")
 
 
 DOMAINS = tuple(k.value for k in DomainKind)

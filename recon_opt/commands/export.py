@@ -14,7 +14,7 @@ from recon_opt.commands.shared import (
     make_seabed,
     objective_arg,
     seabed_args,
-    solver_stop,
+    solve_as_asked,
     time_limit_arg,
 )
 from recon_opt.models import ReconInputError
@@ -93,7 +93,6 @@ def add_check_parser(sub: Any) -> None:
 def _path(args: argparse.Namespace, instance: Any) -> list[int] | None:
     """The path to export: from ``--plan``, or solved (None once interrupted)."""
     from recon_opt.io import read_document
-    from recon_opt.orienteering import solve
 
     if args.plan is not None:
         doc = read_document(args.plan)
@@ -101,15 +100,7 @@ def _path(args: argparse.Namespace, instance: Any) -> list[int] | None:
         if not isinstance(ids, list) or not all(isinstance(i, str) for i in ids):
             raise ReconInputError(f"{str(args.plan)!r}: field 'path' must list waypoint ids")
         return [instance.node_index(i) for i in ids]
-    result = solve(
-        instance,
-        method=args.method,
-        stop=solver_stop(args),
-        time_limit=args.time_limit,
-        iterations=args.iterations,
-        seed=args.seed,
-        objective=args.objective,
-    )
+    result = solve_as_asked(instance, args)
     print(f"plan        {len(result.path) - 1} legs from {args.method} ({result.status.value})")
     return None if args.stop.is_set() else list(result.path)
 

@@ -22,7 +22,7 @@ __all__ = [
     "save_map_arg",
     "seabed_args",
     "seabed_source",
-    "solver_stop",
+    "solve_as_asked",
     "time_limit_arg",
     "use_agg",
 ]
@@ -46,11 +46,24 @@ def dumps(doc: dict[str, Any]) -> str:
     return json.dumps(_finite(doc), allow_nan=False)
 
 
-def solver_stop(args: argparse.Namespace) -> Any:
-    """The solver's stop criterion on the command's stop flag."""
+def solve_as_asked(problem: Any, args: argparse.Namespace, on_best: Any = None) -> Any:
+    """``problem`` solved with the solve options of ``args`` (those a command has: method,
+    time limit, iterations, seed, objective, threads, order rows), stopped by its stop flag."""
+    from recon_opt.orienteering import solve
     from recon_opt.solver.stop import Stop, StopFlag
 
-    return Stop(StopFlag(args.stop))
+    settings = {k: getattr(args, k) for k in ("threads", "order_rows") if hasattr(args, k)}
+    return solve(
+        problem,
+        method=args.method,
+        stop=Stop(StopFlag(args.stop)),
+        time_limit=args.time_limit,
+        iterations=args.iterations,
+        seed=args.seed,
+        on_best=on_best,
+        objective=args.objective,
+        **settings,
+    )
 
 
 def iterations_arg(p: argparse.ArgumentParser) -> None:

@@ -14,7 +14,7 @@ from recon_opt.commands.shared import (
     dumps,
     iterations_arg,
     objective_arg,
-    solver_stop,
+    solve_as_asked,
     time_limit_arg,
 )
 from recon_opt.models import OrienteeringProblem, ReconInputError, ReconInstance
@@ -112,7 +112,6 @@ def problem_of(args: argparse.Namespace) -> OrienteeringProblem | ReconInstance:
 def run(args: argparse.Namespace) -> int:
     from recon_opt.io import result_to_dict
     from recon_opt.models import Incumbent
-    from recon_opt.orienteering import solve
 
     problem = problem_of(args)
     fmt = _format(args.file, args.format)
@@ -121,18 +120,7 @@ def run(args: argparse.Namespace) -> int:
         bound = "∞" if math.isinf(point.bound) else f"{point.bound:,.3f}"
         print(f"[{point.time:7.2f} s] incumbent {point.value:,.3f}  bound {bound}", file=sys.stderr)
 
-    result = solve(
-        problem,
-        method=args.method,
-        stop=solver_stop(args),
-        time_limit=args.time_limit,
-        iterations=args.iterations,
-        seed=args.seed,
-        on_best=None if args.json else progress,
-        threads=args.threads,
-        order_rows=args.order_rows,
-        objective=args.objective,
-    )
+    result = solve_as_asked(problem, args, on_best=None if args.json else progress)
     if args.json:
         print(dumps(result_to_dict(result, ids=fmt == "recon")))
     else:

@@ -4,10 +4,14 @@
 from __future__ import annotations
 
 import math
+from enum import Enum
+from typing import TypeVar
 
 from recon_opt.models.errors import ReconInputError
 
-__all__ = ["check_positive", "check_seed"]
+__all__ = ["check_choice", "check_positive", "check_seed"]
+
+E = TypeVar("E", bound=Enum)
 
 MAX_SEED = 2**63 - 1
 
@@ -36,3 +40,25 @@ def check_positive(value: object, name: str) -> float:
     if not (math.isfinite(value) and value > 0):
         raise ReconInputError(f"{name} must be a finite number > 0, got {value!r}")
     return float(value)
+
+
+def check_choice(kind: type[E], value: object, name: str) -> E:
+    """The member of the enum ``kind`` that ``value`` is or names.
+
+    Examples
+    --------
+    >>> from recon_opt.models import Objective
+    >>> check_choice(Objective, "mf", "objective")
+    <Objective.MF: 'mf'>
+    >>> check_choice(Objective, "time", "objective")
+    Traceback (most recent call last):
+    ...
+    recon_opt.models.errors.ReconInputError: objective must be one of 'coverage', 'mf', got 'time'
+    """
+    if isinstance(value, kind):
+        return value
+    try:
+        return kind(value)
+    except ValueError:
+        names = ", ".join(repr(member.value) for member in kind)
+        raise ReconInputError(f"{name} must be one of {names}, got {value!r}") from None

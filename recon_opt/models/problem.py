@@ -9,6 +9,7 @@ from enum import Enum
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from recon_opt.models.checks import check_choice
 from recon_opt.models.errors import ReconInputError
 from recon_opt.models.instance import ReconInstance
 
@@ -137,14 +138,7 @@ class OrienteeringProblem:
             raise ReconInputError(f"labels has {len(self.labels)} entries for {n} nodes")
         if not self.labels:
             object.__setattr__(self, "labels", tuple(str(i) for i in range(n)))
-        if not isinstance(self.objective, Objective):
-            try:
-                object.__setattr__(self, "objective", Objective(self.objective))
-            except ValueError:
-                names = ", ".join(repr(o.value) for o in Objective)
-                raise ReconInputError(
-                    f"objective must be one of {names}, got {self.objective!r}"
-                ) from None
+        object.__setattr__(self, "objective", check_choice(Objective, self.objective, "objective"))
         step = 0
         whole = bool(np.all((values == np.round(values)) & (values < 2**53)))
         if self.alpha == 0 and whole and self.objective is Objective.COVERAGE:
@@ -231,5 +225,5 @@ class OrienteeringProblem:
             end=EndRule.FREE,
             labels=tuple(w.id for w in instance.nodes),
             name="recon",
-            objective=Objective(objective) if isinstance(objective, str) else objective,
+            objective=check_choice(Objective, objective, "objective"),
         )

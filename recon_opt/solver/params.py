@@ -20,6 +20,7 @@ from dataclasses import dataclass, fields
 from enum import Enum
 
 from recon_opt.models import ReconInputError
+from recon_opt.models.checks import check_choice
 
 __all__ = ["OrderRows", "SolveParams"]
 
@@ -168,16 +169,9 @@ class SolveParams:
     dense_incidence: int = 4_000_000
 
     def __post_init__(self) -> None:
-        if isinstance(self.order_rows, str):
-            try:
-                object.__setattr__(self, "order_rows", OrderRows(self.order_rows))
-            except ValueError:
-                names = ", ".join(repr(o.value) for o in OrderRows)
-                raise ReconInputError(
-                    f"order rows must be one of {names}, got {self.order_rows!r}"
-                ) from None
-        if not isinstance(self.order_rows, OrderRows):
-            raise ReconInputError(f"order rows must be an OrderRows, got {self.order_rows!r}")
+        object.__setattr__(
+            self, "order_rows", check_choice(OrderRows, self.order_rows, "order rows")
+        )
         for f in fields(self):
             value = getattr(self, f.name)
             if f.type == "int":

@@ -41,7 +41,15 @@ __all__ = ["Task", "read_spec", "tasks_of"]
 
 
 _SURVEY_OPTIONS = ("seed", "n", "flat", "corr", "side", "lam", "beta")
-_SOLVE_OPTIONS = ("method", "time_limit", "iterations", "threads", "order_rows", "format")
+_SOLVE_OPTIONS = (
+    "method",
+    "time_limit",
+    "iterations",
+    "threads",
+    "order_rows",
+    "format",
+    "objective",
+)
 
 
 @dataclass(frozen=True)

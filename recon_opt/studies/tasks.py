@@ -57,20 +57,13 @@ def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _solve_row(problem: Any, args: argparse.Namespace) -> dict[str, Any]:
-    from recon_opt.orienteering import solve
+    from recon_opt.commands.shared import solve_as_asked
 
-    r = solve(
-        problem,
-        method=args.method,
-        time_limit=args.time_limit,
-        iterations=args.iterations,
-        seed=args.seed,
-        threads=args.threads,
-        order_rows=args.order_rows,
-    )
+    r = solve_as_asked(problem, args)
     row = {k: getattr(r, k) for k in SOLVE_FIELDS}
     row["status"] = r.status.value
     row["nodes"] = r.stats.get("nodes")
+    row["objective_kind"] = r.objective_kind
     return {
         k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in row.items()
     }
