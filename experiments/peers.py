@@ -24,7 +24,7 @@ import numpy as np
 
 from recon_opt.models import OrienteeringProblem
 from recon_opt.objectives import check_path, path_value
-from recon_opt.solvers import solve
+from recon_opt.orienteering import solve
 
 SCALE = 10  # decimetres
 OUT_DIR = Path("experiments/results/runs")
@@ -119,7 +119,9 @@ def main() -> None:
     for seed in range(args.instances):
         p, xy = instance(seed)
         runs = {
-            "recon_opt heuristic 1 s": lambda p=p: list(solve(p, "heuristic", 1.0).path),
+            "recon_opt heuristic 1 s": lambda p=p: list(
+                solve(p, method="heuristic", time_limit=1.0).path
+            ),
             "OR-Tools 2 s": lambda p=p: ortools_path(p, 2.0),
             "PyVRP 2 s": lambda p=p, xy=xy, seed=seed: pyvrp_path(p, xy, 2.0, seed),
         }
@@ -136,7 +138,7 @@ def main() -> None:
                     "proven": "",
                 }
             )
-        r = solve(p, "auto", 10.0)
+        r = solve(p, method="auto", time_limit=10.0)
         rows.append(
             {
                 "seed": seed,

@@ -1,11 +1,12 @@
 """Readers of the classic orienteering benchmarks (Tsiligirides/Chao ``.txt``, OPLib ``.oplib``).
 
-Tsiligirides and Chao files: line 1 is ``Tmax P``; then one point per line,
-``x y score``; point 0 is the start and point 1 the end; distances are
-exact Euclidean.  OPLib files follow TSPLIB: a header of ``KEY : value``
-lines, then sections; node 1 is the depot of a closed tour whose score
-counts; distances follow the TSPLIB rule of ``EDGE_WEIGHT_TYPE`` (EUC_2D,
-ATT, GEO, EXPLICIT with LOWER_DIAG_ROW or UPPER_ROW).
+Tsiligirides and Chao files: line 1 is ``Tmax P``; then one point per line, ``x y score``;
+point 0 is the start and point 1 the end; distances are exact Euclidean.  Team orienteering
+(TOP) files of Chao, Golden & Wasil (``n``, ``m`` and ``tmax`` lines, then the points) are
+recognised and refused: they are team problems.  OPLib files follow TSPLIB: a header of
+``KEY : value`` lines, then sections; node 1 is the depot of a closed tour whose score counts;
+distances follow the TSPLIB rule of ``EDGE_WEIGHT_TYPE`` (EUC_2D, ATT, GEO, EXPLICIT with
+LOWER_DIAG_ROW or UPPER_ROW).
 """
 
 from __future__ import annotations
@@ -53,6 +54,14 @@ def read_op(path: str | Path) -> OrienteeringProblem:
     if len(lines) < 3:
         raise ReconInputError(f"{name}: truncated: a Tmax line and at least 2 points are needed")
     head = lines[0].split()
+    if head[:1] == ["n"]:
+        m_line = lines[1].split()
+        vehicles = m_line[1] if len(m_line) == 2 and m_line[0] == "m" else "?"
+        raise ReconInputError(
+            f"{name}: a team orienteering (TOP) file ('n', 'm', 'tmax' lines) for "
+            f"m = {vehicles} vehicles; solve reads single-path files "
+            "(Tsiligirides/Chao 'Tmax P' with P = 1, or OPLib)"
+        )
     if len(head) != 2:
         raise ReconInputError(f"{name} line 1: expected 'Tmax P', got {lines[0]!r}")
     tmax = _number(head[0], f"{name} line 1")

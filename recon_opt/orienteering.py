@@ -190,6 +190,10 @@ def solve(
     """
     if method not in METHODS:
         raise ReconInputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if params is not None and not isinstance(params, SolveParams):
+        raise ReconInputError(
+            f"params must be a SolveParams, got {params!r} (a time limit is time_limit=...)"
+        )
     unknown = sorted(set(settings) - {f.name for f in dataclasses.fields(SolveParams)})
     if unknown:
         raise ReconInputError(f"unknown solver setting {unknown[0]!r}")

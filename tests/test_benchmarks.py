@@ -9,7 +9,7 @@ import pytest
 
 from recon_opt.benchmarks import read_op, read_oplib, tsplib_distances
 from recon_opt.models import EndRule, ReconInputError, SolveStatus
-from recon_opt.solvers import solve
+from recon_opt.orienteering import solve
 
 BENCH = Path(__file__).resolve().parent / "data" / "orienteering"
 

@@ -82,6 +82,7 @@ BAD = [
     (["mission", "--replay", "{tmp}/none.json"], "does not exist"),
     (["export", "--out", "/proc/x"], "cannot write in '/proc'"),
     (["solve", "@p2.txt:10\t2\n0\t0\t0\n3\t0\t0\n1\t1\t5\n"], "P = 2 paths"),
+    (["solve", "@top.txt:n 3\nm 2\ntmax 5.0\n0 0 0\n1 1 5\n3 0 0\n"], "TOP) file"),
     (["solve", "@ok3.txt:5\t1\n0\t0\t0\n1\t1\t0\n", "--seed", "-1"], "seed must be"),
     (["frobnicate"], "invalid choice"),
     (["mission", "--planner", "astar"], "invalid choice"),

@@ -18,10 +18,10 @@ from pathlib import Path
 import pytest
 
 from recon_opt.mission import run_phase1
+from recon_opt.orienteering import solve
 from recon_opt.pddl_check import check_files
 from recon_opt.pddl_export import DOMAINS, write_export
 from recon_opt.seabed import random_seabed
-from recon_opt.solvers import solve
 
 
 @pytest.fixture(scope="module")

@@ -88,6 +88,11 @@ VALID: dict[str, tuple[str, str, Callable[[Path], Any]]] = {
         ".txt",
         read_op,
     ),
+    "team orienteering": (
+        (DATA.parent / "team_orienteering/p2.2.a.txt").read_text(),
+        ".txt",
+        read_op,
+    ),
     "oplib": (
         (DATA / "fischetti_oplib/gen1/att48-gen1-50.oplib").read_text(),
         ".oplib",
@@ -98,12 +103,17 @@ VALID: dict[str, tuple[str, str, Callable[[Path], Any]]] = {
 
 @pytest.mark.parametrize("kind", sorted(VALID))
 def test_the_valid_files_read(kind: str) -> None:
-    """The unmutated files read (so the fuzzing starts from files that work)."""
+    """The unmutated files read (so the fuzzing starts from files that work); a team
+    orienteering file is refused as one."""
     text, suffix, read = VALID[kind]
     with tempfile.TemporaryDirectory() as d:
         p = Path(d) / f"f{suffix}"
         p.write_text(text)
-        read(p)
+        if kind == "team orienteering":
+            with pytest.raises(ReconInputError, match=r"team orienteering \(TOP\) file"):
+                read(p)
+        else:
+            read(p)
 
 
 @pytest.mark.parametrize("kind", sorted(VALID))

@@ -10,6 +10,7 @@ import pytest
 
 from recon_opt.mission import run_phase1
 from recon_opt.models import ReconInputError
+from recon_opt.orienteering import solve
 from recon_opt.pddl_check import PddlSyntaxError, check_files, check_texts
 from recon_opt.pddl_export import (
     DOMAINS,
@@ -20,7 +21,6 @@ from recon_opt.pddl_export import (
     write_export,
 )
 from recon_opt.seabed import random_seabed
-from recon_opt.solvers import solve
 
 
 def _instance(seed: int):  # type: ignore[no-untyped-def]

@@ -13,8 +13,8 @@ from catalogue import random_problem
 from recon_opt.mission import run_phase1
 from recon_opt.models import EndRule, OrienteeringProblem, ReconInputError, SolveStatus
 from recon_opt.objectives import check_path, mf_value, path_value
+from recon_opt.orienteering import solve
 from recon_opt.seabed import random_seabed
-from recon_opt.solvers import solve
 
 SEEDS = range(216)
 
@@ -153,6 +153,7 @@ def test_infeasible_fixed_end() -> None:
         ({"method": "magic"}, "method must be one of auto, mip, heuristic"),
         ({"threads": 0}, "threads must be a whole number >= 1"),
         ({"order_rows": "mtz"}, "order rows must be"),
+        ({"params": 1.0}, "params must be a SolveParams, got 1.0"),
     ],
 )
 def test_bad_solver_arguments(kwargs: dict[str, object], message: str) -> None:
@@ -204,3 +205,14 @@ def test_thread_counts_can_change_within_a_process() -> None:
     assert solve(p, method="mip", threads=1).status is SolveStatus.OPTIMAL
     assert schedule({"auv": [1.0, 2.0]}).status is SolveStatus.OPTIMAL
     assert solve(p, method="mip").status is SolveStatus.OPTIMAL
+
+
+def test_the_earlier_signature_still_solves() -> None:
+    """``recon_opt.solvers.solve(problem, method, time_limit, seed)``, as session-4 code called
+    it, gives the result of the keyword call."""
+    from recon_opt import solvers
+
+    p = OrienteeringProblem.from_node_prizes([[0, 2, 2], [2, 0, 3], [2, 3, 0]], [0, 4, 5], budget=4)
+    old = solvers.solve(p, "heuristic", 2.0, 3)
+    new = solve(p, method="heuristic", time_limit=2.0, seed=3)
+    assert (old.path, old.objective) == (new.path, new.objective)

@@ -8,10 +8,10 @@ from __future__ import annotations
 import pytest
 
 from recon_opt.mission import run_phase1
+from recon_opt.orienteering import solve
 from recon_opt.pddl_check import check_texts
 from recon_opt.pddl_export import domain_text, plan_text, problem_text
 from recon_opt.seabed import random_seabed
-from recon_opt.solvers import solve
 
 
 @pytest.fixture(scope="module")
