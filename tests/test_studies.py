@@ -105,6 +105,25 @@ def test_two_workers_run_every_task_once_and_resume(
     assert (out / "missions.png").read_bytes().startswith(b"\x89PNG")
 
 
+def test_an_interrupt_does_not_wait_for_long_tasks(tmp_path: Path) -> None:
+    """Ctrl-C while both workers are inside missions of about a minute: the study exits 130
+    within a few seconds (the local workers are terminated, not waited for), with no row."""
+    long = "[grid]\nseed = [0, 1]\nflat = [0.45]\ncorr = [1.0]\nbarrier_check = [false]\n"
+    s = spec(tmp_path, long)
+    out = tmp_path / "out"
+    argv = [sys.executable, "-m", "recon_opt", "study", str(s), "--out", str(out), "--workers", "2"]
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert proc.stdout is not None
+    assert "to run on a local cluster" in proc.stdout.readline()
+    time.sleep(3)  # the workers are inside their missions
+    proc.send_signal(signal.SIGINT)
+    sent = time.perf_counter()
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert time.perf_counter() - sent < 3  # waiting for the workers' tasks took about 5 s
+    assert ResultStore(out).rows() == []
+
+
 def _deterministic(rows: list[dict[str, object]]) -> dict[str, tuple[object, ...]]:
     fields = ("outcome", "distance_m", "rounds", "status", "objective")
     return {str(r["key"]): tuple(r.get(f) for f in fields) for r in rows}

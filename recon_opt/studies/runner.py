@@ -129,7 +129,7 @@ def run_study(
                         progress.step(row.get("error") is not None)
                 time.sleep(_POLL_S)
         finally:
-            _close(client, scheduler is None)
+            _close(client, scheduler is None, interrupted or stop.is_set())
             store.compact()
     else:
         store.compact()
@@ -159,8 +159,17 @@ def _row_of(future: Any, todo: list[Task]) -> dict[str, Any]:
         }
 
 
-def _close(client: Any, local: bool) -> None:
+def _close(client: Any, local: bool, interrupted: bool) -> None:
+    """Close the client, and a local cluster.  After an interrupt the local workers are still
+    inside their tasks (HiGHS does not return to Python to hear of a cancel), so they are
+    terminated rather than waited for: a study stops within about two seconds."""
     cluster = client.cluster if local else None
+    if cluster is not None and interrupted:
+        for nanny in list(cluster.workers.values()):
+            process = getattr(getattr(nanny, "process", None), "process", None)
+            if process is not None and process.is_alive():
+                nanny.close_gracefully(reason="study interrupted")  # do not restart it
+                process.terminate()
     client.close(timeout=5)
     if cluster is not None:
         cluster.close(timeout=5)
