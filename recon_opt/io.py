@@ -19,13 +19,16 @@ from recon_opt.models import (
     Hypothesis,
     HypothesisStatus,
     Knowledge,
+    Leg,
     MissionLog,
     ReconInputError,
     ReconInstance,
+    RoundRecord,
     Seabed,
     SolveResult,
     Waypoint,
 )
+from recon_opt.models.fleet import FleetLog
 from recon_opt.models.grid import CellState
 from recon_opt.outputs import write_text_atomically
 from recon_opt.seabed import seabed_from_ascii
@@ -33,11 +36,13 @@ from recon_opt.seabed import seabed_from_ascii
 __all__ = [
     "SCHEMA_VERSION",
     "check_header",
+    "fleet_log_to_dict",
     "header",
     "instance_from_dict",
     "instance_to_dict",
     "knowledge_from_dict",
     "knowledge_to_dict",
+    "log_to_dict",
     "mission_log_to_dict",
     "read_document",
     "read_instance",
@@ -355,34 +360,106 @@ def mission_log_to_dict(log: MissionLog, replay: Document | None = None) -> Docu
         "planning_time_per_round_s": times,
         "observed_fraction": log.observed_fraction,
         "wall_time_s": log.wall_time_s,
-        "legs": [
-            {
-                "from": list(leg.start),
-                "to": list(leg.end),
-                "length_m": leg.length_m,
-                "phase": leg.phase.value,
-                "round": leg.round,
-                "observed": [list(c) for c in leg.observed],
-            }
-            for leg in log.legs
-        ],
-        "round_log": [
-            {
-                "round": r.round,
-                "waypoints": r.waypoints,
-                "hypotheses": r.hypotheses,
-                "status": r.status.value,
-                "objective": _finite_or_none(r.objective),
-                "bound": r.bound,
-                "gap": r.gap,
-                "planning_time_s": r.planning_time_s,
-                "plan": [list(c) for c in r.plan],
-                "note": r.note,
-            }
-            for r in log.rounds
-        ],
+        "legs": _legs(log.legs),
+        "round_log": _rounds(log.rounds),
         "replan_log": [
             {"round": p.round, "cause": p.cause, "cell": list(p.cell)} for p in log.replans
         ],
         "replay": replay,
     }
+
+
+def _legs(legs: tuple[Leg, ...], starts: tuple[float, ...] = ()) -> list[Document]:
+    """Legs as JSON objects, each with its start time ``start_s`` when ``starts`` are given."""
+    out = []
+    for k, leg in enumerate(legs):
+        doc: Document = {
+            "from": list(leg.start),
+            "to": list(leg.end),
+            "length_m": leg.length_m,
+            "phase": leg.phase.value,
+            "round": leg.round,
+            "observed": [list(c) for c in leg.observed],
+        }
+        if starts:
+            doc["start_s"] = starts[k]
+        out.append(doc)
+    return out
+
+
+def _rounds(rounds: tuple[RoundRecord, ...]) -> list[Document]:
+    return [
+        {
+            "round": r.round,
+            "waypoints": r.waypoints,
+            "hypotheses": r.hypotheses,
+            "status": r.status.value,
+            "objective": _finite_or_none(r.objective),
+            "bound": r.bound,
+            "gap": r.gap,
+            "planning_time_s": r.planning_time_s,
+            "plan": [list(c) for c in r.plan],
+            "note": r.note,
+        }
+        for r in rounds
+    ]
+
+
+def fleet_log_to_dict(log: FleetLog, replay: Document | None = None) -> Document:
+    """A fleet mission's log as a JSON-ready dict: a mission document (the fleet's outcome,
+    total distance, rounds and replans) with ``makespan_s``, ``vehicles`` and ``rendezvous``
+    (documented in ``docs/json.md``)."""
+    first = log.vehicles[0]
+    return {
+        **header("mission"),
+        "method": log.method,
+        "n": first.n,
+        "side_m": first.side_m,
+        "outcome": log.outcome.value,
+        "distance_m": log.distance_m,
+        "makespan_s": log.makespan_s,
+        "rounds": len(log.rounds),
+        "replans": log.replans,
+        "phase3_attempts": sum(v.phase3_attempts for v in log.vehicles),
+        "corridor": [list(c) for c in first.corridor],
+        "corridor_cells": [list(c) for c in first.corridor_cells],
+        "corridor_length_m": first.corridor_length_m,
+        "known_corridor": [list(c) for c in first.known_corridor],
+        "known_corridor_length_m": first.known_corridor_length_m,
+        "planning_time_s": log.planning_time_s,
+        "observed_fraction": log.observed_fraction,
+        "wall_time_s": log.wall_time_s,
+        "vehicles": [
+            {
+                "name": a.name,
+                "speed_mps": a.speed_mps,
+                "endurance_m": a.endurance_m,
+                "distance_m": v.distance_m,
+                "legs": len(v.legs),
+                "replans": len(v.replans),
+                "distance_by_phase_m": v.distance_by_phase(),
+                "leg_log": _legs(v.legs, starts),
+                "round_log": _rounds(v.rounds),
+            }
+            for a, v, starts in zip(log.assets, log.vehicles, log.leg_starts, strict=True)
+        ],
+        "rendezvous": [
+            {
+                "time_s": s.time_s,
+                "place": list(s.place),
+                "window": list(s.window),
+                "who": list(s.who),
+                "exchanged": s.exchanged,
+            }
+            for s in log.surfacings
+        ],
+        "round_log": _rounds(log.rounds),
+        "replay": replay,
+    }
+
+
+def log_to_dict(log: MissionLog | FleetLog, replay: Document | None = None) -> Document:
+    """A mission's or a fleet mission's log as a JSON-ready dict."""
+    if isinstance(log, FleetLog):
+        return fleet_log_to_dict(log, replay)
+    return mission_log_to_dict(log, replay)

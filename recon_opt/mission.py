@@ -56,6 +56,7 @@ from recon_opt.models import (
     RoundRecord,
     RoundStatus,
     Seabed,
+    waypoint_id,
 )
 from recon_opt.models.checks import check_positive, check_seed
 from recon_opt.orienteering import DEFAULT_TIME_LIMIT, solve
@@ -174,14 +175,18 @@ class MissionConfig:
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
 
 
-def _traverse(vehicle: Vehicle, corridor: Corridor) -> bool:
-    """Phase 3: fly to the nearer end of ``corridor`` and along it; False at a complex cell."""
+def nearer_end_first(corridor: Corridor, pos: Cell) -> list[Cell]:
+    """The corridor's vertices from its end nearer to ``pos``."""
     verts = list(corridor.vertices)
-    pos = vehicle.pos
     if math.dist(pos, verts[-1]) < math.dist(pos, verts[0]):
         verts.reverse()
+    return verts
+
+
+def traverse(vehicle: Vehicle, corridor: Corridor) -> bool:
+    """Phase 3: fly to the nearer end of ``corridor`` and along it; False at a complex cell."""
     cells = set(corridor.cells)
-    for v in verts:
+    for v in nearer_end_first(corridor, vehicle.pos):
         vehicle.fly(v, Phase.CONFIRM)
         complex_cells = vehicle.knowledge.known_complex
         if any(complex_cells[c] for c in cells):
@@ -189,7 +194,7 @@ def _traverse(vehicle: Vehicle, corridor: Corridor) -> bool:
     return True
 
 
-def _check_barrier(vehicle: Vehicle, barrier: tuple[Cell, ...], elapsed: float) -> RoundRecord:
+def check_barrier(vehicle: Vehicle, barrier: tuple[Cell, ...], elapsed: float) -> RoundRecord:
     """Fly to the barrier's cells, nearest first, until one is found flat or all are known;
     the round's record has status :attr:`RoundStatus.BARRIER` and ``elapsed`` as planning time."""
     left = set(barrier)
@@ -208,7 +213,7 @@ def _check_barrier(vehicle: Vehicle, barrier: tuple[Cell, ...], elapsed: float) 
     )
 
 
-def _column_to_survey(layers: AnchorLayers) -> int | None:
+def column_to_survey(layers: AnchorLayers) -> int | None:
     """The middle column of the widest gap between survey columns, or None if none is left."""
     cols = layers.survey_columns
     widths = [(b - a, a, b) for a, b in itertools.pairwise(cols) if b - a >= 2]
@@ -461,7 +466,7 @@ class _Flight:
                 v.round += 1
                 if cand is not None and cand.known_flat_fraction >= self.cfg.confidence:
                     self.attempts += 1
-                    if _traverse(v, cand):
+                    if traverse(v, cand):
                         return Outcome.CORRIDOR, cand
                 elif not self._barrier_round(cand):
                     self._plan_round()
@@ -485,7 +490,7 @@ class _Flight:
         barrier = minimum_barrier(self.vehicle.knowledge)
         if not (barrier and barrier_is_likelier(self.vehicle.knowledge, barrier, cand)):
             return False
-        self._record(_check_barrier(self.vehicle, barrier, time.perf_counter() - began))
+        self._record(check_barrier(self.vehicle, barrier, time.perf_counter() - began))
         return True
 
     def _plan_round(self) -> None:
@@ -494,7 +499,7 @@ class _Flight:
         v, cfg = self.vehicle, self.cfg
         instance = build_instance(v.knowledge, self.layers, v.pos, cfg.lam, cfg.beta)
         if instance.n_waypoints == 0:
-            col = _column_to_survey(self.layers)
+            col = column_to_survey(self.layers)
             if col is None:
                 raise AuditError("every column is surveyed, yet neither a corridor nor no passage")
             ends = sorted([(0, col), (self.seabed.n - 1, col)], key=lambda c: math.dist(c, v.pos))
@@ -503,15 +508,14 @@ class _Flight:
             return
         path, record = _plan(instance, cfg, v.round, self.stop)
         self._record(record)
-        for node in path[1:]:
-            cell = instance.nodes[node].cell
-            seen_before = v.knowledge.at(cell) is not CellState.UNKNOWN
-            if not seen_before:
-                v.fly(cell, Phase.PLAN)
-            if v.knowledge.at(cell) is CellState.FLAT:
-                # the plan assumed it complex: a new anchor, and plan again
-                self.layers = self.layers.with_anchor(cell)
-                how = "seen flat on the way" if seen_before else "found flat"
-                self.replans.append(Replan(v.round, f"{instance.nodes[node].id} {how}", cell))
-                return
-            # complex (found, or seen on the way): its hypotheses are disproved
+        found = v.fly_plan([instance.nodes[node].cell for node in path[1:]])
+        if found is not None:
+            # the plan assumed it complex: a new anchor, and plan again
+            cell, seen_before = found
+            self.layers = self.layers.with_anchor(cell)
+            self.replans.append(Replan(v.round, flat_cause(cell, seen_before), cell))
+
+
+def flat_cause(cell: Cell, seen_before: bool) -> str:
+    """Why a plan was abandoned at ``cell``, for its :class:`Replan`."""
+    return f"{waypoint_id(cell)} {'seen flat on the way' if seen_before else 'found flat'}"

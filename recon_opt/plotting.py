@@ -30,6 +30,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "barrier_cells",
+    "cell_xy",
     "draw_barrier",
     "draw_corridor",
     "draw_hypotheses",
@@ -63,7 +64,8 @@ def _axes(ax: Axes | None) -> Axes:
     return new
 
 
-def _xy(cells: Sequence[Cell], n: int, side_m: float) -> tuple[np.ndarray, np.ndarray]:
+def cell_xy(cells: Sequence[Cell], n: int, side_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """Plot coordinates (x east, y north, metres) of cell centres."""
     size = side_m / n
     arr = np.asarray(cells, dtype=float).reshape(-1, 2)
     return (arr[:, 1] + 0.5) * size, (n - arr[:, 0] - 0.5) * size
@@ -160,7 +162,7 @@ def draw_route(
     ax = _axes(ax)
     if len(route) < 2:
         return ax
-    x, y = _xy(route, n, side_m)
+    x, y = cell_xy(route, n, side_m)
     kw: dict[str, Any] = {"color": ROUTE, "linewidth": 2.0, "label": "route"} | style
     ax.plot(x, y, **kw)
     for i in range(len(route) - 1):
@@ -189,7 +191,7 @@ def draw_hypotheses(
             continue
         segs = []
         for h in hs:
-            x, y = _xy([h.a, h.b], n, side_m)
+            x, y = cell_xy([h.a, h.b], n, side_m)
             segs.append(list(zip(x, y, strict=True)))
         ax.add_collection(
             LineCollection(segs, colors=colour, linewidths=width, alpha=alpha, label=label)
@@ -202,7 +204,7 @@ def draw_waypoints(instance: ReconInstance, ax: Axes | None = None) -> Axes:
     ax = _axes(ax)
     if instance.waypoints:
         cells = [w.cell for w in instance.waypoints]
-        x, y = _xy(cells, instance.n, instance.side_m)
+        x, y = cell_xy(cells, instance.n, instance.side_m)
         rewards = np.array([instance.reward(i + 1) for i in range(instance.n_waypoints)])
         top = rewards.max() if rewards.max() > 0 else 1.0
         cell_pts = 260.0 * 20 / instance.n
@@ -217,7 +219,7 @@ def draw_waypoints(instance: ReconInstance, ax: Axes | None = None) -> Axes:
             zorder=4,
             label="waypoint (area ∝ reward)",
         )
-    sx, sy = _xy([instance.start.cell], instance.n, instance.side_m)
+    sx, sy = cell_xy([instance.start.cell], instance.n, instance.side_m)
     ax.scatter(sx, sy, marker="*", s=220, c=ROUTE, edgecolors="white", zorder=5, label="vehicle")
     return ax
 
@@ -225,7 +227,7 @@ def draw_waypoints(instance: ReconInstance, ax: Axes | None = None) -> Axes:
 def draw_corridor(corridor: Corridor, n: int, side_m: float, ax: Axes | None = None) -> Axes:
     """A corridor as a thick dashed green polyline."""
     ax = _axes(ax)
-    x, y = _xy(corridor.vertices, n, side_m)
+    x, y = cell_xy(corridor.vertices, n, side_m)
     ax.plot(
         x, y, color=CONFIRMED, linewidth=3, linestyle="--", zorder=3, label="candidate corridor"
     )
@@ -309,7 +311,7 @@ def draw_trajectory(log: MissionLog, ax: Axes | None = None, upto: int | None = 
         kind = leg.phase.value
         if kind == "confirm" and leg.round != confirmed_round:
             kind = "failed"
-        x, y = _xy([leg.start, leg.end], log.n, log.side_m)
+        x, y = cell_xy([leg.start, leg.end], log.n, log.side_m)
         by_kind.setdefault(kind, []).append(list(zip(x, y, strict=True)))
     for kind, segs in by_kind.items():
         failed = kind == "failed"
@@ -323,8 +325,8 @@ def draw_trajectory(log: MissionLog, ax: Axes | None = None, upto: int | None = 
             )
         )
     if legs:
-        sx, sy = _xy([legs[0].start], log.n, log.side_m)
-        ex, ey = _xy([legs[-1].end], log.n, log.side_m)
+        sx, sy = cell_xy([legs[0].start], log.n, log.side_m)
+        ex, ey = cell_xy([legs[-1].end], log.n, log.side_m)
         ax.scatter(sx, sy, marker="o", s=70, c="white", edgecolors="black", zorder=6, label="start")
         ax.scatter(ex, ey, marker="X", s=90, c="black", edgecolors="white", zorder=6, label="end")
     return ax
@@ -336,7 +338,7 @@ def draw_plans(log: MissionLog, ax: Axes | None = None, rounds: int | None = Non
     records = log.rounds if rounds is None else log.rounds[-rounds:]
     drawn = [rec for rec in records if len(rec.plan) >= 2]
     for k, rec in enumerate(drawn):
-        x, y = _xy(rec.plan, log.n, log.side_m)
+        x, y = cell_xy(rec.plan, log.n, log.side_m)
         ax.plot(
             x,
             y,
@@ -365,12 +367,12 @@ def mission_figure(log: MissionLog, seabed: Seabed, knowledge: Knowledge) -> Any
     draw_seabed(seabed, left, title=f"Truth, legs by phase{what}")
     draw_trajectory(log, left)
     if log.corridor:
-        x, y = _xy(log.corridor, n, side)
+        x, y = cell_xy(log.corridor, n, side)
         left.plot(
             x, y, color=CONFIRMED, linewidth=5, alpha=0.55, label="confirmed corridor", zorder=4
         )
     if log.known_corridor and list(log.known_corridor) != list(log.corridor):
-        x, y = _xy(log.known_corridor, n, side)
+        x, y = cell_xy(log.known_corridor, n, side)
         left.plot(
             x,
             y,
@@ -465,7 +467,7 @@ def _draw_frames(
         draw_trajectory(log, ax, upto=upto)
         plans = [r for r in log.rounds if r.round == rnd]
         if plans and len(plans[0].plan) > 1:
-            x, y = _xy(plans[0].plan, log.n, log.side_m)
+            x, y = cell_xy(plans[0].plan, log.n, log.side_m)
             ax.plot(x, y, ":", color="black", linewidth=1.2, label="plan of the round")
         ax.legend(loc="upper left", bbox_to_anchor=(0, -0.06), ncol=3, frameon=False, fontsize=7)
         path = out / f"round_{k:03d}.png"

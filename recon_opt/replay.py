@@ -19,9 +19,11 @@ from typing import Any
 
 from recon_opt import __version__
 from recon_opt.baselines import BASELINES, run_baseline
+from recon_opt.fleet import FleetConfig, run_fleet_mission
 from recon_opt.io import Document, check_header, header, seabed_from_dict, seabed_to_dict
 from recon_opt.mission import DEFAULT_ENDURANCE_M, MissionConfig, run_mission
 from recon_opt.models import MissionLog, ReconInputError, RoundRecord, Seabed
+from recon_opt.models.fleet import Asset, FleetLog
 
 __all__ = ["MissionSpec", "differences", "fly", "spec_from_dict", "spec_to_dict"]
 
@@ -42,6 +44,8 @@ class MissionSpec:
         A baseline's endurance (a planner mission's is in its config).
     source
         Where the seabed came from (generator arguments or a map file), for people.
+    fleet
+        A fleet mission's vehicles and rendezvous (None: one vehicle).
     """
 
     seabed: Seabed
@@ -49,10 +53,13 @@ class MissionSpec:
     baseline: str | None = None
     endurance_m: float = DEFAULT_ENDURANCE_M
     source: dict[str, Any] = field(default_factory=dict)
+    fleet: FleetConfig | None = None
 
     def __post_init__(self) -> None:
         if (self.config is None) == (self.baseline is None):
             raise ReconInputError("a mission is a planner's config or a baseline, exactly one")
+        if self.fleet is not None and self.baseline is not None:
+            raise ReconInputError("a baseline flies one vehicle: it has no fleet")
         if self.baseline is not None and self.baseline not in BASELINES:
             names = ", ".join(BASELINES)
             raise ReconInputError(f"baseline must be one of {names}, got {self.baseline!r}")
@@ -62,10 +69,12 @@ def fly(
     spec: MissionSpec,
     on_round: Callable[[RoundRecord], None] | None = None,
     stop: threading.Event | None = None,
-) -> MissionLog:
+) -> MissionLog | FleetLog:
     """Fly the mission ``spec`` describes."""
     if spec.baseline is not None:
         return run_baseline(spec.seabed, spec.baseline, spec.endurance_m)
+    if spec.fleet is not None:
+        return run_fleet_mission(spec.seabed, spec.fleet, spec.config, on_round, stop)
     return run_mission(spec.seabed, spec.config, on_round=on_round, stop=stop)
 
 
@@ -79,7 +88,32 @@ def spec_to_dict(spec: MissionSpec) -> Document:
         "config": dataclasses.asdict(spec.config) if spec.config is not None else None,
         "baseline": spec.baseline,
         "endurance_m": spec.endurance_m,
+        "fleet": _fleet_to_dict(spec.fleet) if spec.fleet is not None else None,
     }
+
+
+def _fleet_to_dict(fleet: FleetConfig) -> Document:
+    doc = dataclasses.asdict(fleet)
+    for a in doc["assets"]:
+        a["start"] = list(a["start"]) if a["start"] is not None else None
+    return doc
+
+
+def _fleet_from_dict(doc: object) -> FleetConfig:
+    if not isinstance(doc, dict):
+        raise ReconInputError(f"field 'replay.fleet' must be an object, got {doc!r}")
+    assets = doc.get("assets")
+    if not isinstance(assets, list) or not all(isinstance(a, dict) for a in assets):
+        raise ReconInputError("field 'replay.fleet.assets' must be a list of objects")
+    try:
+        vehicles = tuple(
+            Asset(**{**a, "start": tuple(a["start"]) if a.get("start") is not None else None})
+            for a in assets
+        )
+        settings = {k: v for k, v in doc.items() if k != "assets"}
+        return FleetConfig(vehicles, **settings)
+    except TypeError as exc:
+        raise ReconInputError(f"field 'replay.fleet': {exc}") from None
 
 
 def spec_from_dict(doc: object) -> MissionSpec:
@@ -106,16 +140,18 @@ def spec_from_dict(doc: object) -> MissionSpec:
     if not (isinstance(endurance, int | float) and math.isfinite(endurance) and endurance > 0):
         raise ReconInputError(f"field 'replay.endurance_m' must be > 0, got {endurance!r}")
     source = d.get("seabed_source", {})
+    fleet = d.get("fleet")
     return MissionSpec(
         seabed_from_dict(d.get("seabed")),
         cfg,
         d.get("baseline"),
         float(endurance),
         source if isinstance(source, dict) else {},
+        _fleet_from_dict(fleet) if fleet is not None else None,
     )
 
 
-def differences(log: MissionLog, recorded: Document) -> list[str]:
+def differences(log: MissionLog | FleetLog, recorded: Document) -> list[str]:
     """How ``log`` differs from a recorded mission log in outcome, distance and corridor
     (empty when it flew the same mission)."""
     out = []

@@ -3,17 +3,27 @@
 from __future__ import annotations
 
 import statistics
+from collections.abc import Sequence
 
 from recon_opt.models import Cell, Knowledge, MissionLog, Outcome, Seabed
+from recon_opt.models.fleet import FleetLog
 from recon_opt.tables import table
 
-__all__ = ["final_knowledge", "mission_summary"]
+__all__ = ["final_knowledge", "fleet_summary", "mission_summary", "observed_by"]
 
 
 def final_knowledge(log: MissionLog, seabed: Seabed) -> Knowledge:
     """What the vehicle knew at the end of ``log``: the start and every cell its legs observed."""
-    cells: list[Cell] = [log.legs[0].start] if log.legs else [(0, 0)]
-    cells.extend(c for leg in log.legs for c in leg.observed)
+    return observed_by([log], seabed)
+
+
+def observed_by(logs: Sequence[MissionLog], seabed: Seabed) -> Knowledge:
+    """What the vehicles of ``logs`` observed together: their starts and every cell their legs
+    observed (a log without legs counts cell (0, 0), the single vehicle's launch)."""
+    cells: list[Cell] = []
+    for log in logs:
+        cells.append(log.legs[0].start if log.legs else (0, 0))
+        cells.extend(c for leg in log.legs for c in leg.observed)
     return Knowledge.unknown(seabed.n, seabed.side_m).observe(cells, seabed)
 
 
@@ -56,3 +66,49 @@ def mission_summary(log: MissionLog, oracle: MissionLog | None = None) -> str:
         )
     )
     return "\n".join(lines)
+
+
+def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
+    """A readable account of a fleet mission: outcome, makespan, each vehicle, each rendezvous."""
+    first = log.vehicles[0]
+    names = ", ".join(a.name for a in log.assets)
+    lines = [
+        f"outcome     {log.outcome.value.replace('_', ' ')} ({log.method}, "
+        f"{len(log.assets)} vehicles: {names})"
+    ]
+    ratio = ""
+    if oracle is not None and oracle.distance_m > 0 and log.outcome in _DECIDED:
+        ratio = f", {log.distance_m / oracle.distance_m:.2f} × the oracle's"
+    lines.append(
+        f"makespan    {log.makespan_s / 60:.1f} min to the decision; "
+        f"distance {log.distance_m / 1000:.2f} km over the fleet{ratio}"
+    )
+    if first.corridor:
+        lines.append(
+            f"corridor    {len(first.corridor_cells)} cells, "
+            f"{first.corridor_length_m / 1000:.2f} km, "
+            f"from {first.corridor[0]} to {first.corridor[-1]}"
+        )
+    lost = sum(not s.exchanged for s in log.surfacings)
+    lines.append(
+        f"rounds      {len(log.rounds)} planned, {log.replans} replans; planning "
+        f"{log.planning_time_s:.1f} s; {len(log.surfacings)} rendezvous ({lost} exchanges lost)"
+    )
+    lines.append(
+        f"observed    {log.observed_fraction:.1%} of the area; wall time {log.wall_time_s:.2f} s"
+    )
+    rows = [
+        [a.name, f"{a.speed_mps:g}", round(v.distance_m / 1000, 2), len(v.legs), len(v.replans)]
+        for a, v in zip(log.assets, log.vehicles, strict=True)
+    ]
+    lines += ["", table(["vehicle", "m/s", "km", "legs", "replans"], rows)]
+    if log.surfacings:
+        meets = [
+            [f"{s.time_s / 60:.1f}", list(s.place), "yes" if s.exchanged else "lost"]
+            for s in log.surfacings
+        ]
+        lines += ["", table(["rendezvous (min)", "place", "exchanged"], meets)]
+    return "\n".join(lines)
+
+
+_DECIDED = (Outcome.CORRIDOR, Outcome.NO_PASSAGE)

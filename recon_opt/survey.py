@@ -9,7 +9,13 @@ from collections.abc import Sequence
 from recon_opt.models import Cell, Knowledge, ReconInputError, Seabed
 from recon_opt.seabed import supercover
 
-__all__ = ["cells_along", "lawnmower_route", "observe_route", "route_length_m"]
+__all__ = [
+    "cells_along",
+    "lawnmower_route",
+    "lawnmower_shares",
+    "observe_route",
+    "route_length_m",
+]
 
 
 def lawnmower_route(n: int) -> tuple[Cell, ...]:
@@ -27,6 +33,47 @@ def lawnmower_route(n: int) -> tuple[Cell, ...]:
         raise ReconInputError(f"n must be an integer of at least 3, got n={n!r}")
     mid, last = n // 2, n - 1
     return ((0, 0), (last, 0), (last, mid), (0, mid), (0, last), (last, last))
+
+
+def lawnmower_shares(n: int, weights: Sequence[float]) -> tuple[tuple[Cell, ...], ...]:
+    """The lawnmower cut into consecutive pieces, one per vehicle, of lengths proportional to
+    ``weights`` (the vehicles' speeds: they finish together); each piece is its turning points.
+
+    The pieces observe together what the whole lawnmower observes.
+
+    Examples
+    --------
+    >>> lawnmower_shares(20, [1, 1])
+    (((0, 0), (19, 0), (19, 10), (10, 10)), ((10, 10), (0, 10), (0, 19), (19, 19)))
+    """
+    route = lawnmower_route(n)
+    steps: list[Cell] = [route[0]]
+    for a, b in itertools.pairwise(route):
+        dr, dc = (b[0] > a[0]) - (b[0] < a[0]), (b[1] > a[1]) - (b[1] < a[1])
+        while steps[-1] != b:
+            steps.append((steps[-1][0] + dr, steps[-1][1] + dc))
+    total = sum(weights)
+    cuts = [0]
+    for k in range(1, len(weights)):
+        cuts.append(round(len(steps[1:]) * sum(weights[:k]) / total))
+    cuts.append(len(steps) - 1)
+    if any(b <= a for a, b in itertools.pairwise(cuts)):
+        raise ReconInputError(
+            f"the {len(steps) - 1} cells of the lawnmower cannot be shared by {len(weights)} "
+            "vehicles in these proportions"
+        )
+    return tuple(_turning_points(steps[a : b + 1]) for a, b in itertools.pairwise(cuts))
+
+
+def _turning_points(cells: Sequence[Cell]) -> tuple[Cell, ...]:
+    """The first cell, every cell where the direction changes, and the last."""
+    keep = [cells[0]]
+    for prev, here, nxt in zip(cells, cells[1:], cells[2:], strict=False):
+        if (here[0] - prev[0], here[1] - prev[1]) != (nxt[0] - here[0], nxt[1] - here[1]):
+            keep.append(here)
+    if len(cells) > 1:
+        keep.append(cells[-1])
+    return tuple(keep)
 
 
 def cells_along(route: Sequence[Cell]) -> tuple[Cell, ...]:

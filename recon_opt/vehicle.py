@@ -8,8 +8,9 @@ is set.
 from __future__ import annotations
 
 import threading
+from collections.abc import Sequence
 
-from recon_opt.models import Cell, Knowledge, Leg, Phase, Seabed
+from recon_opt.models import Cell, CellState, Knowledge, Leg, Phase, Seabed
 from recon_opt.survey import cells_along, route_length_m
 
 __all__ = ["EnduranceSpentError", "StoppedError", "Vehicle"]
@@ -64,3 +65,15 @@ class Vehicle:
         """Fly through every cell of ``route`` in turn."""
         for cell in route:
             self.fly(cell, phase)
+
+    def fly_plan(self, waypoints: Sequence[Cell]) -> tuple[Cell, bool] | None:
+        """Fly to each of a plan's waypoints in turn, assumed complex, and stop at the first
+        one that is flat: return it and whether it was seen flat on the way to another
+        (a waypoint already known is not flown to).  None when every one was complex."""
+        for cell in waypoints:
+            seen_before = self.knowledge.at(cell) is not CellState.UNKNOWN
+            if not seen_before:
+                self.fly(cell, Phase.PLAN)
+            if self.knowledge.at(cell) is CellState.FLAT:
+                return cell, seen_before
+        return None

@@ -39,6 +39,8 @@ JSON_KEYS = (
     "wall_time_s",
 )
 """The keys of ``mission --json`` (a public contract), from the log's document."""
+FLEET_JSON_KEYS = ("makespan_s", "vehicles", "rendezvous")
+"""The keys ``mission --json`` adds for a fleet (a public contract)."""
 
 _FLIGHT_OPTIONS = (
     "seed",
@@ -60,6 +62,11 @@ _FLIGHT_OPTIONS = (
     "planner_seed",
     "threads",
     "objective",
+    "vehicles",
+    "fleet",
+    "rendezvous_every",
+    "window",
+    "comms_loss",
 )
 """The options that say what to fly: a replay takes them all from its log."""
 
@@ -120,6 +127,7 @@ def add_parser(sub: Any) -> None:
         "--planner-seed", type=int, help="seed of the planner's search (default: --seed)"
     )
     p.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")
+    _fleet_args(p)
     p.add_argument(
         "--replay",
         type=Path,
@@ -133,6 +141,78 @@ def add_parser(sub: Any) -> None:
     save_map_arg(p)
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.set_defaults(func=run, flight_defaults={o: p.get_default(o) for o in _FLIGHT_OPTIONS})
+
+
+def _fleet_args(p: argparse.ArgumentParser) -> None:
+    from recon_opt.models import fleet as f
+
+    g = p.add_argument_group("fleet (the paper's §7)")
+    g.add_argument(
+        "--vehicles",
+        type=int,
+        default=1,
+        help="fly K identical AUVs as a fleet (default 1: one vehicle, no rendezvous)",
+    )
+    g.add_argument(
+        "--fleet",
+        type=Path,
+        help="a fleet file (TOML): per [[vehicle]] a name, speed, endurance and start",
+    )
+    g.add_argument(
+        "--rendezvous-every",
+        type=float,
+        default=f.DEFAULT_RENDEZVOUS_EVERY_S,
+        help=f"seconds between surfacing windows (default {f.DEFAULT_RENDEZVOUS_EVERY_S:g})",
+    )
+    g.add_argument(
+        "--window",
+        type=float,
+        default=f.DEFAULT_WINDOW_S,
+        help=f"seconds a surfacing window stays open (default {f.DEFAULT_WINDOW_S:g})",
+    )
+    g.add_argument(
+        "--comms-loss",
+        type=float,
+        default=0.0,
+        help="chance that a surfacing exchange fails, seeded by --planner-seed (default 0)",
+    )
+
+
+def _fleet_of(args: argparse.Namespace) -> Any:
+    """The fleet the arguments ask for, or None for one vehicle."""
+    from recon_opt.fleet import FleetConfig
+    from recon_opt.fleet_file import read_fleet
+    from recon_opt.models.fleet import DEFAULT_RENDEZVOUS_EVERY_S, DEFAULT_WINDOW_S
+
+    if args.fleet is not None and args.vehicles != 1:
+        raise ReconInputError("--vehicles and --fleet exclude each other: the file lists them")
+    if args.vehicles < 1:
+        raise ReconInputError(f"--vehicles must be at least 1, got {args.vehicles}")
+    if args.fleet is None and args.vehicles == 1:
+        given = [
+            name
+            for name, value, default in (
+                ("--rendezvous-every", args.rendezvous_every, DEFAULT_RENDEZVOUS_EVERY_S),
+                ("--window", args.window, DEFAULT_WINDOW_S),
+                ("--comms-loss", args.comms_loss, 0.0),
+            )
+            if value != default
+        ]
+        if given:
+            raise ReconInputError(f"{given[0]} needs a fleet: --vehicles K (K > 1) or --fleet")
+        return None
+    if args.baseline is not None:
+        raise ReconInputError("--baseline flies one vehicle: it cannot be given with a fleet")
+    settings = {
+        "rendezvous_every_s": args.rendezvous_every,
+        "window_s": args.window,
+        "comms_loss": args.comms_loss,
+    }
+    if args.fleet is not None:
+        if args.endurance != args.flight_defaults["endurance"]:
+            raise ReconInputError("--endurance is per vehicle in the fleet file, not on --fleet")
+        return FleetConfig(read_fleet(args.fleet), **settings)
+    return FleetConfig.identical(args.vehicles, args.endurance, **settings)
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
@@ -163,6 +243,7 @@ def spec_of(args: argparse.Namespace) -> Any:
         raise ReconInputError("--planner and --baseline exclude each other: baselines do not plan")
     if args.endurance <= 0:
         raise ReconInputError(f"endurance must be a positive distance, got {args.endurance}")
+    fleet = _fleet_of(args)
     seabed, source = make_seabed(args), seabed_source(args)
     if args.baseline is not None:
         baseline, endurance = args.baseline, args.endurance
@@ -181,7 +262,9 @@ def spec_of(args: argparse.Namespace) -> Any:
         barrier_check=args.barrier_check,
         objective=args.objective,
     )
-    return MissionSpec(seabed, config, source=source)
+    if fleet is not None and args.frames is not None:
+        raise ReconInputError("--frames draws one vehicle's rounds; a fleet has --figure")
+    return MissionSpec(seabed, config, source=source, fleet=fleet)
 
 
 def _round_line(record: Any) -> str:
@@ -194,15 +277,16 @@ def _round_line(record: Any) -> str:
     return (
         f"round {record.round:3d}: {record.waypoints:4d} waypoints, {record.hypotheses:4d} "
         f"hypotheses → {len(record.plan) - 1} legs planned ({record.status.value}{gap}, "
-        f"{record.planning_time_s:.2f} s)"
+        f"{record.planning_time_s:.2f} s)" + (f" {record.note}" if record.note else "")
     )
 
 
 def run(args: argparse.Namespace) -> int:
     from recon_opt.baselines import run_baseline
-    from recon_opt.io import mission_log_to_dict, write_document
+    from recon_opt.io import log_to_dict, write_document
+    from recon_opt.models.fleet import FleetLog
     from recon_opt.replay import differences, fly, spec_to_dict
-    from recon_opt.summaries import mission_summary
+    from recon_opt.summaries import fleet_summary, mission_summary
 
     began = time.perf_counter()
     _check_outputs(args)
@@ -211,13 +295,24 @@ def run(args: argparse.Namespace) -> int:
     progress = None if args.json else (lambda r: print(_round_line(r), file=sys.stderr))
     log = fly(spec, on_round=progress, stop=args.stop)
     oracle = run_baseline(spec.seabed, "oracle", spec.endurance_m)
-    doc = mission_log_to_dict(log, spec_to_dict(spec))
+    doc = log_to_dict(log, spec_to_dict(spec))
+    is_fleet = isinstance(log, FleetLog)
     changed = differences(log, args.recorded) if args.replay is not None else []
     if args.json:
         extra = {"oracle_distance_m": oracle.distance_m}
         if args.replay is not None:
             extra["replay_matches"] = not changed
-        print(dumps({**{k: doc[k] for k in JSON_KEYS}, **extra}))
+        keys = JSON_KEYS + (FLEET_JSON_KEYS if is_fleet else ())
+        fields = {k: doc[k] for k in keys}
+        if is_fleet:
+            fields["vehicles"] = [
+                {k: v[k] for k in ("name", "distance_m", "legs", "replans")}
+                for v in doc["vehicles"]
+            ]
+        print(dumps({**fields, **extra}))
+    elif isinstance(log, FleetLog):
+        print(fleet_summary(log, oracle))
+        print()
     else:
         print(mission_summary(log, oracle))
         print()
@@ -245,9 +340,15 @@ def _draw(args: argparse.Namespace, log: Any, seabed: Any, say: Any) -> None:
     if args.figure is None and args.frames is None:
         return
     use_agg()
+    from recon_opt.fleet_plot import fleet_figure
+    from recon_opt.models.fleet import FleetLog
     from recon_opt.plotting import mission_figure, mission_frames, save_figure
     from recon_opt.summaries import final_knowledge
 
+    if isinstance(log, FleetLog):
+        if args.figure is not None:
+            say(f"figure      written to {save_figure(fleet_figure(log, seabed), args.figure)}")
+        return
     if args.figure is not None:
         figure = mission_figure(log, seabed, final_knowledge(log, seabed))
         say(f"figure      written to {save_figure(figure, args.figure)}")

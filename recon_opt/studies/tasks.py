@@ -40,12 +40,12 @@ def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
     from recon_opt.baselines import run_baseline
     from recon_opt.commands.mission import spec_of
     from recon_opt.corridors import flat_corridor_exists
-    from recon_opt.io import mission_log_to_dict
+    from recon_opt.io import log_to_dict
     from recon_opt.replay import fly
 
     spec = spec_of(args)
     log = fly(spec)
-    doc = mission_log_to_dict(log)
+    doc = log_to_dict(log)
     times = [r.planning_time_s for r in log.rounds]
     return {
         **{k: doc[k] for k in MISSION_FIELDS},

@@ -1,0 +1,95 @@
+"""The fleet figure: each vehicle's legs in its own colour, its surfacing points, the corridor."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from recon_opt.models import Seabed
+from recon_opt.models.fleet import FleetLog
+from recon_opt.plotting import (
+    CONFIRMED,
+    barrier_cells,
+    cell_xy,
+    draw_barrier,
+    draw_knowledge,
+    draw_seabed,
+)
+from recon_opt.summaries import observed_by
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+__all__ = ["draw_fleet", "fleet_figure"]
+
+VEHICLE_COLOURS = ("#1f5fbf", "#d95f02", "#7570b3", "#e7298a", "#1b9e77", "#a6761d")
+"""One colour per vehicle, in fleet order (repeating after six)."""
+
+
+def draw_fleet(log: FleetLog, ax: Axes) -> Axes:
+    """Every vehicle's legs in its colour (survey legs thinner), launch cells as circles and
+    the rendezvous as stars (hollow where the exchange was lost)."""
+    from matplotlib.collections import LineCollection
+
+    first = log.vehicles[0]
+    n, side = first.n, first.side_m
+    for k, (asset, v) in enumerate(zip(log.assets, log.vehicles, strict=True)):
+        colour = VEHICLE_COLOURS[k % len(VEHICLE_COLOURS)]
+        for survey in (True, False):
+            segs = [
+                list(zip(*cell_xy([leg.start, leg.end], n, side), strict=True))
+                for leg in v.legs
+                if (leg.phase.value == "survey") == survey
+            ]
+            if segs:
+                ax.add_collection(
+                    LineCollection(
+                        segs,
+                        colors=colour,
+                        linewidths=1.2 if survey else 2.2,
+                        alpha=0.7 if survey else 1.0,
+                        label=None if survey else f"{asset.name}",
+                    )
+                )
+        if v.legs:
+            x, y = cell_xy([v.legs[0].start], n, side)
+            ax.scatter(x, y, marker="o", s=60, c=colour, edgecolors="black", zorder=6)
+    for s in log.surfacings:
+        x, y = cell_xy([s.place], n, side)
+        face = "gold" if s.exchanged else "white"
+        ax.scatter(x, y, marker="*", s=260, c=face, edgecolors="black", zorder=7)
+    ax.scatter([], [], marker="*", s=160, c="gold", edgecolors="black", label="rendezvous")
+    if any(not s.exchanged for s in log.surfacings):
+        ax.scatter([], [], marker="*", s=160, c="white", edgecolors="black", label="exchange lost")
+    return ax
+
+
+def fleet_figure(log: FleetLog, seabed: Seabed) -> Any:
+    """The fleet figure: the truth with every vehicle's legs, the rendezvous and the corridor
+    (or the barrier); what the fleet observed.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    first = log.vehicles[0]
+    n, side = first.n, first.side_m
+    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 8.2), layout="constrained")
+    draw_seabed(seabed, left, title="Truth, each vehicle's legs and the rendezvous")
+    draw_fleet(log, left)
+    known = observed_by(log.vehicles, seabed)
+    if first.corridor:
+        x, y = cell_xy(first.corridor, n, side)
+        left.plot(x, y, color=CONFIRMED, linewidth=5, alpha=0.55, label="confirmed corridor")
+    if log.outcome.value == "no_passage":
+        draw_barrier(barrier_cells(known), n, side, left)
+    left.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=4, frameon=False)
+    draw_knowledge(known, right, title=f"Observed by the fleet ({log.observed_fraction:.0%})")
+    draw_fleet(log, right)
+    fig.suptitle(
+        f"{len(log.assets)} vehicles, {log.method}: {log.outcome.value.replace('_', ' ')} after "
+        f"{log.makespan_s / 60:.0f} min, {log.distance_m / 1000:.1f} km in all, "
+        f"{len(log.surfacings)} rendezvous"
+    )
+    return fig

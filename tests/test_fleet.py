@@ -1,0 +1,323 @@
+"""Fleet missions: the shared lawnmower, rendezvous rounds, lost exchanges, plan failures that
+keep their rendezvous, the timeline, the audit, fleet files and the command line."""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import json
+import math
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+from test_mission import HAND_MAPS
+
+from recon_opt.cli import main
+from recon_opt.corridors import flat_corridor_exists
+from recon_opt.fleet import FleetConfig, audit_fleet, run_fleet_mission
+from recon_opt.fleet_file import fleet_from_toml
+from recon_opt.mission import AuditError, MissionConfig, run_phase1
+from recon_opt.models import EndRule, Outcome, ReconInputError, Seabed
+from recon_opt.models.fleet import Asset, FleetLog
+from recon_opt.objectives import check_plan
+from recon_opt.orienteering import solve
+from recon_opt.rendezvous import next_window, rendezvous_problem
+from recon_opt.seabed import random_seabed, seabed_from_ascii
+from recon_opt.survey import cells_along, lawnmower_route, lawnmower_shares, route_length_m
+
+QUICK = MissionConfig(time_limit=0.5)
+
+
+def _right(log: FleetLog, seabed: Seabed) -> bool:
+    want = Outcome.CORRIDOR if flat_corridor_exists(seabed) else Outcome.NO_PASSAGE
+    return log.outcome is want
+
+
+# ------------------------------------------------------------------ the lawnmower
+@pytest.mark.parametrize(("n", "weights"), [(5, [1, 1]), (12, [1, 1, 1]), (20, [2, 1]), (20, [1])])
+def test_lawnmower_shares_observe_the_lawnmower(n: int, weights: list[float]) -> None:
+    """The pieces join end to end, observe what the lawnmower observes, and their lengths
+    follow the weights to within a cell."""
+    shares = lawnmower_shares(n, weights)
+    assert len(shares) == len(weights)
+    assert shares[0][0] == (0, 0)
+    assert shares[-1][-1] == (n - 1, n - 1)
+    for a, b in itertools.pairwise(shares):
+        assert a[-1] == b[0]
+    cells = {c for s in shares for c in cells_along(s)}
+    assert cells == set(cells_along(lawnmower_route(n)))
+    total = route_length_m(lawnmower_route(n), 1.0)
+    for s, w in zip(shares, weights, strict=True):
+        assert abs(route_length_m(s, 1.0) - total * w / sum(weights)) <= 1.0
+
+
+def test_too_many_vehicles_for_the_lawnmower() -> None:
+    with pytest.raises(ReconInputError, match="cannot be shared by 20 vehicles"):
+        lawnmower_shares(3, [1.0] * 20)
+
+
+# ------------------------------------------------------------------ bad input
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda: Asset(""), "name must be a non-empty text"),
+        (lambda: Asset("a", speed_mps=0), "vehicle 'a': speed must be a positive number"),
+        (lambda: Asset("a", endurance_m=math.inf), "endurance must be a positive number"),
+        (lambda: Asset("a", start=(1, -2)), "start must be a cell"),
+        (lambda: FleetConfig(()), "at least one vehicle"),
+        (lambda: FleetConfig((Asset("a"), Asset("a"))), "name 'a' appears twice"),
+        (lambda: FleetConfig((Asset("a"),), rendezvous_every_s=-1), "rendezvous every"),
+        (lambda: FleetConfig((Asset("a"),), window_s=1800), "window must be"),
+        (lambda: FleetConfig((Asset("a"),), comms_loss=1.5), "comms loss must be"),
+        (lambda: FleetConfig.identical(0), "vehicles must be a whole number"),
+        (
+            lambda: run_fleet_mission(
+                random_seabed(n=8), FleetConfig.identical(2), MissionConfig(planner="greedy")
+            ),
+            "planned as a team",
+        ),
+        (
+            lambda: run_fleet_mission(
+                random_seabed(n=8), FleetConfig.identical(2), MissionConfig(objective="mf")
+            ),
+            "coverage objective",
+        ),
+        (
+            lambda: run_fleet_mission(random_seabed(n=8), FleetConfig((Asset("a", start=(9, 0)),))),
+            "start \\[9, 0\\] is outside the 8x8 grid",
+        ),
+    ],
+)
+def test_bad_fleets(make, message: str) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(ReconInputError, match=message):
+        make()
+
+
+def test_a_fleet_file() -> None:
+    text = """
+        [[vehicle]]
+        name = "remus-1"
+        start = [0, 0]
+
+        [[vehicle]]
+        name = "remus-2"
+        speed = 2.0
+        endurance = 50000
+    """
+    a, b = fleet_from_toml(text)
+    assert (a.name, a.speed_mps, a.start) == ("remus-1", 1.5, (0, 0))
+    assert (b.name, b.speed_mps, b.endurance_m, b.start) == ("remus-2", 2.0, 50000.0, None)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("[[vehicle]\nname = 'a'", "not valid TOML"),
+        ("speed = 2", "unknown table or key 'speed'"),
+        ("", "at least one \\[\\[vehicle\\]\\]"),
+        ("[[vehicle]]\nspeed = 2.0", "vehicle 1: field 'name' is missing"),
+        ("[[vehicle]]\nname = 'a'\n[[vehicle]]\nname = 'b'\nsped = 1", "vehicle 2: unknown field"),
+        ("[[vehicle]]\nname = 'a'\nspeed = 'fast'", "vehicle 'a': speed must be a positive"),
+        ("[[vehicle]]\nname = 'a'\nstart = [1]", "vehicle 1: field 'start' must be"),
+        ("[[vehicle]]\nname = 'a'\nstart = [1, 2.5]", "vehicle 'a': start must be a cell"),
+    ],
+)
+def test_bad_fleet_files(text: str, message: str) -> None:
+    with pytest.raises(ReconInputError, match=message):
+        fleet_from_toml(text)
+
+
+# ------------------------------------------------------------- rendezvous rounds
+def test_a_rendezvous_round_ends_at_the_rendezvous_within_every_budget() -> None:
+    """Two vehicles from the start to a cell that is no waypoint (appended, covering
+    nothing): the optimum is a feasible team plan ending there; one budget and the start
+    as the end: a closed tour."""
+    inst = run_phase1(random_seabed(n=12, seed=4)).instance
+    end = (0, 0)
+    assert end not in [w.cell for w in inst.nodes]
+    problem, cells = rendezvous_problem(inst, end, [3500.0, 3000.0])
+    assert problem.n_nodes == inst.n_waypoints + 2
+    assert cells[-1] == end
+    assert all(v.end is EndRule.FIXED and v.end_node == len(cells) - 1 for v in problem.vehicles)
+    r = solve(problem, method="auto", time_limit=5)
+    check_plan(problem, r.paths)
+    assert all(cells[p[-1]] == end for p in r.paths)
+    closed, _ = rendezvous_problem(inst, inst.start.cell, [800.0])
+    assert closed.end is EndRule.CLOSED
+    assert closed.n_vehicles == 1
+
+
+@pytest.mark.parametrize(
+    ("now", "needs", "lead", "window"),
+    [
+        (0.0, [100.0], 0.0, (1800.0, 2100.0)),
+        (1700.0, [100.0], 0.0, (1800.0, 2100.0)),
+        (1700.0, [450.0], 0.0, (3600.0, 3900.0)),
+        (1700.0, [100.0], 900.0, (3600.0, 3900.0)),
+        (100.0, [500.0, 4000.0], 0.0, (5400.0, 5700.0)),
+    ],
+)
+def test_next_window(now: float, needs: list[float], lead: float, window: tuple) -> None:  # type: ignore[type-arg]
+    assert next_window(now, needs, 1800.0, 300.0, lead) == window
+
+
+# --------------------------------------------------------------- fleet missions
+@pytest.mark.parametrize("loss", [0.0, 1.0])
+@pytest.mark.parametrize("k", [2, 3])
+@pytest.mark.parametrize("name", sorted(HAND_MAPS))
+def test_hand_made_maps(name: str, k: int, loss: float) -> None:
+    """Maps with known answers give them, with every exchange kept or every one lost."""
+    sb = seabed_from_ascii(HAND_MAPS[name])
+    log = run_fleet_mission(sb, FleetConfig.identical(k, comms_loss=loss), QUICK)
+    assert _right(log, sb), name
+    assert all(s.exchanged is (loss == 0.0) for s in log.surfacings)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_random_seabeds_and_the_timeline(seed: int) -> None:
+    """Right outcomes; each vehicle's legs follow one another in time; every rendezvous has
+    every vehicle at its place at one time inside its window; no leg begins after the
+    decision."""
+    sb = random_seabed(n=12, flat_fraction=0.55, seed=seed)
+    fleet = FleetConfig.identical(2 + seed % 2, rendezvous_every_s=900.0, window_s=120.0)
+    log = run_fleet_mission(sb, fleet, QUICK)
+    assert _right(log, sb)
+    assert log.distance_m == pytest.approx(sum(v.distance_m for v in log.vehicles))
+    for v, a, starts in zip(log.vehicles, log.assets, log.leg_starts, strict=True):
+        assert len(starts) == len(v.legs)
+        for leg, began, nxt in zip(v.legs, starts, starts[1:], strict=False):
+            assert nxt >= began + leg.length_m / a.speed_mps - 1e-6
+        assert all(began < log.makespan_s for began in starts)
+    for s in log.surfacings:
+        assert s.window[0] <= s.time_s <= s.window[1]
+        for v, flown in zip(log.vehicles, s.legs, strict=True):
+            assert v.legs[flown - 1].end == s.place
+
+
+def test_one_seed_fixes_a_fleet_mission() -> None:
+    sb = random_seabed(n=12, seed=5)
+    fleet = FleetConfig.identical(2, comms_loss=0.5)
+    a, b = (run_fleet_mission(sb, fleet, QUICK) for _ in range(2))
+    assert [v.legs for v in a.vehicles] == [v.legs for v in b.vehicles]
+    assert a.surfacings == b.surfacings
+    assert a.makespan_s == b.makespan_s
+
+
+def test_a_lost_exchange_keeps_knowledge_apart_and_the_place() -> None:
+    """Exchanges fail as the seeded draws say; after a lost one each vehicle plans alone on
+    what it saw, and the fleet meets again at the same place."""
+    sb = random_seabed(n=12, flat_fraction=0.55, seed=1)
+    fleet = FleetConfig.identical(2, rendezvous_every_s=900.0, window_s=120.0, comms_loss=0.5)
+    cfg = dataclasses.replace(QUICK, seed=0)
+    log = run_fleet_mission(sb, fleet, cfg)
+    draws = np.random.default_rng([cfg.seed, 13]).random(len(log.surfacings))
+    assert [s.exchanged for s in log.surfacings] == list(draws >= 0.5)
+    lost = [i for i, s in enumerate(log.surfacings) if not s.exchanged]
+    assert lost, "the seed was chosen to lose an exchange"
+    for i in lost:
+        if i + 1 < len(log.surfacings):
+            assert log.surfacings[i + 1].place == log.surfacings[i].place
+    notes = [r.note for v in log.vehicles for r in v.rounds]
+    assert any(note.startswith("alone, exchange lost") for note in notes)
+
+
+def test_a_plan_failure_keeps_its_rendezvous() -> None:
+    """A flat cell planted at a waypoint of a vehicle's team plan: that vehicle replans alone
+    at it, and is still at the next rendezvous inside its window."""
+    base = random_seabed(n=12, flat_fraction=0.55, seed=1)
+    fleet = FleetConfig.identical(2)
+    log = run_fleet_mission(base, fleet, QUICK)
+    k, record = next(
+        (k, r)
+        for k, v in enumerate(log.vehicles)
+        for r in v.rounds
+        if r.note.startswith("team of") and len(r.plan) > 2 and not base.flat[r.plan[1]]
+    )
+    cell = record.plan[1]
+    flat = np.array(base.flat)
+    flat[cell] = True
+    planted = Seabed(flat, base.side_m)
+    log2 = run_fleet_mission(planted, fleet, QUICK)
+    mine = log2.vehicles[k]
+    replan = next(r for r in mine.replans if r.cell == cell)
+    assert replan.cause == f"wp_r{cell[0]}_c{cell[1]} found flat"
+    after = [s for s in log2.surfacings if s.legs[k] > 0]
+    met = next(s for s in after if mine.legs[s.legs[k] - 1].round >= replan.round)
+    assert mine.legs[met.legs[k] - 1].end == met.place
+    assert met.window[0] <= met.time_s <= met.window[1]
+
+
+def test_a_set_stop_flag_interrupts_the_fleet() -> None:
+    stop = threading.Event()
+    stop.set()
+    log = run_fleet_mission(random_seabed(n=10), FleetConfig.identical(2), QUICK, stop=stop)
+    assert log.outcome is Outcome.INTERRUPTED
+    assert log.distance_m == 0
+
+
+def test_the_audit_catches_a_missed_rendezvous() -> None:
+    sb = random_seabed(n=12, flat_fraction=0.55, seed=0)
+    log = run_fleet_mission(sb, FleetConfig.identical(2, rendezvous_every_s=900.0), QUICK)
+    assert log.surfacings
+    moved = dataclasses.replace(log.surfacings[0], place=(11, 11))
+    with pytest.raises(AuditError, match="not at the rendezvous"):
+        audit_fleet(dataclasses.replace(log, surfacings=(moved, *log.surfacings[1:])), sb)
+    late = dataclasses.replace(log.surfacings[0], time_s=log.surfacings[0].window[1] + 5)
+    with pytest.raises(AuditError, match="outside its window"):
+        audit_fleet(dataclasses.replace(log, surfacings=(late, *log.surfacings[1:])), sb)
+
+
+# -------------------------------------------------------------- the command line
+def test_mission_vehicles_json_figure_and_replay(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``--vehicles 2 --json`` prints the fleet's keys; its log flies again the same."""
+    log, fig = tmp_path / "fleet.json", tmp_path / "fleet.png"
+    argv = ["mission", "--n", "12", "--flat", "0.55", "--seed", "1", "--vehicles", "2"]
+    argv += ["--time-limit", "0.5"]
+    assert main([*argv, "--json", "--log", str(log), "--figure", str(fig)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    for key in ("outcome", "distance_m", "makespan_s", "vehicles", "rendezvous", "rounds"):
+        assert key in doc
+    assert [v["name"] for v in doc["vehicles"]] == ["auv1", "auv2"]
+    assert set(doc["vehicles"][0]) == {"name", "distance_m", "legs", "replans"}
+    assert doc["distance_m"] == pytest.approx(sum(v["distance_m"] for v in doc["vehicles"]))
+    assert set(doc["rendezvous"][0]) >= {"time_s", "place", "who", "exchanged"}
+    assert fig.read_bytes().startswith(b"\x89PNG")
+    assert main(["mission", "--replay", str(log), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["replay_matches"] is True
+
+
+def test_mission_fleet_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    fleet = tmp_path / "fleet.toml"
+    fleet.write_text('[[vehicle]]\nname = "fast"\nspeed = 2.0\n[[vehicle]]\nname = "slow"\n')
+    argv = ["mission", "--n", "10", "--fleet", str(fleet), "--time-limit", "0.5"]
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert "2 vehicles: fast, slow" in text
+    assert "makespan" in text
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--vehicles", "0"], "--vehicles must be at least 1"),
+        (["--vehicles", "2", "--fleet", "f.toml"], "exclude each other"),
+        (["--comms-loss", "0.3"], "--comms-loss needs a fleet"),
+        (["--rendezvous-every", "600"], "--rendezvous-every needs a fleet"),
+        (["--vehicles", "2", "--comms-loss", "2"], "comms loss must be a chance"),
+        (["--vehicles", "2", "--window", "0"], "window must be"),
+        (["--vehicles", "2", "--baseline", "oracle"], "--baseline flies one vehicle"),
+        (["--vehicles", "2", "--planner", "greedy"], "planned as a team"),
+        (["--vehicles", "2", "--objective", "mf"], "coverage objective"),
+        (["--vehicles", "2", "--frames", "out"], "--frames draws one vehicle"),
+        (["--fleet", "missing.toml"], "fleet file 'missing.toml' does not exist"),
+    ],
+)
+def test_bad_fleet_options(
+    extra: list[str], message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["mission", "--n", "8", *extra]) == 2
+    assert message in capsys.readouterr().err
