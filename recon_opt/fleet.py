@@ -5,7 +5,8 @@ Phase 1 is the lawnmower cut into one consecutive piece per vehicle, of lengths 
 to their speeds (:func:`~recon_opt.survey.lawnmower_shares`), every second piece flown
 backwards so that neighbours end where they meet; by default each vehicle is launched at the
 start of its piece.  The first rendezvous is at the cell nearest the pieces' ends, in the
-first window every vehicle can make; until then each plans alone on what it has seen.
+first window, which opens when the last vehicle can be there; until then each plans alone on
+what it has seen.  The other windows open every period after it.
 
 At each rendezvous the vehicles exchange what they know (lost with probability
 ``comms_loss``, seeded).  With the knowledge pooled, the fleet is planned centrally: no
@@ -98,7 +99,7 @@ class FleetConfig:
     assets
         The vehicles, at least one, with distinct names.
     rendezvous_every_s
-        Period of the surfacing windows: window ``k`` opens at ``k`` times it; default
+        Period of the surfacing windows (the first opens at the lawnmower's end); default
         :data:`~recon_opt.models.fleet.DEFAULT_RENDEZVOUS_EVERY_S`.
     window_s
         How long a window stays open, shorter than the period; default
@@ -220,6 +221,8 @@ class FleetFlight:
         self.rounds: list[tuple[float, RoundRecord]] = []
         self.round = 0
         self.decision: Decision | None = None
+        self.origin = 0.0
+        """When the first window opens (the lawnmower's end); the others follow every period."""
 
     # ----------------------------------------------------------------- the mission
     def fly(self) -> Outcome:
@@ -242,9 +245,13 @@ class FleetFlight:
             return Outcome.INTERRUPTED
 
     def _lawnmower(self) -> tuple[Cell, tuple[float, float]]:
-        """Every vehicle flies its piece, then plans alone to the first rendezvous."""
+        """Every vehicle flies its piece, then plans alone to the first rendezvous: the cell
+        nearest the pieces' ends, when the last vehicle can be there (the windows' origin)."""
         ends = np.array([s[-1] for s in self.shares], dtype=np.float64).mean(axis=0)
         place = (round(ends[0]), round(ends[1]))
+        self.origin = max(
+            v.seconds_to(place, s) for v, s in zip(self.vehicles, self.shares, strict=True)
+        )
         window = self._window(place, [s for s in self.shares], lead=0.0)
 
         def lawnmower(v: FleetVehicle, share: tuple[Cell, ...]) -> None:
@@ -266,7 +273,7 @@ class FleetFlight:
             for v, via in zip(self.vehicles, routes, strict=True)
         ]
         f = self.fleet
-        return next_window(now, needs, f.rendezvous_every_s, f.window_s, lead)
+        return next_window(now, needs, f.rendezvous_every_s, f.window_s, lead, self.origin)
 
     def _meet(self, place: Cell, window: tuple[float, float]) -> bool:
         """Every vehicle on the surface at ``place`` together in ``window``, exchanging (or

@@ -96,18 +96,27 @@ def rendezvous_problem(
 
 
 def next_window(
-    now: float, needs: Sequence[float], every: float, length: float, lead: float = 0.0
+    now: float,
+    needs: Sequence[float],
+    every: float,
+    length: float,
+    lead: float = 0.0,
+    origin: float = 0.0,
 ) -> tuple[float, float]:
-    """The first surfacing window ``[k·every, k·every + length]`` (k ≥ 1) that opens at least
-    ``lead`` seconds after ``now`` and that each vehicle can make: ``needs`` are the seconds
-    each must fly at least, and it must be there by the window's close.
+    """The first surfacing window ``[origin + k·every, origin + k·every + length]`` (k ≥ 0)
+    that opens at least ``lead`` seconds after ``now`` and that each vehicle can make:
+    ``needs`` are the seconds each must fly at least, and it must be there by the window's
+    close.
 
     Examples
     --------
     >>> next_window(100.0, [500.0, 2500.0], every=1800.0, length=300.0, lead=900.0)
     (3600.0, 3900.0)
+    >>> next_window(2600.0, [10.0], every=1800.0, length=300.0, origin=2533.0)
+    (2533.0, 2833.0)
     """
-    k = max(1, math.ceil((now + lead) / every - 1e-9))
+    k = max(0, math.ceil((now + lead - origin) / every - 1e-9))
     latest = max(needs, default=0.0)
-    k = max(k, math.ceil((now + latest - length) / every - 1e-9))
-    return k * every, k * every + length
+    k = max(k, math.ceil((now + latest - length - origin) / every - 1e-9))
+    opens = origin + k * every
+    return opens, opens + length

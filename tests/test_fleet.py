@@ -152,7 +152,7 @@ def test_a_rendezvous_round_ends_at_the_rendezvous_within_every_budget() -> None
 @pytest.mark.parametrize(
     ("now", "needs", "lead", "window"),
     [
-        (0.0, [100.0], 0.0, (1800.0, 2100.0)),
+        (0.0, [100.0], 0.0, (0.0, 300.0)),
         (1700.0, [100.0], 0.0, (1800.0, 2100.0)),
         (1700.0, [450.0], 0.0, (3600.0, 3900.0)),
         (1700.0, [100.0], 900.0, (3600.0, 3900.0)),
