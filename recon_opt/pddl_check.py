@@ -168,6 +168,8 @@ class Problem:
     fluents: dict[tuple[str, ...], float]
     goal: Node
     metric: tuple[str, Node] | None
+    tils: list[tuple[float, tuple[str, ...], bool]] = field(default_factory=list)
+    """Timed initial literals (PDDL 2.2): at a time, a fact becomes true (or false)."""
 
 
 def parse_problem(text: str, source: str = "problem") -> Problem:
@@ -180,7 +182,9 @@ def parse_problem(text: str, source: str = "problem") -> Problem:
             prob.objects.update(dict(_typed(sec[1:])))
         elif key == ":init":
             for lit in sec[1:]:
-                if _t(lit[0]) == "=":
+                if _t(lit[0]) == "at" and len(lit) == 3 and isinstance(lit[2], list):
+                    prob.tils.append(_til(lit, source))
+                elif _t(lit[0]) == "=":
                     f = lit[1]
                     prob.fluents[tuple(_t(x) for x in f)] = _number(lit[2], source)
                 else:
@@ -190,6 +194,16 @@ def parse_problem(text: str, source: str = "problem") -> Problem:
         elif key == ":metric":
             prob.metric = (_t(sec[1]), sec[2])
     return prob
+
+
+def _til(lit: list[Node], source: str) -> tuple[float, tuple[str, ...], bool]:
+    """``(at TIME FACT)`` or ``(at TIME (not FACT))``: when, the fact, and whether it holds."""
+    time, fact = _number(lit[1], source), lit[2]
+    positive = not (isinstance(fact, list) and fact and _t(fact[0]) == "not")
+    atom = fact if positive else fact[1]
+    if not isinstance(atom, list):
+        raise PddlSyntaxError(f"{_where(lit[0], source)}: a timed literal needs a fact")
+    return time, tuple(_t(x) for x in atom), positive
 
 
 def _number(node: Node, source: str) -> float:
@@ -466,7 +480,18 @@ def _simulate(dom: Domain, prob: Problem, steps: list[Step], epsilon: float) -> 
         grounded.append((label, b, act, conds, effects))
         haps.append((st.time, i, "start"))
         haps.append((st.time + st.duration, i, "end"))
-    haps.sort(key=lambda h: (h[0], 0 if h[2] == "end" else 1, h[1]))
+    for k, (time, _, _) in enumerate(prob.tils):
+        haps.append((time, -1 - k, "til"))
+    order = {"til": -1, "end": 0, "start": 1}
+    haps.sort(key=lambda h: (h[0], order[h[2]], h[1]))
+
+    def name(i: int) -> str:
+        if i >= 0:
+            return grounded[i][0]
+        _, fact, positive = prob.tils[-1 - i]
+        shown = f"({' '.join(fact)})"
+        return f"the timed literal {shown if positive else f'(not {shown})'}"
+
     touch: dict[
         tuple[int, str], tuple[set[tuple[str, ...]], set[tuple[str, ...]], set[tuple[str, ...]]]
     ] = {}
@@ -495,6 +520,8 @@ def _simulate(dom: Domain, prob: Problem, steps: list[Step], epsilon: float) -> 
                 else:
                     writes.add(_ground(e.node, e.binding))
             touch[(i, when)] = (reads, writes, additive)
+    for k, (_, fact, _) in enumerate(prob.tils):
+        touch[(-1 - k, "til")] = (set(), {fact}, set())
     gap = epsilon / 10
     for x in range(len(haps)):
         for y in range(x + 1, len(haps)):
@@ -510,13 +537,20 @@ def _simulate(dom: Domain, prob: Problem, steps: list[Step], epsilon: float) -> 
                 return CheckResult(
                     False,
                     None,
-                    f"interferes with {grounded[iy][0]} "
+                    f"interferes with {name(iy)} "
                     f"{abs(ty - tx):.6g} apart (they must be more than {gap:g} apart)",
                     tx,
-                    grounded[ix][0],
+                    name(ix),
                 )
     active: set[int] = set()
     for t, i, when in haps:
+        if when == "til":
+            _, fact, positive = prob.tils[-1 - i]
+            (state.facts.add if positive else state.facts.discard)(fact)
+            broken = _broken(grounded, active, state)
+            if broken is not None:
+                return CheckResult(False, None, broken[1], t, broken[0])
+            continue
         label, b, act, conds, effects = grounded[i]
         st = steps[i]
         try:
@@ -567,10 +601,9 @@ def _simulate(dom: Domain, prob: Problem, steps: list[Step], epsilon: float) -> 
                 active.add(i)
             else:
                 active.discard(i)
-            for j in active:
-                for c in grounded[j][3]:
-                    if c.when == "all" and not _holds(c.node, c.binding, state):
-                        raise _FailError(f"over all condition {_show(c.node, c.binding)} is false")
+            broken = _broken(grounded, active, state)
+            if broken is not None:
+                raise _FailError(broken[1])
         except _FailError as exc:
             return CheckResult(False, None, str(exc), t, label)
     try:
@@ -582,6 +615,15 @@ def _simulate(dom: Domain, prob: Problem, steps: list[Step], epsilon: float) -> 
     except _FailError as exc:
         return CheckResult(False, None, str(exc), None, "")
     return CheckResult(True, metric)
+
+
+def _broken(grounded: list[Any], active: set[int], state: State) -> tuple[str, str] | None:
+    """The first running action whose over-all condition is false, and which condition."""
+    for j in sorted(active):
+        for c in grounded[j][3]:
+            if c.when == "all" and not _holds(c.node, c.binding, state):
+                return grounded[j][0], f"over all condition {_show(c.node, c.binding)} is false"
+    return None
 
 
 def _show(node: Node, b: dict[str, str]) -> str:

@@ -5,8 +5,9 @@ the next are dependent happenings (the next leg needs the vehicle where
 the previous one put it), so PDDL 2.1 semantics require them at least
 ``epsilon`` apart:  ``s[k+1] ≥ s[k] + d[k] + ε``.  Windows bound single
 happenings (a deadline, a surfacing window); a rendezvous puts two
-vehicles' happenings inside one common window, optionally close together.
-The LP, on HiGHS, finds the earliest schedule (every start as early as
+vehicles' happenings inside one common window, optionally close together;
+a separation keeps two vehicles' interfering happenings apart in a given
+order.  The LP, on HiGHS, finds the earliest schedule (every start as early as
 possible) or the one of least makespan.  When it is infeasible, a deletion
 filter over the named constraints returns an irreducible infeasible set.
 """
@@ -22,7 +23,7 @@ import highspy
 import numpy as np
 
 from recon_opt.models import ReconInputError, SolveStatus
-from recon_opt.models.schedule import Happening, Rendezvous, Schedule, Window
+from recon_opt.models.schedule import Happening, Rendezvous, Schedule, Separation, Window
 from recon_opt.solver.highs import new_highs
 
 __all__ = ["DEFAULT_EPSILON", "schedule"]
@@ -58,6 +59,7 @@ def schedule(
     rendezvous: Sequence[Rendezvous] = (),
     objective: str = "earliest",
     release: float = 0.0,
+    separations: Sequence[Separation] = (),
 ) -> Schedule:
     """Start times for every vehicle's ordered legs.
 
@@ -75,6 +77,8 @@ def schedule(
         ``"earliest"`` (default) or ``"makespan"``.
     release
         No leg starts before this time; default 0.
+    separations
+        Happenings of different vehicles kept apart, in a given order.
 
     Examples
     --------
@@ -152,6 +156,9 @@ def schedule(
                     ob - oa + r.max_apart,
                 )
             )
+    for sep in separations:
+        (ca, oa), (cb, ob) = at(*sep.before, sep.name), at(*sep.after, sep.name)
+        rows.append(_Row(sep.name, {cb: 1.0, ca: -1.0}, sep.gap + oa - ob, inf))
     costs = np.zeros(n_vars)
     if objective == "earliest":
         costs[:makespan_col] = 1.0

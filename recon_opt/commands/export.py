@@ -65,8 +65,34 @@ def add_export_parser(sub: Any) -> None:
         help="add a finish action and a (done) goal (POPF-family planners need a goal to reach)",
     )
     export.add_argument("--plan", type=Path, help="a solve result JSON whose 'path' to export")
+    _fleet_args(export)
     export.add_argument("--force", action="store_true", help="overwrite existing files")
     export.set_defaults(func=run_export)
+
+
+def _fleet_args(export: argparse.ArgumentParser) -> None:
+    from recon_opt.models import fleet as f
+
+    g = export.add_argument_group("fleet (domain recon-fleet: vehicles, a surfacing window)")
+    g.add_argument(
+        "--vehicles",
+        type=int,
+        default=1,
+        help="K > 1: the round of K AUVs that leave its start and surface there together in "
+        "a window (timed initial literals); default 1",
+    )
+    g.add_argument(
+        "--rendezvous-every",
+        type=float,
+        default=f.DEFAULT_RENDEZVOUS_EVERY_S,
+        help=f"seconds until the window opens (default {f.DEFAULT_RENDEZVOUS_EVERY_S:g})",
+    )
+    g.add_argument(
+        "--window",
+        type=float,
+        default=f.DEFAULT_WINDOW_S,
+        help=f"seconds the window stays open (default {f.DEFAULT_WINDOW_S:g})",
+    )
 
 
 def add_check_parser(sub: Any) -> None:
@@ -115,10 +141,13 @@ def run_export(args: argparse.Namespace) -> int:
     if not (args.epsilon > 0):
         raise ReconInputError(f"epsilon must be a positive number, got {args.epsilon}")
     check_directory(args.out, args.force, ("domain.pddl", "problem.pddl", "plan.pddl"), "--out")
+    _check_fleet_args(args)
     if args.instance is not None:
         instance = read_instance(args.instance)
     else:
         instance = run_phase1(make_seabed(args)).instance
+    if args.vehicles > 1:
+        return _export_fleet(args, instance)
     path = _path(args, instance)
     if path is None:
         print("interrupted: nothing written", file=sys.stderr)
@@ -127,6 +156,59 @@ def run_export(args: argparse.Namespace) -> int:
     files = write_export(args.out, instance, path, kind, args.epsilon, args.planner_goal, True)
     verdict = check_files(files["domain"], files["problem"], files["plan"], args.epsilon)
     want = expected_metric(instance, path, kind)
+    print(f"written     {files['domain']}, {files['problem']}, {files['plan']}")
+    print(f"check       {verdict.summary()}")
+    print(f"metric      {verdict.metric} (our evaluation: {want:.9f})")
+    triple = f"{files['domain']} {files['problem']} {files['plan']}"
+    print(f"VAL         Validate -t {args.epsilon:g} {triple}")
+    return 0 if verdict.valid else 1
+
+
+def _check_fleet_args(args: argparse.Namespace) -> None:
+    """A fleet export's options, before any work."""
+    from recon_opt.fleet import FleetConfig
+
+    if args.vehicles < 1:
+        raise ReconInputError(f"--vehicles must be at least 1, got {args.vehicles}")
+    if args.vehicles == 1:
+        return
+    for given, option in (
+        (args.plan is not None, "--plan"),
+        (args.domain != "coverage", "--domain"),
+        (args.planner_goal, "--planner-goal"),
+        (args.objective != "coverage", "--objective"),
+    ):
+        if given:
+            raise ReconInputError(
+                f"{option} is for one vehicle: a fleet exports domain recon-fleet"
+            )
+    FleetConfig.identical(
+        args.vehicles, rendezvous_every_s=args.rendezvous_every, window_s=args.window
+    )
+
+
+def _export_fleet(args: argparse.Namespace, instance: Any) -> int:
+    """Solve the round for ``--vehicles`` AUVs back to its start by the window's close, write
+    the recon-fleet files, check them and print the metric beside our own evaluation."""
+    from recon_opt.models.fleet import DEFAULT_SPEED_MPS
+    from recon_opt.pddl_check import check_files
+    from recon_opt.pddl_fleet import SURFACE_DURATION, expected_fleet_metric, write_fleet_export
+    from recon_opt.rendezvous import rendezvous_problem
+
+    window = (args.rendezvous_every, args.rendezvous_every + args.window)
+    names = [f"auv{k + 1}" for k in range(args.vehicles)]
+    budget = DEFAULT_SPEED_MPS * (window[1] - SURFACE_DURATION - 1.0)
+    problem, _ = rendezvous_problem(instance, instance.start.cell, [budget] * len(names), names)
+    result = solve_as_asked(problem, args)
+    if args.stop.is_set():
+        print("interrupted: nothing written", file=sys.stderr)
+        return INTERRUPTED_EXIT
+    legs = ", ".join(f"{n} {len(p) - 1}" for n, p in zip(names, result.paths, strict=True))
+    print(f"plan        legs per vehicle: {legs} from {args.method} ({result.status.value})")
+    vehicles = [(n, DEFAULT_SPEED_MPS) for n in names]
+    files = write_fleet_export(args.out, instance, result.paths, vehicles, window, args.epsilon)
+    verdict = check_files(files["domain"], files["problem"], files["plan"], args.epsilon)
+    want = expected_fleet_metric(instance, result.paths)
     print(f"written     {files['domain']}, {files['problem']}, {files['plan']}")
     print(f"check       {verdict.summary()}")
     print(f"metric      {verdict.metric} (our evaluation: {want:.9f})")

@@ -17,7 +17,7 @@ from recon_opt.models.mission_log import (
 )
 from recon_opt.models.problem import EndRule, Objective, OrienteeringProblem, Vehicle
 from recon_opt.models.result import Incumbent, SolveResult, SolveStatus
-from recon_opt.models.schedule import Happening, Rendezvous, Schedule, Window
+from recon_opt.models.schedule import Happening, Rendezvous, Schedule, Separation, Window
 
 __all__ = [
     "DEFAULT_SIDE_M",
@@ -45,6 +45,7 @@ __all__ = [
     "RoundStatus",
     "Schedule",
     "Seabed",
+    "Separation",
     "SolveResult",
     "SolveStatus",
     "Vehicle",

@@ -9,7 +9,7 @@ from enum import Enum
 from recon_opt.models.errors import ReconInputError
 from recon_opt.models.result import SolveStatus
 
-__all__ = ["Happening", "Rendezvous", "Schedule", "Window"]
+__all__ = ["Happening", "Rendezvous", "Schedule", "Separation", "Window"]
 
 
 class Happening(Enum):
@@ -68,6 +68,27 @@ class Rendezvous:
             math.isfinite(self.max_apart) and self.max_apart >= 0
         ):
             raise ReconInputError(f"{self.name}: max_apart must be >= 0, got {self.max_apart}")
+
+
+@dataclass(frozen=True, slots=True)
+class Separation:
+    """Two happenings of different vehicles that interfere (both touch one fact or fluent):
+    ``after`` at least ``gap`` later than ``before`` (PDDL 2.1's ε separation across
+    vehicles)."""
+
+    before: tuple[str, int, Happening]
+    after: tuple[str, int, Happening]
+    gap: float
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.name:
+            a, b = self.before, self.after
+            object.__setattr__(
+                self, "name", f"separation {a[0]}[{a[1]}].{a[2].value}<{b[0]}[{b[1]}].{b[2].value}"
+            )
+        if not (math.isfinite(self.gap) and self.gap >= 0):
+            raise ReconInputError(f"{self.name}: gap must be >= 0, got {self.gap}")
 
 
 @dataclass(frozen=True, slots=True)
