@@ -351,11 +351,7 @@ def mission_log_to_dict(log: MissionLog, replay: Document | None = None) -> Docu
         "rounds": len(log.rounds),
         "replans": len(log.replans),
         "phase3_attempts": log.phase3_attempts,
-        "corridor": [list(c) for c in log.corridor],
-        "corridor_cells": [list(c) for c in log.corridor_cells],
-        "corridor_length_m": log.corridor_length_m,
-        "known_corridor": [list(c) for c in log.known_corridor],
-        "known_corridor_length_m": log.known_corridor_length_m,
+        **_corridors(log),
         "planning_time_s": log.planning_time_s,
         "planning_time_per_round_s": times,
         "observed_fraction": log.observed_fraction,
@@ -366,6 +362,17 @@ def mission_log_to_dict(log: MissionLog, replay: Document | None = None) -> Docu
             {"round": p.round, "cause": p.cause, "cell": list(p.cell)} for p in log.replans
         ],
         "replay": replay,
+    }
+
+
+def _corridors(log: MissionLog) -> Document:
+    """The confirmed corridor and the shortest known one of a log."""
+    return {
+        "corridor": [list(c) for c in log.corridor],
+        "corridor_cells": [list(c) for c in log.corridor_cells],
+        "corridor_length_m": log.corridor_length_m,
+        "known_corridor": [list(c) for c in log.known_corridor],
+        "known_corridor_length_m": log.known_corridor_length_m,
     }
 
 
@@ -421,11 +428,7 @@ def fleet_log_to_dict(log: FleetLog, replay: Document | None = None) -> Document
         "rounds": len(log.rounds),
         "replans": log.replans,
         "phase3_attempts": sum(v.phase3_attempts for v in log.vehicles),
-        "corridor": [list(c) for c in first.corridor],
-        "corridor_cells": [list(c) for c in first.corridor_cells],
-        "corridor_length_m": first.corridor_length_m,
-        "known_corridor": [list(c) for c in first.known_corridor],
-        "known_corridor_length_m": first.known_corridor_length_m,
+        **_corridors(first),
         "planning_time_s": log.planning_time_s,
         "observed_fraction": log.observed_fraction,
         "wall_time_s": log.wall_time_s,

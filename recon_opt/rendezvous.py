@@ -112,7 +112,7 @@ def next_window(
     --------
     >>> next_window(100.0, [500.0, 2500.0], every=1800.0, length=300.0, lead=900.0)
     (3600.0, 3900.0)
-    >>> next_window(2600.0, [10.0], every=1800.0, length=300.0, origin=2533.0)
+    >>> next_window(100.0, [10.0], every=1800.0, length=300.0, origin=2533.0)
     (2533.0, 2833.0)
     """
     k = max(0, math.ceil((now + lead - origin) / every - 1e-9))

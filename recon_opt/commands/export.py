@@ -10,6 +10,7 @@ from typing import Any
 from recon_opt.commands.shared import (
     INTERRUPTED_EXIT,
     dumps,
+    fleet_args,
     iterations_arg,
     make_seabed,
     objective_arg,
@@ -65,34 +66,14 @@ def add_export_parser(sub: Any) -> None:
         help="add a finish action and a (done) goal (POPF-family planners need a goal to reach)",
     )
     export.add_argument("--plan", type=Path, help="a solve result JSON whose 'path' to export")
-    _fleet_args(export)
+    fleet_args(
+        export,
+        "K > 1: the round of K AUVs that leave its start and surface there together in a "
+        "window (timed initial literals); default 1",
+        "seconds until the window opens",
+    )
     export.add_argument("--force", action="store_true", help="overwrite existing files")
     export.set_defaults(func=run_export)
-
-
-def _fleet_args(export: argparse.ArgumentParser) -> None:
-    from recon_opt.models import fleet as f
-
-    g = export.add_argument_group("fleet (domain recon-fleet: vehicles, a surfacing window)")
-    g.add_argument(
-        "--vehicles",
-        type=int,
-        default=1,
-        help="K > 1: the round of K AUVs that leave its start and surface there together in "
-        "a window (timed initial literals); default 1",
-    )
-    g.add_argument(
-        "--rendezvous-every",
-        type=float,
-        default=f.DEFAULT_RENDEZVOUS_EVERY_S,
-        help=f"seconds until the window opens (default {f.DEFAULT_RENDEZVOUS_EVERY_S:g})",
-    )
-    g.add_argument(
-        "--window",
-        type=float,
-        default=f.DEFAULT_WINDOW_S,
-        help=f"seconds the window stays open (default {f.DEFAULT_WINDOW_S:g})",
-    )
 
 
 def add_check_parser(sub: Any) -> None:
@@ -135,7 +116,6 @@ def run_export(args: argparse.Namespace) -> int:
     from recon_opt.io import read_instance
     from recon_opt.mission import run_phase1
     from recon_opt.outputs import check_directory
-    from recon_opt.pddl_check import check_files
     from recon_opt.pddl_export import expected_metric, write_export
 
     if not (args.epsilon > 0):
@@ -154,14 +134,7 @@ def run_export(args: argparse.Namespace) -> int:
         return INTERRUPTED_EXIT
     kind = args.domain
     files = write_export(args.out, instance, path, kind, args.epsilon, args.planner_goal, True)
-    verdict = check_files(files["domain"], files["problem"], files["plan"], args.epsilon)
-    want = expected_metric(instance, path, kind)
-    print(f"written     {files['domain']}, {files['problem']}, {files['plan']}")
-    print(f"check       {verdict.summary()}")
-    print(f"metric      {verdict.metric} (our evaluation: {want:.9f})")
-    triple = f"{files['domain']} {files['problem']} {files['plan']}"
-    print(f"VAL         Validate -t {args.epsilon:g} {triple}")
-    return 0 if verdict.valid else 1
+    return _report(files, expected_metric(instance, path, kind), args.epsilon)
 
 
 def _check_fleet_args(args: argparse.Namespace) -> None:
@@ -191,7 +164,6 @@ def _export_fleet(args: argparse.Namespace, instance: Any) -> int:
     """Solve the round for ``--vehicles`` AUVs back to its start by the window's close, write
     the recon-fleet files, check them and print the metric beside our own evaluation."""
     from recon_opt.models.fleet import DEFAULT_SPEED_MPS
-    from recon_opt.pddl_check import check_files
     from recon_opt.pddl_fleet import SURFACE_DURATION, expected_fleet_metric, write_fleet_export
     from recon_opt.rendezvous import rendezvous_problem
 
@@ -207,13 +179,20 @@ def _export_fleet(args: argparse.Namespace, instance: Any) -> int:
     print(f"plan        legs per vehicle: {legs} from {args.method} ({result.status.value})")
     vehicles = [(n, DEFAULT_SPEED_MPS) for n in names]
     files = write_fleet_export(args.out, instance, result.paths, vehicles, window, args.epsilon)
-    verdict = check_files(files["domain"], files["problem"], files["plan"], args.epsilon)
-    want = expected_fleet_metric(instance, result.paths)
+    return _report(files, expected_fleet_metric(instance, result.paths), args.epsilon)
+
+
+def _report(files: dict[str, Path], want: float, epsilon: float) -> int:
+    """Check the written files with the own checker, print the verdict, the metric beside
+    our own evaluation ``want`` and the VAL line; 0 if valid, else 1."""
+    from recon_opt.pddl_check import check_files
+
+    verdict = check_files(files["domain"], files["problem"], files["plan"], epsilon)
     print(f"written     {files['domain']}, {files['problem']}, {files['plan']}")
     print(f"check       {verdict.summary()}")
     print(f"metric      {verdict.metric} (our evaluation: {want:.9f})")
     triple = f"{files['domain']} {files['problem']} {files['plan']}"
-    print(f"VAL         Validate -t {args.epsilon:g} {triple}")
+    print(f"VAL         Validate -t {epsilon:g} {triple}")
     return 0 if verdict.valid else 1
 
 

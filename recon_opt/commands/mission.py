@@ -12,6 +12,7 @@ from recon_opt.commands.shared import (
     INTERRUPTED_EXIT,
     dumps,
     figure_arg,
+    fleet_args,
     make_seabed,
     objective_arg,
     reward_args,
@@ -144,31 +145,15 @@ def add_parser(sub: Any) -> None:
 
 
 def _fleet_args(p: argparse.ArgumentParser) -> None:
-    from recon_opt.models import fleet as f
-
-    g = p.add_argument_group("fleet (the paper's §7)")
-    g.add_argument(
-        "--vehicles",
-        type=int,
-        default=1,
-        help="fly K identical AUVs as a fleet (default 1: one vehicle, no rendezvous)",
+    g = fleet_args(
+        p,
+        "fly K identical AUVs as a fleet (default 1: one vehicle, no rendezvous)",
+        "seconds between surfacing windows",
     )
     g.add_argument(
         "--fleet",
         type=Path,
         help="a fleet file (TOML): per [[vehicle]] a name, speed, endurance and start",
-    )
-    g.add_argument(
-        "--rendezvous-every",
-        type=float,
-        default=f.DEFAULT_RENDEZVOUS_EVERY_S,
-        help=f"seconds between surfacing windows (default {f.DEFAULT_RENDEZVOUS_EVERY_S:g})",
-    )
-    g.add_argument(
-        "--window",
-        type=float,
-        default=f.DEFAULT_WINDOW_S,
-        help=f"seconds a surfacing window stays open (default {f.DEFAULT_WINDOW_S:g})",
     )
     g.add_argument(
         "--comms-loss",

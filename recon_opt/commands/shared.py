@@ -122,6 +122,28 @@ def seabed_args(p: argparse.ArgumentParser) -> None:
     )
 
 
+def fleet_args(p: argparse.ArgumentParser, vehicles: str, every: str) -> Any:
+    """``--vehicles``, ``--rendezvous-every`` and ``--window`` in a "fleet" group, returned
+    for more; ``vehicles`` and ``every`` say what the first two mean to the command."""
+    from recon_opt.models import fleet as f
+
+    g = p.add_argument_group("fleet (the paper's §7)")
+    g.add_argument("--vehicles", type=int, default=1, help=vehicles)
+    g.add_argument(
+        "--rendezvous-every",
+        type=float,
+        default=f.DEFAULT_RENDEZVOUS_EVERY_S,
+        help=f"{every} (default {f.DEFAULT_RENDEZVOUS_EVERY_S:g})",
+    )
+    g.add_argument(
+        "--window",
+        type=float,
+        default=f.DEFAULT_WINDOW_S,
+        help=f"seconds a surfacing window stays open (default {f.DEFAULT_WINDOW_S:g})",
+    )
+    return g
+
+
 def reward_args(p: argparse.ArgumentParser) -> None:
     """``--lam`` and ``--beta``: the rewards of the hypotheses."""
     from recon_opt.hypotheses import DEFAULT_BETA, DEFAULT_LAMBDA
