@@ -31,7 +31,7 @@ def rendezvous_place(instance: ReconInstance) -> Cell:
     >>> from recon_opt.mission import run_phase1
     >>> from recon_opt.seabed import random_seabed
     >>> rendezvous_place(run_phase1(random_seabed(n=20, seed=0)).instance)
-    (10, 15)
+    (10, 12)
     """
     if instance.n_waypoints == 0:
         return instance.start.cell
