@@ -156,14 +156,6 @@ class _Task:
     whole: bool = True
     """False: only the beginning of it, as far as the time allows."""
 
-    def cells(self) -> set[Cell]:
-        """The cells it will look at: the barrier's, the corridor's, or the column's."""
-        if self.barrier:
-            return set(self.barrier)
-        if self.corridor is not None:
-            return set(self.corridor.cells)
-        return set(cells_along(self.route))
-
 
 def _nearest_first(start: Cell, cells: Sequence[Cell]) -> list[Cell]:
     """``cells`` in the order the barrier check flies them when every one is complex."""
@@ -343,10 +335,10 @@ class FleetFlight:
         )
         planners = [v for v in self.vehicles if id(v) not in routes]
         plans = self._plan(instance, place, planners, window[1], "team of ")
-        taken = [(w, set(plan)) for w, plan in zip(planners, plans, strict=True)]
-        taken += [(t.vehicle, t.cells()) for t in tasks]
         for v in self.vehicles:
-            v.others = {c for w, cells in taken if w is not v for c in cells}
+            v.others = {
+                c for w, plan in zip(planners, plans, strict=True) if w is not v for c in plan
+            }
         for task in tasks:
             self._each(task.vehicle, self._fly_task, task, place, window)
         for v, plan in zip(planners, plans, strict=True):
@@ -465,20 +457,19 @@ class FleetFlight:
         survey, for ``v`` on its own knowledge, if its route and the way on to ``place`` fit
         before ``deadline``; else once between rendezvous the part of it that fits."""
         cfg = self.cfg
-        known = v.assumed()
-        hyps = generate_hypotheses(known, v.layers, cfg.beta)
-        cand = candidate_corridor(known, v.layers, hyps)
+        hyps = generate_hypotheses(v.knowledge, v.layers, cfg.beta)
+        cand = candidate_corridor(v.knowledge, v.layers, hyps)
         task = None
         if cand is not None and cand.known_flat_fraction >= cfg.confidence:
             verts = tuple(nearer_end_first(cand, v.pos))
             task = _Task(v, "confirm", verts, corridor=cand)
         elif cfg.barrier_check:
-            barrier = minimum_barrier(known)
-            if barrier and barrier_is_likelier(known, barrier, cand):
+            barrier = minimum_barrier(v.knowledge)
+            if barrier and barrier_is_likelier(v.knowledge, barrier, cand):
                 order = tuple(_nearest_first(v.pos, barrier))
                 task = _Task(v, "barrier", order, barrier=barrier)
         if task is None:
-            instance = build_instance(known, v.layers, v.pos, cfg.lam, cfg.beta)
+            instance = build_instance(v.assumed(), v.layers, v.pos, cfg.lam, cfg.beta)
             col = column_to_survey(v.layers) if instance.n_waypoints == 0 else None
             if col is None:
                 return None

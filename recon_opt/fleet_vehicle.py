@@ -74,9 +74,8 @@ class FleetVehicle(Vehicle):
         """Whether it has flown part of a task too long for the time left, since the last
         rendezvous (once between two)."""
         self.others: set[Cell] = set()
-        """The cells the other vehicles' plans and tasks look at since the last exchange,
-        assumed complex when it decides and replans alone (plans assume that searches
-        fail)."""
+        """The waypoints of the other vehicles' plans since the last exchange, assumed complex
+        when it replans alone (plans assume every search fails)."""
 
     def fly(self, target: Cell, phase: Phase) -> None:
         """Fly a leg and advance the clock; raise :class:`DecidedError` once what it knows
@@ -94,7 +93,7 @@ class FleetVehicle(Vehicle):
             raise DecidedError(Outcome.CORRIDOR, corridor)
 
     def assumed(self) -> Knowledge:
-        """What it knows, with the unknown cells of the others' plans taken as complex."""
+        """What it knows, with the unknown waypoints of the others' plans taken as complex."""
         cells = [c for c in self.others if self.knowledge.at(c) is CellState.UNKNOWN]
         if not cells:
             return self.knowledge
