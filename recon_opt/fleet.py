@@ -74,12 +74,11 @@ from recon_opt.models import (
 )
 from recon_opt.models.fleet import (
     DEFAULT_ENDURANCE_M,
-    DEFAULT_RENDEZVOUS_EVERY_S,
-    DEFAULT_WINDOW_S,
     Asset,
     Decision,
     FleetLog,
     Surfacing,
+    default_period,
 )
 from recon_opt.orienteering import solve
 from recon_opt.rendezvous import next_window, rendezvous_place, rendezvous_problem
@@ -100,17 +99,18 @@ class FleetConfig:
         The vehicles, at least one, with distinct names.
     rendezvous_every_s
         Period of the surfacing windows (the first opens at the lawnmower's end); default
-        :data:`~recon_opt.models.fleet.DEFAULT_RENDEZVOUS_EVERY_S`.
+        (None) :func:`~recon_opt.models.fleet.default_period`: 1800 s per vehicle beyond the
+        first.
     window_s
-        How long a window stays open, shorter than the period; default
-        :data:`~recon_opt.models.fleet.DEFAULT_WINDOW_S`.
+        How long a window stays open, shorter than the period; default (None) a sixth of the
+        period.
     comms_loss
         Chance that a surfacing exchange fails, in [0, 1]; default 0.
     """
 
     assets: tuple[Asset, ...]
-    rendezvous_every_s: float = DEFAULT_RENDEZVOUS_EVERY_S
-    window_s: float = DEFAULT_WINDOW_S
+    rendezvous_every_s: float | None = None
+    window_s: float | None = None
     comms_loss: float = 0.0
 
     def __post_init__(self) -> None:
@@ -122,9 +122,14 @@ class FleetConfig:
         dup = next((x for x in names if names.count(x) > 1), None)
         if dup is not None:
             raise ReconInputError(f"vehicle name {dup!r} appears twice in the fleet")
-        every, length, loss = self.rendezvous_every_s, self.window_s, self.comms_loss
+        if self.rendezvous_every_s is None:
+            object.__setattr__(self, "rendezvous_every_s", default_period(len(assets)))
+        every = self.rendezvous_every_s
         if not (isinstance(every, int | float) and math.isfinite(every) and every > 0):
             raise ReconInputError(f"rendezvous every must be positive seconds, got {every!r}")
+        if self.window_s is None:
+            object.__setattr__(self, "window_s", every / 6)
+        length, loss = self.window_s, self.comms_loss
         if not (isinstance(length, int | float) and 2 * ARRIVAL_MARGIN_S < length < every):
             raise ReconInputError(
                 f"window must be more than {2 * ARRIVAL_MARGIN_S:g} s and shorter than the "
@@ -132,6 +137,18 @@ class FleetConfig:
             )
         if not (isinstance(loss, int | float) and 0.0 <= loss <= 1.0):
             raise ReconInputError(f"comms loss must be a chance in [0, 1], got {loss!r}")
+
+    @property
+    def period(self) -> float:
+        """The period of the surfacing windows in seconds."""
+        assert self.rendezvous_every_s is not None
+        return float(self.rendezvous_every_s)
+
+    @property
+    def window(self) -> float:
+        """How long a window stays open in seconds."""
+        assert self.window_s is not None
+        return float(self.window_s)
 
     @classmethod
     def identical(cls, k: int, endurance_m: float | None = None, **settings: float) -> FleetConfig:
@@ -273,7 +290,7 @@ class FleetFlight:
             for v, via in zip(self.vehicles, routes, strict=True)
         ]
         f = self.fleet
-        return next_window(now, needs, f.rendezvous_every_s, f.window_s, lead, self.origin)
+        return next_window(now, needs, f.period, f.window, lead, self.origin)
 
     def _meet(self, place: Cell, window: tuple[float, float]) -> bool:
         """Every vehicle on the surface at ``place`` together in ``window``, exchanging (or
@@ -331,7 +348,7 @@ class FleetFlight:
         place = ends[0] if ends else rendezvous_place(instance)
         routes = {id(t.vehicle): t.route for t in tasks}
         window = self._window(
-            place, [routes.get(id(v), ()) for v in self.vehicles], self.fleet.rendezvous_every_s / 2
+            place, [routes.get(id(v), ()) for v in self.vehicles], self.fleet.period / 2
         )
         planners = [v for v in self.vehicles if id(v) not in routes]
         plans = self._plan(instance, place, planners, window[1], "team of ")
@@ -354,7 +371,7 @@ class FleetFlight:
             if s.exchanged:
                 break
             lost += 1
-        every = self.fleet.rendezvous_every_s
+        every = self.fleet.period
         window = self._window(here, [() for _ in self.vehicles], (lost - 0.5) * every)
 
         def alone(v: FleetVehicle) -> None:

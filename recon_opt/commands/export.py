@@ -24,6 +24,7 @@ __all__ = ["add_check_parser", "add_export_parser"]
 
 
 def add_export_parser(sub: Any) -> None:
+    from recon_opt.models.fleet import DEFAULT_RENDEZVOUS_EVERY_S, DEFAULT_WINDOW_S
     from recon_opt.orienteering import METHODS
     from recon_opt.pddl_export import DOMAINS
     from recon_opt.temporal_lp import DEFAULT_EPSILON
@@ -66,11 +67,14 @@ def add_export_parser(sub: Any) -> None:
         help="add a finish action and a (done) goal (POPF-family planners need a goal to reach)",
     )
     export.add_argument("--plan", type=Path, help="a solve result JSON whose 'path' to export")
+    every, length = DEFAULT_RENDEZVOUS_EVERY_S, DEFAULT_WINDOW_S
     fleet_args(
         export,
         "K > 1: the round of K AUVs that leave its start and surface there together in a "
         "window (timed initial literals); default 1",
         "seconds until the window opens",
+        (every, length),
+        (f"{every:g}", f"{length:g}"),
     )
     export.add_argument("--force", action="store_true", help="overwrite existing files")
     export.set_defaults(func=run_export)

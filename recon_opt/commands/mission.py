@@ -145,10 +145,14 @@ def add_parser(sub: Any) -> None:
 
 
 def _fleet_args(p: argparse.ArgumentParser) -> None:
+    from recon_opt.models.fleet import DEFAULT_RENDEZVOUS_EVERY_S
+
     g = fleet_args(
         p,
         "fly K identical AUVs as a fleet (default 1: one vehicle, no rendezvous)",
         "seconds between surfacing windows",
+        (None, None),
+        (f"{DEFAULT_RENDEZVOUS_EVERY_S:g} per vehicle beyond the first", "a sixth of the period"),
     )
     g.add_argument(
         "--fleet",
@@ -167,7 +171,6 @@ def _fleet_of(args: argparse.Namespace) -> Any:
     """The fleet the arguments ask for, or None for one vehicle."""
     from recon_opt.fleet import FleetConfig
     from recon_opt.fleet_file import read_fleet
-    from recon_opt.models.fleet import DEFAULT_RENDEZVOUS_EVERY_S, DEFAULT_WINDOW_S
 
     if args.fleet is not None and args.vehicles != 1:
         raise ReconInputError("--vehicles and --fleet exclude each other: the file lists them")
@@ -177,8 +180,8 @@ def _fleet_of(args: argparse.Namespace) -> Any:
         given = [
             name
             for name, value, default in (
-                ("--rendezvous-every", args.rendezvous_every, DEFAULT_RENDEZVOUS_EVERY_S),
-                ("--window", args.window, DEFAULT_WINDOW_S),
+                ("--rendezvous-every", args.rendezvous_every, None),
+                ("--window", args.window, None),
                 ("--comms-loss", args.comms_loss, 0.0),
             )
             if value != default

@@ -122,24 +122,29 @@ def seabed_args(p: argparse.ArgumentParser) -> None:
     )
 
 
-def fleet_args(p: argparse.ArgumentParser, vehicles: str, every: str) -> Any:
+def fleet_args(
+    p: argparse.ArgumentParser,
+    vehicles: str,
+    every: str,
+    defaults: tuple[float | None, float | None],
+    shown: tuple[str, str],
+) -> Any:
     """``--vehicles``, ``--rendezvous-every`` and ``--window`` in a "fleet" group, returned
-    for more; ``vehicles`` and ``every`` say what the first two mean to the command."""
-    from recon_opt.models import fleet as f
-
+    for more; ``vehicles`` and ``every`` say what the first two mean to the command,
+    ``defaults`` are the last two's and ``shown`` how their help says them."""
     g = p.add_argument_group("fleet (the paper's §7)")
     g.add_argument("--vehicles", type=int, default=1, help=vehicles)
     g.add_argument(
         "--rendezvous-every",
         type=float,
-        default=f.DEFAULT_RENDEZVOUS_EVERY_S,
-        help=f"{every} (default {f.DEFAULT_RENDEZVOUS_EVERY_S:g})",
+        default=defaults[0],
+        help=f"{every} (default {shown[0]})",
     )
     g.add_argument(
         "--window",
         type=float,
-        default=f.DEFAULT_WINDOW_S,
-        help=f"seconds a surfacing window stays open (default {f.DEFAULT_WINDOW_S:g})",
+        default=defaults[1],
+        help=f"seconds a surfacing window stays open (default {shown[1]})",
     )
     return g
 

@@ -19,6 +19,7 @@ __all__ = [
     "Decision",
     "FleetLog",
     "Surfacing",
+    "default_period",
 ]
 
 DEFAULT_SPEED_MPS = 1.5
@@ -26,9 +27,17 @@ DEFAULT_SPEED_MPS = 1.5
 DEFAULT_ENDURANCE_M = 100_000.0
 """Distance a vehicle can travel, in metres."""
 DEFAULT_RENDEZVOUS_EVERY_S = 1800.0
-"""Period of the surfacing windows, in seconds."""
+"""Period of the surfacing windows, in seconds, per vehicle beyond the first (a fleet of
+two surfaces every 30 minutes, of three every hour: the medians of 10 seabeds in the README,
+"Fleet missions", chose it)."""
 DEFAULT_WINDOW_S = 300.0
-"""How long a surfacing window stays open, in seconds."""
+"""How long a surfacing window stays open, in seconds, for the default period of 1800 s:
+a sixth of the period."""
+
+
+def default_period(vehicles: int) -> float:
+    """The default period of the surfacing windows of a fleet of ``vehicles``."""
+    return DEFAULT_RENDEZVOUS_EVERY_S * max(1, vehicles - 1)
 
 
 def _positive(value: object, what: str) -> float:
