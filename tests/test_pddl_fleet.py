@@ -64,7 +64,7 @@ def test_legs_of_two_vehicles_that_would_end_at_once_are_kept_apart() -> None:
     inst = _round(0)
     a, b = _twins(inst)
     paths = [(0, a, 0), (0, b, 0)]
-    text, sched = fleet_plan_text(inst, paths, PAIR, WINDOW)
+    _, sched = fleet_plan_text(inst, paths, PAIR, WINDOW)
     ends = [sched.starts[v][0] + sched.durations[v][0] for v, _ in PAIR]
     assert abs(ends[0] - ends[1]) >= 0.001 - 1e-9
     verdict = _check(inst, paths)
