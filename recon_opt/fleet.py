@@ -248,8 +248,7 @@ class FleetFlight:
         try:
             place, window = self._lawnmower()
             while self.decision is None:
-                if not self._meet(place, window):
-                    return Outcome.ENDURANCE
+                self._meet(place, window)
                 last = self.surfacings[-1]
                 if any(no_passage_proven(v.knowledge) for v in self.vehicles):
                     self.decision = Decision(last.time_s, Outcome.NO_PASSAGE)
@@ -292,12 +291,9 @@ class FleetFlight:
         f = self.fleet
         return next_window(now, needs, f.period, f.window, lead, self.origin)
 
-    def _meet(self, place: Cell, window: tuple[float, float]) -> bool:
+    def _meet(self, place: Cell, window: tuple[float, float]) -> None:
         """Every vehicle on the surface at ``place`` together in ``window``, exchanging (or
-        not); False if one cannot get there on its endurance."""
-        for v in self.vehicles:
-            if v.endurance_m - v.distance < v.seconds_to(place) * v.asset.speed_mps - 1e-9:
-                return False
+        not)."""
         for v in self.vehicles:
             if v.pos != place or v.clock > window[1] - ARRIVAL_MARGIN_S + 1e-6:
                 raise AuditError(f"{v.asset.name} missed the rendezvous at {place} in {window}")
@@ -310,11 +306,10 @@ class FleetFlight:
         names = tuple(v.asset.name for v in self.vehicles)
         legs = tuple(len(v.legs) for v in self.vehicles)
         self.surfacings.append(Surfacing(t, place, window, names, exchanged, legs))
-        return True
 
     def _each(self, v: FleetVehicle, flight: Callable[..., None], *args: Any) -> None:
-        """Fly one vehicle, ``flight(*args)``, until the next rendezvous or until it proves
-        no passage."""
+        """Fly one vehicle, ``flight(*args)``, until the next rendezvous or until what it
+        knows decides the mission."""
         v.scouted = False
         try:
             flight(*args)

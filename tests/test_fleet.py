@@ -321,3 +321,12 @@ def test_bad_fleet_options(
 ) -> None:
     assert main(["mission", "--n", "8", *extra]) == 2
     assert message in capsys.readouterr().err
+
+
+def test_endurance_ends_a_fleet_mission() -> None:
+    """Vehicles that can fly little past their pieces of the lawnmower run out of endurance
+    before a decision, and none flies past it."""
+    sb = random_seabed(n=20, seed=0)
+    log = run_fleet_mission(sb, FleetConfig.identical(2, endurance_m=4200.0), QUICK)
+    assert log.outcome is Outcome.ENDURANCE
+    assert all(v.distance_m <= 4200.0 + 1e-6 for v in log.vehicles)
