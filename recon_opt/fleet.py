@@ -383,18 +383,10 @@ class FleetFlight:
     ) -> list[_Task]:
         """Phase 3 or a barrier check for the fastest vehicle, if due; with no waypoint left,
         one more column for each vehicle while columns are left."""
-        cfg = self.cfg
         fastest = max(self.vehicles, key=lambda v: v.asset.speed_mps)
-        hyps = generate_hypotheses(knowledge, layers, cfg.beta)
-        cand = candidate_corridor(knowledge, layers, hyps)
-        if cand is not None and cand.known_flat_fraction >= cfg.confidence:
-            verts = tuple(nearer_end_first(cand, here))
-            return [_Task(fastest, "confirm", verts, end=verts[-1], corridor=cand)]
-        if cfg.barrier_check:
-            barrier = minimum_barrier(knowledge)
-            if barrier and barrier_is_likelier(knowledge, barrier, cand):
-                order = tuple(_nearest_first(here, barrier))
-                return [_Task(fastest, "barrier", order, barrier=barrier)]
+        due = self._due(fastest, knowledge, layers, here)
+        if due is not None:
+            return [due]
         if instance.n_waypoints > 0:
             return []
         tasks = []
@@ -403,11 +395,33 @@ class FleetFlight:
             if col is None:
                 break
             layers = layers.with_survey_column(col)
-            ends = sorted([(0, col), (self.seabed.n - 1, col)], key=lambda c: math.dist(c, here))
-            tasks.append(_Task(v, "survey", tuple(ends)))
+            tasks.append(self._survey(v, col, here))
         if not tasks:
             raise AuditError("every column is surveyed, yet neither a corridor nor no passage")
         return tasks
+
+    def _due(
+        self, v: FleetVehicle, knowledge: Knowledge, layers: AnchorLayers, here: Cell
+    ) -> _Task | None:
+        """For ``v`` at ``here``, as the single vehicle decides at each round: a confident
+        candidate corridor to traverse (its far end the task's end), else a barrier likelier
+        than the candidate to check (with the barrier check on), else None."""
+        cfg = self.cfg
+        hyps = generate_hypotheses(knowledge, layers, cfg.beta)
+        cand = candidate_corridor(knowledge, layers, hyps)
+        if cand is not None and cand.known_flat_fraction >= cfg.confidence:
+            verts = tuple(nearer_end_first(cand, here))
+            return _Task(v, "confirm", verts, end=verts[-1], corridor=cand)
+        if cfg.barrier_check:
+            barrier = minimum_barrier(knowledge)
+            if barrier and barrier_is_likelier(knowledge, barrier, cand):
+                return _Task(v, "barrier", tuple(_nearest_first(here, barrier)), barrier=barrier)
+        return None
+
+    def _survey(self, v: FleetVehicle, col: int, here: Cell) -> _Task:
+        """Column ``col`` for ``v``, from its end nearer ``here``."""
+        ends = sorted([(0, col), (self.seabed.n - 1, col)], key=lambda c: math.dist(c, here))
+        return _Task(v, "survey", tuple(ends))
 
     def _fly_task(self, task: _Task, place: Cell, window: tuple[float, float]) -> None:
         """Fly a task, then search alone on the way to ``place``."""
@@ -468,25 +482,14 @@ class FleetFlight:
         """A confident corridor, a likelier barrier, or with no waypoint left a column to
         survey, for ``v`` on its own knowledge, if its route and the way on to ``place`` fit
         before ``deadline``; else once between rendezvous the part of it that fits."""
-        cfg = self.cfg
-        hyps = generate_hypotheses(v.knowledge, v.layers, cfg.beta)
-        cand = candidate_corridor(v.knowledge, v.layers, hyps)
-        task = None
-        if cand is not None and cand.known_flat_fraction >= cfg.confidence:
-            verts = tuple(nearer_end_first(cand, v.pos))
-            task = _Task(v, "confirm", verts, corridor=cand)
-        elif cfg.barrier_check:
-            barrier = minimum_barrier(v.knowledge)
-            if barrier and barrier_is_likelier(v.knowledge, barrier, cand):
-                order = tuple(_nearest_first(v.pos, barrier))
-                task = _Task(v, "barrier", order, barrier=barrier)
+        task = self._due(v, v.knowledge, v.layers, v.pos)
         if task is None:
+            cfg = self.cfg
             instance = build_instance(v.assumed(), v.layers, v.pos, cfg.lam, cfg.beta)
             col = column_to_survey(v.layers) if instance.n_waypoints == 0 else None
             if col is None:
                 return None
-            ends = sorted([(0, col), (self.seabed.n - 1, col)], key=lambda c: math.dist(c, v.pos))
-            task = _Task(v, "survey", tuple(ends))
+            task = self._survey(v, col, v.pos)
         if self._fits(v, task.route, place, deadline):
             return task
         if v.scouted:
