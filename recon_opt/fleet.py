@@ -51,6 +51,7 @@ from recon_opt.fleet_vehicle import ARRIVAL_MARGIN_S, DecidedError, FleetVehicle
 from recon_opt.hypotheses import build_instance, generate_hypotheses
 from recon_opt.mission import (
     MissionConfig,
+    SingleFlight,
     column_to_survey,
     flat_cause,
     nearer_end_first,
@@ -106,12 +107,18 @@ class FleetConfig:
         period.
     comms_loss
         Chance that a surfacing exchange fails, in [0, 1]; default 0.
+    surfacing
+        False: the baseline of vehicles that never surface together — each flies its piece of
+        the lawnmower, the rest of it, then the single-vehicle mission on what it alone
+        observes, and the first to decide ends the mission (no rendezvous; the period and
+        window are not used); default True.
     """
 
     assets: tuple[Asset, ...]
     rendezvous_every_s: float | None = None
     window_s: float | None = None
     comms_loss: float = 0.0
+    surfacing: bool = True
 
     def __post_init__(self) -> None:
         assets = tuple(self.assets)
@@ -137,6 +144,12 @@ class FleetConfig:
             )
         if not (isinstance(loss, int | float) and 0.0 <= loss <= 1.0):
             raise ReconInputError(f"comms loss must be a chance in [0, 1], got {loss!r}")
+        if not isinstance(self.surfacing, bool):
+            raise ReconInputError(f"surfacing must be true or false, got {self.surfacing!r}")
+        if not self.surfacing and loss > 0:
+            raise ReconInputError(
+                f"comms loss {loss!r} needs surfacing: vehicles that never surface exchange nothing"
+            )
 
     @property
     def period(self) -> float:
@@ -151,8 +164,9 @@ class FleetConfig:
         return float(self.window_s)
 
     @classmethod
-    def identical(cls, k: int, endurance_m: float | None = None, **settings: float) -> FleetConfig:
-        """``k`` identical vehicles ``auv1`` … ``auvk`` (default speed and endurance)."""
+    def identical(cls, k: int, endurance_m: float | None = None, **settings: Any) -> FleetConfig:
+        """``k`` identical vehicles ``auv1`` … ``auvk`` (default speed and endurance), with
+        the other fields as ``settings``."""
         if isinstance(k, bool) or not isinstance(k, int) or k < 1:
             raise ReconInputError(f"vehicles must be a whole number >= 1, got {k!r}")
         endurance = DEFAULT_ENDURANCE_M if endurance_m is None else endurance_m
@@ -203,6 +217,26 @@ def _check_in_order(v: FleetVehicle, task: _Task) -> RoundRecord:
     )
 
 
+def _reach(here: Cell, part: Sequence[Cell]) -> float:
+    """How far ``here`` is from the nearer end of ``part``."""
+    return min(math.dist(here, part[0]), math.dist(here, part[-1]))
+
+
+class _Solo(SingleFlight):
+    """A vehicle of a fleet that never surfaces: the single-vehicle mission on what it alone
+    observes, its rounds and replans kept on its clock."""
+
+    def __init__(self, fleet: FleetFlight, v: FleetVehicle, lawnmower: Sequence[Cell]):
+        super().__init__(fleet.seabed, fleet.cfg, None, fleet.stop, v, lawnmower)
+        self.fleet, self.fleet_vehicle = fleet, v
+
+    def _record(self, record: RoundRecord) -> None:
+        self.fleet._record(record, (self.fleet_vehicle,))
+
+    def _replanned(self, replan: Replan) -> None:
+        self.fleet_vehicle.replans.append((self.fleet_vehicle.clock, replan))
+
+
 class FleetFlight:
     """One fleet mission in the air: its vehicles, rendezvous and rounds so far."""
 
@@ -246,6 +280,8 @@ class FleetFlight:
         """Phase 1, then rendezvous and the flights between them until a decision, the
         endurance or the stop."""
         try:
+            if not self.fleet.surfacing:
+                return self._never_surface()
             place, window = self._lawnmower()
             while self.decision is None:
                 self._meet(place, window)
@@ -278,6 +314,41 @@ class FleetFlight:
             self._each(v, lawnmower, v, share)
         self._settle()
         return place, window
+
+    def _never_surface(self) -> Outcome:
+        """The baseline without rendezvous: each vehicle flies a single-vehicle mission of its
+        own, its lawnmower piece first; the first decision ends the fleet."""
+
+        def solo(v: FleetVehicle, k: int) -> None:
+            flight = _Solo(self, v, self._whole_lawnmower(k))
+            outcome, corridor = flight.fly()
+            v.attempts = flight.attempts
+            if outcome is Outcome.INTERRUPTED:
+                raise StoppedError
+            if outcome is not Outcome.ENDURANCE:
+                self._decide(Decision(v.clock, outcome, k, corridor))
+
+        for k, v in enumerate(self.vehicles):
+            self._each(v, solo, v, k)
+        self._settle()
+        return Outcome.ENDURANCE if self.decision is None else self.decision.outcome
+
+    def _whole_lawnmower(self, k: int) -> list[Cell]:
+        """Vehicle ``k``'s lawnmower: its piece, then the pieces before it and those after it,
+        the nearer part first, each from its nearer end."""
+        pieces = [s[::-1] if j % 2 else s for j, s in enumerate(self.shares)]
+        parts = [
+            [c for j, p in enumerate(pieces[:k]) for c in p[bool(j) :]],
+            [c for j, p in enumerate(pieces[k + 1 :]) for c in p[bool(j) :]],
+        ]
+        route = list(self.shares[k])
+        for part in sorted((p for p in parts if p), key=lambda p: _reach(route[-1], p)):
+            route.extend(
+                part
+                if math.dist(route[-1], part[0]) <= math.dist(route[-1], part[-1])
+                else part[::-1]
+            )
+        return route
 
     def _window(
         self, place: Cell, routes: Sequence[Sequence[Cell]], lead: float

@@ -5,11 +5,11 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from recon_opt.crossings import interest_cells
 from recon_opt.models import (
     AnchorLayers,
     Cell,
@@ -162,68 +162,13 @@ def generate_hypotheses(
 
 
 def _interest_cells_of_gap(hyps: list[Hypothesis], n: int) -> NDArray[np.int64]:
-    """Intersection, nearest-intersection midpoint and lone-midpoint cells of one gap's hypotheses.
-
-    Exact integer arithmetic on half-cell coordinates (cell centres are odd).
-    Intersections at a hypothesis's own ends and between parallel
-    hypotheses are not counted.  A point on a cell border lies in the cell
-    below/right of it.
-
-    Returns
-    -------
-    numpy.ndarray
-        The cells as sorted, distinct flat indices ``row * n + col``.
-    """
-    # the m x m pair arrays hold |values| <= 8 n^2 in int16 or int32; points are computed in int64
-    ends: NDArray[np.signedinteger[Any]] = np.array(
+    """Intersection, nearest-intersection midpoint and lone-midpoint cells of one gap's
+    hypotheses (:func:`~recon_opt.crossings.interest_cells`), as sorted flat indices."""
+    ends = np.array(
         [[2 * h.a[1] + 1, 2 * h.a[0] + 1, 2 * h.b[1] + 1, 2 * h.b[0] + 1] for h in hyps],
-        dtype=np.int16 if 8 * n * n <= np.iinfo(np.int16).max else np.int32,
-    )
-    px, py = ends[:, 0], ends[:, 1]
-    rx, ry = ends[:, 2] - px, ends[:, 3] - py
-    # for the pair (i, j): P_i + (t/den) r_i = P_j + (u/den) r_j
-    den = rx[:, None] * ry[None, :] - ry[:, None] * rx[None, :]
-    qx = px[None, :] - px[:, None]
-    qy = py[None, :] - py[:, None]
-    t_num = qx * ry[None, :] - qy * rx[None, :]
-    u_num = qx * ry[:, None] - qy * rx[:, None]
-    negative = den < 0
-    np.negative(den, out=den, where=negative)
-    np.negative(t_num, out=t_num, where=negative)
-    np.negative(u_num, out=u_num, where=negative)
-    hit = (den != 0) & (t_num > 0) & (t_num < den) & (u_num >= 0) & (u_num <= den)
-    px64, py64 = px.astype(np.int64), py.astype(np.int64)
-    rx64, ry64 = rx.astype(np.int64), ry.astype(np.int64)
-    found: list[NDArray[np.int64]] = []
-
-    def add(x_num: NDArray[np.int64], y_num: NDArray[np.int64], d: NDArray[np.int64]) -> None:
-        cs = np.clip(np.floor_divide(x_num, 2 * d), 0, n - 1)
-        rs = np.clip(np.floor_divide(y_num, 2 * d), 0, n - 1)
-        found.append(rs * n + cs)
-
-    crossed = hit.any(axis=1)
-    ii, jj = np.nonzero(hit)
-    if ii.size:
-        d, t = den[ii, jj].astype(np.int64), t_num[ii, jj].astype(np.int64)
-        add(px64[ii] * d + t * rx64[ii], py64[ii] * d + t * ry64[ii], d)
-        # along each crossed hypothesis h, the first and the last intersection (lowest j on ties)
-        tf = np.full(hit.shape, np.inf)
-        np.divide(t_num, den, out=tf, where=hit)
-        h = np.flatnonzero(crossed)
-        first = tf[h].argmin(axis=1)
-        tf[~hit] = -np.inf
-        last = tf[h].argmax(axis=1)
-        for j, offset in ((first, 0), (last, 1)):
-            # midpoint of end a and the first intersection: a + (t/2) r;
-            # of end b and the last one: a + ((1 + t)/2) r
-            ds, ts = den[h, j].astype(np.int64), t_num[h, j].astype(np.int64)
-            ts = ts + offset * ds
-            add(2 * px64[h] * ds + ts * rx64[h], 2 * py64[h] * ds + ts * ry64[h], 2 * ds)
-    lone = ~crossed
-    if lone.any():
-        two = np.full(int(lone.sum()), 2, dtype=np.int64)
-        add(2 * px64[lone] + rx64[lone], 2 * py64[lone] + ry64[lone], two)
-    return np.unique(np.concatenate(found)) if found else np.empty(0, dtype=np.int64)
+        dtype=np.int64,
+    ).reshape(-1, 4)
+    return interest_cells(ends, n)
 
 
 def waypoints_of_interest(hypotheses: HypothesisSet, knowledge: Knowledge) -> tuple[Cell, ...]:
@@ -255,6 +200,7 @@ def build_instance(
     lam: float = DEFAULT_LAMBDA,
     beta: float = DEFAULT_BETA,
     budget: float | None = None,
+    hypotheses: HypothesisSet | None = None,
 ) -> ReconInstance:
     """The recon orienteering instance of a round, from what is known and where the vehicle is.
 
@@ -272,6 +218,9 @@ def build_instance(
         β of the weights; default 1.
     budget
         Optional bound on the plan's length in metres; default none.
+    hypotheses
+        The round's hypotheses if already generated (``generate_hypotheses(knowledge,
+        layers, beta)``); default: generated here.
 
     Returns
     -------
@@ -294,7 +243,7 @@ def build_instance(
         raise ReconInputError(f"start {start} is outside the {n}x{n} grid")
     check_positive(lam, "lam (λ)")
     check_waypoints_fit(int(knowledge.unknown_mask.sum()))
-    hset = generate_hypotheses(knowledge, layers, beta)
+    hset = generate_hypotheses(knowledge, layers, beta) if hypotheses is None else hypotheses
     cells = [c for c in waypoints_of_interest(hset, knowledge) if c != start]
     where = {c: i for i, c in enumerate(cells)}
     covers: list[list[int]] = [[] for _ in cells]

@@ -20,7 +20,7 @@ import itertools
 import math
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -72,6 +72,7 @@ __all__ = [
     "AuditError",
     "MissionConfig",
     "Phase1Result",
+    "SingleFlight",
     "audit",
     "final_knowledge",
     "mission_summary",
@@ -411,7 +412,7 @@ def run_mission(
     """
     cfg = config or MissionConfig()
     t0 = time.perf_counter()
-    flight = _Flight(seabed, cfg, on_round, stop or threading.Event())
+    flight = SingleFlight(seabed, cfg, on_round, stop or threading.Event())
     outcome, confirmed = flight.fly()
     v = flight.vehicle
     known = known_corridor(v.knowledge) if outcome is Outcome.CORRIDOR else None
@@ -438,8 +439,21 @@ def run_mission(
     return log
 
 
-class _Flight:
-    """One mission in the air: the vehicle, its anchor layers, and the rounds so far."""
+class SingleFlight:
+    """One vehicle's mission in the air: the vehicle, its anchor layers, and the rounds so
+    far.
+
+    Parameters
+    ----------
+    seabed, cfg, on_round, stop
+        As :func:`run_mission`'s.
+    vehicle
+        The vehicle to fly; default a new one at the lawnmower's start with the
+        configuration's endurance.
+    lawnmower
+        The turning points of phase 1 from the vehicle (every survey column of
+        :meth:`AnchorLayers.initial` flown whole); default the lawnmower from its start.
+    """
 
     def __init__(
         self,
@@ -447,9 +461,12 @@ class _Flight:
         cfg: MissionConfig,
         on_round: Callable[[RoundRecord], None] | None,
         stop: threading.Event,
+        vehicle: Vehicle | None = None,
+        lawnmower: Sequence[Cell] | None = None,
     ):
         self.seabed, self.cfg, self.on_round, self.stop = seabed, cfg, on_round, stop
-        self.vehicle = Vehicle(seabed, cfg.endurance_m, stop=stop)
+        self.vehicle = vehicle or Vehicle(seabed, cfg.endurance_m, stop=stop)
+        self.lawnmower = tuple(lawnmower_route(seabed.n)[1:] if lawnmower is None else lawnmower)
         self.layers = AnchorLayers.initial(seabed.n)
         self.rounds: list[RoundRecord] = []
         self.replans: list[Replan] = []
@@ -459,7 +476,7 @@ class _Flight:
         """Phase 1, then rounds until a decision, the endurance or the stop."""
         v = self.vehicle
         try:
-            v.fly_route(list(lawnmower_route(self.seabed.n))[1:], Phase.SURVEY)
+            v.fly_route(list(self.lawnmower), Phase.SURVEY)
             while not no_passage_proven(v.knowledge):
                 hyps = generate_hypotheses(v.knowledge, self.layers, self.cfg.beta)
                 cand = candidate_corridor(v.knowledge, self.layers, hyps)
@@ -469,7 +486,7 @@ class _Flight:
                     if traverse(v, cand):
                         return Outcome.CORRIDOR, cand
                 elif not self._barrier_round(cand):
-                    self._plan_round()
+                    self._plan_round(hyps)
             return Outcome.NO_PASSAGE, None
         except EnduranceSpentError:
             return Outcome.ENDURANCE, None
@@ -480,6 +497,9 @@ class _Flight:
         self.rounds.append(record)
         if self.on_round is not None:
             self.on_round(record)
+
+    def _replanned(self, replan: Replan) -> None:
+        self.replans.append(replan)
 
     def _barrier_round(self, cand: Corridor | None) -> bool:
         """With the barrier check, check the smallest barrier if it is likelier than ``cand``;
@@ -493,11 +513,13 @@ class _Flight:
         self._record(check_barrier(self.vehicle, barrier, time.perf_counter() - began))
         return True
 
-    def _plan_round(self) -> None:
-        """Plan a round and fly it until a planned waypoint is flat; with no waypoint left,
-        survey one more column."""
+    def _plan_round(self, hyps: HypothesisSet) -> None:
+        """Plan a round on its hypotheses ``hyps`` and fly it until a planned waypoint is
+        flat; with no waypoint left, survey one more column."""
         v, cfg = self.vehicle, self.cfg
-        instance = build_instance(v.knowledge, self.layers, v.pos, cfg.lam, cfg.beta)
+        instance = build_instance(
+            v.knowledge, self.layers, v.pos, cfg.lam, cfg.beta, hypotheses=hyps
+        )
         if instance.n_waypoints == 0:
             col = column_to_survey(self.layers)
             if col is None:
@@ -513,7 +535,7 @@ class _Flight:
             # the plan assumed it complex: a new anchor, and plan again
             cell, seen_before = found
             self.layers = self.layers.with_anchor(cell)
-            self.replans.append(Replan(v.round, flat_cause(cell, seen_before), cell))
+            self._replanned(Replan(v.round, flat_cause(cell, seen_before), cell))
 
 
 def flat_cause(cell: Cell, seen_before: bool) -> str:

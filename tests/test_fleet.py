@@ -71,6 +71,11 @@ def test_too_many_vehicles_for_the_lawnmower() -> None:
         (lambda: FleetConfig((Asset("a"),), rendezvous_every_s=-1), "rendezvous every"),
         (lambda: FleetConfig((Asset("a"),), window_s=1800), "window must be"),
         (lambda: FleetConfig((Asset("a"),), comms_loss=1.5), "comms loss must be"),
+        (lambda: FleetConfig((Asset("a"),), surfacing=1), "surfacing must be true or false"),
+        (
+            lambda: FleetConfig((Asset("a"),), comms_loss=0.3, surfacing=False),
+            "comms loss 0.3 needs surfacing",
+        ),
         (lambda: FleetConfig.identical(0), "vehicles must be a whole number"),
         (
             lambda: run_fleet_mission(
@@ -257,6 +262,39 @@ def test_a_set_stop_flag_interrupts_the_fleet() -> None:
     assert log.distance_m == 0
 
 
+@pytest.mark.parametrize("k", [2, 3])
+@pytest.mark.parametrize("name", sorted(HAND_MAPS))
+def test_vehicles_that_never_surface_on_hand_made_maps(name: str, k: int) -> None:
+    """The baseline without rendezvous gives the known answers, and has no rendezvous."""
+    sb = seabed_from_ascii(HAND_MAPS[name])
+    log = run_fleet_mission(sb, FleetConfig.identical(k, surfacing=False), QUICK)
+    assert _right(log, sb), name
+    assert log.surfacings == ()
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_vehicles_that_never_surface_fly_missions_of_their_own(seed: int) -> None:
+    """Each vehicle flies its lawnmower piece first and then the rest of the lawnmower, on
+    what it alone sees; the first decision ends the fleet: no leg begins after it, and it is
+    when the decider's last leg ends."""
+    sb = random_seabed(n=12, flat_fraction=0.55, seed=seed)
+    log = run_fleet_mission(sb, FleetConfig.identical(2, surfacing=False), QUICK)
+    assert _right(log, sb)
+    shares = [s[::-1] if k % 2 else s for k, s in enumerate(lawnmower_shares(12, [1, 1]))]
+    observed = set(cells_along(list(lawnmower_route(12))))
+    for v, share, starts in zip(log.vehicles, shares, log.leg_starts, strict=True):
+        assert all(began < log.makespan_s for began in starts)
+        seen = {share[0]} | {c for leg in v.legs for c in leg.observed}
+        if v.distance_m >= route_length_m(lawnmower_route(12), sb.cell_m):
+            assert observed <= seen
+        assert set(cells_along(list(share))) & seen
+    ends = [
+        starts[-1] + v.legs[-1].length_m / a.speed_mps
+        for v, a, starts in zip(log.vehicles, log.assets, log.leg_starts, strict=True)
+    ]
+    assert any(end == pytest.approx(log.makespan_s) for end in ends)
+
+
 def test_the_audit_catches_a_missed_rendezvous() -> None:
     sb = random_seabed(n=12, flat_fraction=0.55, seed=0)
     log = run_fleet_mission(sb, FleetConfig.identical(2, rendezvous_every_s=900.0), QUICK)
@@ -307,6 +345,9 @@ def test_mission_fleet_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
         (["--vehicles", "2", "--fleet", "f.toml"], "exclude each other"),
         (["--comms-loss", "0.3"], "--comms-loss needs a fleet"),
         (["--rendezvous-every", "600"], "--rendezvous-every needs a fleet"),
+        (["--never-surface"], "--never-surface needs a fleet"),
+        (["--vehicles", "2", "--never-surface", "--comms-loss", "0.3"], "no rendezvous: --comms"),
+        (["--vehicles", "2", "--never-surface", "--window", "60"], "no rendezvous: --window"),
         (["--vehicles", "2", "--comms-loss", "2"], "comms loss must be a chance"),
         (["--vehicles", "2", "--window", "0"], "window must be"),
         (["--vehicles", "2", "--baseline", "oracle"], "--baseline flies one vehicle"),

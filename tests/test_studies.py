@@ -15,9 +15,11 @@ import pytest
 
 from recon_opt.cli import main
 from recon_opt.models import ReconInputError
+from recon_opt.models.fleet import DEFAULT_SPEED_MPS
 from recon_opt.studies.runner import run_study
 from recon_opt.studies.spec import read_spec
 from recon_opt.studies.store import ResultStore
+from recon_opt.studies.tasks import run_task
 
 TSILIGIRIDES = Path(__file__).resolve().parent / "data" / "orienteering" / "tsiligirides"
 
@@ -54,6 +56,11 @@ BAD = [
     ("[grid]\nlog = ['x.json']\n", "line 2: [grid] has no option 'log'"),
     ("[grid]\nplanner = ['greedy']\nbaseline = ['full']\n", "line 2: [grid] planner = 'greedy'"),
     ("[grid]\nseed = []\n", "[grid] seed lists no value"),
+    (
+        "[grid]\nvehicles = [1]\ncomms_loss = [0.3]\n",
+        "line 3: [grid] comms_loss = 0.3: --comms-loss needs a fleet",
+    ),
+    ("[grid]\nvehicles = [2]\ncomms_loss = [2.0]\n", "line 3: [grid] comms_loss = 2.0"),
     ("[solve]\nfiles = {x = 'none/*.txt'}\nmethod = ['auto']\n", "files 'x' match no file"),
     ("[solve]\nmethod = ['auto']\n", "files must map set names to globs"),
     ("[rounds]\nseed = [0]\ntime_limit = [0]\n", "line 3: [rounds] time_limit = 0"),
@@ -79,6 +86,38 @@ def test_a_spec_spans_its_grids(tmp_path: Path) -> None:
     assert [t.kind for t in tasks].count("mission") == 5
     assert [t.kind for t in tasks].count("solve") == 2
     assert len({t.key for t in tasks}) == 7
+
+
+def test_fleet_rows_carry_the_makespan_and_the_rendezvous(tmp_path: Path) -> None:
+    """An option that needs another (``comms_loss`` needs ``vehicles``) is checked beside it;
+    a fleet's row has its makespan, size, rendezvous and lost exchanges, and one vehicle's
+    makespan is its distance at the default speed."""
+    text = """
+[[grid]]
+seed = [1]
+n = [12]
+flat = [0.55]
+vehicles = [1]
+time_limit = [0.5]
+
+[[grid]]
+seed = [1]
+n = [12]
+flat = [0.55]
+vehicles = [2]
+comms_loss = [0.0, 1.0]
+rendezvous_every = [900]
+window = [120]
+time_limit = [0.5]
+"""
+    one, two, lost = (run_task(t) for t in read_spec(spec(tmp_path, text)))
+    assert [r["error"] for r in (one, two, lost)] == [None, None, None]
+    assert (one["fleet_size"], one["rendezvous"]) == (1, 0)
+    assert one["makespan_s"] == pytest.approx(one["distance_m"] / DEFAULT_SPEED_MPS)
+    assert (two["fleet_size"], two["exchanges_lost"]) == (2, 0)
+    assert two["rendezvous"] >= 1
+    assert two["makespan_s"] < two["distance_m"] / DEFAULT_SPEED_MPS
+    assert lost["exchanges_lost"] == lost["rendezvous"] >= 1
 
 
 def test_two_workers_run_every_task_once_and_resume(

@@ -68,6 +68,7 @@ _FLIGHT_OPTIONS = (
     "rendezvous_every",
     "window",
     "comms_loss",
+    "never_surface",
 )
 """The options that say what to fly: a replay takes them all from its log."""
 
@@ -165,6 +166,27 @@ def _fleet_args(p: argparse.ArgumentParser) -> None:
         default=0.0,
         help="chance that a surfacing exchange fails, seeded by --planner-seed (default 0)",
     )
+    g.add_argument(
+        "--never-surface",
+        action=argparse.BooleanOptionalAction,
+        default=False,
+        help="the baseline: vehicles that never surface together, each flying a mission of its "
+        "own from its lawnmower piece; the first to decide ends the fleet",
+    )
+
+
+_FLEET_ONLY = (
+    ("--rendezvous-every", "rendezvous_every", None),
+    ("--window", "window", None),
+    ("--comms-loss", "comms_loss", 0.0),
+    ("--never-surface", "never_surface", False),
+)
+"""The options only a fleet takes: flag, name and default."""
+
+
+def _given(args: argparse.Namespace, options: tuple[tuple[str, str, Any], ...]) -> list[str]:
+    """The flags of ``options`` given other than their defaults."""
+    return [flag for flag, name, default in options if getattr(args, name) != default]
 
 
 def _fleet_of(args: argparse.Namespace) -> Any:
@@ -177,24 +199,18 @@ def _fleet_of(args: argparse.Namespace) -> Any:
     if args.vehicles < 1:
         raise ReconInputError(f"--vehicles must be at least 1, got {args.vehicles}")
     if args.fleet is None and args.vehicles == 1:
-        given = [
-            name
-            for name, value, default in (
-                ("--rendezvous-every", args.rendezvous_every, None),
-                ("--window", args.window, None),
-                ("--comms-loss", args.comms_loss, 0.0),
-            )
-            if value != default
-        ]
-        if given:
+        if given := _given(args, _FLEET_ONLY):
             raise ReconInputError(f"{given[0]} needs a fleet: --vehicles K (K > 1) or --fleet")
         return None
     if args.baseline is not None:
         raise ReconInputError("--baseline flies one vehicle: it cannot be given with a fleet")
+    if args.never_surface and (given := _given(args, _FLEET_ONLY[:3])):
+        raise ReconInputError(f"--never-surface has no rendezvous: {given[0]} cannot be given")
     settings = {
         "rendezvous_every_s": args.rendezvous_every,
         "window_s": args.window,
         "comms_loss": args.comms_loss,
+        "surfacing": not args.never_surface,
     }
     if args.fleet is not None:
         if args.endurance != args.flight_defaults["endurance"]:

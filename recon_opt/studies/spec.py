@@ -166,20 +166,27 @@ def _grid(
     table: dict[str, Any], allowed: set[str], argv_of: Any, where: _Where
 ) -> list[list[tuple[str, Any]]]:
     """Every combination of the table's values as (option, value) pairs, checked: first each
-    value alone, beside the defaults of the other options (a bad one names its own line), then
-    every combination (a bad one names the line of its table's first option)."""
+    value alone, beside the defaults of the other options or, for a value that needs another
+    (``comms_loss`` needs ``vehicles``), beside their first values in the table (a bad one
+    names its own line), then every combination (a bad one names the line of its table's
+    first option)."""
     keys = list(table)
     for key in keys:
         if key in OUTPUT_OPTIONS or key not in allowed:
             raise where.error(key, f"has no option {key!r}")
         if _values(table, key) == []:
             raise where.error(key, f"{key} lists no value")
+    firsts = [(k, _values(table, k)[0]) for k in keys]
     for key in keys:
+        beside = [(k, v) for k, v in firsts if k != key]
         for value in _values(table, key):
             try:
                 _check(argv_of([(key, value)]))
             except ReconInputError as exc:
-                raise where.error(key, f"{key} = {value!r}: {exc}") from None
+                try:
+                    _check(argv_of([*beside, (key, value)]))
+                except ReconInputError:
+                    raise where.error(key, f"{key} = {value!r}: {exc}") from None
     combos = [
         list(zip(keys, combo, strict=True))
         for combo in itertools.product(*(_values(table, k) for k in keys))

@@ -16,6 +16,7 @@ import time
 import traceback
 from typing import Any
 
+from recon_opt.models.fleet import DEFAULT_SPEED_MPS
 from recon_opt.studies.argv import parse, round_settings, split_round
 from recon_opt.studies.spec import Task
 
@@ -47,8 +48,14 @@ def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
     log = fly(spec)
     doc = log_to_dict(log)
     times = [r.planning_time_s for r in log.rounds]
+    meetings = doc.get("rendezvous", [])
     return {
         **{k: doc[k] for k in MISSION_FIELDS},
+        # one vehicle flies without stopping, at the fleet's default speed
+        "makespan_s": doc.get("makespan_s", doc["distance_m"] / DEFAULT_SPEED_MPS),
+        "fleet_size": len(doc.get("vehicles", [None])),
+        "rendezvous": len(meetings),
+        "exchanges_lost": sum(not m["exchanged"] for m in meetings),
         "corridor_exists": flat_corridor_exists(spec.seabed),
         "oracle_distance_m": run_baseline(spec.seabed, "oracle", spec.endurance_m).distance_m,
         "full_distance_m": run_baseline(spec.seabed, "full", spec.endurance_m).distance_m,
