@@ -1,10 +1,14 @@
-"""The fleet figure: each vehicle's legs in its own colour, its surfacing points, the corridor."""
+"""The fleet figure and frames: each vehicle's legs in its own colour, its surfacing points,
+the corridor."""
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Callable
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from recon_opt.models import Seabed
+from recon_opt.models import Knowledge, Seabed
 from recon_opt.models.fleet import FleetLog
 from recon_opt.plotting import (
     CONFIRMED,
@@ -13,13 +17,17 @@ from recon_opt.plotting import (
     draw_barrier,
     draw_knowledge,
     draw_seabed,
+    write_frames,
 )
 from recon_opt.summaries import observed_by
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-__all__ = ["draw_fleet", "fleet_figure"]
+__all__ = ["draw_fleet", "fleet_at", "fleet_figure", "fleet_frames"]
+
+FRAME_STEPS = 24
+"""Frames of a fleet mission between its start and its decision, besides one per rendezvous."""
 
 VEHICLE_COLOURS = ("#1f5fbf", "#d95f02", "#7570b3", "#e7298a", "#1b9e77", "#a6761d")
 """One colour per vehicle, in fleet order (repeating after six)."""
@@ -93,3 +101,56 @@ def fleet_figure(log: FleetLog, seabed: Seabed) -> Any:
         f"{len(log.surfacings)} rendezvous"
     )
     return fig
+
+
+def fleet_at(log: FleetLog, t: float) -> FleetLog:
+    """The fleet as it was at time ``t``: each vehicle's legs finished by then, the
+    rendezvous held by then."""
+    vehicles = tuple(
+        dataclasses.replace(
+            v,
+            legs=tuple(
+                leg
+                for leg, began in zip(v.legs, starts, strict=True)
+                if began + leg.length_m / a.speed_mps <= t + 1e-6
+            ),
+        )
+        for v, a, starts in zip(log.vehicles, log.assets, log.leg_starts, strict=True)
+    )
+    held = tuple(s for s in log.surfacings if s.time_s <= t + 1e-6)
+    return dataclasses.replace(log, vehicles=vehicles, surfacings=held)
+
+
+def fleet_frames(
+    log: FleetLog,
+    seabed: Seabed,
+    directory: str | Path,
+    should_stop: Callable[[], bool] = lambda: False,
+    on_frame: Callable[[int, int], None] | None = None,
+) -> list[Path] | None:
+    """Frames of the fleet on its clock (``step_000.png`` …): at :data:`FRAME_STEPS` even steps
+    to the decision and at each rendezvous, what the fleet had observed by then with each
+    vehicle's legs finished by then and the rendezvous held; and ``mission.gif``, written as
+    :func:`~recon_opt.plotting.write_frames` does."""
+    end = log.makespan_s
+    times = sorted(
+        {
+            *(end * k / FRAME_STEPS for k in range(1, FRAME_STEPS + 1)),
+            *(s.time_s for s in log.surfacings),
+        }
+    )
+
+    launches = [v.legs[0].start for v in log.vehicles if v.legs]
+
+    def draw(ax: Axes, k: int) -> None:
+        then = fleet_at(log, times[k])
+        seen = [c for v in then.vehicles for leg in v.legs for c in leg.observed]
+        known = Knowledge.unknown(seabed.n, seabed.side_m).observe([*launches, *seen], seabed)
+        km = then.distance_m / 1000
+        title = f"{times[k] / 60:.0f} min: {km:.1f} km flown, {len(then.surfacings)} rendezvous"
+        draw_knowledge(known, ax, title=title)
+        draw_fleet(then, ax)
+
+    return write_frames(
+        directory, len(times) if end > 0 else 0, draw, "step", should_stop, on_frame
+    )

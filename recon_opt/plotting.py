@@ -44,6 +44,7 @@ __all__ = [
     "mission_frames",
     "save_figure",
     "survey_figure",
+    "write_frames",
 ]
 
 FLAT = "#efe2bf"
@@ -404,38 +405,8 @@ def mission_frames(
     should_stop: Callable[[], bool] = lambda: False,
     on_frame: Callable[[int, int], None] | None = None,
 ) -> list[Path] | None:
-    """One PNG per round (what was known and flown by then) and an animated GIF of them.
-
-    The frames are drawn into a temporary directory and moved into ``directory``
-    once all are drawn; if ``should_stop()`` holds between two frames, nothing is
-    written and None is returned.  ``on_frame(k, total)`` is called after each frame.
-    """
-    try:
-        with staging_directory(directory) as stage:
-            frames = _draw_frames(log, seabed, stage, should_stop, on_frame)
-            if frames is None:
-                raise _FramesStoppedError
-    except _FramesStoppedError:
-        return None
-    return [Path(directory) / p.name for p in frames]
-
-
-class _FramesStoppedError(Exception):
-    pass
-
-
-def _draw_frames(
-    log: MissionLog,
-    seabed: Seabed,
-    out: Path,
-    should_stop: Callable[[], bool],
-    on_frame: Callable[[int, int], None] | None,
-) -> list[Path] | None:
-    import matplotlib.pyplot as plt
-    from PIL import Image
-
-    from recon_opt import __version__
-
+    """One PNG per round (what was known and flown by then, ``round_000.png`` …) and an
+    animated GIF of them, ``mission.gif``, written as :func:`write_frames` does."""
     state = np.zeros((log.n, log.n), dtype=int)
     ends: list[tuple[int, int]] = []  # (round, number of legs flown by its end)
     for i, leg in enumerate(log.legs):
@@ -443,20 +414,16 @@ def _draw_frames(
             ends[-1] = (leg.round, i + 1)
         else:
             ends.append((leg.round, i + 1))
-    paths: list[Path] = []
-    fig, ax = plt.subplots(figsize=(6.4, 6.6), layout="constrained")
-    tag = f"{TAG} {__version__}"
     done = 0
-    for k, (rnd, upto) in enumerate(ends):
-        if should_stop():
-            plt.close(fig)
-            return None
+
+    def draw(ax: Axes, k: int) -> None:
+        nonlocal done
+        rnd, upto = ends[k]
         for leg in log.legs[done:upto]:
             for c in leg.observed:
                 state[c] = 1 if seabed.flat[c] else 2
         done = upto
         flown = sum(leg.length_m for leg in log.legs[:upto])
-        ax.clear()
         if log.legs:
             state[log.legs[0].start] = 1 if seabed.flat[log.legs[0].start] else 2
         draw_knowledge(
@@ -469,12 +436,67 @@ def _draw_frames(
         if plans and len(plans[0].plan) > 1:
             x, y = cell_xy(plans[0].plan, log.n, log.side_m)
             ax.plot(x, y, ":", color="black", linewidth=1.2, label="plan of the round")
+
+    return write_frames(directory, len(ends), draw, "round", should_stop, on_frame)
+
+
+def write_frames(
+    directory: str | Path,
+    count: int,
+    draw: Callable[[Axes, int], None],
+    name: str,
+    should_stop: Callable[[], bool] = lambda: False,
+    on_frame: Callable[[int, int], None] | None = None,
+) -> list[Path] | None:
+    """Frames ``draw(ax, k)`` for k = 0 … count − 1 as ``{name}_{k:03d}.png`` and an animated
+    GIF of them, ``mission.gif``; returns the paths (the GIF last).
+
+    The frames are drawn into a temporary directory and moved into ``directory`` once all are
+    drawn; if ``should_stop()`` holds between two frames, nothing is written and None is
+    returned.  ``on_frame(k, total)`` is called after each frame.
+    """
+    try:
+        with staging_directory(directory) as stage:
+            frames = _draw_frames(stage, count, draw, name, should_stop, on_frame)
+            if frames is None:
+                raise _FramesStoppedError
+    except _FramesStoppedError:
+        return None
+    return [Path(directory) / p.name for p in frames]
+
+
+class _FramesStoppedError(Exception):
+    pass
+
+
+def _draw_frames(
+    out: Path,
+    count: int,
+    draw: Callable[[Axes, int], None],
+    name: str,
+    should_stop: Callable[[], bool],
+    on_frame: Callable[[int, int], None] | None,
+) -> list[Path] | None:
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
+    from recon_opt import __version__
+
+    paths: list[Path] = []
+    fig, ax = plt.subplots(figsize=(6.4, 6.6), layout="constrained")
+    tag = f"{TAG} {__version__}"
+    for k in range(count):
+        if should_stop():
+            plt.close(fig)
+            return None
+        ax.clear()
+        draw(ax, k)
         ax.legend(loc="upper left", bbox_to_anchor=(0, -0.06), ncol=3, frameon=False, fontsize=7)
-        path = out / f"round_{k:03d}.png"
+        path = out / f"{name}_{k:03d}.png"
         fig.savefig(path, dpi=90, metadata={"Software": tag})
         paths.append(path)
         if on_frame is not None:
-            on_frame(k + 1, len(ends))
+            on_frame(k + 1, count)
     plt.close(fig)
     gif = out / "mission.gif"
     if paths:

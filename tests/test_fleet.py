@@ -18,6 +18,7 @@ from recon_opt.cli import main
 from recon_opt.corridors import flat_corridor_exists
 from recon_opt.fleet import FleetConfig, audit_fleet, run_fleet_mission
 from recon_opt.fleet_file import fleet_from_toml
+from recon_opt.fleet_plot import FRAME_STEPS, fleet_at
 from recon_opt.mission import AuditError, MissionConfig, run_phase1
 from recon_opt.models import EndRule, Outcome, ReconInputError, Seabed
 from recon_opt.models.fleet import Asset, FleetLog
@@ -328,6 +329,25 @@ def test_mission_vehicles_json_figure_and_replay(
     assert json.loads(capsys.readouterr().out)["replay_matches"] is True
 
 
+def test_fleet_frames(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """``--frames`` with a fleet: a PNG per step of its clock and per rendezvous, a GIF; each
+    frame shows the fleet as it was then (legs finished, rendezvous held)."""
+    argv = ["mission", "--n", "12", "--flat", "0.55", "--seed", "1", "--vehicles", "2"]
+    frames = tmp_path / "frames"
+    assert main([*argv, "--time-limit", "0.5", "--frames", str(frames), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    steps = sorted(frames.glob("step_*.png"))
+    assert FRAME_STEPS <= len(steps) <= FRAME_STEPS + len(doc["rendezvous"])
+    assert (frames / "mission.gif").read_bytes().startswith(b"GIF")
+    log = run_fleet_mission(
+        random_seabed(n=12, flat_fraction=0.55, seed=1), FleetConfig.identical(2), QUICK
+    )
+    assert fleet_at(log, log.makespan_s + 1).distance_m == pytest.approx(log.distance_m)
+    half = fleet_at(log, log.makespan_s / 2)
+    assert 0 < half.distance_m < log.distance_m
+    assert all(s.time_s <= log.makespan_s / 2 for s in half.surfacings)
+
+
 def test_mission_fleet_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     fleet = tmp_path / "fleet.toml"
     fleet.write_text('[[vehicle]]\nname = "fast"\nspeed = 2.0\n[[vehicle]]\nname = "slow"\n')
@@ -353,7 +373,6 @@ def test_mission_fleet_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
         (["--vehicles", "2", "--baseline", "oracle"], "--baseline flies one vehicle"),
         (["--vehicles", "2", "--planner", "greedy"], "planned as a team"),
         (["--vehicles", "2", "--objective", "mf"], "coverage objective"),
-        (["--vehicles", "2", "--frames", "out"], "--frames draws one vehicle"),
         (["--fleet", "missing.toml"], "fleet file 'missing.toml' does not exist"),
     ],
 )

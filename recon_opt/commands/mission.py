@@ -227,7 +227,9 @@ def _check_outputs(args: argparse.Namespace) -> None:
     check_file(args.log, args.force, "--log")
     check_file(args.save_map, args.force, "--save-map")
     figure_arg(args)
-    check_directory(args.frames, args.force, ("round_*.png", "mission.gif"), "--frames")
+    check_directory(
+        args.frames, args.force, ("round_*.png", "step_*.png", "mission.gif"), "--frames"
+    )
 
 
 def spec_of(args: argparse.Namespace) -> Any:
@@ -266,8 +268,6 @@ def spec_of(args: argparse.Namespace) -> Any:
         barrier_check=args.barrier_check,
         objective=args.objective,
     )
-    if fleet is not None and args.frames is not None:
-        raise ReconInputError("--frames draws one vehicle's rounds; a fleet has --figure")
     return MissionSpec(seabed, config, source=source, fleet=fleet)
 
 
@@ -344,17 +344,17 @@ def _draw(args: argparse.Namespace, log: Any, seabed: Any, say: Any) -> None:
     if args.figure is None and args.frames is None:
         return
     use_agg()
-    from recon_opt.fleet_plot import fleet_figure
+    from recon_opt.fleet_plot import fleet_figure, fleet_frames
     from recon_opt.models.fleet import FleetLog
     from recon_opt.plotting import mission_figure, mission_frames, save_figure
     from recon_opt.summaries import final_knowledge
 
-    if isinstance(log, FleetLog):
-        if args.figure is not None:
-            say(f"figure      written to {save_figure(fleet_figure(log, seabed), args.figure)}")
-        return
+    fleet = isinstance(log, FleetLog)
     if args.figure is not None:
-        figure = mission_figure(log, seabed, final_knowledge(log, seabed))
+        if fleet:
+            figure = fleet_figure(log, seabed)
+        else:
+            figure = mission_figure(log, seabed, final_knowledge(log, seabed))
         say(f"figure      written to {save_figure(figure, args.figure)}")
     if args.frames is not None and not args.stop.is_set():
 
@@ -362,7 +362,8 @@ def _draw(args: argparse.Namespace, log: Any, seabed: Any, say: Any) -> None:
             if not args.json:
                 print(f"\rframes      {k} of {total} drawn", end="", file=sys.stderr, flush=True)
 
-        frames = mission_frames(log, seabed, args.frames, args.stop.is_set, drawn)
+        draw_frames = fleet_frames if fleet else mission_frames
+        frames = draw_frames(log, seabed, args.frames, args.stop.is_set, drawn)
         if not args.json:
             print(file=sys.stderr)
         if frames is None:

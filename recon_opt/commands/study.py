@@ -82,6 +82,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _report(args: argparse.Namespace) -> int:
     from recon_opt.outputs import check_file, is_own_file
+    from recon_opt.studies.fleet_report import fleet_rows, fleet_table, write_fleet_figure
     from recon_opt.studies.report import mission_table, solver_table, write_figures
     from recon_opt.studies.store import ResultStore
 
@@ -92,16 +93,23 @@ def _report(args: argparse.Namespace) -> int:
         and not (args.directory / "parts").is_dir()
     ):
         raise ReconInputError(f"{str(args.directory)!r} holds no study results")
-    for name in ("missions.png", "solver_gaps.png"):
+    for name in ("missions.png", "solver_gaps.png", "fleets.png"):
         check_file(args.directory / name, False, "study figure", own=is_own_file)
-    rows = ResultStore(args.directory).rows()
-    errors = [r for r in rows if r.get("error") is not None]
+    every = ResultStore(args.directory).rows()
+    errors = [r for r in every if r.get("error") is not None]
+    fleets = fleet_rows(every)
+    in_fleets = {id(r) for r in fleets}
+    rows = [r for r in every if id(r) not in in_fleets]
+    if fleets:
+        print(fleet_table(fleets, args.markdown), end="\n\n")
     if any(r.get("kind") == "mission" for r in rows):
         print(mission_table(rows, args.markdown), end="\n\n")
     if any(r.get("kind") in ("solve", "round") for r in rows):
         print(solver_table(rows, args.markdown), end="\n\n")
-    for path in write_figures(rows, args.directory):
-        print(f"figure      written to {path}")
+    figures = [*write_figures(rows, args.directory), write_fleet_figure(fleets, args.directory)]
+    for path in figures:
+        if path is not None:
+            print(f"figure      written to {path}")
     if errors:
         print(f"errors      {len(errors)} tasks ended with an error, e.g. {errors[0]['error']}")
     return 0
