@@ -34,6 +34,7 @@ from recon_opt.corridors import (
     known_corridor,
     no_passage_proven,
 )
+from recon_opt.flat_chance import flat_chance
 from recon_opt.hypotheses import (
     DEFAULT_BETA,
     DEFAULT_LAMBDA,
@@ -48,6 +49,7 @@ from recon_opt.models import (
     Corridor,
     Knowledge,
     MissionLog,
+    OrienteeringProblem,
     Outcome,
     Phase,
     ReconInputError,
@@ -136,7 +138,10 @@ class MissionConfig:
         False gives the paper's literal loop.
     objective
         What the rounds' plans maximise: ``"coverage"`` (default: each hypothesis disproved
-        counts once) or ``"mf"`` (the paper's decaying rewards, Figure 8).
+        counts once), ``"mf"`` (the paper's decaying rewards, Figure 8) or ``"expected"``
+        (coverage as the plan will be flown: each waypoint and the leg to it weighted by the
+        chance that no waypoint before it is found flat, from
+        :func:`~recon_opt.flat_chance.flat_chance` on what is known).
     """
 
     planner: str = "auto"
@@ -166,10 +171,12 @@ class MissionConfig:
         if not 0.0 <= self.confidence <= 1.0:
             raise ReconInputError(f"confidence must lie in [0, 1], got {self.confidence!r}")
         check_seed(self.seed)
-        if self.objective not in ("coverage", "mf"):
+        if self.objective not in ("coverage", "mf", "expected"):
             raise ReconInputError(
-                f"objective must be one of 'coverage', 'mf', got {self.objective!r}"
+                f"objective must be one of 'coverage', 'mf', 'expected', got {self.objective!r}"
             )
+        if self.objective == "expected" and self.planner == "mip":
+            raise ReconInputError("the expected objective is planned by auto or heuristic, not mip")
         check_positive(self.lam, "lam (λ)")
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
@@ -232,17 +239,27 @@ def _greedy_target(instance: ReconInstance) -> int:
 
 
 def _plan(
-    instance: ReconInstance, config: MissionConfig, round_no: int, stop: threading.Event
+    instance: ReconInstance,
+    config: MissionConfig,
+    round_no: int,
+    stop: threading.Event,
+    knowledge: Knowledge,
 ) -> tuple[list[int], RoundRecord]:
-    """Plan one round; returns node indices of the path (start first) and the round's record."""
+    """Plan one round on what is known; returns node indices of the path (start first) and the
+    round's record."""
     t = time.perf_counter()
     note = ""
     if config.planner == "greedy":
         path = [0, _greedy_target(instance)]
         status, objective, bound, gap = RoundStatus.FEASIBLE, float("nan"), None, None
     else:
+        problem: ReconInstance | OrienteeringProblem = instance
+        if config.objective == "expected":
+            chance = flat_chance(knowledge)
+            at = [chance[w.cell] for w in instance.nodes]
+            problem = OrienteeringProblem.from_recon(instance, "expected", at)
         result = solve(
-            instance,
+            problem,
             method=config.planner,
             stop=Stop(StopFlag(stop)),
             time_limit=config.time_limit,
@@ -419,7 +436,7 @@ def run_mission(
     log = MissionLog(
         method=cfg.planner
         + ("+barrier" if cfg.barrier_check else "")
-        + ("+mf" if cfg.objective == "mf" else ""),
+        + ("" if cfg.objective == "coverage" else f"+{cfg.objective}"),
         n=seabed.n,
         side_m=seabed.side_m,
         legs=tuple(v.legs),
@@ -528,7 +545,7 @@ class SingleFlight:
             v.fly_route(ends, Phase.SURVEY)
             self.layers = self.layers.with_survey_column(col)
             return
-        path, record = _plan(instance, cfg, v.round, self.stop)
+        path, record = _plan(instance, cfg, v.round, self.stop, v.knowledge)
         self._record(record)
         found = v.fly_plan([instance.nodes[node].cell for node in path[1:]])
         if found is not None:

@@ -19,6 +19,7 @@ __all__ = [
     "check_plan",
     "coverage_value",
     "decay_factors",
+    "expected_value",
     "mf_value",
     "path_length",
     "path_value",
@@ -81,7 +82,8 @@ def coverage_value(problem: OrienteeringProblem, path: Sequence[int]) -> float:
 
 def path_value(problem: OrienteeringProblem, path: Sequence[int]) -> float:
     """The exact value of ``path`` under the problem's objective: the covered value minus
-    ``alpha`` times the length, or the mf value (:func:`mf_value`).
+    ``alpha`` times the length, the mf value (:func:`mf_value`) or the expected value
+    (:func:`expected_value`).
 
     Examples
     --------
@@ -91,6 +93,8 @@ def path_value(problem: OrienteeringProblem, path: Sequence[int]) -> float:
     """
     if problem.objective is Objective.MF:
         return mf_value(problem, path)
+    if problem.objective is Objective.EXPECTED:
+        return expected_value(problem, path)
     return coverage_value(problem, path) - problem.alpha * path_length(problem.distances, path)
 
 
@@ -142,6 +146,37 @@ def mf_value(problem: OrienteeringProblem | ReconInstance, path: Sequence[int]) 
     for k, w in enumerate(nodes):
         total += float(rewards[w]) * math.prod(float(factors[nodes[j], w]) for j in range(k))
     return total - problem.alpha * path_length(problem.distances, path)
+
+
+def expected_value(problem: OrienteeringProblem, path: Sequence[int]) -> float:
+    """What ``path`` is expected to be worth when it is abandoned at the first node where it
+    stops (:attr:`Objective.EXPECTED`): the start's sets, then for each later node ``w_k``
+    the value of the sets it covers first along the path less ``α · d(w_{k−1}, w_k)``,
+    times ``Π_{j<k} (1 − abandon_chance[w_j])`` over the nodes after the start before it.
+
+    Examples
+    --------
+    >>> d = np.ones((3, 3)) - np.eye(3)
+    >>> p = OrienteeringProblem(d, 0, ((), (0,), (0, 1)), np.array([2.0, 4.0]), alpha=1.0,
+    ...     objective="expected", abandon_chance=np.array([0.0, 0.5, 0.25]))
+    >>> expected_value(p, [0, 1, 2])  # (2 − 1) + 0.5 · (4 − 1)
+    2.5
+    >>> expected_value(p, [0, 2, 1])  # (6 − 1) + 0.75 · (0 − 1)
+    4.25
+    """
+    chance = problem.abandon_chance
+    if chance is None:
+        raise PlanError("the expected objective needs the problem's abandon_chance")
+    covered: set[int] = set(problem.covers[path[0]])
+    total = float(problem.set_values[sorted(covered)].sum())
+    running = 1.0
+    for a, b in itertools.pairwise(path):
+        new = set(problem.covers[b]) - covered
+        covered |= new
+        first = float(problem.set_values[sorted(new)].sum()) if new else 0.0
+        total += running * (first - problem.alpha * float(problem.distances[a, b]))
+        running *= 1.0 - float(chance[b])
+    return total
 
 
 def check_plan(problem: OrienteeringProblem, paths: Sequence[Sequence[int]]) -> None:

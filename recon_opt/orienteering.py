@@ -129,6 +129,20 @@ MF_METHODS: dict[str, Callable[[Run], None]] = {
 """The recipes for the mf objective: its own model (:mod:`recon_opt.solver.mf_model`) gives
 the bound and the MIP; the search values every move by the exact mf value."""
 
+
+def _expected(run: Run, until: Callable[[Run], bool]) -> None:
+    quick_phase(run)
+    search_phase(run, until=until)
+
+
+EXPECTED_METHODS: dict[str, Callable[[Run], None]] = {
+    "auto": partial(_expected, until=auto_stalled),
+    "heuristic": partial(_expected, until=patience_spent),
+}
+"""The recipes for the expected objective: the search, valuing every move by the exact
+expected value; no model gives it a bound yet (the result's bound is infinite), so there is
+no ``mip``."""
+
 TEAM_METHODS: dict[str, Callable[[Run], None]] = {
     "auto": _team_exact,
     "mip": _team_exact,
@@ -201,8 +215,8 @@ def solve(
 ) -> SolveResult:
     """Solve an orienteering problem or a recon round (whose result carries the mf value too).
 
-    ``objective`` (``"coverage"`` or ``"mf"``) replaces the problem's; ``method`` is
-    ``"auto"`` (default), ``"mip"`` or ``"heuristic"``; ``params`` the
+    ``objective`` (``"coverage"``, ``"mf"`` or ``"expected"``) replaces the problem's; ``method``
+    is ``"auto"`` (default), ``"mip"`` (not for expected) or ``"heuristic"``; ``params`` the
     tunables (default :class:`SolveParams()`), and ``settings`` fields of it to change
     (``threads=2``, ``order_rows="flow"``, …).  The solve stops on ``stop``'s criteria
     (:mod:`recon_opt.solver.stop`) and on these: ``time_limit`` seconds of wall clock (default
@@ -233,10 +247,11 @@ def solve(
     criteria = _criteria(stop, time_limit, iterations, gap_tolerance)
     instance = problem if isinstance(problem, ReconInstance) else None
     prob = _problem_of(problem, objective)
+    recipe = _recipe(prob, method)
     flag = next(c for c in criteria.criteria if isinstance(c, StopFlag))
     with sigint_sets(flag.event):
         run = Run.start(prob, params, criteria, seed, on_best)
-        _follow(run, _recipes(prob)[method])
+        _follow(run, recipe)
     if run.infeasible:
         return SolveResult(
             SolveStatus.INFEASIBLE, (), -math.inf, -math.inf, 0.0, 0.0, method, message=run.error
@@ -244,10 +259,19 @@ def solve(
     return _result(run, method, instance)
 
 
-def _recipes(problem: OrienteeringProblem) -> dict[str, Callable[[Run], None]]:
+def _recipe(problem: OrienteeringProblem, method: str) -> Callable[[Run], None]:
+    """The stages ``method`` runs on ``problem``."""
+    recipes = METHODS
     if problem.n_vehicles > 1:
-        return TEAM_METHODS
-    return MF_METHODS if problem.objective is Objective.MF else METHODS
+        recipes = TEAM_METHODS
+    elif problem.objective is not Objective.COVERAGE:
+        recipes = MF_METHODS if problem.objective is Objective.MF else EXPECTED_METHODS
+    if method not in recipes:
+        raise ReconInputError(
+            f"the {problem.objective.value} objective has no {method} method: use "
+            + " or ".join(recipes)
+        )
+    return recipes[method]
 
 
 def _problem_of(

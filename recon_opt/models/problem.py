@@ -29,6 +29,13 @@ class Objective(Enum):
     """The paper's metric (its Figure 8): each node's reward — the value of the sets it covers
     — decayed by the factor ``mf(v, w) = 1 − value(C(v) ∩ C(w)) / value(C(w))`` of every node
     ``v`` visited before it, minus α · length; order-dependent."""
+    EXPECTED = "expected"
+    """What the path is expected to be worth when it is abandoned at the first node where it
+    stops (a recon plan at its first waypoint found flat): each node's reward — the value of
+    the sets it covers first along the path — and the leg to it, ``reward − α · leg``,
+    weighted by the chance that the path still runs when it sets out for it, the product of
+    ``1 − abandon_chance`` over the nodes before it; order-dependent.  Not for closed tours
+    or teams."""
 
 
 class EndRule(Enum):
@@ -103,6 +110,9 @@ class OrienteeringProblem:
     objective
         What a path is worth: :attr:`Objective.COVERAGE` (default) or :attr:`Objective.MF`
         (or their names).
+    abandon_chance
+        Per node, the chance that the path is abandoned there (a recon waypoint found flat),
+        in [0, 1]; needed by :attr:`Objective.EXPECTED` (default None).
     vehicles
         A team (team orienteering): one :class:`Vehicle` each, every one with its own start,
         end and budget, and every set counted once over all their paths (the plan's value is
@@ -123,6 +133,7 @@ class OrienteeringProblem:
     name: str = ""
     objective: Objective = Objective.COVERAGE
     vehicles: tuple[Vehicle, ...] = ()
+    abandon_chance: NDArray[np.float64] | None = None
     objective_step: float = field(init=False, repr=False, compare=False)
     """Every path's value is a whole multiple of this (0 if no such step is known): the
     greatest common divisor of the set values when they are whole numbers and ``alpha`` is 0."""
@@ -174,12 +185,33 @@ class OrienteeringProblem:
         if not self.labels:
             object.__setattr__(self, "labels", tuple(str(i) for i in range(n)))
         object.__setattr__(self, "objective", check_choice(Objective, self.objective, "objective"))
+        self._check_abandon_chance(n)
         self._check_team()
         step = 0
         whole = bool(np.all((values == np.round(values)) & (values < 2**53)))
         if self.alpha == 0 and whole and self.objective is Objective.COVERAGE:
             step = math.gcd(*(int(v) for v in values))
         object.__setattr__(self, "objective_step", float(step))
+
+    def _check_abandon_chance(self, n: int) -> None:
+        chance = self.abandon_chance
+        if chance is not None:
+            chance = np.array(chance, dtype=np.float64).reshape(-1)
+            if chance.size != n:
+                raise ReconInputError(f"abandon_chance has {chance.size} entries for {n} nodes")
+            bad = np.flatnonzero(~((chance >= 0) & (chance <= 1)))
+            if bad.size:
+                i = int(bad[0])
+                raise ReconInputError(
+                    f"abandon_chance[{i}] = {chance[i]} is not a chance in [0, 1]"
+                )
+            chance.setflags(write=False)
+            object.__setattr__(self, "abandon_chance", chance)
+        if self.objective is Objective.EXPECTED:
+            if chance is None:
+                raise ReconInputError("the expected objective needs abandon_chance per node")
+            if self.end is EndRule.CLOSED:
+                raise ReconInputError("the expected objective is for open paths, not closed tours")
 
     def _check_team(self) -> None:
         vehicles = tuple(self.vehicles)
@@ -316,10 +348,21 @@ class OrienteeringProblem:
 
     @classmethod
     def from_recon(
-        cls, instance: ReconInstance, objective: Objective | str = Objective.COVERAGE
+        cls,
+        instance: ReconInstance,
+        objective: Objective | str = Objective.COVERAGE,
+        flat_chance: ArrayLike | None = None,
     ) -> OrienteeringProblem:
         """The recon round as a problem: node 0 the vehicle, sets the hypotheses worth λ·weight,
-        α = 1, a free end and the instance's budget; ``objective`` coverage (default) or mf."""
+        α = 1, a free end and the instance's budget; ``objective`` coverage (default), mf or
+        expected (which needs ``flat_chance``, per node the chance that it is found flat: the
+        chance that the plan is abandoned there)."""
+        objective = check_choice(Objective, objective, "objective")
+        if objective is Objective.EXPECTED and flat_chance is None:
+            raise ReconInputError(
+                "the expected objective needs each waypoint's chance of being found flat, "
+                "which a mission estimates from what it knows (mission --objective expected)"
+            )
         return cls(
             distances=instance.distances,
             start=0,
@@ -330,5 +373,6 @@ class OrienteeringProblem:
             end=EndRule.FREE,
             labels=tuple(w.id for w in instance.nodes),
             name="recon",
-            objective=check_choice(Objective, objective, "objective"),
+            objective=objective,
+            abandon_chance=None if flat_chance is None else np.asarray(flat_chance, float),
         )

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from recon_opt.solver.discount import Discount
 from recon_opt.solver.route import TOL, Route, Routes
 
 __all__ = [
@@ -115,11 +116,11 @@ def two_opt(routes: Routes, route: Route) -> bool:
 
 def _keeps_value(routes: Routes, route: Route, nodes: list[int], shorter_by: float) -> bool:
     """Whether reordering ``route`` into ``nodes`` (``shorter_by`` shorter) does not lower
-    its value: always under coverage, checked exactly under the order-dependent mf metric."""
-    if routes.decay is None:
+    its value: always under coverage, checked exactly under an order-dependent objective."""
+    if routes.ordered is None:
         return True
-    before = routes.decay.reward(route.nodes) - routes.alpha * route.length
-    after = routes.decay.reward(nodes) - routes.alpha * (route.length - shorter_by)
+    before = routes.reward(route.nodes, route.counts) - routes.alpha * route.length
+    after = routes.reward(nodes, route.counts) - routes.alpha * (route.length - shorter_by)
     return after >= before - TOL * max(1.0, abs(before))
 
 
@@ -176,13 +177,19 @@ def or_opt(routes: Routes, route: Route) -> bool:
 
 
 def best_swap(routes: Routes, route: Route) -> bool:
-    """Replace one node of the route by one outside it where that adds most value."""
-    cands = routes.outside(route)
-    if cands.size == 0:
+    """Replace one node of the route by one outside it where that adds most value; under the
+    expected objective, whose value depends on the order, the node may also come back in
+    elsewhere (a relocation)."""
+    outside = routes.outside(route)
+    if isinstance(routes.ordered, Discount):
+        move = routes.ordered.best_swap(route.nodes, outside, route.length, routes.budget)
+        return move is not None and _swap(routes, route, move)
+    if outside.size == 0:
         return False
     best, move = TOL, None
     for pos in routes.removable(route):
         v = route.nodes[pos]
+        cands = outside
         counts = route.counts.copy()
         counts[routes.covers[v]] -= 1
         loss = routes.removal_loss(route.nodes, route.counts, pos)
@@ -199,8 +206,11 @@ def best_swap(routes: Routes, route: Route) -> bool:
         r, c = np.unravel_index(int(np.argmax(delta)), delta.shape)
         if delta[r, c] > best:
             best, move = float(delta[r, c]), (pos, int(r) + 1, int(sub[c]))
-    if move is None:
-        return False
+    return move is not None and _swap(routes, route, move)
+
+
+def _swap(routes: Routes, route: Route, move: tuple[int, int, int]) -> bool:
+    """Take out the node at ``move[0]`` and put node ``move[2]`` at ``move[1]``."""
     pos, at, w = move
     routes.remove(route, pos)
     cost = routes.insertion_costs(route.nodes, np.array([w]))[at - 1, 0]

@@ -20,6 +20,7 @@ from scipy.sparse import csr_matrix
 from recon_opt.models import EndRule, Objective, OrienteeringProblem
 from recon_opt.shortest import shortest_route
 from recon_opt.solver.decay import Decay
+from recon_opt.solver.discount import Discount
 
 __all__ = ["TOL", "Route", "Routes"]
 
@@ -71,8 +72,14 @@ class Routes:
         self.values[: p.n_sets] = p.set_values
         self.budget = np.inf if p.budget is None else p.budget * (1 + 1e-12)
         self.open_end = p.end is EndRule.FREE
-        self.decay = Decay(p) if p.objective is Objective.MF else None
-        """The mf metric's arithmetic when the objective is mf (order-dependent)."""
+        self.ordered: Decay | Discount | None = (
+            Decay(p)
+            if p.objective is Objective.MF
+            else Discount(p)
+            if p.objective is Objective.EXPECTED
+            else None
+        )
+        """The arithmetic of an order-dependent objective (mf, expected), else None."""
 
     def for_vehicle(self, problem: OrienteeringProblem) -> Routes:
         """The routes of another vehicle of the same team (its start, end and budget in
@@ -123,9 +130,10 @@ class Routes:
 
     def reward(self, nodes: list[int], counts: NDArray[np.int64]) -> float:
         """The value of a route before its length term: the covered set values (``counts``
-        says which), or the decayed rewards of its nodes in order."""
-        if self.decay is not None:
-            return self.decay.reward(nodes)
+        says which), or the order-dependent objective's (its value plus ``α`` times the
+        length)."""
+        if self.ordered is not None:
+            return self.ordered.reward(nodes)
         return float(self.values[counts > 0].sum())
 
     # ---------------------------------------------------------- arithmetic
@@ -138,15 +146,16 @@ class Routes:
     ) -> NDArray[np.float64]:
         """Value each candidate (columns) adds at each position (rows, as
         :meth:`insertion_costs`) before the length term."""
-        if self.decay is not None:
-            return self.decay.insertion_gains(nodes, cands)
+        if self.ordered is not None:
+            return self.ordered.insertion_gains(nodes, cands)
         rows = len(nodes) - 1 + int(self.open_end)
         return np.broadcast_to(self.gains(counts, cands)[None, :], (rows, cands.size))
 
     def removal_loss(self, nodes: list[int], counts: NDArray[np.int64], pos: int) -> float:
         """Value lost, before the length term, by taking out the node at ``pos``."""
-        if self.decay is not None:
-            return self.decay.reward(nodes) - self.decay.reward(nodes[:pos] + nodes[pos + 1 :])
+        if self.ordered is not None:
+            rest = nodes[:pos] + nodes[pos + 1 :]
+            return self.reward(nodes, counts) - self.reward(rest, counts)
         return self.loss(counts, nodes[pos])
 
     def loss(self, counts: NDArray[np.int64], v: int) -> float:

@@ -18,6 +18,7 @@ from typing import Any, Generic, Protocol, TypeVar
 
 import numpy as np
 
+from recon_opt.solver.discount import Discount
 from recon_opt.solver.moves import best_insert, descend
 from recon_opt.solver.route import Route, Routes
 from recon_opt.solver.stop import Progress
@@ -66,6 +67,20 @@ def remove_stretch(routes: Routes, route: Route, rng: np.random.Generator) -> No
             routes.remove(route, pos)
 
 
+def insert_at_random(routes: Routes, route: Route, rng: np.random.Generator) -> None:
+    """Put a random node from outside the route at a random position, if that fits the
+    budget."""
+    outside = routes.outside(route)
+    if outside.size == 0:
+        return
+    v = int(rng.choice(outside))
+    cost = routes.insertion_costs(route.nodes, np.array([v]))[:, 0]
+    fits = np.flatnonzero(route.length + cost <= routes.budget)
+    if fits.size:
+        row = int(rng.choice(fits))
+        routes.insert(route, row + 1, v, float(cost[row]))
+
+
 class RouteNeighbourhood:
     """One vehicle's routes: the moves of :mod:`~recon_opt.solver.moves`, and a perturbation
     that removes a random stretch and repairs it by insertion."""
@@ -90,9 +105,13 @@ class RouteNeighbourhood:
         return descend(self.routes, state, should_stop)
 
     def perturb(self, state: Route, rng: np.random.Generator) -> Route:
-        """Remove a random stretch of the route, then repair by insertion."""
+        """Remove a random stretch of the route, then repair by insertion; under the expected
+        objective, whose best order the length moves do not seek, first put a random node in
+        at a random place (within the budget)."""
         out = state.copy()
         remove_stretch(self.routes, out, rng)
+        if isinstance(self.routes.ordered, Discount):
+            insert_at_random(self.routes, out, rng)
         while best_insert(self.routes, out, ratio=bool(rng.random() < 0.5)):
             pass
         return out

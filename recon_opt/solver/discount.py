@@ -1,0 +1,223 @@
+"""The expected objective on routes: exact values, and the gains of insertions, incrementally.
+
+A route ``n_0`` (the start), ``n_1, …, n_{m−1}`` is worth ``E = Σ_k s_k (R_k − α d_k)`` in
+expectation (:attr:`~recon_opt.models.Objective.EXPECTED`): ``R_k`` the value of the sets
+node ``n_k`` covers first, ``d_k`` the leg to it (``d_0 = 0``), and ``s_k = Π_{0<j<k} q_j``
+the chance that the route still runs when it sets out for it, ``q_j = 1 − abandon_chance``
+of ``n_j`` (``s_0 = s_1 = 1``).
+
+Putting ``v`` before index ``p`` (``p = m``: after the last node) gives ``v`` the chance
+``s_p``, the value ``R_v^p`` of its sets that no node before ``p`` covers and the leg from
+``n_{p−1}``; every node from ``p`` on has its chance times ``q_v`` and loses ``L_k(v)``, the
+value of what it covered first that ``v`` covers; the leg into ``n_p`` becomes ``d(v, n_p)``:
+
+    ΔE = s_p (R_v^p − α d(n_{p−1}, v)) + Σ_{k≥p} s_k [(q_v − 1)(R_k − α d_k) − q_v L_k(v)]
+         − α s_p q_v (d(v, n_p) − d_p),
+
+with ``R_v^p = R_v − Σ_{j<p} L_j(v)``: per candidate, ``L`` from the sets it covers and
+the node that covers each first, then prefix sums of ``L`` and suffix sums of the bracket
+over the route, in one compiled pass (numba) over the candidates.  Values and gains are given
+to :class:`~recon_opt.solver.route.Routes` *before* its ``α · length`` term, as the mf
+metric's are (plus ``α`` times the true length, or the length an insertion adds), so that the
+moves, which take that term off, value each move by its exact change of ``E``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from recon_opt.models import EndRule, OrienteeringProblem
+
+__all__ = ["Discount"]
+
+
+@njit(cache=True)
+def _route_terms(
+    seq: NDArray[np.int64],
+    indptr: NDArray[np.int64],
+    sets: NDArray[np.int64],
+    values: NDArray[np.float64],
+    keep: NDArray[np.float64],
+    d: NDArray[np.float64],
+    alpha: float,
+) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """For the route ``seq``: per set the position of the node that covers it first (−1:
+    none); per node ``R_k − α d_k``; the chances ``s_0 … s_m``; the legs ``d_0 … d_{m−1}``."""
+    m = seq.size
+    owner = np.full(values.size, -1, dtype=np.int64)
+    terms = np.zeros(m)
+    legs = np.zeros(m)
+    running = np.ones(m + 1)
+    for k in range(m):
+        v = seq[k]
+        for t in range(indptr[v], indptr[v + 1]):
+            if owner[sets[t]] < 0:
+                owner[sets[t]] = k
+                terms[k] += values[sets[t]]
+        if k > 0:
+            legs[k] = d[seq[k - 1], v]
+            terms[k] -= alpha * legs[k]
+            running[k + 1] = running[k] * keep[v]
+    return owner, terms, running, legs
+
+
+@njit(cache=True)
+def _gains(
+    seq: NDArray[np.int64],
+    cands: NDArray[np.int64],
+    indptr: NDArray[np.int64],
+    sets: NDArray[np.int64],
+    values: NDArray[np.float64],
+    keep: NDArray[np.float64],
+    d: NDArray[np.float64],
+    alpha: float,
+) -> NDArray[np.float64]:
+    """ΔE of each candidate (columns) before each index p = 1 … m (rows; p = m: after the
+    last node), as the module docstring derives it, plus ``α`` times the length it adds."""
+    m = seq.size
+    owner, terms, s, legs = _route_terms(seq, indptr, sets, values, keep, d, alpha)
+    gains = np.empty((m, cands.size))
+    lost = np.zeros(m)
+    suffix = np.zeros(m + 1)
+    for j in range(cands.size):
+        v = cands[j]
+        q = keep[v]
+        lost[:] = 0.0
+        reward = 0.0
+        for t in range(indptr[v], indptr[v + 1]):
+            reward += values[sets[t]]
+            k = owner[sets[t]]
+            if k >= 0:
+                lost[k] += values[sets[t]]
+        suffix[m] = 0.0
+        for k in range(m - 1, -1, -1):
+            suffix[k] = suffix[k + 1] + s[k] * ((q - 1.0) * terms[k] - q * lost[k])
+        own = reward
+        for p in range(1, m + 1):
+            own -= lost[p - 1]  # R_v^p: less what the nodes before p cover first
+            into = d[seq[p - 1], v]
+            gain = s[p] * (own - alpha * into) + suffix[p] + alpha * into
+            if p < m:  # the leg into n_p now leaves from v, at the chance s_p q_v
+                gain -= alpha * s[p] * q * (d[v, seq[p]] - legs[p])
+                gain += alpha * (d[v, seq[p]] - legs[p])
+            gains[p - 1, j] = gain
+    return gains
+
+
+@njit(cache=True)
+def _best_swap(
+    seq: NDArray[np.int64],
+    outside: NDArray[np.int64],
+    open_end: bool,
+    length: float,
+    budget: float,
+    indptr: NDArray[np.int64],
+    sets: NDArray[np.int64],
+    values: NDArray[np.float64],
+    keep: NDArray[np.float64],
+    d: NDArray[np.float64],
+    alpha: float,
+) -> tuple[float, int, int, int]:
+    """The best swap of :func:`~recon_opt.solver.moves.best_swap` (a node out, a node from
+    ``outside`` or the same one in anywhere, within ``budget``): its gain, the position out,
+    the position in (in the route without it) and the node in; gain 0 and −1s if none."""
+    m = seq.size
+    _, terms, s, legs = _route_terms(seq, indptr, sets, values, keep, d, alpha)
+    whole = np.dot(s[:m], terms) + alpha * legs.sum()
+    best, out_at, in_at, node = 1e-9, -1, -1, -1
+    cands = np.empty(outside.size + 1, dtype=np.int64)
+    cands[: outside.size] = outside
+    rest = np.empty(m - 1, dtype=np.int64)
+    last = m if open_end else m - 1
+    for pos in range(1, last):
+        v = seq[pos]
+        rest[:pos] = seq[:pos]
+        rest[pos:] = seq[pos + 1 :]
+        _, t2, s2, l2 = _route_terms(rest, indptr, sets, values, keep, d, alpha)
+        loss = whole - (np.dot(s2[: m - 1], t2) + alpha * l2.sum())
+        if pos == m - 1:
+            saving = d[seq[pos - 1], v]
+        else:
+            saving = d[seq[pos - 1], v] + d[v, seq[pos + 1]] - d[seq[pos - 1], seq[pos + 1]]
+        cands[outside.size] = v
+        gains = _gains(rest, cands, indptr, sets, values, keep, d, alpha)
+        rows = m - 1 if open_end else m - 2
+        for r in range(rows):
+            p = r + 1
+            for j in range(cands.size):
+                w = cands[j]
+                if p < m - 1:
+                    cost = d[rest[p - 1], w] + d[w, rest[p]] - d[rest[p - 1], rest[p]]
+                else:
+                    cost = d[rest[m - 2], w]
+                if length - saving + cost > budget:
+                    continue
+                delta = gains[r, j] - loss - alpha * (cost - saving)
+                if delta > best:
+                    best, out_at, in_at, node = delta, pos, p, w
+    return best, out_at, in_at, node
+
+
+class Discount:
+    """The expected objective of one problem's routes (the start first, a fixed end last)."""
+
+    def __init__(self, problem: OrienteeringProblem):
+        assert problem.abandon_chance is not None
+        self.keep = np.ascontiguousarray(1.0 - problem.abandon_chance)
+        covers = [sorted(set(c)) for c in problem.covers]
+        self.indptr = np.cumsum([0, *(len(c) for c in covers)]).astype(np.int64)
+        self.sets = np.array([k for c in covers for k in c], dtype=np.int64)
+        self.values = np.ascontiguousarray(problem.set_values, dtype=np.float64)
+        self.d = np.ascontiguousarray(problem.distances)
+        self.alpha = float(problem.alpha)
+        self.open_end = problem.end is EndRule.FREE
+
+    def reward(self, nodes: list[int]) -> float:
+        """The route's expected value before the routes' length term: plus ``α`` times its
+        true length (the routes take that off again)."""
+        seq = np.array(nodes, dtype=np.int64)
+        _, terms, running, legs = _route_terms(
+            seq, self.indptr, self.sets, self.values, self.keep, self.d, self.alpha
+        )
+        return float(np.dot(running[: seq.size], terms) + self.alpha * legs.sum())
+
+    def insertion_gains(self, nodes: list[int], cands: NDArray[np.int64]) -> NDArray[np.float64]:
+        """The change of the expected value from putting each candidate (columns) before each
+        position (rows: index 1, 2, …, and after the last node on an open path, as
+        :meth:`~recon_opt.solver.route.Routes.insertion_costs` lays them out), before the
+        routes' length term (plus ``α`` times the length the insertion adds)."""
+        seq = np.array(nodes, dtype=np.int64)
+        gains = _gains(
+            seq,
+            np.ascontiguousarray(cands, dtype=np.int64),
+            self.indptr,
+            self.sets,
+            self.values,
+            self.keep,
+            self.d,
+            self.alpha,
+        )
+        return gains if self.open_end else gains[:-1]
+
+    def best_swap(
+        self, nodes: list[int], outside: NDArray[np.int64], length: float, budget: float
+    ) -> tuple[int, int, int] | None:
+        """The swap (or relocation) that adds most expected value, as
+        :func:`~recon_opt.solver.moves.best_swap` weighs them: the position out, the position
+        in (in the route without it) and the node in; None if none adds value."""
+        _, out_at, in_at, node = _best_swap(
+            np.array(nodes, dtype=np.int64),
+            np.ascontiguousarray(outside, dtype=np.int64),
+            self.open_end,
+            length,
+            budget,
+            self.indptr,
+            self.sets,
+            self.values,
+            self.keep,
+            self.d,
+            self.alpha,
+        )
+        return None if out_at < 0 else (out_at, in_at, node)

@@ -1,0 +1,171 @@
+"""The expected objective (plans valued as they will be flown): its value against the sum
+over where the plan is abandoned, the search's insertion gains against exact differences, the
+search against brute force over every order, bad input, and a mission planned with it."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+
+from recon_opt.cli import main
+from recon_opt.mission import MissionConfig, run_mission
+from recon_opt.models import EndRule, Objective, OrienteeringProblem, ReconInputError, Vehicle
+from recon_opt.objectives import coverage_value, expected_value, path_length
+from recon_opt.orienteering import solve
+from recon_opt.seabed import random_seabed
+from recon_opt.solver.route import Routes
+
+
+def _problem(
+    seed: int, n: int = 7, fixed: bool = False, budget: float | None = 4.0
+) -> OrienteeringProblem:
+    rng = np.random.default_rng(seed)
+    pts = rng.random((n, 2)) * 3
+    d = np.linalg.norm(pts[:, None] - pts[None], axis=2)
+    covers = tuple(
+        () if i == 0 else tuple(sorted(set(rng.integers(0, 5, size=2).tolist()))) for i in range(n)
+    )
+    end = dict(end=EndRule.FIXED, end_node=n - 1) if fixed else {}
+    return OrienteeringProblem(
+        d,
+        0,
+        covers,
+        rng.random(5) * 3,
+        alpha=0.5,
+        budget=budget,
+        objective="expected",
+        abandon_chance=rng.random(n) * 0.6,
+        **end,  # type: ignore[arg-type]
+    )
+
+
+def _by_outcomes(p: OrienteeringProblem, path: list[int]) -> float:
+    """The expectation written out: over the node where the plan is abandoned (or none), its
+    chance times what the plan flown to there is worth."""
+    assert p.abandon_chance is not None
+    total, reach = 0.0, 1.0
+    for k in range(1, len(path) + 1):
+        flown = path[:k]
+        worth = coverage_value(p, flown) - p.alpha * path_length(p.distances, flown)
+        stop = 1.0 if k == len(path) else float(p.abandon_chance[path[k - 1]]) if k > 1 else 0.0
+        if k == len(path):
+            total += reach * worth
+        elif k > 1:
+            total += reach * stop * worth
+            reach *= 1.0 - stop
+    return total
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_the_value_is_the_sum_over_where_the_plan_is_abandoned(seed: int) -> None:
+    p = _problem(seed)
+    rng = np.random.default_rng(seed)
+    path = [0, *rng.permutation(np.arange(1, p.n_nodes))[: int(rng.integers(0, p.n_nodes))]]
+    assert expected_value(p, [int(v) for v in path]) == pytest.approx(
+        _by_outcomes(p, [int(v) for v in path])
+    )
+
+
+@pytest.mark.parametrize("fixed", [False, True])
+@pytest.mark.parametrize("seed", range(15))
+def test_insertion_gains_are_the_exact_differences(seed: int, fixed: bool) -> None:
+    """Every insertion the search weighs changes the value by what the gains say."""
+    p = _problem(seed, n=8, fixed=fixed, budget=None)
+    routes = Routes(p)
+    rng = np.random.default_rng(seed)
+    inner = [
+        int(v) for v in rng.permutation(np.arange(1, 7 if fixed else 8))[: int(rng.integers(0, 6))]
+    ]
+    nodes = [0, *inner, *([7] if fixed else [])]
+    route = routes.route(nodes)
+    assert routes.value(route) == pytest.approx(expected_value(p, nodes))
+    cands = routes.outside(route)
+    gains = routes.insertion_gains(route.nodes, route.counts, cands)
+    gains -= p.alpha * routes.insertion_costs(route.nodes, cands)
+    for r, j in itertools.product(range(gains.shape[0]), range(cands.size)):
+        moved = [*nodes[: r + 1], int(cands[j]), *nodes[r + 1 :]]
+        assert gains[r, j] == pytest.approx(expected_value(p, moved) - expected_value(p, nodes))
+
+
+def _brute_force(p: OrienteeringProblem, value) -> tuple[float, list[int]]:  # type: ignore[no-untyped-def]
+    best: tuple[float, list[int]] = (-np.inf, [0])
+    for k in range(p.n_nodes):
+        for perm in itertools.permutations(range(1, p.n_nodes), k):
+            path = [0, *perm]
+            if path_length(p.distances, path) <= (p.budget or np.inf):
+                best = max(best, (value(path), path))
+    return best
+
+
+def test_the_search_against_brute_force_over_every_order() -> None:
+    """On 24 rounds of 7 nodes the search's plans are worth what their exact value says, never
+    more than the best order, and reach it on every one; on several of them the best plan by
+    coverage is worth less in expectation (the objectives differ)."""
+    reached, differ = 0, 0
+    for seed in range(24):
+        p = _problem(100 + seed)
+        best, _ = _brute_force(p, lambda path, p=p: expected_value(p, path))
+        r = solve(p, method="heuristic", seed=0, iterations=300)
+        assert r.objective == pytest.approx(expected_value(p, list(r.path)))
+        assert r.objective <= best + 1e-9
+        reached += r.objective >= best - 1e-9
+        _, by_coverage = _brute_force(
+            p, lambda path, p=p: coverage_value(p, path) - p.alpha * path_length(p.distances, path)
+        )
+        differ += expected_value(p, by_coverage) < best - 1e-9
+        assert r.bound == np.inf
+    assert reached == 24
+    assert differ >= 5
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (
+            lambda: _problem(0).__class__(
+                np.zeros((2, 2)), 0, ((), ()), np.ones(0), objective="expected"
+            ),
+            "needs abandon_chance per node",
+        ),
+        (lambda: _with(abandon_chance=np.array([0.0] * 6)), "abandon_chance has 6 entries for 7"),
+        (lambda: _with(abandon_chance=np.array([0.0] * 6 + [1.5])), r"abandon_chance\[6\] = 1.5"),
+        (lambda: _with(end=EndRule.CLOSED), "open paths, not closed tours"),
+        (
+            lambda: OrienteeringProblem.team(_problem(0), [Vehicle(0), Vehicle(0)]),
+            "coverage objective",
+        ),
+        (lambda: solve(_problem(0), method="mip"), "the expected objective has no mip method"),
+        (lambda: MissionConfig(objective="expected", planner="mip"), "auto or heuristic, not mip"),
+        (
+            lambda: OrienteeringProblem.from_recon(_round(), "expected"),
+            "chance of being found flat, which a mission estimates",
+        ),
+    ],
+)
+def test_bad_input(make, message: str) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(ReconInputError, match=message):
+        make()
+
+
+def _round():  # type: ignore[no-untyped-def]
+    from recon_opt.mission import run_phase1
+
+    return run_phase1(random_seabed(n=8, seed=0)).instance
+
+
+def _with(**change: object) -> OrienteeringProblem:
+    import dataclasses
+
+    return dataclasses.replace(_problem(0), **change)  # type: ignore[arg-type]
+
+
+def test_a_mission_planned_on_the_expected_objective(capsys: pytest.CaptureFixture[str]) -> None:
+    sb = random_seabed(n=12, flat_fraction=0.55, seed=3)
+    log = run_mission(sb, MissionConfig(objective="expected", time_limit=1.0))
+    assert log.method == "auto+barrier+expected"
+    assert log.outcome.value in ("corridor", "no_passage")
+    assert main(["solve", "missing.json", "--objective", "expected"]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert Objective.EXPECTED.value == "expected"
