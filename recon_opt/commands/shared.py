@@ -76,15 +76,16 @@ def iterations_arg(p: argparse.ArgumentParser) -> None:
 
 
 def objective_arg(p: argparse.ArgumentParser) -> None:
-    """``--objective coverage|mf``: what a plan is worth."""
+    """``--objective coverage|mf|expected``: what a plan is worth."""
     from recon_opt.models import Objective
 
     p.add_argument(
         "--objective",
         choices=[o.value for o in Objective],
         default=Objective.COVERAGE.value,
-        help="what a plan is worth: coverage (each hypothesis disproved counts once; default) "
-        "or mf (the paper's decaying rewards, its Figure 8)",
+        help="what a plan is worth: coverage (each hypothesis disproved counts once; default), "
+        "mf (the paper's decaying rewards, its Figure 8) or expected (coverage as the plan will "
+        "be flown, cut short at the first waypoint found flat; a mission estimates the chances)",
     )
 
 
