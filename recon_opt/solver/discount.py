@@ -165,22 +165,25 @@ class Discount:
 
     def __init__(self, problem: OrienteeringProblem):
         assert problem.abandon_chance is not None
-        self.keep = np.ascontiguousarray(1.0 - problem.abandon_chance)
         covers = [sorted(set(c)) for c in problem.covers]
-        self.indptr = np.cumsum([0, *(len(c) for c in covers)]).astype(np.int64)
-        self.sets = np.array([k for c in covers for k in c], dtype=np.int64)
-        self.values = np.ascontiguousarray(problem.set_values, dtype=np.float64)
-        self.d = np.ascontiguousarray(problem.distances)
-        self.alpha = float(problem.alpha)
         self.open_end = problem.end is EndRule.FREE
+        self.alpha = float(problem.alpha)
+        self.data = (
+            np.cumsum([0, *(len(c) for c in covers)]).astype(np.int64),
+            np.array([k for c in covers for k in c], dtype=np.int64),
+            np.ascontiguousarray(problem.set_values, dtype=np.float64),
+            np.ascontiguousarray(1.0 - problem.abandon_chance),
+            np.ascontiguousarray(problem.distances),
+            self.alpha,
+        )
+        """What the kernels read: the covers as index pointers and sets, the set values, each
+        node's chance of going on (``1 − abandon_chance``), the distances and ``α``."""
 
     def reward(self, nodes: list[int]) -> float:
         """The route's expected value before the routes' length term: plus ``α`` times its
         true length (the routes take that off again)."""
         seq = np.array(nodes, dtype=np.int64)
-        _, terms, running, legs = _route_terms(
-            seq, self.indptr, self.sets, self.values, self.keep, self.d, self.alpha
-        )
+        _, terms, running, legs = _route_terms(seq, *self.data)
         return float(np.dot(running[: seq.size], terms) + self.alpha * legs.sum())
 
     def insertion_gains(self, nodes: list[int], cands: NDArray[np.int64]) -> NDArray[np.float64]:
@@ -189,16 +192,7 @@ class Discount:
         :meth:`~recon_opt.solver.route.Routes.insertion_costs` lays them out), before the
         routes' length term (plus ``α`` times the length the insertion adds)."""
         seq = np.array(nodes, dtype=np.int64)
-        gains = _gains(
-            seq,
-            np.ascontiguousarray(cands, dtype=np.int64),
-            self.indptr,
-            self.sets,
-            self.values,
-            self.keep,
-            self.d,
-            self.alpha,
-        )
+        gains = _gains(seq, np.ascontiguousarray(cands, dtype=np.int64), *self.data)
         return gains if self.open_end else gains[:-1]
 
     def best_swap(
@@ -207,17 +201,7 @@ class Discount:
         """The swap (or relocation) that adds most expected value, as
         :func:`~recon_opt.solver.moves.best_swap` weighs them: the position out, the position
         in (in the route without it) and the node in; None if none adds value."""
-        _, out_at, in_at, node = _best_swap(
-            np.array(nodes, dtype=np.int64),
-            np.ascontiguousarray(outside, dtype=np.int64),
-            self.open_end,
-            length,
-            budget,
-            self.indptr,
-            self.sets,
-            self.values,
-            self.keep,
-            self.d,
-            self.alpha,
-        )
+        seq = np.array(nodes, dtype=np.int64)
+        cands = np.ascontiguousarray(outside, dtype=np.int64)
+        _, out_at, in_at, node = _best_swap(seq, cands, self.open_end, length, budget, *self.data)
         return None if out_at < 0 else (out_at, in_at, node)
