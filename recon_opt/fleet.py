@@ -700,6 +700,8 @@ def run_fleet_mission(
     cfg = config or MissionConfig()
     if cfg.planner == "greedy":
         raise ReconInputError("a fleet is planned as a team: planner auto, mip or heuristic")
+    if cfg.horizon_m is not None:
+        raise ReconInputError("a fleet's rounds end at its rendezvous: it takes no horizon")
     if cfg.objective != "coverage":
         raise ReconInputError(
             f"a fleet is planned on the coverage objective, got objective {cfg.objective!r}"

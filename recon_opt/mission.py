@@ -142,6 +142,11 @@ class MissionConfig:
         (coverage as the plan will be flown: each waypoint and the leg to it weighted by the
         chance that no waypoint before it is found flat, from
         :func:`~recon_opt.flat_chance.flat_chance` on what is known).
+    horizon_m
+        A receding horizon: each round's plan (by ``auto``, ``mip`` or ``heuristic``) is at
+        most this long in metres (a round whose best plan is worth less than its distance
+        still flies to the best reward per metre), and the next round is planned where it
+        ends (issue 16); default None (no horizon: the plan runs until a waypoint is found flat or it ends).
     """
 
     planner: str = "auto"
@@ -156,6 +161,7 @@ class MissionConfig:
     gap_tolerance: float = DEFAULT_ROUND_GAP
     barrier_check: bool = True
     objective: str = "coverage"
+    horizon_m: float | None = None
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -178,6 +184,8 @@ class MissionConfig:
         if self.objective == "expected" and self.planner == "mip":
             raise ReconInputError("the expected objective is planned by auto or heuristic, not mip")
         check_positive(self.lam, "lam (λ)")
+        if self.horizon_m is not None:
+            check_positive(self.horizon_m, "horizon")
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
@@ -535,7 +543,7 @@ class SingleFlight:
         flat; with no waypoint left, survey one more column."""
         v, cfg = self.vehicle, self.cfg
         instance = build_instance(
-            v.knowledge, self.layers, v.pos, cfg.lam, cfg.beta, hypotheses=hyps
+            v.knowledge, self.layers, v.pos, cfg.lam, cfg.beta, cfg.horizon_m, hyps
         )
         if instance.n_waypoints == 0:
             col = column_to_survey(self.layers)

@@ -169,3 +169,33 @@ def test_a_mission_planned_on_the_expected_objective(capsys: pytest.CaptureFixtu
     assert main(["solve", "missing.json", "--objective", "expected"]) == 2
     assert "does not exist" in capsys.readouterr().err
     assert Objective.EXPECTED.value == "expected"
+
+
+def test_a_receding_horizon_bounds_every_plan() -> None:
+    """With a horizon each round's plan is at most that long (but the fallback of a round
+    whose plan is worth less than its distance: the best reward per metre, wherever it is);
+    the mission still decides."""
+    from recon_opt.survey import route_length_m
+
+    sb = random_seabed(n=12, flat_fraction=0.55, seed=1)
+    log = run_mission(sb, MissionConfig(horizon_m=500.0, time_limit=1.0))
+    planned = [r for r in log.rounds if r.status.value != "BARRIER" and not r.note]
+    assert planned
+    assert all(route_length_m(list(r.plan), sb.cell_m) <= 500.0 + 1e-6 for r in planned)
+    assert log.outcome.value in ("corridor", "no_passage")
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--horizon", "0"], "horizon must be"),
+        (["--horizon", "-5"], "horizon must be"),
+        (["--vehicles", "2", "--horizon", "500"], "it takes no horizon"),
+        (["--objective", "expected", "--planner", "mip"], "auto or heuristic, not mip"),
+    ],
+)
+def test_bad_mission_options(
+    argv: list[str], message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["mission", "--n", "8", *argv]) == 2
+    assert message in capsys.readouterr().err

@@ -57,6 +57,7 @@ _FLIGHT_OPTIONS = (
     "endurance",
     "gap",
     "confidence",
+    "horizon",
     "barrier_check",
     "lam",
     "beta",
@@ -114,6 +115,11 @@ def add_parser(sub: Any) -> None:
         default=m.DEFAULT_CONFIDENCE,
         help="known-flat fraction of a candidate corridor that starts phase 3 "
         f"(default {m.DEFAULT_CONFIDENCE:g})",
+    )
+    p.add_argument(
+        "--horizon",
+        type=float,
+        help="a receding horizon: each round's plan at most this many metres (default none)",
     )
     p.add_argument(
         "--barrier-check",
@@ -267,6 +273,7 @@ def spec_of(args: argparse.Namespace) -> Any:
         gap_tolerance=args.gap,
         barrier_check=args.barrier_check,
         objective=args.objective,
+        horizon_m=args.horizon,
     )
     return MissionSpec(seabed, config, source=source, fleet=fleet)
 
