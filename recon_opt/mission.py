@@ -146,7 +146,8 @@ class MissionConfig:
         A receding horizon: each round's plan (by ``auto``, ``mip`` or ``heuristic``) is at
         most this long in metres (a round whose best plan is worth less than its distance
         still flies to the best reward per metre), and the next round is planned where it
-        ends (issue 16); default None (no horizon: the plan runs until a waypoint is found flat or it ends).
+        ends (issue 16); default None (no horizon: the plan runs until a waypoint is found
+        flat or it ends).
     """
 
     planner: str = "auto"
