@@ -9,7 +9,6 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from recon_opt.crossings import interest_cells
 from recon_opt.models import (
     AnchorLayers,
     Cell,
@@ -164,6 +163,8 @@ def generate_hypotheses(
 def _interest_cells_of_gap(hyps: list[Hypothesis], n: int) -> NDArray[np.int64]:
     """Intersection, nearest-intersection midpoint and lone-midpoint cells of one gap's
     hypotheses (:func:`~recon_opt.crossings.interest_cells`), as sorted flat indices."""
+    from recon_opt.crossings import interest_cells  # numba, imported when first needed
+
     ends = np.array(
         [[2 * h.a[1] + 1, 2 * h.a[0] + 1, 2 * h.b[1] + 1, 2 * h.b[0] + 1] for h in hyps],
         dtype=np.int64,

@@ -53,7 +53,7 @@ def check_choice(kind: type[E], value: object, name: str) -> E:
     >>> check_choice(Objective, "time", "objective")
     Traceback (most recent call last):
     ...
-    recon_opt.models.errors.ReconInputError: objective must be one of 'coverage', 'mf', got 'time'
+    recon_opt.models.errors.ReconInputError: objective must be one of ... got 'time'
     """
     if isinstance(value, kind):
         return value

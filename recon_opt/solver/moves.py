@@ -12,7 +12,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from recon_opt.solver.discount import Discount
 from recon_opt.solver.route import TOL, Route, Routes
 
 __all__ = [
@@ -181,8 +180,8 @@ def best_swap(routes: Routes, route: Route) -> bool:
     expected objective, whose value depends on the order, the node may also come back in
     elsewhere (a relocation)."""
     outside = routes.outside(route)
-    if isinstance(routes.ordered, Discount):
-        move = routes.ordered.best_swap(route.nodes, outside, route.length, routes.budget)
+    if routes.discount is not None:
+        move = routes.discount.best_swap(route.nodes, outside, route.length, routes.budget)
         return move is not None and _swap(routes, route, move)
     if outside.size == 0:
         return False

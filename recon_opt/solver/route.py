@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 import itertools
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -20,7 +21,9 @@ from scipy.sparse import csr_matrix
 from recon_opt.models import EndRule, Objective, OrienteeringProblem
 from recon_opt.shortest import shortest_route
 from recon_opt.solver.decay import Decay
-from recon_opt.solver.discount import Discount
+
+if TYPE_CHECKING:
+    from recon_opt.solver.discount import Discount
 
 __all__ = ["TOL", "Route", "Routes"]
 
@@ -72,12 +75,14 @@ class Routes:
         self.values[: p.n_sets] = p.set_values
         self.budget = np.inf if p.budget is None else p.budget * (1 + 1e-12)
         self.open_end = p.end is EndRule.FREE
+        self.discount: Discount | None = None
+        """The expected objective's arithmetic, when that is the objective."""
+        if p.objective is Objective.EXPECTED:
+            from recon_opt.solver.discount import Discount  # numba, imported when needed
+
+            self.discount = Discount(p)
         self.ordered: Decay | Discount | None = (
-            Decay(p)
-            if p.objective is Objective.MF
-            else Discount(p)
-            if p.objective is Objective.EXPECTED
-            else None
+            Decay(p) if p.objective is Objective.MF else self.discount
         )
         """The arithmetic of an order-dependent objective (mf, expected), else None."""
 

@@ -18,7 +18,6 @@ from typing import Any, Generic, Protocol, TypeVar
 
 import numpy as np
 
-from recon_opt.solver.discount import Discount
 from recon_opt.solver.moves import best_insert, descend
 from recon_opt.solver.route import Route, Routes
 from recon_opt.solver.stop import Progress
@@ -110,7 +109,7 @@ class RouteNeighbourhood:
         at a random place (within the budget)."""
         out = state.copy()
         remove_stretch(self.routes, out, rng)
-        if isinstance(self.routes.ordered, Discount):
+        if self.routes.discount is not None:
             insert_at_random(self.routes, out, rng)
         while best_insert(self.routes, out, ratio=bool(rng.random() < 0.5)):
             pass
