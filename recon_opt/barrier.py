@@ -16,8 +16,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import breadth_first_order, maximum_flow
 
 from recon_opt.models import Cell, Corridor, Knowledge
 
@@ -76,6 +74,9 @@ def minimum_barrier(knowledge: Knowledge) -> tuple[Cell, ...] | None:
                 arc(source, 2 * k, _BIG)
             if c == n - 1:
                 arc(2 * k + 1, sink, _BIG)
+    from scipy.sparse import csr_matrix  # imported when first needed: commands start faster
+    from scipy.sparse.csgraph import breadth_first_order, maximum_flow
+
     size = 2 * n * n + 2
     graph = csr_matrix(
         (np.array(caps, dtype=np.int32), (np.array(tails), np.array(heads))), shape=(size, size)

@@ -6,11 +6,10 @@ import heapq
 import itertools
 import math
 from collections import deque
+from typing import TYPE_CHECKING
 
-import networkx as nx
 import numpy as np
 from numpy.typing import NDArray
-from scipy.ndimage import label
 
 from recon_opt.hypotheses import HypothesisSet
 from recon_opt.models import (
@@ -23,6 +22,9 @@ from recon_opt.models import (
 )
 from recon_opt.seabed import supercover
 from recon_opt.survey import route_length_m
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = [
     "candidate_corridor",
@@ -39,6 +41,8 @@ _FOUR = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]])
 
 def connects_sides(passable: NDArray[np.bool_]) -> bool:
     """Whether passable cells 4-connect column 0 to the last column."""
+    from scipy.ndimage import label  # imported when first needed: a command starts faster
+
     labels, _ = label(passable, structure=_FOUR)
     left = set(labels[:, 0][labels[:, 0] > 0].tolist())
     return bool(left.intersection(labels[:, -1][labels[:, -1] > 0].tolist()))
@@ -96,6 +100,8 @@ def candidate_corridor(
     number of unknown cells along its edges, then its length.  Its
     ``known_flat_fraction`` is measured over the union of its cells.
     """
+    import networkx as nx  # imported when first needed: a command starts faster
+
     n = knowledge.n
     anchors = layers.anchors(knowledge)
     unknown = knowledge.unknown_mask

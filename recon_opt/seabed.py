@@ -8,7 +8,6 @@ from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.ndimage import gaussian_filter
 
 from recon_opt.models import DEFAULT_SIDE_M, Cell, ReconInputError, Seabed
 from recon_opt.models.checks import check_seed
@@ -67,6 +66,8 @@ def random_seabed(
     rng = np.random.default_rng(check_seed(seed))
     noise = rng.standard_normal((n, n))
     if correlation > 0:
+        from scipy.ndimage import gaussian_filter  # imported when needed: commands start faster
+
         noise = gaussian_filter(noise, sigma=float(correlation), mode="reflect")
     n_flat = round(flat_fraction * n * n)
     order = np.argsort(noise, axis=None, kind="stable")

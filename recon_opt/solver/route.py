@@ -16,13 +16,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import csr_matrix
 
 from recon_opt.models import EndRule, Objective, OrienteeringProblem
 from recon_opt.shortest import shortest_route
 from recon_opt.solver.decay import Decay
 
 if TYPE_CHECKING:
+    from scipy.sparse import csr_matrix
+
     from recon_opt.solver.discount import Discount
 
 __all__ = ["TOL", "Route", "Routes"]
@@ -58,6 +59,8 @@ class Routes:
     """
 
     def __init__(self, problem: OrienteeringProblem, dense_incidence: int = 4_000_000):
+        from scipy.sparse import csr_matrix  # imported when first needed: commands start faster
+
         p = self.problem = problem
         rows = [i for i, cov in enumerate(p.covers) for _ in cov]
         cols = [k for cov in p.covers for k in cov]

@@ -20,7 +20,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from recon_opt.solver.cuts import Cut
-from recon_opt.solver.mincut import ResidualGraph
 from recon_opt.solver.model import ArcModel
 
 __all__ = ["cycle_cuts", "fractional_cuts", "widest_paths"]
@@ -84,6 +83,8 @@ def fractional_cuts(model: ArcModel, col_values: NDArray[np.float64]) -> list[Cu
     support = x > 1e-9
     tails, heads = arcs.tail[support], arcs.head[support]
     s = model.problem.start
+    from recon_opt.solver.mincut import ResidualGraph  # numba, imported when first needed
+
     graph = ResidualGraph(model.n_graph, tails, heads, x[support])
     reach = widest_paths(model.n_graph, s, tails, heads, x[support])
     node_open = (y > _EPS) & (reach[model.visit_nodes] < y - _EPS)

@@ -39,7 +39,6 @@ from recon_opt.models import EndRule, OrienteeringProblem
 from recon_opt.solver.arcs import CandidateArcs
 from recon_opt.solver.cuts import Row, add_rows
 from recon_opt.solver.highs import InterruptibleHighs
-from recon_opt.solver.mincut import ResidualGraph
 from recon_opt.solver.model import set_prizes
 
 __all__ = ["TeamModel", "vehicle_classes"]
@@ -338,6 +337,8 @@ def _connectivity_rows(c: _Class, x: NDArray[np.float64], tolerance: float) -> l
     ``tolerance`` (see :meth:`TeamModel.separate`)."""
     tail, head, n_graph = c.tail, c.head, c.arcs.n_graph
     support = np.nonzero(x > 1e-9)[0]
+    from recon_opt.solver.mincut import ResidualGraph  # numba, imported when first needed
+
     graph = ResidualGraph(n_graph, tail[support], head[support], x[support])
     inflow = np.bincount(head[support], weights=x[support], minlength=n_graph)
     covered = np.zeros(n_graph, dtype=bool)
