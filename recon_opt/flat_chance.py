@@ -8,10 +8,12 @@ over the observed cells ``o``, with ``d`` the distance between cell centres in c
 flat fraction observed so far and ``w₀`` the prior's weight (in cells' worth of evidence).
 Near observed cells the estimate follows them; far from every one it falls back to ``f``. The
 correlation length ``ℓ`` is chosen among a few by the leave-one-out log-likelihood of the
-observed cells, so a seabed whose flat patches are wide gets a long ``ℓ``. The sums are one FFT
-convolution of the grid with the kernel, O(n² log n). (A Gaussian kernel: on 90 study seabeds
-after the lawnmower it scored a Brier score of 0.173 on the unknown cells against 0.182 for
-``exp(−d / ℓ)``, whose long tail pulls every estimate towards ``f``.)
+observed cells, so a seabed whose flat patches are wide gets a long ``ℓ``. The kernel is
+separable, ``k = g(Δrow) g(Δcolumn)``, so the sums over the grid are two matrix products,
+``G X Gᵀ`` with ``G[i, j] = exp(−(i − j)² / 2ℓ²)``: O(n³), exact, plain NumPy. (A Gaussian
+kernel: on 90 study seabeds after the lawnmower it scored a Brier score of 0.173 on the
+unknown cells against 0.182 for ``exp(−d / ℓ)``, whose long tail pulls every estimate towards
+``f``.)
 
 :func:`reliability` is the calibration check: predicted chance against observed frequency.
 """
@@ -23,7 +25,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.signal import fftconvolve
 
 from recon_opt.models import Knowledge, ReconInputError
 
@@ -37,9 +38,9 @@ _CLIP = 1e-3
 
 
 def _kernel(n: int, length: float) -> NDArray[np.float64]:
-    offsets = np.arange(-(n - 1), n, dtype=float)
-    d2 = offsets[:, None] ** 2 + offsets[None, :] ** 2
-    return np.exp(-d2 / (2.0 * length * length))
+    """``G[i, j] = exp(−(i − j)² / 2ℓ²)``: the kernel's factor along one axis of the grid."""
+    offsets = np.arange(n, dtype=float)
+    return np.exp(-((offsets[:, None] - offsets[None, :]) ** 2) / (2.0 * length * length))
 
 
 def _sums(
@@ -51,9 +52,9 @@ def _sums(
     seen = flat + knowledge.known_complex
     if not seen.any():
         raise ReconInputError("the knowledge has no observed cell to estimate from")
-    k = _kernel(knowledge.n, length)
-    near_flat = np.clip(fftconvolve(flat, k, mode="same"), 0.0, None)
-    near_seen = np.clip(fftconvolve(seen, k, mode="same"), 0.0, None)
+    g = _kernel(knowledge.n, length)
+    near_flat = g @ flat @ g.T
+    near_seen = g @ seen @ g.T
     return near_flat, near_seen, float(flat.sum() / seen.sum())
 
 

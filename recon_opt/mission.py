@@ -34,6 +34,7 @@ from recon_opt.corridors import (
     known_corridor,
     no_passage_proven,
 )
+from recon_opt.flat_chance import flat_chance
 from recon_opt.hypotheses import (
     DEFAULT_BETA,
     DEFAULT_LAMBDA,
@@ -263,8 +264,6 @@ def _plan(
     else:
         problem: ReconInstance | OrienteeringProblem = instance
         if config.objective == "expected":
-            from recon_opt.flat_chance import flat_chance  # scipy.signal, imported when needed
-
             chance = flat_chance(knowledge)
             at = [chance[w.cell] for w in instance.nodes]
             problem = OrienteeringProblem.from_recon(instance, "expected", at)

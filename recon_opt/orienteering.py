@@ -46,6 +46,7 @@ from recon_opt.solver.params import SolveParams
 from recon_opt.solver.run import Run
 from recon_opt.solver.stages import (
     auto_stalled,
+    expected_stalled,
     lp_phase,
     mf_bound_phase,
     mf_mip_phase,
@@ -136,7 +137,7 @@ def _expected(run: Run, until: Callable[[Run], bool]) -> None:
 
 
 EXPECTED_METHODS: dict[str, Callable[[Run], None]] = {
-    "auto": partial(_expected, until=auto_stalled),
+    "auto": partial(_expected, until=expected_stalled),
     "heuristic": partial(_expected, until=patience_spent),
 }
 """The recipes for the expected objective: the search, valuing every move by the exact

@@ -70,8 +70,9 @@ def test_the_value_is_the_sum_over_where_the_plan_is_abandoned(seed: int) -> Non
 
 @pytest.mark.parametrize("fixed", [False, True])
 @pytest.mark.parametrize("seed", range(15))
-def test_insertion_gains_are_the_exact_differences(seed: int, fixed: bool) -> None:
-    """Every insertion the search weighs changes the value by what the gains say."""
+def test_insertions_and_removals_are_the_exact_differences(seed: int, fixed: bool) -> None:
+    """Every insertion and removal the search weighs changes the value by what its gain or
+    loss says."""
     p = _problem(seed, n=8, fixed=fixed, budget=None)
     routes = Routes(p)
     rng = np.random.default_rng(seed)
@@ -87,6 +88,12 @@ def test_insertion_gains_are_the_exact_differences(seed: int, fixed: bool) -> No
     for r, j in itertools.product(range(gains.shape[0]), range(cands.size)):
         moved = [*nodes[: r + 1], int(cands[j]), *nodes[r + 1 :]]
         assert gains[r, j] == pytest.approx(expected_value(p, moved) - expected_value(p, nodes))
+    losses = routes.removal_losses(route) - p.alpha * np.array(
+        [0.0, *(routes.removal_saving(nodes, k) for k in range(1, len(nodes)))]
+    )
+    for k in routes.removable(route):
+        rest = nodes[:k] + nodes[k + 1 :]
+        assert losses[k] == pytest.approx(expected_value(p, nodes) - expected_value(p, rest))
 
 
 def _brute_force(p: OrienteeringProblem, value) -> tuple[float, list[int]]:  # type: ignore[no-untyped-def]
@@ -100,23 +107,26 @@ def _brute_force(p: OrienteeringProblem, value) -> tuple[float, list[int]]:  # t
 
 
 def test_the_search_against_brute_force_over_every_order() -> None:
-    """On 24 rounds of 7 nodes the search's plans are worth what their exact value says, never
-    more than the best order, and reach it on every one; on several of them the best plan by
+    """On 24 rounds of 7 nodes the plans of ``heuristic`` and of ``auto`` (which stops after
+    25 perturbations without a better plan) are worth what their exact value says, never more
+    than the best order, and reach it (within the millionth the search ignores) on every one;
+    on several of them the best plan by
     coverage is worth less in expectation (the objectives differ)."""
     reached, differ = 0, 0
     for seed in range(24):
         p = _problem(100 + seed)
         best, _ = _brute_force(p, lambda path, p=p: expected_value(p, path))
-        r = solve(p, method="heuristic", seed=0, iterations=300)
-        assert r.objective == pytest.approx(expected_value(p, list(r.path)))
-        assert r.objective <= best + 1e-9
-        reached += r.objective >= best - 1e-9
+        for method in ("heuristic", "auto"):
+            r = solve(p, method=method, seed=0, iterations=300)
+            assert r.objective == pytest.approx(expected_value(p, list(r.path)))
+            assert r.objective <= best + 1e-9
+            assert r.bound == np.inf
+            reached += r.objective >= best - 1e-6 * abs(best)
         _, by_coverage = _brute_force(
             p, lambda path, p=p: coverage_value(p, path) - p.alpha * path_length(p.distances, path)
         )
         differ += expected_value(p, by_coverage) < best - 1e-9
-        assert r.bound == np.inf
-    assert reached == 24
+    assert reached == 48
     assert differ >= 5
 
 

@@ -42,6 +42,14 @@ class Decay:
         """The decayed rewards of a route (its mf value before the length term)."""
         return float(self.contributions(nodes).sum())
 
+    def removal_losses(self, nodes: list[int], positions: range) -> NDArray[np.float64]:
+        """The rewards lost by taking out the node at each of ``positions`` (others 0)."""
+        losses = np.zeros(len(nodes))
+        whole = self.reward(nodes)
+        for pos in positions:
+            losses[pos] = whole - self.reward(nodes[:pos] + nodes[pos + 1 :])
+        return losses
+
     def insertion_gains(self, nodes: list[int], cands: NDArray[np.int64]) -> NDArray[np.float64]:
         """Reward gained by putting each candidate (columns) at each position (rows: before
         index 1, 2, …, and after the last node on an open path), as the insertion costs of

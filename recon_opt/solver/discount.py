@@ -64,6 +64,44 @@ def _route_terms(
 
 
 @njit(cache=True)
+def _value(
+    terms: NDArray[np.float64], s: NDArray[np.float64], legs: NDArray[np.float64], alpha: float
+) -> float:
+    """``E`` from a route's terms, before the routes' length term (plus ``α`` × its length)."""
+    value = 0.0
+    for k in range(terms.size):
+        value += s[k] * terms[k] + alpha * legs[k]
+    return value
+
+
+@njit(cache=True)
+def _removal_losses(
+    seq: NDArray[np.int64],
+    first: int,
+    stop: int,
+    indptr: NDArray[np.int64],
+    sets: NDArray[np.int64],
+    values: NDArray[np.float64],
+    keep: NDArray[np.float64],
+    d: NDArray[np.float64],
+    alpha: float,
+) -> NDArray[np.float64]:
+    """``E`` of the route less ``E`` of the route without the node at each position
+    ``first … stop − 1`` (others 0), both before the routes' length term."""
+    m = seq.size
+    _, terms, s, legs = _route_terms(seq, indptr, sets, values, keep, d, alpha)
+    whole = _value(terms, s, legs, alpha)
+    losses = np.zeros(m)
+    rest = np.empty(max(m - 1, 0), dtype=np.int64)
+    for pos in range(first, stop):
+        rest[:pos] = seq[:pos]
+        rest[pos:] = seq[pos + 1 :]
+        _, t2, s2, l2 = _route_terms(rest, indptr, sets, values, keep, d, alpha)
+        losses[pos] = whole - _value(t2, s2, l2, alpha)
+    return losses
+
+
+@njit(cache=True)
 def _gains(
     seq: NDArray[np.int64],
     cands: NDArray[np.int64],
@@ -113,6 +151,7 @@ def _best_swap(
     open_end: bool,
     length: float,
     budget: float,
+    min_gain: float,
     indptr: NDArray[np.int64],
     sets: NDArray[np.int64],
     values: NDArray[np.float64],
@@ -122,21 +161,20 @@ def _best_swap(
 ) -> tuple[float, int, int, int]:
     """The best swap of :func:`~recon_opt.solver.moves.best_swap` (a node out, a node from
     ``outside`` or the same one in anywhere, within ``budget``): its gain, the position out,
-    the position in (in the route without it) and the node in; gain 0 and −1s if none."""
+    the position in (in the route without it) and the node in, if it gains more than
+    ``min_gain``; else ``min_gain`` and −1s."""
     m = seq.size
-    _, terms, s, legs = _route_terms(seq, indptr, sets, values, keep, d, alpha)
-    whole = np.dot(s[:m], terms) + alpha * legs.sum()
-    best, out_at, in_at, node = 1e-9, -1, -1, -1
+    last = m if open_end else m - 1
+    losses = _removal_losses(seq, 1, last, indptr, sets, values, keep, d, alpha)
+    best, out_at, in_at, node = min_gain, -1, -1, -1
     cands = np.empty(outside.size + 1, dtype=np.int64)
     cands[: outside.size] = outside
     rest = np.empty(m - 1, dtype=np.int64)
-    last = m if open_end else m - 1
     for pos in range(1, last):
         v = seq[pos]
         rest[:pos] = seq[:pos]
         rest[pos:] = seq[pos + 1 :]
-        _, t2, s2, l2 = _route_terms(rest, indptr, sets, values, keep, d, alpha)
-        loss = whole - (np.dot(s2[: m - 1], t2) + alpha * l2.sum())
+        loss = losses[pos]
         if pos == m - 1:
             saving = d[seq[pos - 1], v]
         else:
@@ -184,7 +222,13 @@ class Discount:
         true length (the routes take that off again)."""
         seq = np.array(nodes, dtype=np.int64)
         _, terms, running, legs = _route_terms(seq, *self.data)
-        return float(np.dot(running[: seq.size], terms) + self.alpha * legs.sum())
+        return float(_value(terms, running, legs, self.alpha))
+
+    def removal_losses(self, nodes: list[int], positions: range) -> NDArray[np.float64]:
+        """The expected value lost, before the routes' length term, by taking out the node at
+        each of ``positions`` (others 0), in one compiled pass."""
+        seq = np.array(nodes, dtype=np.int64)
+        return _removal_losses(seq, positions.start, positions.stop, *self.data)
 
     def insertion_gains(self, nodes: list[int], cands: NDArray[np.int64]) -> NDArray[np.float64]:
         """The change of the expected value from putting each candidate (columns) before each
@@ -196,12 +240,20 @@ class Discount:
         return gains if self.open_end else gains[:-1]
 
     def best_swap(
-        self, nodes: list[int], outside: NDArray[np.int64], length: float, budget: float
+        self,
+        nodes: list[int],
+        outside: NDArray[np.int64],
+        length: float,
+        budget: float,
+        min_gain: float,
     ) -> tuple[int, int, int] | None:
         """The swap (or relocation) that adds most expected value, as
         :func:`~recon_opt.solver.moves.best_swap` weighs them: the position out, the position
-        in (in the route without it) and the node in; None if none adds value."""
+        in (in the route without it) and the node in; None if none adds more than
+        ``min_gain``."""
         seq = np.array(nodes, dtype=np.int64)
         cands = np.ascontiguousarray(outside, dtype=np.int64)
-        _, out_at, in_at, node = _best_swap(seq, cands, self.open_end, length, budget, *self.data)
+        _, out_at, in_at, node = _best_swap(
+            seq, cands, self.open_end, length, budget, min_gain, *self.data
+        )
         return None if out_at < 0 else (out_at, in_at, node)

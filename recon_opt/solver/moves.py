@@ -45,7 +45,8 @@ def best_insertion(routes: Routes, route: Route, ratio: bool = False) -> Inserti
     if cands.size == 0:
         return None
     gains = routes.insertion_gains(route.nodes, route.counts, cands)
-    useful = (gains > TOL).any(axis=0)
+    tol = routes.min_gain(route)
+    useful = (gains > tol).any(axis=0)
     if not useful.any():
         return None
     cands, gains = cands[useful], gains[:, useful]
@@ -54,9 +55,9 @@ def best_insertion(routes: Routes, route: Route, ratio: bool = False) -> Inserti
     net = gains - routes.alpha * cost
     if ratio:
         score = gains / (cost + 1e-9 * (1 + cost.max(initial=0)))
-        score = np.where(feasible & (net > TOL), score, -np.inf)
+        score = np.where(feasible & (net > tol), score, -np.inf)
     else:
-        score = np.where(feasible & (net > TOL), net, -np.inf)
+        score = np.where(feasible & (net > tol), net, -np.inf)
     pos, j = np.unravel_index(int(np.argmax(score)), score.shape)
     if not np.isfinite(score[pos, j]):
         return None
@@ -74,10 +75,11 @@ def best_insert(routes: Routes, route: Route, ratio: bool = False) -> bool:
 
 def best_drop(routes: Routes, route: Route) -> bool:
     """Drop the node whose removal adds most value."""
-    best, where = TOL, -1
+    best, where = routes.min_gain(route), -1
+    losses = routes.removal_losses(route)
     for pos in routes.removable(route):
         saving = routes.removal_saving(route.nodes, pos)
-        delta = routes.alpha * saving - routes.removal_loss(route.nodes, route.counts, pos)
+        delta = routes.alpha * saving - float(losses[pos])
         if delta > best:
             best, where = delta, pos
     if where < 0:
@@ -181,17 +183,20 @@ def best_swap(routes: Routes, route: Route) -> bool:
     elsewhere (a relocation)."""
     outside = routes.outside(route)
     if routes.discount is not None:
-        move = routes.discount.best_swap(route.nodes, outside, route.length, routes.budget)
+        move = routes.discount.best_swap(
+            route.nodes, outside, route.length, routes.budget, routes.min_gain(route)
+        )
         return move is not None and _swap(routes, route, move)
     if outside.size == 0:
         return False
     best, move = TOL, None
+    losses = routes.removal_losses(route)
     for pos in routes.removable(route):
         v = route.nodes[pos]
         cands = outside
         counts = route.counts.copy()
         counts[routes.covers[v]] -= 1
-        loss = routes.removal_loss(route.nodes, route.counts, pos)
+        loss = float(losses[pos])
         saving = routes.removal_saving(route.nodes, pos)
         rest = route.nodes[:pos] + route.nodes[pos + 1 :]
         gains = routes.insertion_gains(rest, counts, cands)

@@ -82,6 +82,11 @@ class SolveParams:
     patience
         The ``heuristic`` search ends after this many perturbations in a row
         without a better path; default 400.
+    expected_patience
+        Under the expected objective, which no bound ends, ``auto``'s search ends after
+        this many perturbations in a row without a better path (or after
+        :attr:`auto_stall_s`); default 25 (on the rounds of missions of seeds 1 and 4 it
+        found what 200 perturbations found, in 0.4–2.5 s instead of 3.5–9.4 s).
     auto_stall_s
         ``auto``'s search hands over to the MIP after this many seconds of
         search without a better path; default 0.5 (5 % of the 10 s limit it was
@@ -156,6 +161,7 @@ class SolveParams:
     first_guided_s: float = 0.05
     first_guided_rounds: int = 4
     patience: int = 400
+    expected_patience: int = 25
     auto_stall_s: float = 0.5
     small_stall_ratio: float = 1.0
     min_stall_s: float = 0.1

@@ -31,6 +31,13 @@ __all__ = ["TOL", "Route", "Routes"]
 TOL = 1e-9
 """A change of value above this counts as a gain."""
 
+EXPECTED_MIN_GAIN = 1e-6
+"""Under the expected objective a move must also add this fraction of the route's value: a
+plan is cut short at its first flat waypoint, so a move where the chance of still flying it
+is about a millionth adds about a millionth; without it the search keeps lengthening and
+reordering plans far past where they will be flown (routes of 50 nodes whose last 40 add
+nothing a float can hold), and each move costs in the square of the length."""
+
 
 @dataclass
 class Route:
@@ -136,6 +143,13 @@ class Routes:
         """The route's objective."""
         return self.reward(route.nodes, route.counts) - self.alpha * route.length
 
+    def min_gain(self, route: Route) -> float:
+        """The least change of value a move of ``route`` must make to count: :data:`TOL`,
+        under the expected objective at least :data:`EXPECTED_MIN_GAIN` of its value."""
+        if self.discount is None:
+            return TOL
+        return max(TOL, EXPECTED_MIN_GAIN * abs(self.value(route)))
+
     def reward(self, nodes: list[int], counts: NDArray[np.int64]) -> float:
         """The value of a route before its length term: the covered set values (``counts``
         says which), or the order-dependent objective's (its value plus ``α`` times the
@@ -159,12 +173,16 @@ class Routes:
         rows = len(nodes) - 1 + int(self.open_end)
         return np.broadcast_to(self.gains(counts, cands)[None, :], (rows, cands.size))
 
-    def removal_loss(self, nodes: list[int], counts: NDArray[np.int64], pos: int) -> float:
-        """Value lost, before the length term, by taking out the node at ``pos``."""
+    def removal_losses(self, route: Route) -> NDArray[np.float64]:
+        """Value lost, before the length term, by taking out the node at each position
+        (entries at :meth:`removable` positions; the others 0)."""
+        positions = self.removable(route)
         if self.ordered is not None:
-            rest = nodes[:pos] + nodes[pos + 1 :]
-            return self.reward(nodes, counts) - self.reward(rest, counts)
-        return self.loss(counts, nodes[pos])
+            return self.ordered.removal_losses(route.nodes, positions)
+        losses = np.zeros(len(route.nodes))
+        for pos in positions:
+            losses[pos] = self.loss(route.counts, route.nodes[pos])
+        return losses
 
     def loss(self, counts: NDArray[np.int64], v: int) -> float:
         """Value lost by taking node ``v`` out of a route with set counts ``counts``."""

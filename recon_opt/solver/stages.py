@@ -156,6 +156,13 @@ def mf_search_spent(run: Run) -> bool:
     return auto_stalled(run) if run.mf_model is not None else patience_spent(run)
 
 
+def expected_stalled(run: Run) -> bool:
+    """``auto``'s end under the expected objective, which no bound ends:
+    :attr:`SolveParams.expected_patience` perturbations without a better path, or
+    :func:`auto_stalled`."""
+    return run.progress.since_improvement >= run.params.expected_patience or auto_stalled(run)
+
+
 def _small_problem(run: Run) -> bool:
     return run.model is not None and run.model.arcs.size <= run.params.small_problem_arcs
 
