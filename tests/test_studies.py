@@ -274,3 +274,37 @@ def test_the_fleet_table_pairs_each_fleet_with_one_vehicle_on_its_seabed(tmp_pat
     assert never.rstrip().endswith("1")  # one row with an error
     assert write_fleet_figure(rows, tmp_path) == tmp_path / "fleets.png"
     assert fleet_label(rows[4]) == "2 never surfacing"
+
+
+def test_the_mission_table_names_what_each_planner_was_told() -> None:
+    """Rows that differ only in a planning option (the horizon, the confidence) are separate
+    lines of the missions table, each named by its method and that option; a row that set
+    none is named by its method alone."""
+    from recon_opt.studies.report import mission_table
+
+    base = {
+        "kind": "mission",
+        "error": None,
+        "corridor_exists": True,
+        "outcome": "corridor",
+        "distance_m": 9000.0,
+        "oracle_distance_m": 8000.0,
+        "full_distance_m": 30000.0,
+        "rounds": 3,
+        "replans": 1,
+        "planning_median_s": 0.1,
+        "seed": 0,
+        "flat": 0.55,
+    }
+    rows = [
+        {**base, "method": "auto+barrier", "horizon": None, "confidence": float("nan")},
+        {**base, "method": "auto+barrier+expected", "horizon": 2000.0, "confidence": None},
+        {**base, "method": "auto+barrier", "horizon": None, "confidence": 0.9},
+    ]
+    body = mission_table(rows).splitlines()[2:]
+    named = sorted(line.split("  ")[1].strip() for line in body)
+    assert named == [
+        "auto+barrier",
+        "auto+barrier confidence=0.9",
+        "auto+barrier+expected horizon=2000",
+    ]

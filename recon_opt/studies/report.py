@@ -11,6 +11,7 @@ any run, its first incumbent, and the most time it took past its limit.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections import defaultdict
 from collections.abc import Iterable
@@ -35,8 +36,44 @@ def _num(row: dict[str, Any], key: str) -> float:
     )
 
 
+_NAMED_BY_METHOD = frozenset(
+    {
+        "seed",
+        "n",
+        "flat",
+        "corr",
+        "map",
+        "side",
+        "planner",
+        "baseline",
+        "barrier_check",
+        "objective",
+    }
+)
+"""Mission options a row's method already names, or that say which seabed it flew."""
+
+
+def _set(value: Any) -> bool:
+    return value is not None and not (isinstance(value, float) and math.isnan(value))
+
+
+@functools.cache
+def _told() -> frozenset[str]:
+    """Mission options that set how the planner flies, beside its method."""
+    from recon_opt.studies.argv import mission_options
+
+    return frozenset(mission_options() - _NAMED_BY_METHOD)
+
+
 def _method(row: dict[str, Any]) -> str:
-    return str(row.get("method") or row.get("baseline") or row.get("planner") or "?")
+    """The planner and what it was told: ``auto+barrier+expected horizon=2000``."""
+    name = str(row.get("method") or row.get("baseline") or row.get("planner") or "?")
+    if row.get("kind") != "mission" or row.get("baseline"):
+        return name
+    told = sorted(k for k in _told() if _set(row.get(k)))
+    return " ".join(
+        [name, *(f"{k}={row[k]:g}" if isinstance(row[k], float) else f"{k}={row[k]}" for k in told)]
+    )
 
 
 def mission_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:
