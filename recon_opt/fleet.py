@@ -702,6 +702,10 @@ def run_fleet_mission(
         raise ReconInputError("a fleet is planned as a team: planner auto, mip or heuristic")
     if cfg.horizon_m is not None:
         raise ReconInputError("a fleet's rounds end at its rendezvous: it takes no horizon")
+    if cfg.replan != "always":
+        raise ReconInputError(
+            "a fleet's vehicles replan alone to keep their rendezvous: it takes no replan rule"
+        )
     if cfg.objective != "coverage":
         raise ReconInputError(
             f"a fleet is planned on the coverage objective, got objective {cfg.objective!r}"

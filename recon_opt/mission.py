@@ -61,6 +61,7 @@ from recon_opt.models import (
     waypoint_id,
 )
 from recon_opt.models.checks import check_positive, check_seed
+from recon_opt.objectives import PlanError, check_path, path_value
 from recon_opt.orienteering import DEFAULT_TIME_LIMIT, solve
 from recon_opt.solver.stop import Stop, StopFlag
 from recon_opt.summaries import final_knowledge, mission_summary
@@ -84,6 +85,9 @@ __all__ = [
 ]
 
 PLANNERS = ("auto", "mip", "heuristic", "greedy")
+REPLAN_RULES = ("always", "better")
+"""When a plan abandoned at a flat waypoint gives way to a new one: ``always``, or only when
+the new one is ``better`` than the rest of the old one by more than the round's gap."""
 DEFAULT_ROUND_GAP = 0.05
 """A round's plan is accepted once proven within this relative gap: plans are abandoned
 after a leg or two about as often as not, so a proof to the last percent rarely pays."""
@@ -148,6 +152,12 @@ class MissionConfig:
         still flies to the best reward per metre), and the next round is planned where it
         ends (issue 16); default None (no horizon: the plan runs until a waypoint is found
         flat or it ends).
+    replan
+        After a plan is abandoned at a waypoint found flat, the next round's plan is flown
+        ``"always"`` (default), or only when it is ``"better"``: worth more than the rest of the
+        abandoned plan (its waypoints still of interest, in order, valued on the new round's
+        problem) by more than ``gap_tolerance`` of its value; else the rest is flown on (issue
+        16: replan only when what was learnt changes the best plan).
     """
 
     planner: str = "auto"
@@ -163,6 +173,7 @@ class MissionConfig:
     barrier_check: bool = True
     objective: str = "coverage"
     horizon_m: float | None = None
+    replan: str = "always"
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -187,6 +198,10 @@ class MissionConfig:
         check_positive(self.lam, "lam (λ)")
         if self.horizon_m is not None:
             check_positive(self.horizon_m, "horizon")
+        if self.replan not in REPLAN_RULES:
+            raise ReconInputError(
+                f"replan must be one of {', '.join(REPLAN_RULES)}, got {self.replan!r}"
+            )
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
@@ -247,15 +262,39 @@ def _greedy_target(instance: ReconInstance) -> int:
     return int(np.argmax(rewards / dist)) + 1
 
 
+def _rest_kept(
+    problem: OrienteeringProblem,
+    instance: ReconInstance,
+    rest: Sequence[Cell],
+    new_value: float,
+    tolerance: float,
+) -> tuple[list[int], float] | None:
+    """The path of ``rest``'s cells that are still waypoints of ``instance`` (start first) and
+    its value on ``problem``, if it is feasible and worth at least the new plan's value less
+    ``tolerance`` of it; else None."""
+    node_of = {w.cell: i for i, w in enumerate(instance.nodes)}
+    path = [0, *(node_of[c] for c in rest if c in node_of and node_of[c] != 0)]
+    if len(path) < 2:
+        return None
+    try:
+        check_path(problem, path)
+    except PlanError:
+        return None
+    value = path_value(problem, path)
+    return (path, value) if value >= new_value - tolerance * abs(new_value) else None
+
+
 def _plan(
     instance: ReconInstance,
     config: MissionConfig,
     round_no: int,
     stop: threading.Event,
     knowledge: Knowledge,
+    rest: Sequence[Cell] = (),
 ) -> tuple[list[int], RoundRecord]:
     """Plan one round on what is known; returns node indices of the path (start first) and the
-    round's record."""
+    round's record.  ``rest`` is what was left of an abandoned plan: under the ``better``
+    replanning rule it is flown on unless the new plan is worth more by more than the gap."""
     t = time.perf_counter()
     note = ""
     if config.planner == "greedy":
@@ -286,6 +325,16 @@ def _plan(
             # nothing is worth its distance: take the best reward per metre, so the round learns
             path = [0, _greedy_target(instance)]
             note = "empty plan; flew to the best reward per metre"
+        elif config.replan == "better" and rest:
+            valued = (
+                problem
+                if isinstance(problem, OrienteeringProblem)
+                else OrienteeringProblem.from_recon(instance, config.objective)
+            )
+            kept = _rest_kept(valued, instance, rest, objective, config.gap_tolerance)
+            if kept is not None:
+                note = f"flew on the rest of the last plan: {kept[1]:,.1f} against {objective:,.1f}"
+                path, objective, gap = kept[0], kept[1], None
     elapsed = time.perf_counter() - t
     cells = tuple(instance.nodes[i].cell for i in path)
     record = RoundRecord(
@@ -497,6 +546,8 @@ class SingleFlight:
         self.rounds: list[RoundRecord] = []
         self.replans: list[Replan] = []
         self.attempts = 0
+        self.rest: tuple[Cell, ...] = ()
+        """What is left of the last plan, abandoned at a waypoint found flat."""
 
     def fly(self) -> tuple[Outcome, Corridor | None]:
         """Phase 1, then rounds until a decision, the endurance or the stop."""
@@ -508,10 +559,12 @@ class SingleFlight:
                 cand = candidate_corridor(v.knowledge, self.layers, hyps)
                 v.round += 1
                 if cand is not None and cand.known_flat_fraction >= self.cfg.confidence:
-                    self.attempts += 1
+                    self.attempts, self.rest = self.attempts + 1, ()
                     if traverse(v, cand):
                         return Outcome.CORRIDOR, cand
-                elif not self._barrier_round(cand):
+                elif self._barrier_round(cand):
+                    self.rest = ()
+                else:
                     self._plan_round(hyps)
             return Outcome.NO_PASSAGE, None
         except EnduranceSpentError:
@@ -554,12 +607,15 @@ class SingleFlight:
             v.fly_route(ends, Phase.SURVEY)
             self.layers = self.layers.with_survey_column(col)
             return
-        path, record = _plan(instance, cfg, v.round, self.stop, v.knowledge)
+        path, record = _plan(instance, cfg, v.round, self.stop, v.knowledge, self.rest)
         self._record(record)
-        found = v.fly_plan([instance.nodes[node].cell for node in path[1:]])
+        cells = [instance.nodes[node].cell for node in path[1:]]
+        found = v.fly_plan(cells)
+        self.rest = ()
         if found is not None:
             # the plan assumed it complex: a new anchor, and plan again
             cell, seen_before = found
+            self.rest = tuple(cells[cells.index(cell) + 1 :])
             self.layers = self.layers.with_anchor(cell)
             self._replanned(Replan(v.round, flat_cause(cell, seen_before), cell))
 

@@ -58,6 +58,7 @@ _FLIGHT_OPTIONS = (
     "gap",
     "confidence",
     "horizon",
+    "replan",
     "barrier_check",
     "lam",
     "beta",
@@ -120,6 +121,13 @@ def add_parser(sub: Any) -> None:
         "--horizon",
         type=float,
         help="a receding horizon: each round's plan at most this many metres (default none)",
+    )
+    p.add_argument(
+        "--replan",
+        choices=m.REPLAN_RULES,
+        default="always",
+        help="after a waypoint is found flat, fly the next round's plan always (default), or "
+        "only when it is better than the rest of the last plan by more than --gap",
     )
     p.add_argument(
         "--barrier-check",
@@ -274,6 +282,7 @@ def spec_of(args: argparse.Namespace) -> Any:
         barrier_check=args.barrier_check,
         objective=args.objective,
         horizon_m=args.horizon,
+        replan=args.replan,
     )
     return MissionSpec(seabed, config, source=source, fleet=fleet)
 
