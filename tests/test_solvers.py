@@ -102,11 +102,13 @@ def test_capped_mip_bound_holds(seed: int, gap: float) -> None:
 
 
 def test_same_seed_same_answer() -> None:
-    """One seed fixes the heuristic's answer when it stops on its own criteria (here: it meets
-    the LP bound in about a second), not on the clock."""
+    """One seed fixes the heuristic's answer when it counts its work (perturbations, LP rounds)
+    and stops on its own criteria (here: it meets the LP bound in about a second), not on the
+    clock.  (Without ``iterations`` its LP-guided starts come at times, so a loaded machine may
+    give another path of the same value.)"""
     inst = run_phase1(random_seabed(12, 0.5, 1.5, 5)).instance
-    a = solve(inst, method="heuristic", time_limit=30, seed=3)
-    b = solve(inst, method="heuristic", time_limit=30, seed=3)
+    a = solve(inst, method="heuristic", time_limit=30, iterations=400, seed=3)
+    b = solve(inst, method="heuristic", time_limit=30, iterations=400, seed=3)
     assert a.runtime < 30
     assert b.runtime < 30
     assert a.path == b.path
