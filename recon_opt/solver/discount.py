@@ -114,8 +114,27 @@ def _gains(
 ) -> NDArray[np.float64]:
     """ΔE of each candidate (columns) before each index p = 1 … m (rows; p = m: after the
     last node), as the module docstring derives it, plus ``α`` times the length it adds."""
-    m = seq.size
     owner, terms, s, legs = _route_terms(seq, indptr, sets, values, keep, d, alpha)
+    return _gains_on(seq, owner, terms, s, legs, cands, indptr, sets, values, keep, d, alpha)
+
+
+@njit(cache=True)
+def _gains_on(
+    seq: NDArray[np.int64],
+    owner: NDArray[np.int64],
+    terms: NDArray[np.float64],
+    s: NDArray[np.float64],
+    legs: NDArray[np.float64],
+    cands: NDArray[np.int64],
+    indptr: NDArray[np.int64],
+    sets: NDArray[np.int64],
+    values: NDArray[np.float64],
+    keep: NDArray[np.float64],
+    d: NDArray[np.float64],
+    alpha: float,
+) -> NDArray[np.float64]:
+    """:func:`_gains` given the route's terms (:func:`_route_terms`)."""
+    m = seq.size
     gains = np.empty((m, cands.size))
     lost = np.zeros(m)
     suffix = np.zeros(m + 1)
@@ -165,7 +184,8 @@ def _best_swap(
     ``min_gain``; else ``min_gain`` and −1s."""
     m = seq.size
     last = m if open_end else m - 1
-    losses = _removal_losses(seq, 1, last, indptr, sets, values, keep, d, alpha)
+    _, terms, s, legs = _route_terms(seq, indptr, sets, values, keep, d, alpha)
+    whole = _value(terms, s, legs, alpha)
     best, out_at, in_at, node = min_gain, -1, -1, -1
     cands = np.empty(outside.size + 1, dtype=np.int64)
     cands[: outside.size] = outside
@@ -174,13 +194,15 @@ def _best_swap(
         v = seq[pos]
         rest[:pos] = seq[:pos]
         rest[pos:] = seq[pos + 1 :]
-        loss = losses[pos]
+        # the rest's terms once: for its value (the loss) and for the insertions into it
+        owner2, t2, s2, l2 = _route_terms(rest, indptr, sets, values, keep, d, alpha)
+        loss = whole - _value(t2, s2, l2, alpha)
         if pos == m - 1:
             saving = d[seq[pos - 1], v]
         else:
             saving = d[seq[pos - 1], v] + d[v, seq[pos + 1]] - d[seq[pos - 1], seq[pos + 1]]
         cands[outside.size] = v
-        gains = _gains(rest, cands, indptr, sets, values, keep, d, alpha)
+        gains = _gains_on(rest, owner2, t2, s2, l2, cands, indptr, sets, values, keep, d, alpha)
         rows = m - 1 if open_end else m - 2
         for r in range(rows):
             p = r + 1
