@@ -45,18 +45,12 @@ import numpy as np
 
 from recon_opt.audit import AuditError
 from recon_opt.barrier import barrier_is_likelier, minimum_barrier
+from recon_opt.confirmation import nearer_end_first, traverse
 from recon_opt.corridors import candidate_corridor, no_passage_proven
 from recon_opt.fleet_log import audit_fleet, fleet_log
 from recon_opt.fleet_vehicle import ARRIVAL_MARGIN_S, DecidedError, FleetVehicle, pool
 from recon_opt.hypotheses import build_instance, generate_hypotheses
-from recon_opt.mission import (
-    MissionConfig,
-    SingleFlight,
-    column_to_survey,
-    flat_cause,
-    nearer_end_first,
-    traverse,
-)
+from recon_opt.mission import MissionConfig, SingleFlight, column_to_survey, flat_cause
 from recon_opt.models import (
     AnchorLayers,
     Cell,
@@ -705,6 +699,11 @@ def run_fleet_mission(
     if cfg.replan != "always":
         raise ReconInputError(
             "a fleet's vehicles replan alone to keep their rendezvous: it takes no replan rule"
+        )
+    if cfg.phase3_order != "nearer-end":
+        raise ReconInputError(
+            "a fleet's corridor is flown from its nearer end, as its task says: "
+            "it takes no phase 3 order"
         )
     if cfg.objective != "coverage":
         raise ReconInputError(

@@ -7,7 +7,8 @@ waypoints from what is known; if a candidate corridor is confident enough
 with a time bound and fly the plan leg by leg, observing every cell a leg
 touches.  A planned waypoint found flat is a plan failure: it becomes an
 anchor and the round is planned again.  Phase 3 flies from the vehicle to
-the nearer end of the candidate and along it; all flat ends the mission,
+the nearer end of the candidate and along it (or in another order, see
+:mod:`recon_opt.confirmation`); all flat ends the mission,
 a complex cell sends it back to phase 2.  When no waypoint is left to
 check, one more column is surveyed.  The mission also ends when no passage
 is proven or the endurance would run out.  Every mission is audited
@@ -28,6 +29,7 @@ import numpy as np
 from recon_opt.audit import AuditError, audit
 from recon_opt.barrier import barrier_is_likelier, minimum_barrier
 from recon_opt.baselines import BASELINES, run_baseline
+from recon_opt.confirmation import PHASE3_ORDERS, traverse
 from recon_opt.corridors import (
     candidate_corridor,
     flat_corridor_exists,
@@ -158,6 +160,12 @@ class MissionConfig:
         abandoned plan (its waypoints still of interest, in order, valued on the new round's
         problem) by more than ``gap_tolerance`` of its value; else the rest is flown on (issue
         16: replan only when what was learnt changes the best plan).
+    phase3_order
+        The order in which phase 3 flies a candidate corridor, one of
+        :data:`~recon_opt.confirmation.PHASE3_ORDERS`: ``"nearer-end"`` (default),
+        ``"expected"`` (the end whose attempt is shorter in expectation) or
+        ``"least-certain"`` (its unknown cells first, least likely flat first); see
+        :mod:`recon_opt.confirmation`.
     """
 
     planner: str = "auto"
@@ -174,6 +182,7 @@ class MissionConfig:
     objective: str = "coverage"
     horizon_m: float | None = None
     replan: str = "always"
+    phase3_order: str = "nearer-end"
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -202,28 +211,13 @@ class MissionConfig:
             raise ReconInputError(
                 f"replan must be one of {', '.join(REPLAN_RULES)}, got {self.replan!r}"
             )
+        if self.phase3_order not in PHASE3_ORDERS:
+            raise ReconInputError(
+                f"phase3_order must be one of {', '.join(PHASE3_ORDERS)}, got {self.phase3_order!r}"
+            )
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
-
-
-def nearer_end_first(corridor: Corridor, pos: Cell) -> list[Cell]:
-    """The corridor's vertices from its end nearer to ``pos``."""
-    verts = list(corridor.vertices)
-    if math.dist(pos, verts[-1]) < math.dist(pos, verts[0]):
-        verts.reverse()
-    return verts
-
-
-def traverse(vehicle: Vehicle, corridor: Corridor) -> bool:
-    """Phase 3: fly to the nearer end of ``corridor`` and along it; False at a complex cell."""
-    cells = set(corridor.cells)
-    for v in nearer_end_first(corridor, vehicle.pos):
-        vehicle.fly(v, Phase.CONFIRM)
-        complex_cells = vehicle.knowledge.known_complex
-        if any(complex_cells[c] for c in cells):
-            return False
-    return True
 
 
 def check_barrier(vehicle: Vehicle, barrier: tuple[Cell, ...], elapsed: float) -> RoundRecord:
@@ -560,7 +554,7 @@ class SingleFlight:
                 v.round += 1
                 if cand is not None and cand.known_flat_fraction >= self.cfg.confidence:
                     self.attempts, self.rest = self.attempts + 1, ()
-                    if traverse(v, cand):
+                    if traverse(v, cand, self.cfg.phase3_order):
                         return Outcome.CORRIDOR, cand
                 elif self._barrier_round(cand):
                     self.rest = ()

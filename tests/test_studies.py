@@ -89,6 +89,17 @@ def test_a_spec_spans_its_grids(tmp_path: Path) -> None:
     assert len({t.key for t in tasks}) == 7
 
 
+@pytest.mark.parametrize(
+    ("spec", "n_tasks"),
+    [("mission_study", 2970), ("fleet_study", 1890), ("shorter_missions", 4320)],
+)
+def test_the_committed_studies_read(spec: str, n_tasks: int) -> None:
+    """Every study kept in experiments/ is a valid spec of distinct missions."""
+    path = Path(__file__).parents[1] / "experiments" / "studies" / f"{spec}.toml"
+    tasks = read_spec(path)
+    assert len(tasks) == len({t.options for t in tasks}) == n_tasks
+
+
 def test_fleet_rows_carry_the_makespan_and_the_rendezvous(tmp_path: Path) -> None:
     """An option that needs another (``comms_loss`` needs ``vehicles``) is checked beside it;
     a fleet's row has its makespan, size, rendezvous and lost exchanges, and one vehicle's

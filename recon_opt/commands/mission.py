@@ -59,6 +59,7 @@ _FLIGHT_OPTIONS = (
     "confidence",
     "horizon",
     "replan",
+    "phase3_order",
     "barrier_check",
     "lam",
     "beta",
@@ -79,6 +80,7 @@ def add_parser(sub: Any) -> None:
     from recon_opt import mission as m
     from recon_opt.barrier import BARRIER_ODDS
     from recon_opt.baselines import BASELINES
+    from recon_opt.confirmation import PHASE3_ORDERS
 
     p = sub.add_parser(
         "mission",
@@ -128,6 +130,14 @@ def add_parser(sub: Any) -> None:
         default="always",
         help="after a waypoint is found flat, fly the next round's plan always (default), or "
         "only when it is better than the rest of the last plan by more than --gap",
+    )
+    p.add_argument(
+        "--phase3-order",
+        choices=PHASE3_ORDERS,
+        default="nearer-end",
+        help="the order phase 3 flies a candidate corridor in: from its nearer end (default), "
+        "from the end whose attempt is shorter in expectation, or its unknown cells first, "
+        "least likely flat first",
     )
     p.add_argument(
         "--barrier-check",
@@ -283,6 +293,7 @@ def spec_of(args: argparse.Namespace) -> Any:
         objective=args.objective,
         horizon_m=args.horizon,
         replan=args.replan,
+        phase3_order=args.phase3_order,
     )
     return MissionSpec(seabed, config, source=source, fleet=fleet)
 

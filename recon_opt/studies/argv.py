@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import io
 import threading
 
@@ -29,9 +30,10 @@ OUTPUT_OPTIONS = frozenset(
 """Options that write files or choose printing: a study's tasks take none of them."""
 
 
+@functools.cache
 def _parser() -> argparse.ArgumentParser:
     """The parsers of the commands a study runs (``survey``, ``mission``, ``solve``), as the
-    command line has them."""
+    command line has them; built once (a spec of thousands of tasks is checked in seconds)."""
     from recon_opt.commands.mission import add_parser as mission_parser
     from recon_opt.commands.solve import add_parser as solve_parser
     from recon_opt.commands.survey import add_parser as survey_parser
