@@ -19,11 +19,11 @@ from numpy.typing import NDArray
 
 from recon_opt.models import EndRule, Objective, OrienteeringProblem
 from recon_opt.shortest import shortest_route
-from recon_opt.solver.decay import Decay
 
 if TYPE_CHECKING:
     from scipy.sparse import csr_matrix
 
+    from recon_opt.solver.decay import Decay
     from recon_opt.solver.discount import Discount
 
 __all__ = ["TOL", "Route", "Routes"]
@@ -91,9 +91,13 @@ class Routes:
             from recon_opt.solver.discount import Discount  # numba, imported when needed
 
             self.discount = Discount(p)
-        self.ordered: Decay | Discount | None = (
-            Decay(p) if p.objective is Objective.MF else self.discount
-        )
+        self.decay: Decay | None = None
+        """The mf metric's arithmetic, when that is the objective."""
+        if p.objective is Objective.MF:
+            from recon_opt.solver.decay import Decay  # numba, imported when needed
+
+            self.decay = Decay(p)
+        self.ordered: Decay | Discount | None = self.decay or self.discount
         """The arithmetic of an order-dependent objective (mf, expected), else None."""
 
     def for_vehicle(self, problem: OrienteeringProblem) -> Routes:
