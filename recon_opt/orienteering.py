@@ -245,10 +245,11 @@ def solve(
         raise ReconInputError(f"unknown solver setting {unknown[0]!r}")
     params = dataclasses.replace(params or SolveParams(), **settings)
     check_seed(seed)
-    criteria = _criteria(stop, time_limit, iterations, gap_tolerance)
     instance = problem if isinstance(problem, ReconInstance) else None
     prob = _problem_of(problem, objective)
     recipe = _recipe(prob, method)
+    _load_kernels(prob)
+    criteria = _criteria(stop, time_limit, iterations, gap_tolerance)
     flag = next(c for c in criteria.criteria if isinstance(c, StopFlag))
     with sigint_sets(flag.event):
         run = Run.start(prob, params, criteria, seed, on_best)
@@ -258,6 +259,20 @@ def solve(
             SolveStatus.INFEASIBLE, (), -math.inf, -math.inf, 0.0, 0.0, method, message=run.error
         )
     return _result(run, method, instance)
+
+
+def _load_kernels(problem: OrienteeringProblem) -> None:
+    """Load the compiled arithmetic of an order-dependent objective before the clock starts:
+    the first compiled kernel of a process takes numba most of a second to load (once), a
+    cost of starting the process, not of the solve (a 1 s solve on the mf metric had spent
+    it all there and returned the empty plan)."""
+    if problem.objective is Objective.MF:
+        from recon_opt.solver.decay import load_kernels
+    elif problem.objective is Objective.EXPECTED:
+        from recon_opt.solver.discount import load_kernels
+    else:
+        return
+    load_kernels()
 
 
 def _recipe(problem: OrienteeringProblem, method: str) -> Callable[[Run], None]:

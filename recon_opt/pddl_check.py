@@ -417,6 +417,13 @@ def _reads(node: Node, b: dict[str, str], out: set[tuple[str, ...]]) -> None:
         out.add(_ground(node, b))
 
 
+def _instant(t: float) -> float:
+    """A happening's time to the nanosecond: the sum of a written start and duration may miss
+    the written time of another happening by a rounding of the last bit (860.383 + 372.678 is
+    1233.0610000000001), which VAL takes as the same time."""
+    return round(t, 9)
+
+
 def check_texts(
     domain: str,
     problem: str,
@@ -478,10 +485,10 @@ def _simulate(dom: Domain, prob: Problem, steps: list[Step], epsilon: float) -> 
         except _FailError as exc:
             return CheckResult(False, None, str(exc), st.time, label)
         grounded.append((label, b, act, conds, effects))
-        haps.append((st.time, i, "start"))
-        haps.append((st.time + st.duration, i, "end"))
+        haps.append((_instant(st.time), i, "start"))
+        haps.append((_instant(st.time + st.duration), i, "end"))
     for k, (time, _, _) in enumerate(prob.tils):
-        haps.append((time, -1 - k, "til"))
+        haps.append((_instant(time), -1 - k, "til"))
     order = {"til": -1, "end": 0, "start": 1}
     haps.sort(key=lambda h: (h[0], order[h[2]], h[1]))
 
@@ -495,14 +502,18 @@ def _simulate(dom: Domain, prob: Problem, steps: list[Step], epsilon: float) -> 
     touch: dict[
         tuple[int, str], tuple[set[tuple[str, ...]], set[tuple[str, ...]], set[tuple[str, ...]]]
     ] = {}
-    for i, (_, _, _, conds, effects) in enumerate(grounded):
+    for i, (_, b, act, conds, effects) in enumerate(grounded):
         for when in ("start", "end"):
             reads: set[tuple[str, ...]] = set()
             writes: set[tuple[str, ...]] = set()
             additive: set[tuple[str, ...]] = set()
+            # as VAL's ownership: a happening reads its own conditions (and a start its
+            # duration); over all conditions hold on the open interval, checked in the states
             for c in conds:
-                if c.when == when or c.when == "all":
+                if c.when == when:
                     _reads(c.node, c.binding, reads)
+            if when == "start" and len(act.duration) == 3:
+                _reads(act.duration[2], b, reads)
             for e in effects:
                 if e.when != when:
                     continue

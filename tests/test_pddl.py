@@ -207,8 +207,8 @@ def test_judged_as_val_judges(what: str, gap: float, written, valid: bool) -> No
 
 def test_finish_ends_the_mission() -> None:
     """With the planner goal, no leg may start after finish (nor run while it starts): a
-    finish at 0 beside the legs, as POPF-TIF put it, is rejected; after the last leg it is
-    valid."""
+    finish at 0 beside the legs, as POPF-TIF put it, is rejected; after the last leg, or at
+    its very end, it is valid."""
     inst = _instance(8)
     path = list(solve(inst, method="heuristic", iterations=20).path)[:3]
     dom, prob = domain_text("coverage", True), problem_text(inst, "coverage", True)
@@ -217,6 +217,24 @@ def test_finish_ends_the_mission() -> None:
     assert not check_texts(dom, prob, early).valid
     good, _ = plan_text(inst, path, planner_goal=True)
     assert check_texts(dom, prob, good).valid
+    # at the last leg's end, 0 apart, as POPF-TIF writes it: valid, as VAL judges it (over
+    # all holds on the open interval, and VAL's ownership marks only the end's own
+    # conditions); half a metre before it, the leg's (over all (notDone)) breaks
+    last = legs.splitlines()[-1]
+    end = float(last.split(":")[0]) + float(last.split("[")[1].rstrip("]"))
+    for at, valid in ((f"{end:.6f}", True), (repr(end), True), (f"{end - 0.5:.6f}", False)):
+        res = check_texts(dom, prob, legs + f"\n{at}: (finish) [1.000000]")
+        assert res.valid is valid, (at, res.summary())
+
+
+def test_a_sum_of_written_times_that_misses_by_a_bit_is_the_same_time() -> None:
+    """POPF-TIF writes a leg at 860.383 for 372.678 and finish at 1233.061; in floating point
+    the leg ends at 1233.0610000000001, which VAL takes as finish's time."""
+    from recon_opt.pddl_check import _instant
+
+    assert 860.383 + 372.678 != 1233.061
+    assert _instant(860.383 + 372.678) == _instant(1233.061)
+    assert _instant(1233.061) < _instant(1233.061 + 1e-6)
 
 
 @pytest.mark.parametrize(

@@ -23,7 +23,7 @@ from recon_opt.models import EndRule, OrienteeringProblem
 from recon_opt.objectives import decay_factors
 from recon_opt.solver.route import TOL
 
-__all__ = ["Decay"]
+__all__ = ["Decay", "load_kernels"]
 
 
 @njit(cache=True)
@@ -223,6 +223,15 @@ def _best_swap(
                 if delta > best:
                     best, out_at, in_at, node = delta, pos, r + 1, w
     return best, out_at, in_at, node
+
+
+def load_kernels() -> None:
+    """Call every kernel once on a tiny route, so that numba has loaded (or compiled) them."""
+    nodes, cands = np.array([0, 1], dtype=np.int64), np.array([2], dtype=np.int64)
+    rewards, factors = np.ones(3), np.ones((3, 3))
+    _removal_losses(nodes, 1, 2, False, rewards, factors)
+    _gains(nodes, _contributions(nodes, rewards, factors), cands, rewards, factors)
+    _best_swap(nodes, cands, True, False, 1.0, 10.0, rewards, factors, factors, 1.0)
 
 
 class Decay:

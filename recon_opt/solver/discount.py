@@ -30,7 +30,7 @@ from numpy.typing import NDArray
 
 from recon_opt.models import EndRule, OrienteeringProblem
 
-__all__ = ["Discount"]
+__all__ = ["Discount", "load_kernels"]
 
 
 @njit(cache=True)
@@ -218,6 +218,22 @@ def _best_swap(
                 if delta > best:
                     best, out_at, in_at, node = delta, pos, p, w
     return best, out_at, in_at, node
+
+
+def load_kernels() -> None:
+    """Call every kernel once on a tiny route, so that numba has loaded (or compiled) them."""
+    seq, cands = np.array([0, 1], dtype=np.int64), np.array([2], dtype=np.int64)
+    data = (
+        np.array([0, 1, 2, 3], dtype=np.int64),
+        np.array([0, 1, 2], dtype=np.int64),
+        np.ones(3),
+        np.ones(3),
+        np.ones((3, 3)),
+        1.0,
+    )
+    _removal_losses(seq, 1, 2, *data)
+    _gains(seq, cands, *data)
+    _best_swap(seq, cands, True, 1.0, 10.0, 1e-9, *data)
 
 
 class Discount:
