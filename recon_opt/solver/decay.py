@@ -141,11 +141,13 @@ def _reward(
     rewards: NDArray[np.float64],
     factors: NDArray[np.float64],
 ) -> float:
+    """The decayed rewards of the route ``nodes``."""
     return _total(_contributions(_visits(nodes, closed), rewards, factors))
 
 
 @njit(cache=True)
 def _without(nodes: NDArray[np.int64], pos: int) -> NDArray[np.int64]:
+    """``nodes`` without the one at ``pos``."""
     rest = np.empty(nodes.size - 1, dtype=np.int64)
     rest[:pos] = nodes[:pos]
     rest[pos:] = nodes[pos + 1 :]
