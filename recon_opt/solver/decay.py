@@ -21,7 +21,6 @@ from numpy.typing import NDArray
 
 from recon_opt.models import EndRule, OrienteeringProblem
 from recon_opt.objectives import decay_factors
-from recon_opt.solver.route import TOL
 
 __all__ = ["Decay", "load_kernels"]
 
@@ -179,6 +178,7 @@ def _best_swap(
     closed: bool,
     length: float,
     budget: float,
+    min_gain: float,
     rewards: NDArray[np.float64],
     factors: NDArray[np.float64],
     d: NDArray[np.float64],
@@ -187,11 +187,11 @@ def _best_swap(
     """The best swap of :func:`~recon_opt.solver.moves.best_swap` (a node out, one from
     ``outside`` in, within ``budget``), weighed as its loop over positions weighs them: its
     gain, the position out, the position in (in the route without it) and the node in, if it
-    gains more than :data:`~recon_opt.solver.route.TOL`; else ``TOL`` and −1s."""
+    gains more than ``min_gain``; else ``min_gain`` and −1s."""
     n = nodes.size
     last = n if open_end else n - 1
     losses = _removal_losses(nodes, 1, last, closed, rewards, factors)
-    best, out_at, in_at, node = TOL, -1, -1, -1
+    best, out_at, in_at, node = min_gain, -1, -1, -1
     for pos in range(1, last):
         v = nodes[pos]
         loss = losses[pos]
@@ -203,7 +203,7 @@ def _best_swap(
         visits = _visits(rest, closed)
         gains = _gains(visits, _contributions(visits, rewards, factors), outside, rewards, factors)
         rows = rest.size - 1 + int(open_end)
-        floor = loss - alpha * saving + TOL
+        floor = loss - alpha * saving + min_gain
         useful = np.zeros(outside.size, dtype=np.bool_)
         for j in range(outside.size):
             for r in range(rows):
@@ -233,7 +233,7 @@ def load_kernels() -> None:
     rewards, factors = np.ones(3), np.ones((3, 3))
     _removal_losses(nodes, 1, 2, False, rewards, factors)
     _gains(nodes, _contributions(nodes, rewards, factors), cands, rewards, factors)
-    _best_swap(nodes, cands, True, False, 1.0, 10.0, rewards, factors, factors, 1.0)
+    _best_swap(nodes, cands, True, False, 1.0, 10.0, 1e-9, rewards, factors, factors, 1.0)
 
 
 class Decay:
@@ -277,11 +277,16 @@ class Decay:
         return gains[1 : len(nodes) + int(self.open_end)]
 
     def best_swap(
-        self, nodes: list[int], outside: NDArray[np.int64], length: float, budget: float
+        self,
+        nodes: list[int],
+        outside: NDArray[np.int64],
+        length: float,
+        budget: float,
+        min_gain: float,
     ) -> tuple[int, int, int] | None:
         """The swap that adds most value, as :func:`~recon_opt.solver.moves.best_swap` weighs
         them: the position out, the position in (in the route without it) and the node in;
-        None if none adds more than :data:`~recon_opt.solver.route.TOL`."""
+        None if none adds more than ``min_gain``."""
         _, out_at, in_at, node = _best_swap(
             np.array(nodes, dtype=np.int64),
             np.ascontiguousarray(outside, dtype=np.int64),
@@ -289,6 +294,7 @@ class Decay:
             self.closed,
             length,
             budget,
+            min_gain,
             self.rewards,
             self.factors,
             self.d,

@@ -188,7 +188,9 @@ def best_swap(routes: Routes, route: Route) -> bool:
         )
         return move is not None and _swap(routes, route, move)
     if routes.decay is not None:
-        move = routes.decay.best_swap(route.nodes, outside, route.length, routes.budget)
+        move = routes.decay.best_swap(
+            route.nodes, outside, route.length, routes.budget, routes.min_gain(route)
+        )
         return move is not None and _swap(routes, route, move)
     if outside.size == 0:
         return False
