@@ -182,13 +182,9 @@ def best_swap(routes: Routes, route: Route) -> bool:
     expected objective, whose value depends on the order, the node may also come back in
     elsewhere (a relocation)."""
     outside = routes.outside(route)
-    if routes.discount is not None:
-        move = routes.discount.best_swap(
-            route.nodes, outside, route.length, routes.budget, routes.min_gain(route)
-        )
-        return move is not None and _swap(routes, route, move)
-    if routes.decay is not None:
-        move = routes.decay.best_swap(
+    compiled = routes.discount or routes.decay  # an order-dependent objective's own kernel
+    if compiled is not None:
+        move = compiled.best_swap(
             route.nodes, outside, route.length, routes.budget, routes.min_gain(route)
         )
         return move is not None and _swap(routes, route, move)
