@@ -40,7 +40,10 @@ _CLIP = 1e-3
 def _kernel(n: int, length: float) -> NDArray[np.float64]:
     """``G[i, j] = exp(−(i − j)² / 2ℓ²)``: the kernel's factor along one axis of the grid."""
     offsets = np.arange(n, dtype=float)
-    return np.exp(-((offsets[:, None] - offsets[None, :]) ** 2) / (2.0 * length * length))
+    factor: NDArray[np.float64] = np.exp(
+        -((offsets[:, None] - offsets[None, :]) ** 2) / (2.0 * length * length)
+    )
+    return factor
 
 
 def _sums(

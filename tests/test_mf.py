@@ -81,6 +81,30 @@ def _round(seed: int, n: int = 6):  # type: ignore[no-untyped-def]
     return run_phase1(random_seabed(n, 0.55, 1.0, seed)).instance
 
 
+def _far_chain() -> OrienteeringProblem:
+    """Seed 3's first 20 × 20 round (flat 0.55), cut to the waypoints of its best plan: five
+    in a row 100 m apart with the start 400 m off the row's end, each covering two or three
+    hypotheses shared with its neighbours. Every waypoint alone costs more than it is worth;
+    the row pays only as a whole."""
+    xy = np.array([[0.0, 400.0], *([100.0 * k, 0.0] for k in range(5))])
+    covers = ((), (13, 14), (11, 12, 13), (9, 10, 11), (7, 8, 9), (6, 7, 8))
+    values = np.array([2200 / 19, 350 / 3, 2200 / 19, 118.75, 120, 900 / 7, 1000 / 9, 1000 / 9])
+    values = np.concatenate([values, [112.5, 112.5, 800 / 7, 112.5, 350 / 3, 350 / 3, 120]])
+    distances = np.hypot(*(xy[:, None, :] - xy[None, :, :]).transpose(2, 0, 1))
+    return OrienteeringProblem(distances, 0, covers, values, alpha=1.0, objective=Objective.MF)
+
+
+@pytest.mark.parametrize("method", ["heuristic", "auto"])
+def test_a_far_chain_is_found_under_mf(method: str) -> None:
+    """No single insertion pays from the empty plan, and the mf LP is weak here; the search
+    still finds the row that pays as a whole (POPF-TIF did: 227.3), the brute-force optimum."""
+    p = _far_chain()
+    best, _ = brute_force(p)
+    assert best > 200
+    r = solve(p, method=method, iterations=40, time_limit=20, seed=1)
+    assert r.objective == pytest.approx(best, abs=1e-6)
+
+
 def test_a_round_where_mf_and_coverage_optima_differ() -> None:
     """On small recon rounds the mf objective is optimised for itself: its value is at least
     that of the coverage optimum's path under mf, and some round tells the two apart."""

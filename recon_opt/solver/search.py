@@ -104,12 +104,13 @@ class RouteNeighbourhood:
         return descend(self.routes, state, should_stop)
 
     def perturb(self, state: Route, rng: np.random.Generator) -> Route:
-        """Remove a random stretch of the route, then repair by insertion; under the expected
-        objective, whose best order the length moves do not seek, first put a random node in
-        at a random place (within the budget)."""
+        """Remove a random stretch of the route, then repair by insertion; under an
+        order-dependent objective (expected or mf), whose best order the length moves do not
+        seek and where a chain of nodes may pay only as a whole, first put a random node in at a
+        random place (within the budget)."""
         out = state.copy()
         remove_stretch(self.routes, out, rng)
-        if self.routes.discount is not None:
+        if self.routes.discount is not None or self.routes.decay is not None:
             insert_at_random(self.routes, out, rng)
         while best_insert(self.routes, out, ratio=bool(rng.random() < 0.5)):
             pass
