@@ -5,7 +5,7 @@ factors of the nodes visited before ``k`` is at most each of them, so with a pre
 ``p_jk`` (``j`` visited before ``k``) for every ordered pair whose factor is below 1, the
 decayed reward ``ρ_k`` of a node is bounded by
 
-    ρ_k ≤ r_k y_k,        ρ_k ≤ r_k (1 − (1 − f[j, k]) p_jk)   for each such j,
+    ρ_k ≤ r_k y_k,        ρ_k ≤ r_k (y_k − (1 − f[j, k]) p_jk)   for each such j,
 
 and the model maximises ``Σ ρ_k − α Σ d_a x_a``.  Its value at a path is the path's rewards
 each decayed by its *strongest* earlier factor only: at least the exact mf value, and equal to
@@ -119,8 +119,8 @@ class MfModel:
         for (j, k), col in self.pairs.items():
             loss = 1.0 - float(factors[self.nodes[j], self.nodes[k]])
             rk = float(self.rewards[k])
-            if loss > 0 and rk > 0:  # ρ_k ≤ r_k (1 − loss · p_jk)
-                rows.append((-_INF, rk, [r0 + k, col], [1.0, rk * loss]))
+            if loss > 0 and rk > 0:  # ρ_k ≤ r_k (y_k − loss · p_jk)
+                rows.append((-_INF, 0.0, [r0 + k, y0 + k, col], [1.0, -rk, rk * loss]))
             rows.append((-_INF, 0.0, [col, y0 + j], [1.0, -1.0]))
             rows.append((-_INF, 0.0, [col, y0 + k], [1.0, -1.0]))
             rows.append((1.0 - big, _INF, [u0 + k, u0 + j, col], [1.0, -1.0, -big]))
