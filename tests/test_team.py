@@ -22,6 +22,7 @@ from recon_opt.models import EndRule, Objective, OrienteeringProblem, ReconInput
 from recon_opt.objectives import PlanError, check_plan, plan_length, plan_value
 from recon_opt.orienteering import solve
 from recon_opt.solver.team_model import TeamModel
+from recon_opt.solver.team_moves import TeamNeighbourhood, TeamRoutes, construct_team
 
 DATA = Path(__file__).parent / "data" / "team_orienteering"
 
@@ -101,6 +102,21 @@ def test_team_heuristic_plans_are_plans_and_bounds_are_bounds(seed: int, k: int,
     check_plan(problem, [list(p) for p in r.paths])
     assert r.objective <= best + 1e-6
     assert r.bound >= best - 1e-6
+
+
+@pytest.mark.parametrize(("seed", "k", "kind"), CASES)
+def test_team_perturbations_keep_plans(seed: int, k: int, kind: str) -> None:
+    """A perturbation (stretches removed, a random node put in, repair) and its descent
+    leave a plan: no node but the starts and ends on two routes, every budget kept."""
+    problem = random_team(seed, k, kind)
+    space = TeamNeighbourhood(TeamRoutes(problem))
+    rng = np.random.default_rng(seed)
+    team = space.descend(construct_team(space.routes), lambda: False)
+    for _ in range(30):
+        team = space.descend(space.perturb(team, rng), lambda: False)
+        plan = space.plan(team)
+        check_plan(problem, plan)
+        assert space.value(team) == pytest.approx(plan_value(problem, plan))
 
 
 def test_model_columns_and_plans_round_trip() -> None:

@@ -17,6 +17,7 @@ from collections.abc import Callable
 from typing import Any, Generic, Protocol, TypeVar
 
 import numpy as np
+from numpy.typing import NDArray
 
 from recon_opt.solver.moves import best_insert, descend
 from recon_opt.solver.route import Route, Routes
@@ -66,10 +67,16 @@ def remove_stretch(routes: Routes, route: Route, rng: np.random.Generator) -> No
             routes.remove(route, pos)
 
 
-def insert_at_random(routes: Routes, route: Route, rng: np.random.Generator) -> None:
-    """Put a random node from outside the route at a random position, if that fits the
-    budget."""
-    outside = routes.outside(route)
+def insert_at_random(
+    routes: Routes,
+    route: Route,
+    rng: np.random.Generator,
+    outside: NDArray[np.int64] | None = None,
+) -> None:
+    """Put a random node of ``outside`` (default: the nodes not on the route) at a random
+    position, if that fits the budget."""
+    if outside is None:
+        outside = routes.outside(route)
     if outside.size == 0:
         return
     v = int(rng.choice(outside))

@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from recon_opt.models import OrienteeringProblem
 from recon_opt.solver.moves import MOVES, best_insertion
 from recon_opt.solver.route import Route, Routes
-from recon_opt.solver.search import remove_stretch
+from recon_opt.solver.search import insert_at_random, remove_stretch
 
 __all__ = [
     "Team",
@@ -30,6 +30,7 @@ __all__ = [
     "construct_team",
     "insert_best",
     "relocate",
+    "unvisited",
 ]
 
 
@@ -179,13 +180,20 @@ class TeamNeighbourhood:
 
     def perturb(self, state: Team, rng: np.random.Generator) -> Team:
         """Remove a random stretch of each route with probability 1/2 (of one route at
-        least), then make the best insertion of any vehicle while one adds value.  (One or
-        two routes only: mean shortfall 2.6 % against 2.2 % on the eight instances above.)"""
+        least), put a random node that no route visits into each of them at a random place
+        (within its budget), then make the best insertion of any vehicle while one adds
+        value.  (One or two routes only: mean shortfall 2.6 % against 2.2 % on the eight
+        instances above.  Without the random node the repair mostly rebuilt the routes it
+        had cut: on the 27 instances of sets 1 and 3 where `auto` at 10 s ended short, the
+        heuristic at 1000 perturbations reached the best-known value on 12 without it and
+        18 with it, on 10 of sets 4, 5 and 7 on 1 and 5.)"""
         out = state.copy()
         rs, k = self.routes, len(out.routes)
         picked = [v for v in range(k) if rng.random() < 0.5] or [int(rng.integers(k))]
         for v in picked:
             remove_stretch(rs.vehicles[v], out.routes[v], rng)
+        for v in picked:
+            insert_at_random(rs.vehicles[v], out.routes[v], rng, unvisited(rs, out))
         ratio = bool(rng.random() < 0.5)
         while insert_best(rs, out, ratio):
             pass
@@ -194,6 +202,14 @@ class TeamNeighbourhood:
     def plan(self, state: Team) -> list[list[int]]:
         """One path per vehicle."""
         return self.routes.plan(state)
+
+
+def unvisited(rs: TeamRoutes, team: Team) -> NDArray[np.int64]:
+    """The nodes on no route of the team."""
+    visited = np.zeros(rs.problem.n_nodes, dtype=bool)
+    for route in team.routes:
+        visited[route.nodes] = True
+    return np.flatnonzero(~visited)
 
 
 def construct_team(rs: TeamRoutes) -> Team:
