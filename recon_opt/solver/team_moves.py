@@ -126,7 +126,9 @@ TEAM_MOVES: tuple[Callable[[TeamRoutes, Team], bool], ...] = (relocate,)
 """The moves between routes, after each vehicle's own moves.  (An exchange of two nodes
 between routes was tried and left out: on eight TOP instances of sets 1, 4, 5 and 7 at
 10 s it cost a fifth of the perturbations and gained nothing: mean shortfall 2.2 %
-against 2.0 % without it.)"""
+against 2.0 % without it.  An exchange of the tails of two routes that end alike, in
+session 13, neither: at 1000 perturbations 19 against 18 of 27 set 1 and 3 instances at
+the best-known value, 4 against 5 of 10 of sets 4, 5 and 7.)"""
 
 
 def insert_best(rs: TeamRoutes, team: Team, ratio: bool) -> bool:
