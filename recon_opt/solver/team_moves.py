@@ -186,7 +186,7 @@ class TeamNeighbourhood:
         (within its budget), then make the best insertion of any vehicle while one adds
         value.  (One or two routes only: mean shortfall 2.6 % against 2.2 % on the eight
         instances above.  Without the random node the repair mostly rebuilt the routes it
-        had cut: on the 27 instances of sets 1 and 3 where `auto` at 10 s ended short, the
+        had cut: on the 27 instances of sets 1 and 3 where ``auto`` at 10 s ended short, the
         heuristic at 1000 perturbations reached the best-known value on 12 without it and
         18 with it, on 10 of sets 4, 5 and 7 on 1 and 5.)"""
         out = state.copy()
