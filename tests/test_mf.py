@@ -7,13 +7,14 @@ import dataclasses
 import itertools
 import math
 
+import highspy
 import numpy as np
 import pytest
 from brute import brute_force, mf_reward
 from catalogue import random_problem
 
 from recon_opt.mission import run_phase1
-from recon_opt.models import Objective, OrienteeringProblem, ReconInputError, SolveStatus
+from recon_opt.models import EndRule, Objective, OrienteeringProblem, ReconInputError, SolveStatus
 from recon_opt.objectives import check_path, mf_value, path_value
 from recon_opt.orienteering import solve
 from recon_opt.seabed import random_seabed
@@ -59,6 +60,56 @@ def test_mf_solves_against_brute_force(seed: int, method: str) -> None:
     assert r.mf_objective == pytest.approx(r.objective)
     if r.status is SolveStatus.OPTIMAL:
         assert r.objective == pytest.approx(best, abs=1e-6)
+
+
+def _feasible_paths(p: OrienteeringProblem, rng: np.random.Generator) -> list[list[int]]:
+    """Random paths of ``p`` within its budget, in the problem's convention."""
+    paths = []
+    for _ in range(40):
+        inner = [v for v in rng.permutation(p.n_nodes).tolist() if v not in (p.start, p.end_node)]
+        inner = inner[: rng.integers(0, len(inner) + 1)]
+        tail = {EndRule.FIXED: [p.end_node], EndRule.CLOSED: [p.start]}.get(p.end, [])
+        path = [p.start, *inner, *tail]
+        try:
+            check_path(p, path)
+        except ValueError:
+            continue
+        paths.append(path)
+    return paths
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_product_rows_keep_every_exact_point(seed: int) -> None:
+    """With the product rows of some paths added, every path's exact point keeps every row
+    and bound of the model, and the model values it at its exact mf value: the rows cut off
+    only what overstates a path, never a path itself, so the model still bounds the optimum."""
+    from recon_opt.solver.mf_model import MfModel
+
+    p = mf_problem(seed)
+    rng = np.random.default_rng(seed)
+    paths = _feasible_paths(p, rng)
+    model = MfModel(p)
+    try:
+        for path in paths[::2]:
+            model.add_products(path)
+        lp = model.highs.getLp()
+        a = lp.a_matrix_
+        for path in paths:
+            x = model.columns_of(path)
+            activity = np.zeros(lp.num_row_)
+            rowwise = a.format_ == highspy.MatrixFormat.kRowwise
+            for outer in range(len(a.start_) - 1):
+                for e in range(a.start_[outer], a.start_[outer + 1]):
+                    row, col = (outer, a.index_[e]) if rowwise else (a.index_[e], outer)
+                    activity[row] += a.value_[e] * x[col]
+            assert np.all(activity >= np.asarray(lp.row_lower_) - 1e-7)
+            assert np.all(activity <= np.asarray(lp.row_upper_) + 1e-7)
+            assert np.all(x >= np.asarray(lp.col_lower_) - 1e-9)
+            assert np.all(x <= np.asarray(lp.col_upper_) + 1e-9)
+            value = float(np.dot(lp.col_cost_, x)) + lp.offset_
+            assert value == pytest.approx(mf_value(p, path), abs=1e-7)
+    finally:
+        model.close()
 
 
 def test_mip_is_exact_without_overlaps() -> None:

@@ -14,6 +14,27 @@ dual bound are upper bounds on the best exact mf value (the bound a solve report
 paths it finds are valued exactly afterwards.  The order is kept by positions ``u``
 (``u_j ≥ u_i + 1`` on a chosen arc, ``u_k ≥ u_j + 1`` when ``p_jk``), and
 ``p_jk + p_kj ≥ y_j + y_k − 1`` orders every overlapping pair that is visited.
+
+Those rows bite only where the visits and orders are near 0 or 1; in the LP relaxation, with
+them fractional, a node keeps most of its reward and a hypothesis counts almost once per node
+that covers it.  So each set ``C`` of the nodes covering one hypothesis gets the row
+
+    Σ_{k∈C} (ρ_k − r_k g_k y_k) ≤ max_{k∈C} r_k (1 − g_k),   g_k = max_{j∈C, j≠k} f[j, k]:
+
+of the visited nodes of ``C`` only the first can keep more than ``r_k g_k``, since every later
+one has a node of ``C`` before it (and its precedence binary is then 1).
+
+The strongest factor alone is far from the product where a node has several earlier
+overlapping nodes (on the first 8 × 8 round of seed 3 the model's optimum is 6608 and that
+path's exact value 2361).  :meth:`MfModel.add_products` adds, for a node ``k`` and the set
+``S`` of overlapping nodes a path visits before it, the row
+
+    ρ_k ≤ r_k (y_k − (1 − Π_{j∈S} f[j, k]) (Σ_{j∈S} p_jk − (|S| − 1) y_k)),
+
+which is the whole product when every node of ``S`` comes before ``k`` and at most
+``r_k y_k`` otherwise.  A path's exact point (its ``ρ`` the exact decayed rewards) keeps every
+row, so the model's optimum stays an upper bound on the best exact mf value; once the rows of
+the model's own optimal path are in, that optimum is exact.
 """
 
 from __future__ import annotations
@@ -62,6 +83,8 @@ class MfModel:
         # the start is visited first: its reward counts whole and its factor decays the rest
         self.rewards = rewards[nodes] * factors[s, nodes] if nodes else np.zeros(0)
         self.constant = float(rewards[s])
+        self.factors = factors
+        self.products: set[tuple[int, frozenset[int]]] = set()
         self._build(factors)
 
     def _build(self, factors: NDArray[np.float64]) -> None:
@@ -71,7 +94,7 @@ class MfModel:
         fixed_end = p.end is EndRule.FIXED
         # columns: y per node, rho per node, u per node, x per arc, then precedences
         y0, r0, u0, x0 = 0, n_nodes, 2 * n_nodes, 3 * n_nodes
-        self.y0, self.u0, self.x0 = y0, u0, x0
+        self.y0, self.r0, self.u0, self.x0 = y0, r0, u0, x0
         big = float(n_nodes + 1)
         lower = np.zeros(3 * n_nodes + arcs.size)
         upper = np.concatenate(
@@ -127,11 +150,51 @@ class MfModel:
             if (k, j) in self.pairs and j < k:
                 back = self.pairs[(k, j)]
                 rows.append((-1.0, _INF, [col, back, y0 + j, y0 + k], [1.0, 1.0, -1.0, -1.0]))
+        rows += self._first_visit_rows(factors, r0, y0)
         add_rows(h, rows)
         binaries = [*range(y0, y0 + n_nodes), *range(x0, x0 + arcs.size), *self.pairs.values()]
         cols = np.array(binaries, dtype=np.int32)
         self.binaries = cols
         self.highs.setOptionValue("presolve", "on")
+
+    def _first_visit_rows(self, factors: NDArray[np.float64], r0: int, y0: int) -> list[Row]:
+        """One row per distinct set of two nodes or more that cover one hypothesis: of them,
+        only the first visited keeps more than its reward decayed by the weakest of the
+        others' factors (the module's docstring)."""
+        p = self.problem
+        members: dict[int, list[int]] = {}
+        for k, v in enumerate(self.nodes):
+            for h in sorted(set(p.covers[v])):
+                if p.set_values[h] > 0:
+                    members.setdefault(h, []).append(k)
+        rows: list[Row] = []
+        for ks in sorted({tuple(ks) for ks in members.values() if len(ks) > 1}):
+            at = np.array([self.nodes[k] for k in ks])
+            kept = factors[np.ix_(at, at)].max(axis=0)  # g_k (the diagonal is 0)
+            r = self.rewards[list(ks)]
+            spare = float(np.max(r * (1.0 - kept)))
+            cols = [r0 + k for k in ks] + [y0 + k for k in ks]
+            rows.append((-_INF, spare, cols, [1.0] * len(ks) + (-r * kept).tolist()))
+        return rows
+
+    def add_products(self, path: list[int]) -> int:
+        """Add the product rows (the module's docstring) of every node of ``path`` that has two
+        overlapping nodes or more before it on the path; returns how many were new."""
+        order = [self.nodes.index(v) for v in self._visits(path)]
+        rows: list[Row] = []
+        for pos, k in enumerate(order):
+            earlier = frozenset(j for j in order[:pos] if (j, k) in self.pairs)
+            rk = float(self.rewards[k])
+            if len(earlier) < 2 or rk <= 0 or (k, earlier) in self.products:
+                continue
+            self.products.add((k, earlier))
+            at = [self.nodes[j] for j in earlier]
+            loss = 1.0 - float(np.prod(self.factors[at, self.nodes[k]]))
+            cols = [self.r0 + k, self.y0 + k, *(self.pairs[(j, k)] for j in earlier)]
+            vals = [1.0, -rk - rk * loss * (len(earlier) - 1), *([rk * loss] * len(earlier))]
+            rows.append((-_INF, 0.0, cols, vals))
+        add_rows(self.highs, rows)
+        return len(rows)
 
     def set_integrality(self, integral: bool) -> None:
         """Binaries integer (MIP) or continuous (the LP relaxation)."""
@@ -156,31 +219,39 @@ class MfModel:
 
     def columns_of(self, path: list[int]) -> NDArray[np.float64]:
         """The point of a feasible path (a warm start): arcs, visits, positions, precedences,
-        and each node's reward decayed by its strongest earlier factor."""
-        p, arcs = self.problem, self.arcs
+        and each node's exact decayed reward (which keeps every row)."""
         col = np.zeros(self.highs.getNumCol())
-        seq = list(path)
-        if p.end is EndRule.FREE:
-            seq.append(arcs.terminal)
-        elif p.end is EndRule.CLOSED:
-            seq = [*(seq[:-1] if len(seq) > 1 else seq), arcs.terminal]
-        index = arcs.index()
+        seq = self._sequence(path)
+        index = self.arcs.index()
         for a, b in itertools.pairwise(seq):
             col[self.x0 + index[(a, b)]] = 1.0
-        order = [v for v in seq[1:] if v in self.nodes]
+        order = self._visits(path)
         where = {v: self.nodes.index(v) for v in order}
         for pos, v in enumerate(order, start=1):
             col[self.y0 + where[v]] = 1.0
             col[self.u0 + where[v]] = float(pos)
-        _, factors = decay_factors(p)
         for k_pos, v in enumerate(order):
             k = where[v]
-            strongest = min((factors[w, v] for w in order[:k_pos]), default=1.0)
-            col[len(self.nodes) + k] = float(self.rewards[k]) * min(1.0, float(strongest))
+            kept = float(np.prod(self.factors[order[:k_pos], v])) if k_pos else 1.0
+            col[self.r0 + k] = float(self.rewards[k]) * min(1.0, kept)
             for w in order[:k_pos]:
                 if (where[w], k) in self.pairs:
                     col[self.pairs[(where[w], k)]] = 1.0
         return col
+
+    def _sequence(self, path: list[int]) -> list[int]:
+        """A path of the problem's convention as the model's: from the start to the
+        terminal."""
+        p, seq = self.problem, list(path)
+        if p.end is EndRule.FREE:
+            seq.append(self.arcs.terminal)
+        elif p.end is EndRule.CLOSED:
+            seq = [*(seq[:-1] if len(seq) > 1 else seq), self.arcs.terminal]
+        return seq
+
+    def _visits(self, path: list[int]) -> list[int]:
+        """The model's nodes a path visits, in order."""
+        return [v for v in self._sequence(path)[1:] if v in self.nodes]
 
     def close(self) -> None:
         """Release HiGHS."""

@@ -276,12 +276,36 @@ def _lp_bound(run: Run, model: _CompactModel) -> None:
 
 def mf_mip_phase(run: Run) -> None:
     """The mf objective: the mf model as a MIP, warm-started by the incumbent; every path it
-    finds is valued exactly, and its dual bound is a bound on the best exact mf value."""
+    finds is valued exactly, and its dual bound is a bound on the best exact mf value.  The
+    product rows of the incumbent are added first; while a round solves its MIP to optimality
+    and time is left, the product rows of every path it found are added and the MIP solved
+    again, until a round adds none (each round's model is a relaxation, so each dual bound
+    is a bound; once the rows of the optimal path are in, its value is exact)."""
     model, inc = run.mf_model, run.incumbents
-    if model is not None and _time_for_mip(run, "mf_lp_s"):
+    if model is None:
+        return
+    rounds = 0
+    found: list[list[int]] = []
+    while _time_for_mip(run, "mf_lp_s"):
         warm = inc.best()
+        added = sum(
+            model.add_products(path) for path in [*found, *([] if warm is None else [warm])]
+        )
+        if rounds and not added:
+            break
+        found.clear()
+
+        def offer(sol: NDArray[np.float64]) -> None:
+            path = model.path_from(sol)
+            found.append(path)
+            inc.offer(path)
+
         warm_cols = None if warm is None else model.columns_of(warm)
-        _warm_mip(run, model, warm_cols, lambda sol: inc.offer(model.path_from(sol)))
+        _warm_mip(run, model, warm_cols, offer)
+        rounds += 1
+        if model.highs.getModelStatus() != highspy.HighsModelStatus.kOptimal:
+            break  # stopped by time or the user: no round after it
+    run.stats.update(mf_mip_rounds=rounds, mf_products=len(model.products))
 
 
 def _time_for_mip(run: Run, lp_seconds: str) -> bool:
