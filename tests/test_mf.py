@@ -18,8 +18,10 @@ from recon_opt.models import EndRule, Objective, OrienteeringProblem, ReconInput
 from recon_opt.objectives import check_path, mf_value, path_value
 from recon_opt.orienteering import solve
 from recon_opt.seabed import random_seabed
+from recon_opt.solver.mf_model import MfModel
 
-SEEDS = range(0, 216, 3)
+SEEDS = [s for s in range(216) if s % 9 in (0, 4, 8)]
+"""72 catalogue problems, a third each with a free end, a fixed end and a closed tour."""
 
 
 def mf_problem(seed: int) -> OrienteeringProblem:
@@ -78,38 +80,42 @@ def _feasible_paths(p: OrienteeringProblem, rng: np.random.Generator) -> list[li
     return paths
 
 
-@pytest.mark.parametrize("seed", SEEDS)
-def test_product_rows_keep_every_exact_point(seed: int) -> None:
+def _keeps_every_row(model: MfModel, path: list[int]) -> float:
+    """Assert that the path's exact point keeps every row and column bound of the model;
+    return the model's objective there."""
+    lp = model.highs.getLp()
+    a, x = lp.a_matrix_, model.columns_of(path)
+    activity = np.zeros(lp.num_row_)
+    rowwise = a.format_ == highspy.MatrixFormat.kRowwise
+    for outer in range(len(a.start_) - 1):
+        for e in range(a.start_[outer], a.start_[outer + 1]):
+            row, col = (outer, a.index_[e]) if rowwise else (a.index_[e], outer)
+            activity[row] += a.value_[e] * x[col]
+    assert np.all(activity >= np.asarray(lp.row_lower_) - 1e-7)
+    assert np.all(activity <= np.asarray(lp.row_upper_) + 1e-7)
+    assert np.all(x >= np.asarray(lp.col_lower_) - 1e-9)
+    assert np.all(x <= np.asarray(lp.col_upper_) + 1e-9)
+    return float(np.dot(lp.col_cost_, x)) + lp.offset_
+
+
+def test_product_rows_keep_every_exact_point() -> None:
     """With the product rows of some paths added, every path's exact point keeps every row
     and bound of the model, and the model values it at its exact mf value: the rows cut off
-    only what overstates a path, never a path itself, so the model still bounds the optimum."""
-    from recon_opt.solver.mf_model import MfModel
-
-    p = mf_problem(seed)
-    rng = np.random.default_rng(seed)
-    paths = _feasible_paths(p, rng)
-    model = MfModel(p)
-    try:
-        for path in paths[::2]:
-            model.add_products(path)
-        lp = model.highs.getLp()
-        a = lp.a_matrix_
-        for path in paths:
-            x = model.columns_of(path)
-            activity = np.zeros(lp.num_row_)
-            rowwise = a.format_ == highspy.MatrixFormat.kRowwise
-            for outer in range(len(a.start_) - 1):
-                for e in range(a.start_[outer], a.start_[outer + 1]):
-                    row, col = (outer, a.index_[e]) if rowwise else (a.index_[e], outer)
-                    activity[row] += a.value_[e] * x[col]
-            assert np.all(activity >= np.asarray(lp.row_lower_) - 1e-7)
-            assert np.all(activity <= np.asarray(lp.row_upper_) + 1e-7)
-            assert np.all(x >= np.asarray(lp.col_lower_) - 1e-9)
-            assert np.all(x <= np.asarray(lp.col_upper_) + 1e-9)
-            value = float(np.dot(lp.col_cost_, x)) + lp.offset_
-            assert value == pytest.approx(mf_value(p, path), abs=1e-7)
-    finally:
-        model.close()
+    only what overstates a path, never a path itself, so the model still bounds the optimum.
+    Over all 216 catalogue problems (every end rule), with rows added on each end rule."""
+    ends_with_rows = set()
+    for seed in range(216):
+        p = mf_problem(seed)
+        paths = _feasible_paths(p, np.random.default_rng(seed))
+        model = MfModel(p)
+        try:
+            if sum(model.add_products(path) for path in paths[::2]):
+                ends_with_rows.add(p.end)
+            for path in paths:
+                assert _keeps_every_row(model, path) == pytest.approx(mf_value(p, path), abs=1e-7)
+        finally:
+            model.close()
+    assert ends_with_rows == set(EndRule)
 
 
 def test_mip_is_exact_without_overlaps() -> None:

@@ -80,6 +80,8 @@ class MfModel:
         if problem.end is EndRule.FIXED:
             nodes.append(t)  # always visited: a reward that earlier nodes decay
         self.nodes = nodes
+        self.index = {v: k for k, v in enumerate(nodes)}
+        """Each node's place in :attr:`nodes` (its columns' offset)."""
         # the start is visited first: its reward counts whole and its factor decays the rest
         self.rewards = rewards[nodes] * factors[s, nodes] if nodes else np.zeros(0)
         self.constant = float(rewards[s])
@@ -90,7 +92,7 @@ class MfModel:
     def _build(self, factors: NDArray[np.float64]) -> None:
         p, h, arcs = self.problem, self.highs, self.arcs
         n_nodes = len(self.nodes)
-        index = {v: k for k, v in enumerate(self.nodes)}
+        index = self.index
         fixed_end = p.end is EndRule.FIXED
         # columns: y per node, rho per node, u per node, x per arc, then precedences
         y0, r0, u0, x0 = 0, n_nodes, 2 * n_nodes, 3 * n_nodes
@@ -180,7 +182,7 @@ class MfModel:
     def add_products(self, path: list[int]) -> int:
         """Add the product rows (the module's docstring) of every node of ``path`` that has two
         overlapping nodes or more before it on the path; returns how many were new."""
-        order = [self.nodes.index(v) for v in self._visits(path)]
+        order = [self.index[v] for v in self._visits(path)]
         rows: list[Row] = []
         for pos, k in enumerate(order):
             earlier = frozenset(j for j in order[:pos] if (j, k) in self.pairs)
@@ -226,7 +228,7 @@ class MfModel:
         for a, b in itertools.pairwise(seq):
             col[self.x0 + index[(a, b)]] = 1.0
         order = self._visits(path)
-        where = {v: self.nodes.index(v) for v in order}
+        where = {v: self.index[v] for v in order}
         for pos, v in enumerate(order, start=1):
             col[self.y0 + where[v]] = 1.0
             col[self.u0 + where[v]] = float(pos)

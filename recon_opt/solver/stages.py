@@ -278,33 +278,41 @@ def mf_mip_phase(run: Run) -> None:
     """The mf objective: the mf model as a MIP, warm-started by the incumbent; every path it
     finds is valued exactly, and its dual bound is a bound on the best exact mf value.  The
     product rows of the incumbent are added first; while a round solves its MIP to optimality
-    and time is left, the product rows of every path it found are added and the MIP solved
-    again, until a round adds none (each round's model is a relaxation, so each dual bound
-    is a bound; once the rows of the optimal path are in, its value is exact)."""
+    and time is left, the product rows of the paths it found are added and the MIP solved
+    again, until its optimal path brings no new row (each round's model is a relaxation, so
+    each dual bound is a bound; once the rows of the optimal path are in, its value there is
+    exact, and the round's optimum is the best exact value within the MIP's gap options)."""
     model, inc = run.mf_model, run.incumbents
     if model is None:
         return
     rounds = 0
     found: list[list[int]] = []
-    while _time_for_mip(run, "mf_lp_s"):
+
+    def offer(sol: NDArray[np.float64]) -> None:
+        path = model.path_from(sol)
+        found.append(path)
+        inc.offer(path)
+
+    # a round after the first stops early by the large MIPs' margin: HiGHS overran its own
+    # time limit by up to 0.4 s when solving again with new rows (7 × 7 rounds, 10 s)
+    p = run.params
+    margin = min(p.mip_margin * run.stop.time_limit, p.max_mip_margin_s)
+    while _time_for_mip(run, "mf_lp_s") and (not rounds or run.remaining() > margin):
         warm = inc.best()
-        added = sum(
-            model.add_products(path) for path in [*found, *([] if warm is None else [warm])]
-        )
-        if rounds and not added:
-            break
+        if warm is not None:
+            model.add_products(warm)
         found.clear()
-
-        def offer(sol: NDArray[np.float64]) -> None:
-            path = model.path_from(sol)
-            found.append(path)
-            inc.offer(path)
-
+        stop_at = run.deadline - (margin if rounds else 0.0)
         warm_cols = None if warm is None else model.columns_of(warm)
-        _warm_mip(run, model, warm_cols, offer)
+        _warm_mip(run, model, warm_cols, offer, stop_at=stop_at)
         rounds += 1
-        if model.highs.getModelStatus() != highspy.HighsModelStatus.kOptimal:
+        if model.highs.getModelStatus() != highspy.HighsModelStatus.kOptimal or not found:
             break  # stopped by time or the user: no round after it
+        new = model.add_products(found[-1])  # the optimal path: no new row, its value exact
+        for path in found[:-1]:
+            model.add_products(path)
+        if not new:
+            break
     run.stats.update(mf_mip_rounds=rounds, mf_products=len(model.products))
 
 
@@ -321,10 +329,11 @@ def _warm_mip(
     warm: NDArray[np.float64] | None,
     offer: Callable[[NDArray[np.float64]], object],
     options: dict[str, Any] | None = None,
+    stop_at: float | None = None,
 ) -> None:
-    """A compact model as a MIP on HiGHS (with ``options``), warm-started at ``warm``;
-    ``offer`` reads and offers each integer point HiGHS finds, and its dual bound tightens the
-    run's bound."""
+    """A compact model as a MIP on HiGHS (with ``options``), warm-started at ``warm``, until
+    ``stop_at`` (default: the run's deadline); ``offer`` reads and offers each integer point
+    HiGHS finds, and its dual bound tightens the run's bound."""
     from recon_opt.solver.highs import HighsOutcome
 
     h, inc = model.highs, run.incumbents
@@ -343,13 +352,16 @@ def _warm_mip(
 
     h.cbMipImprovingSolution.subscribe(improving)
     try:
-        outcome = model.engine.run(run.deadline, run.stopped)
+        outcome = model.engine.run(run.deadline if stop_at is None else stop_at, run.stopped)
     finally:
         h.cbMipImprovingSolution.unsubscribe(improving)
     info = h.getInfo()
     if outcome is HighsOutcome.ERROR:
         run.error = h.modelStatusToString(h.getModelStatus())
-    if outcome is not HighsOutcome.ERROR and np.isfinite(float(info.mip_dual_bound)):
+    # a run that did not start (stopped before it) leaves the info of an earlier solve or of
+    # none, whose dual bound (0 after rows were added) is not this model's
+    ran = h.getModelStatus() != highspy.HighsModelStatus.kNotset
+    if ran and outcome is not HighsOutcome.ERROR and np.isfinite(float(info.mip_dual_bound)):
         run.incumbents.tighten(max(float(info.mip_dual_bound), inc.value))
     if info.primal_solution_status == 2:
         offer(np.asarray(h.getSolution().col_value))
