@@ -123,6 +123,18 @@ def test_recon_instance_result_carries_ids_and_mf() -> None:
     assert r.bound >= r.objective
 
 
+def test_stages_are_recorded_in_order() -> None:
+    """``stats["stages"]`` lists every stage of the recipe in order with its end (seconds
+    since the start, never decreasing); ``phase_end_s`` keeps each stage's last end."""
+    r = solve(random_problem(6), method="auto", time_limit=5)
+    stages = r.stats["stages"]
+    assert [s for s, _ in stages] == ["quick", "lp", "search", "mip", "search"]
+    ends = [e for _, e in stages]
+    assert ends == sorted(ends)
+    assert ends[-1] <= r.runtime + 1e-6
+    assert {s: e for s, e in stages} == r.stats["phase_end_s"]
+
+
 def test_wall_clock_bound_holds() -> None:
     """A 1 s bound on a 20×20 round ends within 1.5 s (HiGHS's own limit is not trusted)."""
     inst = run_phase1(random_seabed(20, 0.5, 2.0, 4)).instance

@@ -169,7 +169,7 @@ class Run:
             space1 = RouteNeighbourhood(routes)
             search = IteratedLocalSearch(space1, rng, progress, incumbents.offer, slack, restart)
         stats: dict[str, Any] = {"nodes": problem.n_nodes, "sets": problem.n_sets}
-        stats["phase_end_s"] = {}
+        stats["phase_end_s"], stats["stages"] = {}, []
         return cls(problem, params, stop, progress, incumbents, routes, search, team, stats=stats)
 
     @property
@@ -186,8 +186,12 @@ class Run:
         return self.stop(self.progress, search=True)
 
     def mark(self, stage: str) -> None:
-        """Record the end of a stage (seconds since the start) in the stats."""
-        self.stats["phase_end_s"][stage] = self.progress.elapsed()
+        """Record the end of a stage (seconds since the start) in the stats: its last end in
+        ``phase_end_s``, and every stage in order, ``[stage, end]``, in ``stages`` (a stage
+        begins where the one before it ended)."""
+        end = self.progress.elapsed()
+        self.stats["phase_end_s"][stage] = end
+        self.stats["stages"].append([stage, end])
 
     def remaining(self) -> float:
         """Seconds left until the deadline."""
