@@ -63,11 +63,11 @@ def widest_paths(
     return width
 
 
-def _set_members(model: ArcModel) -> NDArray[np.bool_]:
-    members = np.zeros((model.n_sets, model.n_graph), dtype=bool)
-    for m, (nodes, _) in enumerate(model.merged):
-        members[m, list(nodes)] = True
-    return members
+def _set_members(model: ArcModel) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """The merged sets' covering nodes end to end, and where each set's run starts."""
+    sizes = np.array([len(nodes) for nodes, _ in model.merged], dtype=np.int64)
+    flat = np.array([v for nodes, _ in model.merged for v in nodes], dtype=np.int64)
+    return flat, np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
 
 
 def fractional_cuts(model: ArcModel, col_values: NDArray[np.float64]) -> list[Cut]:
@@ -81,15 +81,15 @@ def fractional_cuts(model: ArcModel, col_values: NDArray[np.float64]) -> list[Cu
     y = col_values[: model.n_visit]
     z = col_values[model.z0 : model.z0 + model.n_sets]
     support = x > 1e-9
-    tails, heads = arcs.tail[support], arcs.head[support]
+    tails, heads, x_s = arcs.tail[support], arcs.head[support], x[support]
     s = model.problem.start
     from recon_opt.solver.mincut import ResidualGraph  # numba, imported when first needed
 
-    graph = ResidualGraph(model.n_graph, tails, heads, x[support])
-    reach = widest_paths(model.n_graph, s, tails, heads, x[support])
+    graph = ResidualGraph(model.n_graph, tails, heads, x_s)
+    reach = widest_paths(model.n_graph, s, tails, heads, x_s)
     node_open = (y > _EPS) & (reach[model.visit_nodes] < y - _EPS)
     set_open = np.zeros(0, dtype=bool)
-    members = _set_members(model)
+    flat, starts = _set_members(model)
     if model.n_sets:
         set_reach = np.array([reach[list(nodes)].max() for nodes, _ in model.merged])
         set_open = (z > _EPS) & (set_reach < z - _EPS)
@@ -98,10 +98,10 @@ def fractional_cuts(model: ArcModel, col_values: NDArray[np.float64]) -> list[Cu
     def record(inside: NDArray[np.bool_], col: int) -> None:
         """Add the row of the target; nodes and sets the same S cuts off wait a round."""
         cuts.append((inside, col))
-        enter = float(x[~inside[arcs.tail] & inside[arcs.head]].sum())
+        enter = float(x_s[~inside[tails] & inside[heads]].sum())  # what flows into S
         node_open[node_open & inside[model.visit_nodes] & (y > enter + _EPS)] = False
         if model.n_sets:
-            within = ~(members & ~inside[None, :]).any(axis=1)
+            within = np.logical_and.reduceat(inside[flat], starts)  # sets wholly in S
             set_open[set_open & within & (z > enter + _EPS)] = False
 
     for j in np.argsort(-y, kind="stable"):
