@@ -57,7 +57,8 @@ def mission_summary(log: MissionLog, oracle: MissionLog | None = None) -> str:
             f"(median {median:.2f} s, max {times[-1]:.2f} s per round)"
         )
     lines.append(
-        f"observed    {log.observed_fraction:.1%} of the area; wall time {log.wall_time_s:.2f} s"
+        f"observed    {log.observed_fraction:.1%} of the area; "
+        f"wall time {_seconds(log.wall_time_s)}"
     )
     lines.append("")
     lines.append(
@@ -95,7 +96,8 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
         f"{log.planning_time_s:.1f} s; {len(log.surfacings)} rendezvous ({lost} exchanges lost)"
     )
     lines.append(
-        f"observed    {log.observed_fraction:.1%} of the area; wall time {log.wall_time_s:.2f} s"
+        f"observed    {log.observed_fraction:.1%} of the area; "
+        f"wall time {_seconds(log.wall_time_s)}"
     )
     rows = [
         [a.name, f"{a.speed_mps:g}", round(v.distance_m / 1000, 2), len(v.legs), len(v.replans)]
@@ -112,3 +114,15 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
 
 
 _DECIDED = (Outcome.CORRIDOR, Outcome.NO_PASSAGE)
+
+
+def _seconds(t: float) -> str:
+    """A measured duration, in milliseconds below a hundredth of a second (a baseline's few
+    milliseconds are not "0.00 s").
+
+    Examples
+    --------
+    >>> _seconds(2.345), _seconds(0.0042)
+    ('2.35 s', '4.2 ms')
+    """
+    return f"{t:.2f} s" if t >= 0.01 else f"{t * 1000:.1f} ms"
