@@ -157,9 +157,10 @@ def test_two_workers_run_every_task_once_and_resume(
 
 
 def test_an_interrupt_does_not_wait_for_long_tasks(tmp_path: Path) -> None:
-    """Ctrl-C while both workers are inside missions of about a minute: the study exits 130
+    """Ctrl-C while both workers are inside long missions (40 × 40, minutes each; the 20 × 20
+    ones this test flew first now end within its 3 s on a fast machine): the study exits 130
     within a few seconds (the local workers are terminated, not waited for), with no row."""
-    long = "[grid]\nseed = [0, 1]\nflat = [0.45]\ncorr = [1.0]\nbarrier_check = [false]\n"
+    long = "[grid]\nseed = [0, 1]\nn = [40]\nflat = [0.45]\ncorr = [1.0]\nbarrier_check = [false]\n"
     s = spec(tmp_path, long)
     out = tmp_path / "out"
     argv = [sys.executable, "-m", "recon_opt", "study", str(s), "--out", str(out), "--workers", "2"]
