@@ -91,7 +91,12 @@ def test_a_spec_spans_its_grids(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize(
     ("spec", "n_tasks"),
-    [("mission_study", 2970), ("fleet_study", 1890), ("shorter_missions", 4320)],
+    [
+        ("mission_study", 2970),
+        ("fleet_study", 1890),
+        ("shorter_missions", 4320),
+        ("mf_missions", 540),
+    ],
 )
 def test_the_committed_studies_read(spec: str, n_tasks: int) -> None:
     """Every study kept in experiments/ is a valid spec of distinct missions."""
