@@ -253,7 +253,7 @@ class MfModel:
 
     def _visits(self, path: list[int]) -> list[int]:
         """The model's nodes a path visits, in order."""
-        return [v for v in self._sequence(path)[1:] if v in self.nodes]
+        return [v for v in self._sequence(path)[1:] if v in self.index]
 
     def close(self) -> None:
         """Release HiGHS."""

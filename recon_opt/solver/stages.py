@@ -197,8 +197,7 @@ def _mip_once(run: Run, model: ArcModel, fixed: int, sub_mips: bool) -> MipOutco
     """One MIP over the model as restricted, or None if its root LP would not end in time."""
     p = run.params
     small = model.n_arcs <= p.small_problem_arcs
-    margin = min(p.mip_margin * run.stop.time_limit, p.max_mip_margin_s)
-    stop_at = run.deadline - (0.0 if small else margin)
+    stop_at = run.deadline - (0.0 if small else _mip_margin(run))
     flow = _flow_rows(run, stop_at)
     factor = p.flow_root_lp_factor if flow else 1.0
     root_lp = 0.0 if small else p.root_lp_s_per_arc * factor * (model.n_arcs - fixed)
@@ -295,8 +294,7 @@ def mf_mip_phase(run: Run) -> None:
 
     # a round after the first stops early by the large MIPs' margin: HiGHS overran its own
     # time limit by up to 0.4 s when solving again with new rows (7 × 7 rounds, 10 s)
-    p = run.params
-    margin = min(p.mip_margin * run.stop.time_limit, p.max_mip_margin_s)
+    margin = _mip_margin(run)
     while _time_for_mip(run, "mf_lp_s") and (not rounds or run.remaining() > margin):
         warm = inc.best()
         if warm is not None:
@@ -314,6 +312,13 @@ def mf_mip_phase(run: Run) -> None:
         if not new:
             break
     run.stats.update(mf_mip_rounds=rounds, mf_products=len(model.products))
+
+
+def _mip_margin(run: Run) -> float:
+    """How early a large MIP stops before the deadline: HiGHS polls its interrupt only
+    between steps."""
+    p = run.params
+    return min(p.mip_margin * run.stop.time_limit, p.max_mip_margin_s)
 
 
 def _time_for_mip(run: Run, lp_seconds: str) -> bool:
