@@ -38,6 +38,12 @@ def add_parser(sub: Any) -> None:
         help="run on an existing cluster at this address (tcp://HOST:PORT) instead",
     )
     p.add_argument("--markdown", action="store_true", help="with 'report': the tables in Markdown")
+    p.add_argument(
+        "--against",
+        metavar="METHOD",
+        help="with 'report': pair every mission method with this one, seabed by seabed "
+        "(default: auto+barrier, what 'recon-opt mission' flies, if the study flew it)",
+    )
     p.set_defaults(func=run)
 
 
@@ -83,6 +89,7 @@ def run(args: argparse.Namespace) -> int:
 def _report(args: argparse.Namespace) -> int:
     from recon_opt.outputs import check_file, is_own_file
     from recon_opt.studies.fleet_report import fleet_rows, fleet_table, write_fleet_figure
+    from recon_opt.studies.paired import paired_table
     from recon_opt.studies.report import mission_table, solver_table, write_figures
     from recon_opt.studies.store import ResultStore
 
@@ -100,10 +107,13 @@ def _report(args: argparse.Namespace) -> int:
     fleets = fleet_rows(every)
     in_fleets = {id(r) for r in fleets}
     rows = [r for r in every if id(r) not in in_fleets]
+    paired = paired_table(rows, args.against, args.markdown)
     if fleets:
         print(fleet_table(fleets, args.markdown), end="\n\n")
     if any(r.get("kind") == "mission" for r in rows):
         print(mission_table(rows, args.markdown), end="\n\n")
+    if paired is not None:
+        print(paired, end="\n\n")
     if any(r.get("kind") in ("solve", "round") for r in rows):
         print(solver_table(rows, args.markdown), end="\n\n")
     figures = [*write_figures(rows, args.directory), write_fleet_figure(fleets, args.directory)]

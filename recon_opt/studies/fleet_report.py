@@ -10,19 +10,16 @@ every rendezvous inside its window.
 
 from __future__ import annotations
 
-import math
 from collections import defaultdict
 from collections.abc import Iterable
 from pathlib import Path
 from statistics import median
 from typing import Any
 
+from recon_opt.studies.report import p90, seabed_of
 from recon_opt.tables import markdown_table, table
 
 __all__ = ["fleet_label", "fleet_rows", "fleet_table", "write_fleet_figure"]
-
-SEABED_OPTIONS = ("seed", "n", "flat", "corr", "side")
-"""The options that make a mission's seabed."""
 
 
 def fleet_rows(rows: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -49,23 +46,14 @@ def fleet_label(row: dict[str, Any]) -> str:
     return who + (f", loss {loss:g}" if loss else "")
 
 
-def _seabed(row: dict[str, Any]) -> tuple[Any, ...]:
-    return tuple(row.get(k) for k in SEABED_OPTIONS)
-
-
-def _p90(values: list[float]) -> float:
-    ordered = sorted(values)
-    return ordered[min(len(ordered) - 1, math.ceil(0.9 * len(ordered)) - 1)]
-
-
 def _ratios(rows: list[dict[str, Any]]) -> dict[str, list[tuple[dict[str, Any], float, float]]]:
     """Per fleet label, each row that has a one-vehicle row on its seabed, with its makespan
     and distance as ratios to that vehicle's."""
     ok = [r for r in rows if r.get("error") is None]
-    one = {_seabed(r): r for r in ok if r.get("vehicles") == 1 and r.get("fleet") is None}
+    one = {seabed_of(r): r for r in ok if r.get("vehicles") == 1 and r.get("fleet") is None}
     out: dict[str, list[tuple[dict[str, Any], float, float]]] = defaultdict(list)
     for r in ok:
-        base = one.get(_seabed(r))
+        base = one.get(seabed_of(r))
         if base is None or not base["makespan_s"] or not base["distance_m"]:
             continue
         out[fleet_label(r)].append(
@@ -119,8 +107,8 @@ def fleet_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:
                     len(rs),
                     f"{right} of {len(rs)}",
                     f"{median(r['makespan_s'] for r in rs) / 3600:.2f}",
-                    f"{median(span):.2f} / {_p90(span):.2f}",
-                    f"{median(dist):.2f} / {_p90(dist):.2f}",
+                    f"{median(span):.2f} / {p90(span):.2f}",
+                    f"{median(dist):.2f} / {p90(dist):.2f}",
                     f"{median(int(r.get('rendezvous') or 0) for r in rs):.0f}",
                     f"{lost} of {met}" if met else "",
                     errors[label] if kind == "all" else "",

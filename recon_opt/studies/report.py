@@ -21,10 +21,27 @@ from typing import Any
 
 from recon_opt.tables import markdown_table, table
 
-__all__ = ["mission_table", "solver_table", "write_figures"]
+__all__ = [
+    "SEABED_OPTIONS",
+    "method_of",
+    "mission_table",
+    "p90",
+    "seabed_of",
+    "solver_table",
+    "write_figures",
+]
+
+SEABED_OPTIONS = ("seed", "n", "flat", "corr", "side", "map")
+"""The mission options that make a mission's seabed."""
 
 
-def _p90(values: list[float]) -> float:
+def seabed_of(row: dict[str, Any]) -> tuple[Any, ...]:
+    """The seabed a mission row flew, as the values of its seabed options."""
+    return tuple(row.get(k) for k in SEABED_OPTIONS)
+
+
+def p90(values: list[float]) -> float:
+    """The 90th percentile of ``values`` (the smallest value at or above 90 % of them)."""
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, math.ceil(0.9 * len(ordered)) - 1)]
 
@@ -65,7 +82,7 @@ def _told() -> frozenset[str]:
     return frozenset(mission_options() - _NAMED_BY_METHOD)
 
 
-def _method(row: dict[str, Any]) -> str:
+def method_of(row: dict[str, Any]) -> str:
     """The planner and what it was told: ``auto+barrier+expected horizon=2000``."""
     name = str(row.get("method") or row.get("baseline") or row.get("planner") or "?")
     if row.get("kind") != "mission" or row.get("baseline"):
@@ -81,7 +98,7 @@ def mission_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str
     missions = [r for r in rows if r.get("kind") == "mission" and r.get("error") is None]
     groups: dict[tuple[bool, str], list[dict[str, Any]]] = defaultdict(list)
     for r in missions:
-        groups[(bool(r["corridor_exists"]), _method(r))].append(r)
+        groups[(bool(r["corridor_exists"]), method_of(r))].append(r)
     head = [
         "seabeds",
         "method",
@@ -107,7 +124,7 @@ def mission_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str
                 "with corridor" if exists else "without corridor",
                 method,
                 len(rs),
-                f"{median(km):.1f} / {_p90(km):.1f}",
+                f"{median(km):.1f} / {p90(km):.1f}",
                 f"{median(oracle):.2f}",
                 f"{median(full):.2f}",
                 f"{median(_num(r, 'rounds') for r in rs):.0f}",
@@ -219,7 +236,7 @@ def write_figures(rows: list[dict[str, Any]], directory: Path) -> list[Path]:
             by: dict[str, list[float]] = defaultdict(list)
             for r in missions:
                 if bool(r["corridor_exists"]) is exists:
-                    by[_method(r)].append(_num(r, "distance_m") / _num(r, "oracle_distance_m"))
+                    by[method_of(r)].append(_num(r, "distance_m") / _num(r, "oracle_distance_m"))
             names = sorted(by)
             if names:
                 ax.boxplot([by[m] for m in names], tick_labels=names, showfliers=False)
