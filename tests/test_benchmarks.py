@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 from pathlib import Path
 
 import numpy as np
@@ -127,3 +128,35 @@ def test_malformed_files(tmp_path: Path, name: str, text: str, message: str) -> 
     """Malformed or truncated files give a clear error naming the file."""
     with pytest.raises(ReconInputError, match=message):
         (read_oplib if name.endswith(".oplib") else read_op)(_write(tmp_path, name, text))
+
+
+EA4OP = Path(__file__).resolve().parents[1] / "experiments" / "data" / "oplib_ea4op.csv"
+
+
+def ea4op() -> dict[str, dict[str, str]]:
+    """OPLib's published EA4OP routes as valued again here, by instance file."""
+    lines = [ln for ln in EA4OP.read_text().splitlines() if not ln.startswith("#")]
+    return {r["file"]: r for r in csv.DictReader(lines)}
+
+
+def test_the_published_oplib_values_are_the_routes_valued_here() -> None:
+    """180 instances; each published route is within its cost limit, and is worth its published
+    score but on the three gen3 instances whose scores OPLib corrected after publishing."""
+    rows = ea4op()
+    assert len(rows) == 180
+    assert all(float(r["route_length"]) <= float(r["cost_limit"]) for r in rows.values())
+    moved = sorted(
+        f for f, r in rows.items() if float(r["route_score"]) != float(r["published_score"])
+    )
+    assert moved == ["a280-gen3-50.oplib", "rat195-gen3-50.oplib", "tsp225-gen3-50.oplib"]
+
+
+@pytest.mark.parametrize("name", ["att48-gen1-50.oplib", "gr48-gen1-50.oplib"])
+def test_an_oplib_optimum_is_at_least_the_published_value(name: str) -> None:
+    """A proven optimum, and its bound, are at least the value of the route EA4OP published
+    (a feasible route: no bound may lie below it)."""
+    published = float(ea4op()[name]["route_score"])
+    result = solve(read_oplib(BENCH / "fischetti_oplib/gen1" / name), method="auto", time_limit=30)
+    assert result.status is SolveStatus.OPTIMAL
+    assert result.objective >= published
+    assert result.bound >= published
