@@ -13,9 +13,11 @@ from pathlib import Path
 
 import pytest
 
+from recon_opt import __version__
 from recon_opt.cli import main
 from recon_opt.models import ReconInputError
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS
+from recon_opt.provenance import code_version
 from recon_opt.studies.fleet_report import fleet_label, fleet_table, write_fleet_figure
 from recon_opt.studies.runner import run_study
 from recon_opt.studies.spec import read_spec
@@ -150,6 +152,7 @@ def test_two_workers_run_every_task_once_and_resume(
     missions = [r for r in rows if r["kind"] == "mission"]
     assert {r["outcome"] for r in missions} <= {"corridor", "no_passage"}
     assert all(r["worker"] and r["wall_s"] > 0 for r in rows)
+    assert {r["code"] for r in rows} == {code_version()}
     assert not list((out / "parts").iterdir())
     capsys.readouterr()
     assert main(["study", str(spec(tmp_path)), "--out", str(out), "--workers", "2"]) == 0
@@ -395,6 +398,24 @@ def test_a_reference_no_mission_flew_is_refused(reference: str, message: str) ->
     rows = [_flown(0, "auto+barrier", 1.0), _flown(0, "auto+barrier+mf", 1.0)]
     with pytest.raises(ReconInputError, match=message.replace("+", r"\+")):
         paired_table(rows, reference)
+
+
+def test_the_report_says_which_code_made_the_rows() -> None:
+    """Versions ranked by rows; rows from before the store recorded the code (no value, or a
+    missing one read back as NaN) are "unrecorded"."""
+    from recon_opt.studies.report import code_summary
+
+    rows = [{"code": "0.1.0+ga"}] * 2 + [{"code": "0.1.0+gb"}, {}, {"code": float("nan")}]
+    assert code_summary(rows) == "0.1.0+ga (2 rows), unrecorded (2 rows), 0.1.0+gb (1 row)"
+
+
+def test_the_code_version_names_the_commit_of_a_checkout() -> None:
+    """In a git checkout (as CI runs the tests) the version carries its commit; else it is
+    the package version."""
+    checkout = (Path(__file__).resolve().parents[1] / ".git").exists()
+    assert (
+        code_version().startswith(__version__ + "+g") if checkout else code_version() == __version__
+    )
 
 
 def test_the_solver_table_keeps_mf_runs_apart() -> None:

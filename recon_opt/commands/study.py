@@ -90,7 +90,7 @@ def _report(args: argparse.Namespace) -> int:
     from recon_opt.outputs import check_file, is_own_file
     from recon_opt.studies.fleet_report import fleet_rows, fleet_table, write_fleet_figure
     from recon_opt.studies.paired import paired_table
-    from recon_opt.studies.report import mission_table, solver_table, write_figures
+    from recon_opt.studies.report import code_summary, mission_table, solver_table, write_figures
     from recon_opt.studies.store import ResultStore
 
     if args.directory is None:
@@ -120,6 +120,7 @@ def _report(args: argparse.Namespace) -> int:
     for path in figures:
         if path is not None:
             print(f"figure      written to {path}")
+    print(f"code        {code_summary(every)}")
     if errors:
         print(f"errors      {len(errors)} tasks ended with an error, e.g. {errors[0]['error']}")
     return 0

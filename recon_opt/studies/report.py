@@ -23,6 +23,7 @@ from recon_opt.tables import markdown_table, table
 
 __all__ = [
     "SEABED_OPTIONS",
+    "code_summary",
     "method_of",
     "mission_table",
     "p90",
@@ -217,6 +218,16 @@ def solver_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:
             ]
         )
     return (markdown_table if markdown else table)(head, body)
+
+
+def code_summary(rows: Iterable[dict[str, Any]]) -> str:
+    """Which code produced the rows, most rows first: ``0.1.0+g1a2b3c (240 rows), unrecorded
+    (55 rows)`` (rows written before the store recorded it are ``unrecorded``)."""
+    counts: dict[str, int] = defaultdict(int)
+    for r in rows:
+        counts[str(r["code"]) if _set(r.get("code")) else "unrecorded"] += 1
+    ranked = sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))
+    return ", ".join(f"{code} ({n} row{'s' if n != 1 else ''})" for code, n in ranked)
 
 
 def write_figures(rows: list[dict[str, Any]], directory: Path) -> list[Path]:

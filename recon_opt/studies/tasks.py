@@ -17,6 +17,7 @@ import traceback
 from typing import Any
 
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS
+from recon_opt.provenance import code_version
 from recon_opt.studies.argv import parse, round_settings, split_round
 from recon_opt.studies.spec import Task
 
@@ -96,7 +97,8 @@ def _run(task: Task) -> dict[str, Any]:
 
 def run_task(task: Task) -> dict[str, Any]:
     """Run ``task`` and return its row: key, kind, every option, the summary fields, the
-    worker, the wall time, and ``error`` (None, or what went wrong)."""
+    worker, the code that ran (:func:`~recon_opt.provenance.code_version`), the wall time, and
+    ``error`` (None, or what went wrong)."""
     began = time.perf_counter()
     row: dict[str, Any] = {"key": task.key, "kind": task.kind, **dict(task.options)}
     try:
@@ -106,5 +108,6 @@ def run_task(task: Task) -> dict[str, Any]:
         row["error"] = f"{type(exc).__name__}: {exc}"
         row["traceback"] = traceback.format_exc(limit=8)
     row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
+    row["code"] = code_version()
     row["wall_s"] = time.perf_counter() - began
     return row
