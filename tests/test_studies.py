@@ -355,6 +355,7 @@ def test_the_paired_table_compares_each_method_with_the_default_seabed_by_seabed
     (within a metre) and longer missions counted, ratios per seabed, right outcomes of each; a
     seabed only one of them flew, and a row with an error, are left out."""
     from recon_opt.studies.paired import paired_table
+    from recon_opt.studies.report import seabed_of
 
     rows = [
         _flown(0, "auto+barrier", 10_000.0),
@@ -381,6 +382,8 @@ def test_the_paired_table_compares_each_method_with_the_default_seabed_by_seabed
     assert cells["right outcome (method / against)"] == "2 / 3 of 3"
     assert cells["planning s per round (method / against)"] == "0.50 / 0.10"
     assert paired_table(rows[:4]) is None  # nothing to pair with
+    # an option a row did not set reads back as None, or as NaN: the same seabed either way
+    assert seabed_of({"seed": 1, "n": float("nan")}) == seabed_of({"seed": 1, "n": None})
     assert paired_table([r for r in rows if r["method"].endswith("mf")]) is None
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 from statistics import median
 from typing import Any
 
-from recon_opt.studies.report import p90, seabed_of
+from recon_opt.studies.report import p90, right_outcome, seabed_of
 from recon_opt.tables import markdown_table, table
 
 __all__ = ["fleet_label", "fleet_rows", "fleet_table", "write_fleet_figure"]
@@ -95,9 +95,7 @@ def fleet_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:
                 continue
             rs = [t[0] for t in got]
             span, dist = [t[1] for t in got], [t[2] for t in got]
-            right = sum(
-                r["outcome"] == ("corridor" if r["corridor_exists"] else "no_passage") for r in rs
-            )
+            right = sum(map(right_outcome, rs))
             met = sum(int(r.get("rendezvous") or 0) for r in rs)
             lost = sum(int(r.get("exchanges_lost") or 0) for r in rs)
             body.append(

@@ -17,7 +17,7 @@ from statistics import median
 from typing import Any
 
 from recon_opt.models import ReconInputError
-from recon_opt.studies.report import method_of, p90, seabed_of
+from recon_opt.studies.report import method_of, p90, right_outcome, seabed_of
 from recon_opt.tables import markdown_table, table
 
 __all__ = ["DEFAULT_REFERENCE", "paired_table"]
@@ -27,10 +27,6 @@ DEFAULT_REFERENCE = "auto+barrier"
 
 SAME_M = 1.0
 """Two missions whose distances differ by at most this many metres flew the same distance."""
-
-
-def _right(row: dict[str, Any]) -> bool:
-    return bool(row["outcome"] == ("corridor" if row["corridor_exists"] else "no_passage"))
 
 
 def _planning(rows: list[dict[str, Any]]) -> str:
@@ -110,7 +106,8 @@ def paired_table(
                 f"{median(ratio):.2f} / {p90(ratio):.2f}",
                 f"{sum(d < -SAME_M for d in diff)} / {sum(abs(d) <= SAME_M for d in diff)} / "
                 f"{sum(d > SAME_M for d in diff)}",
-                f"{sum(map(_right, mine))} / {sum(map(_right, theirs))} of {len(got)}",
+                f"{sum(map(right_outcome, mine))} / "
+                f"{sum(map(right_outcome, theirs))} of {len(got)}",
                 f"{_planning(mine)} / {_planning(theirs)}",
             ]
         )

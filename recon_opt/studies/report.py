@@ -27,6 +27,7 @@ __all__ = [
     "method_of",
     "mission_table",
     "p90",
+    "right_outcome",
     "seabed_of",
     "solver_table",
     "write_figures",
@@ -37,8 +38,14 @@ SEABED_OPTIONS = ("seed", "n", "flat", "corr", "side", "map")
 
 
 def seabed_of(row: dict[str, Any]) -> tuple[Any, ...]:
-    """The seabed a mission row flew, as the values of its seabed options."""
-    return tuple(row.get(k) for k in SEABED_OPTIONS)
+    """The seabed a mission row flew, as the values of its seabed options (None: not set)."""
+    return tuple(row[k] if _set(row.get(k)) else None for k in SEABED_OPTIONS)
+
+
+def right_outcome(row: dict[str, Any]) -> bool:
+    """Whether a mission row decided as the truth says: a corridor where one exists, no
+    passage where none does."""
+    return bool(row["outcome"] == ("corridor" if row["corridor_exists"] else "no_passage"))
 
 
 def p90(values: list[float]) -> float:
@@ -117,8 +124,7 @@ def mission_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str
         km = [_num(r, "distance_m") / 1000 for r in rs]
         oracle = [_num(r, "distance_m") / _num(r, "oracle_distance_m") for r in rs]
         full = [_num(r, "distance_m") / _num(r, "full_distance_m") for r in rs]
-        want = "corridor" if exists else "no_passage"
-        right = sum(r["outcome"] == want for r in rs)
+        right = sum(map(right_outcome, rs))
         planned = [_num(r, "planning_median_s") for r in rs if _num(r, "rounds") > 0]
         body.append(
             [
