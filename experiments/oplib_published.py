@@ -69,6 +69,8 @@ def _route(path: Path) -> tuple[int, list[int]]:
 
 def routes(solutions: Path, out: Path) -> int:
     """Value every published route of a workplace instance again; write the table."""
+    if out.exists():
+        raise SystemExit(f"{out} exists; remove it first (it is committed)")
     rows = []
     for gen in ("gen1", "gen2", "gen3", "gen4"):
         for instance in sorted((BENCH / "fischetti_oplib" / gen).glob("*.oplib")):
@@ -91,8 +93,6 @@ def routes(solutions: Path, out: Path) -> int:
             rows.append(
                 (gen, instance.name, score, f"{value:g}", f"{length:g}", f"{problem.budget:g}")
             )
-    if out.exists():
-        raise SystemExit(f"{out} exists; remove it first (it is committed)")
     with out.open("w", newline="") as f:
         f.write(HEADER)
         csv.writer(f).writerows([FIELDS, *rows])
