@@ -12,8 +12,9 @@ At each rendezvous the vehicles exchange what they know (lost with probability
 ``comms_loss``, seeded).  With the knowledge pooled, the fleet is planned centrally: no
 passage proven ends the mission; a confident candidate corridor is traversed by the fastest
 vehicle, and the next rendezvous is at its far end; a barrier likelier than the candidate is
-checked by the fastest vehicle; with no waypoint left it surveys one more column.  Every other
-vehicle gets its path of one team orienteering round
+checked by the fastest vehicle (weighed before the candidate with ``barrier_first``); with
+no waypoint left it surveys one more column.  Every other vehicle gets
+its path of one team orienteering round
 (:func:`~recon_opt.rendezvous.rendezvous_problem`) to the next rendezvous (the waypoint nearest
 the centre of the search, :func:`~recon_opt.rendezvous.rendezvous_place`), within what it can
 fly before that window closes: the first that opens at least half a period later and that
@@ -470,17 +471,19 @@ class FleetFlight:
     ) -> _Task | None:
         """For ``v`` at ``here``, as the single vehicle decides at each round: a confident
         candidate corridor to traverse (its far end the task's end), else a barrier likelier
-        than the candidate to check (with the barrier check on), else None."""
+        than the candidate to check (with the barrier check on), else None; with
+        ``barrier_first`` the barrier is weighed first."""
         cfg = self.cfg
         hyps = generate_hypotheses(knowledge, layers, cfg.beta)
         cand = candidate_corridor(knowledge, layers, hyps)
-        if cand is not None and cand.known_flat_fraction >= cfg.confidence:
-            verts = tuple(nearer_end_first(cand, here))
-            return _Task(v, "confirm", verts, end=verts[-1], corridor=cand)
-        if cfg.barrier_check:
+        confident = cand is not None and cand.known_flat_fraction >= cfg.confidence
+        if cfg.barrier_check and (cfg.barrier_first or not confident):
             barrier = minimum_barrier(knowledge)
             if barrier and barrier_is_likelier(knowledge, barrier, cand):
                 return _Task(v, "barrier", tuple(_nearest_first(here, barrier)), barrier=barrier)
+        if cand is not None and confident:
+            verts = tuple(nearer_end_first(cand, here))
+            return _Task(v, "confirm", verts, end=verts[-1], corridor=cand)
         return None
 
     def _survey(self, v: FleetVehicle, col: int, here: Cell) -> _Task:

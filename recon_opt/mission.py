@@ -3,9 +3,11 @@
 
 Phase 1 flies the coarse lawnmower.  Phase 2 repeats rounds: hypotheses and
 waypoints from what is known; if a candidate corridor is confident enough
-(at least ``confidence`` of its cells known flat) go to phase 3, else plan
-with a time bound and fly the plan leg by leg, observing every cell a leg
-touches.  A planned waypoint found flat is a plan failure: it becomes an
+(at least ``confidence`` of its cells known flat) go to phase 3, else check
+the smallest open barrier if it is likelier than the candidate (the barrier
+check; with ``barrier_first`` the barrier is weighed before the candidate's
+confidence), else plan with a time bound and fly the plan leg by leg,
+observing every cell a leg touches.  A planned waypoint found flat is a plan failure: it becomes an
 anchor and the round is planned again.  Phase 3 flies from the vehicle to
 the nearer end of the candidate and along it (or in another order, see
 :mod:`recon_opt.confirmation`); all flat ends the mission,
@@ -142,6 +144,11 @@ class MissionConfig:
         its cells (nearest first) until it holds or one is found flat (SPEC §6:
         the loop runs until it concludes that no passage exists); default True.
         False gives the paper's literal loop.
+    barrier_first
+        With the barrier check, weigh the barrier before the candidate corridor's
+        confidence: a likelier barrier is checked even when the candidate is confident
+        enough for phase 3 (issue 16); default False: phase 3 first, the barrier weighed
+        only against a candidate short of ``confidence``.  No effect without the check.
     objective
         What the rounds' plans maximise: ``"coverage"`` (default: each hypothesis disproved
         counts once), ``"mf"`` (the paper's decaying rewards, Figure 8) or ``"expected"``
@@ -179,6 +186,7 @@ class MissionConfig:
     threads: int = 1
     gap_tolerance: float = DEFAULT_ROUND_GAP
     barrier_check: bool = True
+    barrier_first: bool = False
     objective: str = "coverage"
     horizon_m: float | None = None
     replan: str = "always"
@@ -552,12 +560,13 @@ class SingleFlight:
                 hyps = generate_hypotheses(v.knowledge, self.layers, self.cfg.beta)
                 cand = candidate_corridor(v.knowledge, self.layers, hyps)
                 v.round += 1
-                if cand is not None and cand.known_flat_fraction >= self.cfg.confidence:
+                confident = cand is not None and cand.known_flat_fraction >= self.cfg.confidence
+                if (self.cfg.barrier_first or not confident) and self._barrier_round(cand):
+                    self.rest = ()
+                elif cand is not None and confident:
                     self.attempts, self.rest = self.attempts + 1, ()
                     if traverse(v, cand, self.cfg.phase3_order):
                         return Outcome.CORRIDOR, cand
-                elif self._barrier_round(cand):
-                    self.rest = ()
                 else:
                     self._plan_round(hyps)
             return Outcome.NO_PASSAGE, None

@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import itertools
+import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from recon_opt.barrier import barrier_is_likelier, minimum_barrier
+from recon_opt.cli import main
 from recon_opt.corridors import connects_sides, flat_corridor_exists, no_passage_proven
+from recon_opt.fleet import FleetConfig, run_fleet_mission
 from recon_opt.mission import MissionConfig, audit, run_mission
 from recon_opt.models import Corridor, Knowledge, Outcome, RoundStatus
 from recon_opt.seabed import random_seabed, seabed_from_ascii
@@ -111,3 +115,49 @@ def test_barrier_check_on_the_default_seabed() -> None:
     assert [r.status for r in log.rounds] == [RoundStatus.FEASIBLE, barrier, barrier]
     assert log.distance_m == pytest.approx(10_703, abs=1)
     assert all(r.note.startswith("barrier check of") for r in log.rounds[1:])
+
+
+def test_barrier_first_weighs_the_barrier_before_a_confident_corridor() -> None:
+    """At confidence 0 every candidate corridor is confident enough for phase 3: without
+    ``barrier_first`` the mission tries it (and fails: this seabed has no corridor), with it
+    the likelier barrier is checked first; both are right."""
+    sb = random_seabed(10, 0.4, 1.5, 0)
+    barrier = RoundStatus.BARRIER
+    late = run_mission(sb, MissionConfig(planner="greedy", confidence=0.0))
+    first = run_mission(sb, MissionConfig(planner="greedy", confidence=0.0, barrier_first=True))
+    assert late.phase3_attempts == 1
+    assert [r.status for r in late.rounds].count(barrier) == 0
+    assert first.phase3_attempts == 0
+    assert [r.status for r in first.rounds].count(barrier) == 2
+    for log in (late, first):
+        assert log.outcome is Outcome.NO_PASSAGE
+        audit(log, sb)
+
+
+def test_barrier_first_without_the_barrier_check_changes_nothing() -> None:
+    sb = random_seabed(10, 0.4, 1.5, 0)
+    cfg = MissionConfig(planner="greedy", confidence=0.0, barrier_check=False)
+    logs = [run_mission(sb, replace(cfg, barrier_first=b)) for b in (False, True)]
+    assert logs[0].distance_m == logs[1].distance_m
+    assert logs[0].legs == logs[1].legs
+
+
+def test_a_fleet_weighs_the_barrier_first_too() -> None:
+    """The fleet decides as the single vehicle does: with ``barrier_first`` it checks more
+    barriers on the seabed above, and is right."""
+    sb = random_seabed(10, 0.4, 1.5, 0)
+    counts = []
+    for first in (False, True):
+        cfg = MissionConfig(confidence=0.0, barrier_first=first)
+        log = run_fleet_mission(sb, FleetConfig.identical(2), cfg)
+        assert log.outcome is Outcome.NO_PASSAGE
+        counts.append([r.status for r in log.rounds].count(RoundStatus.BARRIER))
+    assert counts == [2, 3]
+
+
+def test_barrier_first_replays(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    log = tmp_path / "m.json"
+    argv = ["mission", "--n", "10", "--flat", "0.4", "--corr", "1.5", "--planner", "greedy"]
+    assert main([*argv, "--confidence", "0", "--barrier-first", "--log", str(log)]) == 0
+    assert json.loads(log.read_text())["replay"]["config"]["barrier_first"] is True
+    assert main(["mission", "--replay", str(log)]) == 0

@@ -61,6 +61,7 @@ _FLIGHT_OPTIONS = (
     "replan",
     "phase3_order",
     "barrier_check",
+    "barrier_first",
     "lam",
     "beta",
     "planner_seed",
@@ -146,6 +147,13 @@ def add_parser(sub: Any) -> None:
         help=f"before a round, check the smallest open barrier when it is {BARRIER_ODDS:g} "
         "times likelier than the candidate corridor (SPEC §6; on by default; "
         "--no-barrier-check flies the paper's literal loop)",
+    )
+    p.add_argument(
+        "--barrier-first",
+        action=argparse.BooleanOptionalAction,
+        default=m.MissionConfig().barrier_first,
+        help="with the barrier check, weigh the barrier first: check a likelier barrier even "
+        "when the candidate corridor is confident enough for phase 3 (default off)",
     )
     reward_args(p)
     objective_arg(p)
@@ -290,6 +298,7 @@ def spec_of(args: argparse.Namespace) -> Any:
         threads=args.threads,
         gap_tolerance=args.gap,
         barrier_check=args.barrier_check,
+        barrier_first=args.barrier_first,
         objective=args.objective,
         horizon_m=args.horizon,
         replan=args.replan,
