@@ -123,7 +123,7 @@ def test_barrier_first_weighs_the_barrier_before_a_confident_corridor() -> None:
     the likelier barrier is checked first; both are right."""
     sb = random_seabed(10, 0.4, 1.5, 0)
     barrier = RoundStatus.BARRIER
-    late = run_mission(sb, MissionConfig(planner="greedy", confidence=0.0))
+    late = run_mission(sb, MissionConfig(planner="greedy", confidence=0.0, barrier_first=False))
     first = run_mission(sb, MissionConfig(planner="greedy", confidence=0.0, barrier_first=True))
     assert late.phase3_attempts == 1
     assert [r.status for r in late.rounds].count(barrier) == 0

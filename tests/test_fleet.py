@@ -342,7 +342,13 @@ def test_fleet_frames(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
     log = run_fleet_mission(
         random_seabed(n=12, flat_fraction=0.55, seed=1), FleetConfig.identical(2), QUICK
     )
-    assert fleet_at(log, log.makespan_s + 1).distance_m == pytest.approx(log.distance_m)
+    # a leg under way at the decision is kept whole (FleetVehicle.cut_at): it may end later
+    ends = [
+        start + leg.length_m / a.speed_mps
+        for v, a, starts in zip(log.vehicles, log.assets, log.leg_starts, strict=True)
+        for leg, start in zip(v.legs, starts, strict=True)
+    ]
+    assert fleet_at(log, max(ends)).distance_m == pytest.approx(log.distance_m)
     half = fleet_at(log, log.makespan_s / 2)
     assert 0 < half.distance_m < log.distance_m
     assert all(s.time_s <= log.makespan_s / 2 for s in half.surfacings)

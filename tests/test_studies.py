@@ -96,7 +96,7 @@ def test_a_spec_spans_its_grids(tmp_path: Path) -> None:
     [
         ("mission_study", 2970),
         ("fleet_study", 1890),
-        ("shorter_missions", 5040),
+        ("shorter_missions", 6840),
         ("mf_missions", 540),
     ],
 )
