@@ -7,8 +7,8 @@ waypoints from what is known; if a candidate corridor is confident enough
 the smallest open barrier if it is likelier than the candidate (the barrier
 check; with ``barrier_first`` the barrier is weighed before the candidate's
 confidence), else plan with a time bound and fly the plan leg by leg,
-observing every cell a leg touches.  A planned waypoint found flat is a plan failure: it becomes an
-anchor and the round is planned again.  Phase 3 flies from the vehicle to
+observing every cell a leg touches.  A planned waypoint found flat is a plan
+failure: it becomes an anchor and the round is planned again.  Phase 3 flies from the vehicle to
 the nearer end of the candidate and along it (or in another order, see
 :mod:`recon_opt.confirmation`); all flat ends the mission,
 a complex cell sends it back to phase 2.  When no waypoint is left to
