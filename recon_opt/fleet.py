@@ -44,13 +44,18 @@ from typing import Any
 import numpy as np
 
 from recon_opt.audit import AuditError
-from recon_opt.barrier import barrier_is_likelier, minimum_barrier
 from recon_opt.confirmation import nearer_end_first, traverse
 from recon_opt.corridors import candidate_corridor, no_passage_proven
 from recon_opt.fleet_log import audit_fleet, fleet_log
 from recon_opt.fleet_vehicle import ARRIVAL_MARGIN_S, DecidedError, FleetVehicle, pool
 from recon_opt.hypotheses import build_instance, generate_hypotheses
-from recon_opt.mission import MissionConfig, SingleFlight, column_to_survey, flat_cause
+from recon_opt.mission import (
+    MissionConfig,
+    SingleFlight,
+    column_to_survey,
+    flat_cause,
+    round_step,
+)
 from recon_opt.models import (
     AnchorLayers,
     Cell,
@@ -475,14 +480,13 @@ class FleetFlight:
         cfg = self.cfg
         hyps = generate_hypotheses(knowledge, layers, cfg.beta)
         cand = candidate_corridor(knowledge, layers, hyps)
-        confident = cand is not None and cand.known_flat_fraction >= cfg.confidence
-        if cfg.barrier_check and (cfg.barrier_first or not confident):
-            barrier = minimum_barrier(knowledge)
-            if barrier and barrier_is_likelier(knowledge, barrier, cand):
-                return _Task(v, "barrier", tuple(_nearest_first(here, barrier)), barrier=barrier)
-        if cand is not None and confident:
-            verts = tuple(nearer_end_first(cand, here))
-            return _Task(v, "confirm", verts, end=verts[-1], corridor=cand)
+        step = round_step(cfg, knowledge, cand)
+        if step.barrier:
+            cells = tuple(_nearest_first(here, step.barrier))
+            return _Task(v, "barrier", cells, barrier=step.barrier)
+        if step.corridor is not None:
+            verts = tuple(nearer_end_first(step.corridor, here))
+            return _Task(v, "confirm", verts, end=verts[-1], corridor=step.corridor)
         return None
 
     def _survey(self, v: FleetVehicle, col: int, here: Cell) -> _Task:

@@ -228,6 +228,32 @@ class MissionConfig:
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
 
 
+@dataclass(frozen=True, slots=True)
+class RoundStep:
+    """What a round of phase 2 does before any planning: check ``barrier`` (its cells),
+    traverse ``corridor`` (phase 3), or, both None, plan the round."""
+
+    barrier: tuple[Cell, ...] | None = None
+    corridor: Corridor | None = None
+
+
+def round_step(cfg: MissionConfig, knowledge: Knowledge, cand: Corridor | None) -> RoundStep:
+    """The round's step for a vehicle knowing ``knowledge``, with candidate corridor ``cand``.
+
+    The candidate is traversed if it is confident (known flat fraction at least
+    ``cfg.confidence``); with the barrier check, the smallest open barrier is checked
+    instead if it is likelier than the candidate, weighed for every candidate with
+    ``cfg.barrier_first`` and only for one short of the confidence without.  One rule for
+    the single vehicle and the fleet.
+    """
+    confident = cand is not None and cand.known_flat_fraction >= cfg.confidence
+    if cfg.barrier_check and (cfg.barrier_first or not confident):
+        barrier = minimum_barrier(knowledge)
+        if barrier and barrier_is_likelier(knowledge, barrier, cand):
+            return RoundStep(barrier=barrier)
+    return RoundStep(corridor=cand if confident else None)
+
+
 def check_barrier(vehicle: Vehicle, barrier: tuple[Cell, ...], elapsed: float) -> RoundRecord:
     """Fly to the barrier's cells, nearest first, until one is found flat or all are known;
     the round's record has status :attr:`RoundStatus.BARRIER` and ``elapsed`` as planning time."""
@@ -560,13 +586,15 @@ class SingleFlight:
                 hyps = generate_hypotheses(v.knowledge, self.layers, self.cfg.beta)
                 cand = candidate_corridor(v.knowledge, self.layers, hyps)
                 v.round += 1
-                confident = cand is not None and cand.known_flat_fraction >= self.cfg.confidence
-                if (self.cfg.barrier_first or not confident) and self._barrier_round(cand):
+                began = time.perf_counter()
+                step = round_step(self.cfg, v.knowledge, cand)
+                if step.barrier:
+                    self._record(check_barrier(v, step.barrier, time.perf_counter() - began))
                     self.rest = ()
-                elif cand is not None and confident:
+                elif step.corridor is not None:
                     self.attempts, self.rest = self.attempts + 1, ()
-                    if traverse(v, cand, self.cfg.phase3_order):
-                        return Outcome.CORRIDOR, cand
+                    if traverse(v, step.corridor, self.cfg.phase3_order):
+                        return Outcome.CORRIDOR, step.corridor
                 else:
                     self._plan_round(hyps)
             return Outcome.NO_PASSAGE, None
@@ -582,18 +610,6 @@ class SingleFlight:
 
     def _replanned(self, replan: Replan) -> None:
         self.replans.append(replan)
-
-    def _barrier_round(self, cand: Corridor | None) -> bool:
-        """With the barrier check, check the smallest barrier if it is likelier than ``cand``;
-        returns whether it did."""
-        if not self.cfg.barrier_check:
-            return False
-        began = time.perf_counter()
-        barrier = minimum_barrier(self.vehicle.knowledge)
-        if not (barrier and barrier_is_likelier(self.vehicle.knowledge, barrier, cand)):
-            return False
-        self._record(check_barrier(self.vehicle, barrier, time.perf_counter() - began))
-        return True
 
     def _plan_round(self, hyps: HypothesisSet) -> None:
         """Plan a round on its hypotheses ``hyps`` and fly it until a planned waypoint is
