@@ -30,7 +30,9 @@ from recon_opt.survey import cells_along
 from recon_opt.vehicle import Vehicle
 
 __all__ = [
+    "END_ORDERS",
     "PHASE3_ORDERS",
+    "end_first",
     "expected_attempt_m",
     "expected_end_first",
     "nearer_end_first",
@@ -79,6 +81,21 @@ def expected_end_first(
     return other if costs[1] < costs[0] else first
 
 
+END_ORDERS = PHASE3_ORDERS[:2]
+"""The orders that fly a corridor along from one of its ends (all but ``least-certain``)."""
+
+
+def end_first(corridor: Corridor, knowledge: Knowledge, pos: Cell, order: str) -> list[Cell]:
+    """The corridor's vertices in the order ``order`` (one of :data:`END_ORDERS`) flies them
+    from ``pos`` knowing ``knowledge``."""
+    if order == "nearer-end":
+        return nearer_end_first(corridor, pos)
+    if order == "expected":
+        return expected_end_first(corridor, knowledge, pos, flat_chance(knowledge))
+    orders = ", ".join(END_ORDERS)
+    raise ReconInputError(f"an order from one end must be one of {orders}, got {order!r}")
+
+
 def traverse(vehicle: Vehicle, corridor: Corridor, order: str = "nearer-end") -> bool:
     """Phase 3: fly ``corridor`` in ``order`` (one of :data:`PHASE3_ORDERS`); False as soon as
     one of its cells is observed complex, True once it is flown whole."""
@@ -88,11 +105,8 @@ def traverse(vehicle: Vehicle, corridor: Corridor, order: str = "nearer-end") ->
         complex_cells = vehicle.knowledge.known_complex
         return any(complex_cells[c] for c in cells)
 
-    if order == "nearer-end":
-        verts = nearer_end_first(corridor, vehicle.pos)
-    elif order == "expected":
-        chance = flat_chance(vehicle.knowledge)
-        verts = expected_end_first(corridor, vehicle.knowledge, vehicle.pos, chance)
+    if order in END_ORDERS:
+        verts = end_first(corridor, vehicle.knowledge, vehicle.pos, order)
     elif order == "least-certain":
         chance = flat_chance(vehicle.knowledge)
         while doubtful := [c for c in cells if vehicle.knowledge.at(c) is CellState.UNKNOWN]:

@@ -11,7 +11,9 @@ what it has seen.  The other windows open every period after it.
 At each rendezvous the vehicles exchange what they know (lost with probability
 ``comms_loss``, seeded).  With the knowledge pooled, the fleet is planned centrally: no
 passage proven ends the mission; a confident candidate corridor is traversed by the fastest
-vehicle, and the next rendezvous is at its far end; a barrier likelier than the candidate is
+vehicle, in phase 3's order (from the nearer end, or the ``expected`` order's end; a fleet takes
+no ``least-certain`` order, whose detours its task cannot time), and the next rendezvous is at
+its far end; a barrier likelier than the candidate is
 checked by the fastest vehicle (weighed before the candidate with ``barrier_first``); with
 no waypoint left it surveys one more column.  Every other vehicle gets its path of one team
 orienteering round (:func:`~recon_opt.rendezvous.rendezvous_problem`) to the next rendezvous
@@ -44,7 +46,7 @@ from typing import Any
 import numpy as np
 
 from recon_opt.audit import AuditError
-from recon_opt.confirmation import nearer_end_first, traverse
+from recon_opt.confirmation import END_ORDERS, end_first, traverse
 from recon_opt.corridors import candidate_corridor, no_passage_proven
 from recon_opt.fleet_log import audit_fleet, fleet_log
 from recon_opt.fleet_vehicle import ARRIVAL_MARGIN_S, DecidedError, FleetVehicle, pool
@@ -485,7 +487,7 @@ class FleetFlight:
             cells = tuple(_nearest_first(here, step.barrier))
             return _Task(v, "barrier", cells, barrier=step.barrier)
         if step.corridor is not None:
-            verts = tuple(nearer_end_first(step.corridor, here))
+            verts = tuple(end_first(step.corridor, knowledge, here, cfg.phase3_order))
             return _Task(v, "confirm", verts, end=verts[-1], corridor=step.corridor)
         return None
 
@@ -507,7 +509,7 @@ class FleetFlight:
         elif task.kind == "confirm" and task.whole:
             assert task.corridor is not None
             v.attempts += 1
-            if traverse(v, task.corridor):
+            if traverse(v, task.corridor, self.cfg.phase3_order):
                 k = self.vehicles.index(v)
                 self._decide(Decision(v.clock, Outcome.CORRIDOR, k, task.corridor))
                 return False
@@ -706,10 +708,10 @@ def run_fleet_mission(
         raise ReconInputError(
             "a fleet's vehicles replan alone to keep their rendezvous: it takes no replan rule"
         )
-    if cfg.phase3_order != "nearer-end":
+    if cfg.phase3_order not in END_ORDERS:
         raise ReconInputError(
-            "a fleet's corridor is flown from its nearer end, as its task says: "
-            "it takes no phase 3 order"
+            "a fleet's corridor is flown along from one end, as its task says: phase 3 order "
+            f"{' or '.join(END_ORDERS)}, got {cfg.phase3_order!r}"
         )
     if cfg.objective != "coverage":
         raise ReconInputError(

@@ -12,6 +12,7 @@ import pytest
 from recon_opt.audit import audit
 from recon_opt.cli import main
 from recon_opt.confirmation import (
+    END_ORDERS,
     PHASE3_ORDERS,
     expected_attempt_m,
     expected_end_first,
@@ -19,6 +20,7 @@ from recon_opt.confirmation import (
     traverse,
 )
 from recon_opt.corridors import flat_corridor_exists
+from recon_opt.fleet import FleetConfig, audit_fleet, run_fleet_mission
 from recon_opt.mission import MissionConfig, run_mission
 from recon_opt.models import CellState, Corridor, Knowledge, ReconInputError
 from recon_opt.seabed import random_seabed, seabed_from_ascii
@@ -28,6 +30,7 @@ CELL_M = 2000.0 / 7
 ROW = tuple((3, c) for c in range(7))
 CORRIDOR = Corridor(((3, 0), (3, 3), (3, 6)), ROW, 5 / 7, 6 * CELL_M)
 """Row 3 of a 7 × 7 area, in two legs; its cells (3, 5) and (3, 6) are left unknown."""
+FLEET = FleetConfig.identical(2)
 
 
 def _knowledge(complex_around_far_end: bool) -> Knowledge:
@@ -151,9 +154,28 @@ def test_bad_orders(make, message: str) -> None:  # type: ignore[no-untyped-def]
     ("argv", "message"),
     [
         (["--phase3-order", "far-end"], "invalid choice"),
-        (["--vehicles", "2", "--phase3-order", "expected"], "it takes no phase 3 order"),
+        (["--vehicles", "2", "--phase3-order", "least-certain"], "phase 3 order nearer-end or"),
     ],
 )
 def test_bad_options(argv: list[str], message: str, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["mission", "--n", "8", *argv]) == 2
     assert message in capsys.readouterr().err
+
+
+def test_a_fleet_flies_the_expected_order() -> None:
+    """A fleet takes phase 3's ``expected`` order: audited, the right outcome on each seabed,
+    and some of them flown otherwise than from the nearer end."""
+    differs = 0
+    for seed in range(4):
+        sb = random_seabed(n=12, flat_fraction=0.55, correlation=1.5, seed=seed)
+        logs = [
+            run_fleet_mission(
+                sb, FLEET, MissionConfig(time_limit=0.5, confidence=0.25, phase3_order=order)
+            )
+            for order in END_ORDERS
+        ]
+        for log in logs:
+            audit_fleet(log, sb)
+            assert log.outcome.value == ("corridor" if flat_corridor_exists(sb) else "no_passage")
+        differs += logs[0].distance_m != logs[1].distance_m
+    assert differs
