@@ -6,7 +6,9 @@ plan → schedule → PDDL / mission.
 
 import logging
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
+"""The package version; it changes whenever what an unset option means does (0.2.0: issue 16's
+defaults), so that a study's task key never names flights of two different defaults."""
 
 logging.getLogger("recon_opt").addHandler(logging.NullHandler())
 

@@ -3,13 +3,13 @@
 An attempt fails at the first corridor cell observed complex, so the order decides how far
 a failing attempt flies; a confirmed corridor is flown whole in every order.
 
-- ``nearer-end`` (the default): fly to the corridor's end nearer the vehicle and along it.
-- ``expected``: fly along it from the end whose attempt is shorter in expectation: the
-  approach, then each leg weighted by the chance that the attempt is still running when the
-  leg begins, the product of the flat chances (:func:`~recon_opt.flat_chance.flat_chance`,
-  taken as independent) of the corridor's unknown cells observed before it.  A corridor
-  whose doubtful cells lie at its far end is flown from there, unless the approach costs
-  more than the early failure saves.
+- ``nearer-end``: fly to the corridor's end nearer the vehicle and along it.
+- ``expected`` (the default since issue 16's study): fly along it from the end whose attempt
+  is shorter in expectation: the approach, then each leg weighted by the chance that the
+  attempt is still running when the leg begins, the product of the flat chances
+  (:func:`~recon_opt.flat_chance.flat_chance`, taken as independent) of the corridor's unknown
+  cells observed before it.  A corridor whose doubtful cells lie at its far end is flown from
+  there, unless the approach costs more than the early failure saves.
 - ``least-certain``: first fly straight to the corridor's unknown cells, the least likely
   to be flat first (the chances at the attempt's start; a cell seen on the way is not flown
   to), then along the corridor from its nearer end.

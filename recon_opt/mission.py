@@ -95,7 +95,7 @@ the new one is ``better`` than the rest of the old one by more than the round's 
 DEFAULT_ROUND_GAP = 0.05
 """A round's plan is accepted once proven within this relative gap: plans are abandoned
 after a leg or two about as often as not, so a proof to the last percent rarely pays."""
-DEFAULT_CONFIDENCE = 0.75
+DEFAULT_CONFIDENCE = 0.25
 """Known-flat fraction of a candidate corridor's cells that starts phase 3."""
 DEFAULT_ENDURANCE_M = 100_000.0
 """Distance a vehicle can travel, in metres."""
@@ -128,7 +128,7 @@ class MissionConfig:
         λ and β of the rewards; defaults 100 and 1.
     confidence
         Known-flat fraction of a candidate corridor's cells needed to enter
-        phase 3; default 0.75.
+        phase 3; default 0.25 (0.75 before issue 16's study).
     seed
         Seed of the planners' random choices; default 0.
     threads
@@ -147,8 +147,9 @@ class MissionConfig:
     barrier_first
         With the barrier check, weigh the barrier before the candidate corridor's
         confidence: a likelier barrier is checked even when the candidate is confident
-        enough for phase 3 (issue 16); default False: phase 3 first, the barrier weighed
-        only against a candidate short of ``confidence``.  No effect without the check.
+        enough for phase 3; default True (issue 16's study).  False: phase 3 first, the
+        barrier weighed only against a candidate short of ``confidence`` (the loop before
+        the study).  No effect without the check.
     objective
         What the rounds' plans maximise: ``"coverage"`` (default: each hypothesis disproved
         counts once), ``"mf"`` (the paper's decaying rewards, Figure 8) or ``"expected"``
@@ -169,10 +170,10 @@ class MissionConfig:
         16: replan only when what was learnt changes the best plan).
     phase3_order
         The order in which phase 3 flies a candidate corridor, one of
-        :data:`~recon_opt.confirmation.PHASE3_ORDERS`: ``"nearer-end"`` (default),
-        ``"expected"`` (the end whose attempt is shorter in expectation) or
-        ``"least-certain"`` (its unknown cells first, least likely flat first); see
-        :mod:`recon_opt.confirmation`.
+        :data:`~recon_opt.confirmation.PHASE3_ORDERS`: ``"expected"`` (default since issue
+        16's study: the end whose attempt is shorter in expectation), ``"nearer-end"`` (the
+        default before it) or ``"least-certain"`` (its unknown cells first, least likely flat
+        first); see :mod:`recon_opt.confirmation`.
     """
 
     planner: str = "auto"
@@ -186,11 +187,11 @@ class MissionConfig:
     threads: int = 1
     gap_tolerance: float = DEFAULT_ROUND_GAP
     barrier_check: bool = True
-    barrier_first: bool = False
+    barrier_first: bool = True
     objective: str = "coverage"
     horizon_m: float | None = None
     replan: str = "always"
-    phase3_order: str = "nearer-end"
+    phase3_order: str = "expected"
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:

@@ -18,12 +18,13 @@ __all__ = ["code_version"]
 
 @functools.cache
 def code_version() -> str:
-    """``0.1.0+g<commit>`` (``.dirty`` when the package's files differ from that commit) from
+    """``0.2.0+g<commit>`` (``.dirty`` when the package's files differ from that commit) from
     a git checkout, else the package version alone.
 
     Examples
     --------
-    >>> code_version().startswith("0.1.0")
+    >>> from recon_opt import __version__
+    >>> code_version().startswith(__version__)
     True
     """
     here = Path(__file__).resolve().parent

@@ -25,7 +25,19 @@ from recon_opt.mission import DEFAULT_ENDURANCE_M, MissionConfig, run_mission
 from recon_opt.models import MissionLog, ReconInputError, RoundRecord, Seabed
 from recon_opt.models.fleet import Asset, FleetLog
 
-__all__ = ["MissionSpec", "differences", "fly", "spec_from_dict", "spec_to_dict"]
+__all__ = [
+    "PREDATED_SETTINGS",
+    "MissionSpec",
+    "differences",
+    "fly",
+    "spec_from_dict",
+    "spec_to_dict",
+]
+
+PREDATED_SETTINGS: dict[str, Any] = {"barrier_first": False, "phase3_order": "nearer-end"}
+"""Settings whose default changed after logs without them were written: such a log is flown
+again with the value that its code used (the barrier weighed first and phase 3's ``expected``
+order became the defaults with issue 16's study)."""
 
 
 @dataclass(frozen=True)
@@ -133,7 +145,7 @@ def spec_from_dict(doc: object) -> MissionSpec:
         if unknown:
             raise ReconInputError(f"field 'replay.config' has an unknown setting {unknown[0]!r}")
         try:
-            cfg = MissionConfig(**config)
+            cfg = MissionConfig(**{**PREDATED_SETTINGS, **config})
         except TypeError as exc:
             raise ReconInputError(f"field 'replay.config': {exc}") from None
     endurance = d.get("endurance_m", DEFAULT_ENDURANCE_M)

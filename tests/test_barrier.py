@@ -15,6 +15,7 @@ from recon_opt.corridors import connects_sides, flat_corridor_exists, no_passage
 from recon_opt.fleet import FleetConfig, run_fleet_mission
 from recon_opt.mission import MissionConfig, audit, run_mission
 from recon_opt.models import Corridor, Knowledge, Outcome, RoundStatus
+from recon_opt.replay import MissionSpec, spec_from_dict, spec_to_dict
 from recon_opt.seabed import random_seabed, seabed_from_ascii
 
 
@@ -161,3 +162,18 @@ def test_barrier_first_replays(tmp_path) -> None:  # type: ignore[no-untyped-def
     assert main([*argv, "--confidence", "0", "--barrier-first", "--log", str(log)]) == 0
     assert json.loads(log.read_text())["replay"]["config"]["barrier_first"] is True
     assert main(["mission", "--replay", str(log)]) == 0
+
+
+@pytest.mark.parametrize(
+    ("setting", "then"), [("barrier_first", False), ("phase3_order", "nearer-end")]
+)
+def test_a_log_from_before_a_setting_replays_as_its_code_flew(setting: str, then: object) -> None:
+    """Logs written before ``barrier_first`` existed flew phase 3 first, and those written
+    before ``phase3_order`` from the nearer end: their replay does too."""
+    sb = random_seabed(10, 0.4, 1.5, 0)
+    doc = spec_to_dict(MissionSpec(sb, MissionConfig(planner="greedy", confidence=0.0)))
+    assert doc["config"][setting] == getattr(MissionConfig(), setting) != then
+    del doc["config"][setting]
+    spec = spec_from_dict(doc)
+    assert spec.config is not None
+    assert getattr(spec.config, setting) == then

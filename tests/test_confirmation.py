@@ -126,8 +126,8 @@ def test_missions_in_every_order_are_audited_and_right(order: str) -> None:
         assert log.outcome.value == ("corridor" if flat_corridor_exists(sb) else "no_passage")
 
 
-def test_the_nearer_end_is_the_default_and_an_order_replays(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    assert MissionConfig().phase3_order == "nearer-end"
+def test_the_expected_order_is_the_default_and_an_order_replays(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    assert MissionConfig().phase3_order == "expected"
     log = tmp_path / "m.json"
     argv = ["mission", "--n", "10", "--seed", "3", "--planner", "greedy"]
     assert main([*argv, "--phase3-order", "least-certain", "--log", str(log)]) == 0

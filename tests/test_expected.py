@@ -188,7 +188,9 @@ def test_a_receding_horizon_bounds_every_plan() -> None:
     from recon_opt.survey import route_length_m
 
     sb = random_seabed(n=12, flat_fraction=0.55, seed=1)
-    log = run_mission(sb, MissionConfig(horizon_m=500.0, time_limit=1.0))
+    # the loop before issue 16's default, which plans rounds on this seabed
+    cfg = MissionConfig(horizon_m=500.0, time_limit=1.0, confidence=0.75, barrier_first=False)
+    log = run_mission(sb, cfg)
     planned = [r for r in log.rounds if r.status.value != "BARRIER" and not r.note]
     assert planned
     assert all(route_length_m(list(r.plan), sb.cell_m) <= 500.0 + 1e-6 for r in planned)

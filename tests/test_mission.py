@@ -180,14 +180,16 @@ def test_planted_flat_waypoint_triggers_one_replan() -> None:
     naming it, and the next round's instance joins the new anchor to its layers.  Seed 9 is
     the first whose greedy mission has two rounds and a complex first waypoint."""
     base = random_seabed(12, 0.5, 1.5, 9)
-    log = run_mission(base, MissionConfig(planner="greedy"))
+    # the loop before issue 16's default, which plans rounds on this seabed
+    loop = MissionConfig(planner="greedy", confidence=0.75, barrier_first=False)
+    log = run_mission(base, loop)
     assert len(log.rounds) >= 2
     assert not base.flat[log.rounds[0].plan[1]]
     first = log.rounds[0].plan[1]
     flat = np.array(base.flat)
     flat[first] = True
     planted = Seabed(flat, base.side_m)
-    log2 = run_mission(planted, MissionConfig(planner="greedy"))
+    log2 = run_mission(planted, loop)
     r1 = log2.rounds[0].round
     assert log2.rounds[0].plan[1] == first
     replans = [r for r in log2.replans if r.round == r1]

@@ -27,7 +27,8 @@ def test_better_flies_on_the_rest_of_the_plan_it_keeps(seed: int) -> None:
     previous plan's waypoints after the one found flat, in order (those still of interest),
     worth at least the new plan's value less the round's gap; the mission decides rightly."""
     sb = random_seabed(n=20, flat_fraction=0.5, correlation=2.0, seed=seed)
-    cfg = MissionConfig(replan="better")
+    # the loop before issue 16's default, which plans many rounds on these seabeds
+    cfg = MissionConfig(replan="better", confidence=0.75, barrier_first=False)
     log = run_mission(sb, cfg)
     assert log.outcome.value == ("corridor" if flat_corridor_exists(sb) else "no_passage")
     audit(log, sb)

@@ -135,9 +135,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument(
         "--phase3-order",
         choices=PHASE3_ORDERS,
-        default="nearer-end",
-        help="the order phase 3 flies a candidate corridor in: from its nearer end (default), "
-        "from the end whose attempt is shorter in expectation, or its unknown cells first, "
+        default=m.MissionConfig().phase3_order,
+        help="the order phase 3 flies a candidate corridor in: from its nearer end, from the "
+        "end whose attempt is shorter in expectation (default), or its unknown cells first, "
         "least likely flat first",
     )
     p.add_argument(
@@ -153,7 +153,7 @@ def add_parser(sub: Any) -> None:
         action=argparse.BooleanOptionalAction,
         default=m.MissionConfig().barrier_first,
         help="with the barrier check, weigh the barrier first: check a likelier barrier even "
-        "when the candidate corridor is confident enough for phase 3 (default off)",
+        "when the candidate corridor is confident enough for phase 3 (default on)",
     )
     reward_args(p)
     objective_arg(p)
