@@ -81,7 +81,7 @@ def expected_end_first(
     return other if costs[1] < costs[0] else first
 
 
-END_ORDERS = PHASE3_ORDERS[:2]
+END_ORDERS = ("nearer-end", "expected")
 """The orders that fly a corridor along from one of its ends (all but ``least-certain``)."""
 
 
@@ -96,7 +96,7 @@ def end_first(corridor: Corridor, knowledge: Knowledge, pos: Cell, order: str) -
     raise ReconInputError(f"an order from one end must be one of {orders}, got {order!r}")
 
 
-def traverse(vehicle: Vehicle, corridor: Corridor, order: str = "nearer-end") -> bool:
+def traverse(vehicle: Vehicle, corridor: Corridor, order: str) -> bool:
     """Phase 3: fly ``corridor`` in ``order`` (one of :data:`PHASE3_ORDERS`); False as soon as
     one of its cells is observed complex, True once it is flown whole."""
     cells = set(corridor.cells)

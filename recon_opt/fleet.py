@@ -13,11 +13,11 @@ At each rendezvous the vehicles exchange what they know (lost with probability
 passage proven ends the mission; a confident candidate corridor is traversed by the fastest
 vehicle, in phase 3's order (from the nearer end, or the ``expected`` order's end; a fleet takes
 no ``least-certain`` order, whose detours its task cannot time), and the next rendezvous is at
-its far end; a barrier likelier than the candidate is
-checked by the fastest vehicle (weighed before the candidate with ``barrier_first``); with
-no waypoint left it surveys one more column.  Every other vehicle gets its path of one team
-orienteering round (:func:`~recon_opt.rendezvous.rendezvous_problem`) to the next rendezvous
-(the waypoint nearest the centre of the search, :func:`~recon_opt.rendezvous.rendezvous_place`),
+its far end; a barrier likelier than the candidate is checked by the fastest vehicle (weighed
+before the candidate with ``barrier_first``); with no waypoint left it surveys one more column.
+Every other vehicle gets its path of one team orienteering round
+(:func:`~recon_opt.rendezvous.rendezvous_problem`) to the next rendezvous (the waypoint
+nearest the centre of the search, :func:`~recon_opt.rendezvous.rendezvous_place`),
 within what it can fly before that window closes: the first that opens at least half a period
 later and that every vehicle's committed route fits.  With the exchange lost, by the fleet's
 standing rule they meet again at the same place in the first window half a period later, and
