@@ -1,7 +1,5 @@
 """``python -m recon_opt``: the command line."""
 
-import sys
+from recon_opt.cli import entry
 
-from recon_opt.cli import main
-
-sys.exit(main())
+entry()

@@ -124,3 +124,28 @@ def test_sigint_at_random_moments(round_file: Path, tmp_path: Path) -> None:
         assert "Traceback" not in err, f"{what}:\n{err}"
         assert took <= STOP_WITHIN_S, f"{what}: {took:.2f} s to stop\n{err[-3000:]}"
         check_outputs(argv, code, out, work)
+
+
+FINISHED_THEN_SIGNALLED = """
+import os, signal
+from recon_opt import cli
+
+def finished_then_signalled():
+    print("done", flush=True)
+    os.kill(os.getpid(), signal.SIGINT)
+    os.kill(os.getpid(), signal.SIGTERM)
+    return 0
+
+cli.main = finished_then_signalled
+cli.entry()
+"""
+"""A program whose command finishes, and is then sent SIGINT and SIGTERM."""
+
+
+def test_a_signal_after_the_command_has_finished_is_ignored() -> None:
+    """The program exits with its command's status when a SIGINT or SIGTERM comes after the
+    command has finished (while output is flushed), not by the signal."""
+    done = subprocess.run(
+        [sys.executable, "-c", FINISHED_THEN_SIGNALLED], capture_output=True, text=True, timeout=60
+    )
+    assert (done.returncode, done.stdout, done.stderr) == (0, "done\n", "")
