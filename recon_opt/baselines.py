@@ -54,8 +54,9 @@ def run_baseline(seabed: Seabed, kind: str, endurance_m: float = 100_000.0) -> M
     left unseen are then visited nearest first, until every cell is
     classified.  Both then fly from where they are to the nearer end of
     the shortest flat corridor (fewest cells, 4-connected) and along it.  The
-    oracle flies the lawnmower, then the corridor: a lower bound, not a
-    competitor.  Without a corridor, full and SeeByte end with "no passage"
+    oracle flies the lawnmower, then the corridor: nearly a lower bound, not a
+    competitor (a mission that confirms a corridor with a shorter approach can
+    fly a little less).  Without a corridor, full and SeeByte end with "no passage"
     once all is classified; the oracle after the lawnmower.
     """
     if kind not in BASELINES:
