@@ -71,11 +71,13 @@ def main() -> None:
     rows, chosen = [], None
     for method, split in ranked:
         study, held = split[False], split[True]
-        against = sum(old_by_seabed[seabed_of(r)] for r in study + held) / 1000
-        right = all(right_outcome(r) for r in study + held)
-        times = [float(r["planning_median_s"]) for r in study + held if (r["rounds"] or 0) > 0]
+        flown = study + held
+        against = sum(old_by_seabed[seabed_of(r)] for r in flown) / 1000
+        n_right = sum(map(right_outcome, flown))
+        times = [float(r["planning_median_s"]) for r in flown if (r["rounds"] or 0) > 0]
         planning = median(times) if times else math.nan
-        eligible = every(split) and right and (planning <= PLANNING_LIMIT_S or math.isnan(planning))
+        quick = planning <= PLANNING_LIMIT_S or math.isnan(planning)
+        eligible = every(split) and n_right == len(flown) and quick
         shorter_held = _km(held) < old_held_km
         if chosen is None and eligible and (shorter_held or method == OLD_LOOP):
             chosen = method
@@ -87,7 +89,7 @@ def main() -> None:
                 f"{_km(study):.0f}",
                 f"{_km(held):.0f}",
                 f"{(_km(study) + _km(held)) / against:.3f}",
-                f"{sum(map(right_outcome, study + held))} of {len(study) + len(held)}",
+                f"{n_right} of {len(flown)}",
                 f"{planning:.2f}",
                 *_targets(study),
                 *_targets(held),
