@@ -65,10 +65,10 @@ class MemorySampler:
 
 def one_round(n: int, seed: int, flat: float, time_limit: float) -> dict[str, object]:
     """Formulate and solve one first round in this process; the row of the table."""
-    from recon_opt.mission import run_phase1
+    from recon_opt.mission.loop import run_phase1
     from recon_opt.models import OrienteeringProblem
-    from recon_opt.orienteering import solve
-    from recon_opt.seabed import random_seabed
+    from recon_opt.solver.orienteering import solve
+    from recon_opt.world.seabed import random_seabed
 
     solve(run_phase1(random_seabed(8, flat, 1.0, seed)).instance, "auto", time_limit=1.0)
     sampler = MemorySampler()  # after a small round has loaded the compiled kernels

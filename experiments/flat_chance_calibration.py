@@ -1,8 +1,8 @@
 """Calibration of the flat-chance estimate on the mission study's seabeds, after the lawnmower.
 
 For each of the 270 seabeds (20 × 20, flat 0.45 / 0.55 / 0.65 × correlation 1 / 2 / 3 × seeds
-0–29) the lawnmower is flown, the estimate of :mod:`recon_opt.flat_chance` is made from what it
-saw, and every cell it did not see is scored against the truth: a reliability table (predicted
+0–29) the lawnmower is flown, the estimate of :mod:`recon_opt.world.flat_chance` is made from what
+it saw, and every cell it did not see is scored against the truth: a reliability table (predicted
 chance against observed frequency), the Brier score beside that of the observed flat fraction
 alone, and how often each correlation length was chosen.
 
@@ -15,10 +15,10 @@ from collections import Counter
 
 import numpy as np
 
-from recon_opt.flat_chance import fit_length, flat_chance, reliability
-from recon_opt.mission import run_phase1
-from recon_opt.seabed import random_seabed
-from recon_opt.tables import markdown_table
+from recon_opt.formats.tables import markdown_table
+from recon_opt.mission.loop import run_phase1
+from recon_opt.world.flat_chance import fit_length, flat_chance, reliability
+from recon_opt.world.seabed import random_seabed
 
 
 def main() -> None:

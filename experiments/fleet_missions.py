@@ -16,12 +16,12 @@ import statistics
 import time
 from pathlib import Path
 
-from recon_opt.corridors import flat_corridor_exists
-from recon_opt.fleet import FleetConfig, run_fleet_mission
-from recon_opt.mission import MissionConfig, run_mission
+from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
+from recon_opt.formats.tables import table
+from recon_opt.mission.loop import MissionConfig, run_mission
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS
-from recon_opt.seabed import random_seabed
-from recon_opt.tables import table
+from recon_opt.world.corridors import flat_corridor_exists
+from recon_opt.world.seabed import random_seabed
 
 FIELDS = (
     "seed",

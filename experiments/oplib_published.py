@@ -6,7 +6,7 @@ every OPLib instance, in OPLib's own repository (GitHub ``bcamath-ds/OPLib``, co
 ``823ac3e8``, folder ``solutions/ea4op/gen1`` ... ``gen4``).  Two steps:
 
 ``routes``: each published route of an instance in the workplace's benchmark folder
-(``fischetti_oplib/``, the same commit) valued again by ``recon_opt.objectives`` on the
+(``fischetti_oplib/``, the same commit) valued again by ``recon_opt.solver.objectives`` on the
 instance as the project reads it (feasibility, score, length), into
 ``experiments/data/oplib_ea4op.csv``; the routes themselves are not kept.
 
@@ -30,10 +30,10 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
-from recon_opt.benchmarks import read_oplib
-from recon_opt.objectives import PlanError, check_path, coverage_value, path_length
+from recon_opt.formats.benchmarks import read_oplib
+from recon_opt.formats.tables import table
+from recon_opt.solver.objectives import PlanError, check_path, coverage_value, path_length
 from recon_opt.studies.store import ResultStore
-from recon_opt.tables import table
 
 BENCH = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "orienteering"
 VALUES = Path(__file__).resolve().parent / "data" / "oplib_ea4op.csv"
@@ -42,8 +42,8 @@ HEADER = """\
 # OPLib's published EA4OP values: Kobeaga, Merino & Lozano (2018), Computers & Operations
 #   Research 90, 42-59, routes in GitHub bcamath-ds/OPLib@823ac3e8 solutions/ea4op/.
 # published_score: the route file's ROUTE_SCORE; route_score, route_length: that route valued
-#   again by recon_opt.objectives on the workplace's copy of the instance (every route here is
-#   feasible: its length is within cost_limit); they differ on three gen3 instances (a280,
+#   again by recon_opt.solver.objectives on the workplace's copy of the instance (every route
+#   here is feasible: its length is within cost_limit); they differ on three gen3 instances (a280,
 #   rat195, tsp225), whose scores OPLib corrected (commit 8e9cd01) after the routes were
 #   published.  Compare with route_score.  Written by experiments/oplib_published.py routes.
 """

@@ -5,7 +5,7 @@ uniform in 100..1000, objective prize − distance, free end.  OR-Tools:
 disjunction penalties equal to the prizes and a dummy end node reached at
 no cost; PyVRP: optional clients with prizes and an end depot reached at no
 cost.  Both get integer distances (decimetres); every path is valued again
-in floating point by ``recon_opt.objectives``.
+in floating point by ``recon_opt.solver.objectives``.
 
 Needs the ``peers`` extra (``pip install -e '.[peers]'``).  Run:
 ``python experiments/peers.py [--instances 10] [--out experiments/results/peers.csv]``.
@@ -23,8 +23,8 @@ from pathlib import Path
 import numpy as np
 
 from recon_opt.models import OrienteeringProblem
-from recon_opt.objectives import check_path, path_value
-from recon_opt.orienteering import solve
+from recon_opt.solver.objectives import check_path, path_value
+from recon_opt.solver.orienteering import solve
 
 SCALE = 10  # decimetres
 OUT_DIR = Path("experiments/results/runs")

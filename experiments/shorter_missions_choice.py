@@ -19,9 +19,9 @@ from collections import defaultdict
 from statistics import median
 from typing import Any
 
+from recon_opt.formats.tables import markdown_table, table
 from recon_opt.studies.report import method_of, p90, right_outcome, seabed_of
 from recon_opt.studies.store import ResultStore
-from recon_opt.tables import markdown_table, table
 
 STORE = "experiments/results/shorter_missions"
 OLD_LOOP = "auto+barrier"

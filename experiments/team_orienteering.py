@@ -23,9 +23,9 @@ import statistics
 import sys
 from pathlib import Path
 
-from recon_opt.benchmarks import read_top
-from recon_opt.objectives import check_plan, plan_value
-from recon_opt.orienteering import solve
+from recon_opt.formats.benchmarks import read_top
+from recon_opt.solver.objectives import check_plan, plan_value
+from recon_opt.solver.orienteering import solve
 
 ROOT = Path(__file__).resolve().parents[1]
 TOP = ROOT.parent / "shared" / "benchmarks" / "team_orienteering"

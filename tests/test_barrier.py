@@ -9,14 +9,14 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from recon_opt.barrier import barrier_is_likelier, minimum_barrier
 from recon_opt.cli import main
-from recon_opt.corridors import connects_sides, flat_corridor_exists, no_passage_proven
-from recon_opt.fleet import FleetConfig, run_fleet_mission
-from recon_opt.mission import MissionConfig, audit, run_mission
+from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
+from recon_opt.mission.loop import MissionConfig, audit, run_mission
 from recon_opt.models import Corridor, Knowledge, Outcome, RoundStatus
-from recon_opt.replay import MissionSpec, spec_from_dict, spec_to_dict
-from recon_opt.seabed import random_seabed, seabed_from_ascii
+from recon_opt.options.replay import MissionSpec, spec_from_dict, spec_to_dict
+from recon_opt.world.barrier import barrier_is_likelier, minimum_barrier
+from recon_opt.world.corridors import connects_sides, flat_corridor_exists, no_passage_proven
+from recon_opt.world.seabed import random_seabed, seabed_from_ascii
 
 
 def _random_knowledge(seed: int) -> Knowledge:

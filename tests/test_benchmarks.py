@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from recon_opt.benchmarks import read_op, read_oplib, tsplib_distances
+from recon_opt.formats.benchmarks import read_op, read_oplib, tsplib_distances
 from recon_opt.models import EndRule, ReconInputError, SolveStatus
-from recon_opt.orienteering import solve
+from recon_opt.solver.orienteering import solve
 
 BENCH = Path(__file__).resolve().parent / "data" / "orienteering"
 

@@ -54,7 +54,10 @@ BAD = [
     (["survey", "--map", "@odd.txt:...\n.x.\n..."], "unknown character 'x'"),
     (["survey", "--map", "@empty.txt:\n\n"], "empty"),
     (["survey", "--map", '@bad.json:{"schema": '], "not valid JSON"),
-    (["survey", "--map", '@v9.json:{"schema": "recon_opt.seabed", "version": 9}'], "version 9"),
+    (
+        ["survey", "--map", '@v9.json:{"schema": "recon_opt.seabed", "version": 9}'],
+        "version 9",
+    ),
     (["survey", "--out", "@exists.json:{}"], "exists; pass --force"),
     (["survey", "--figure", "@mine.png:not a png"], "exists; pass --force"),
     (["survey", "--lam", "-3"], "lam (λ) must be a finite number > 0"),
@@ -218,8 +221,8 @@ def test_mission_json_contract(tmp_path: Path, capsys: pytest.CaptureFixture[str
         "observed_fraction",
     ):
         assert key in doc
-    from recon_opt.corridors import flat_corridor_exists
-    from recon_opt.seabed import random_seabed
+    from recon_opt.world.corridors import flat_corridor_exists
+    from recon_opt.world.seabed import random_seabed
 
     truth = flat_corridor_exists(random_seabed(10, 0.5, 2.0, 3))
     assert doc["outcome"] == ("corridor" if truth else "no_passage")
@@ -295,10 +298,10 @@ def test_solve_iterations_repeat(
 
 def test_choices_come_from_the_code() -> None:
     """The command line's choices are the code's own tuples."""
-    from recon_opt.commands import parser as _parser
-    from recon_opt.mission import BASELINES, PLANNERS
-    from recon_opt.orienteering import METHODS
-    from recon_opt.pddl_export import DOMAINS
+    from recon_opt.cli.commands import parser as _parser
+    from recon_opt.mission.loop import BASELINES, PLANNERS
+    from recon_opt.pddl.export import DOMAINS
+    from recon_opt.solver.orienteering import METHODS
 
     sub = next(a for a in _parser()._actions if a.dest == "command")
     choices = {

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from recon_opt.cli import main
-from recon_opt.io import read_seabed
-from recon_opt.seabed import random_seabed
+from recon_opt.formats.documents import read_seabed
+from recon_opt.world.seabed import random_seabed
 
 
 def test_frames_never_overwrite_a_users_files(

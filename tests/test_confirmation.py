@@ -9,9 +9,10 @@ import math
 import numpy as np
 import pytest
 
-from recon_opt.audit import audit
 from recon_opt.cli import main
-from recon_opt.confirmation import (
+from recon_opt.fleet.flight import FleetConfig, audit_fleet, run_fleet_mission
+from recon_opt.mission.audit import audit
+from recon_opt.mission.confirmation import (
     END_ORDERS,
     PHASE3_ORDERS,
     expected_attempt_m,
@@ -19,12 +20,11 @@ from recon_opt.confirmation import (
     nearer_end_first,
     traverse,
 )
-from recon_opt.corridors import flat_corridor_exists
-from recon_opt.fleet import FleetConfig, audit_fleet, run_fleet_mission
-from recon_opt.mission import MissionConfig, run_mission
+from recon_opt.mission.loop import MissionConfig, run_mission
+from recon_opt.mission.vehicle import AUV
 from recon_opt.models import CellState, Corridor, Knowledge, ReconInputError
-from recon_opt.seabed import random_seabed, seabed_from_ascii
-from recon_opt.vehicle import Vehicle
+from recon_opt.world.corridors import flat_corridor_exists
+from recon_opt.world.seabed import random_seabed, seabed_from_ascii
 
 CELL_M = 2000.0 / 7
 ROW = tuple((3, c) for c in range(7))
@@ -45,8 +45,8 @@ def _knowledge(complex_around_far_end: bool) -> Knowledge:
     return Knowledge(state)
 
 
-def _vehicle(truth: str, knowledge: Knowledge, pos: tuple[int, int]) -> Vehicle:
-    v = Vehicle(seabed_from_ascii(truth), 1e6, start=pos)
+def _vehicle(truth: str, knowledge: Knowledge, pos: tuple[int, int]) -> AUV:
+    v = AUV(seabed_from_ascii(truth), 1e6, start=pos)
     v.knowledge = knowledge
     return v
 

@@ -8,15 +8,15 @@ import numpy as np
 import pytest
 from conftest import knowledge_from_text
 
-from recon_opt.corridors import (
+from recon_opt.models import AnchorLayers, Knowledge
+from recon_opt.world.corridors import (
     candidate_corridor,
     flat_corridor_exists,
     no_passage_proven,
     shortest_corridor,
 )
-from recon_opt.hypotheses import generate_hypotheses
-from recon_opt.models import AnchorLayers, Knowledge
-from recon_opt.seabed import random_seabed, seabed_from_ascii
+from recon_opt.world.hypotheses import generate_hypotheses
+from recon_opt.world.seabed import random_seabed, seabed_from_ascii
 
 
 def bfs_connects(ok: np.ndarray) -> bool:

@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 from catalogue import random_problem
 
-from recon_opt.mission import run_phase1
+from recon_opt.mission.loop import run_phase1
 from recon_opt.models import EndRule, Objective, OrienteeringProblem
-from recon_opt.objectives import decay_factors
-from recon_opt.seabed import random_seabed
 from recon_opt.solver import moves
+from recon_opt.solver.objectives import decay_factors
 from recon_opt.solver.route import Routes
+from recon_opt.world.seabed import random_seabed
 
 
 def _contributions(problem: OrienteeringProblem, visits: list[int]) -> np.ndarray:
@@ -109,7 +109,7 @@ def test_the_compiled_swap_is_the_generic_loop(problem: OrienteeringProblem, siz
 
 @pytest.mark.parametrize("n", [0, 1, 7, 8, 9, 16, 127, 128, 129, 255, 256, 1000, 4099])
 def test_totals_are_numpys_sums_bit_for_bit(n: int) -> None:
-    from recon_opt.solver.decay import _total
+    from recon_opt.solver.mf_kernel import _total
 
     rng = np.random.default_rng(n)
     for _ in range(20):

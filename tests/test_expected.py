@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 
 from recon_opt.cli import main
-from recon_opt.mission import MissionConfig, run_mission
+from recon_opt.mission.loop import MissionConfig, run_mission
 from recon_opt.models import EndRule, Objective, OrienteeringProblem, ReconInputError, Vehicle
-from recon_opt.objectives import coverage_value, expected_value, path_length
-from recon_opt.orienteering import solve
-from recon_opt.seabed import random_seabed
+from recon_opt.solver.objectives import coverage_value, expected_value, path_length
+from recon_opt.solver.orienteering import solve
 from recon_opt.solver.route import Routes
+from recon_opt.world.seabed import random_seabed
 
 
 def _problem(
@@ -160,7 +160,7 @@ def test_bad_input(make, message: str) -> None:  # type: ignore[no-untyped-def]
 
 
 def _round():  # type: ignore[no-untyped-def]
-    from recon_opt.mission import run_phase1
+    from recon_opt.mission.loop import run_phase1
 
     return run_phase1(random_seabed(n=8, seed=0)).instance
 
@@ -185,7 +185,7 @@ def test_a_receding_horizon_bounds_every_plan() -> None:
     """With a horizon each round's plan is at most that long (but the fallback of a round
     whose plan is worth less than its distance: the best reward per metre, wherever it is);
     the mission still decides."""
-    from recon_opt.survey import route_length_m
+    from recon_opt.world.survey import route_length_m
 
     sb = random_seabed(n=12, flat_fraction=0.55, seed=1)
     # the loop before issue 16's default, which plans rounds on this seabed

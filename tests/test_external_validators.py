@@ -17,11 +17,11 @@ from pathlib import Path
 
 import pytest
 
-from recon_opt.mission import run_phase1
-from recon_opt.orienteering import solve
-from recon_opt.pddl_check import check_files
-from recon_opt.pddl_export import DOMAINS, write_export
-from recon_opt.seabed import random_seabed
+from recon_opt.mission.loop import run_phase1
+from recon_opt.pddl.check import check_files
+from recon_opt.pddl.export import DOMAINS, write_export
+from recon_opt.solver.orienteering import solve
+from recon_opt.world.seabed import random_seabed
 
 
 @pytest.fixture(scope="module")

@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from recon_opt.flat_chance import LENGTHS, fit_length, flat_chance, reliability
-from recon_opt.mission import run_phase1
+from recon_opt.mission.loop import run_phase1
 from recon_opt.models import CellState, Knowledge, ReconInputError
-from recon_opt.seabed import random_seabed
+from recon_opt.world.flat_chance import LENGTHS, fit_length, flat_chance, reliability
+from recon_opt.world.seabed import random_seabed
 
 
 def _random_knowledge(seed: int, n: int = 6) -> Knowledge:

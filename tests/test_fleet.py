@@ -15,18 +15,18 @@ import pytest
 from test_mission import HAND_MAPS
 
 from recon_opt.cli import main
-from recon_opt.corridors import flat_corridor_exists
-from recon_opt.fleet import FleetConfig, audit_fleet, run_fleet_mission
-from recon_opt.fleet_file import fleet_from_toml
-from recon_opt.fleet_plot import FRAME_STEPS, fleet_at
-from recon_opt.mission import AuditError, MissionConfig, run_phase1
+from recon_opt.fleet.file import fleet_from_toml
+from recon_opt.fleet.flight import FleetConfig, audit_fleet, run_fleet_mission
+from recon_opt.fleet.rendezvous import next_window, rendezvous_problem
+from recon_opt.mission.loop import AuditError, MissionConfig, run_phase1
 from recon_opt.models import EndRule, Outcome, ReconInputError, Seabed
 from recon_opt.models.fleet import Asset, FleetLog
-from recon_opt.objectives import check_plan
-from recon_opt.orienteering import solve
-from recon_opt.rendezvous import next_window, rendezvous_problem
-from recon_opt.seabed import random_seabed, seabed_from_ascii
-from recon_opt.survey import cells_along, lawnmower_route, lawnmower_shares, route_length_m
+from recon_opt.report.fleet_figures import FRAME_STEPS, fleet_at
+from recon_opt.solver.objectives import check_plan
+from recon_opt.solver.orienteering import solve
+from recon_opt.world.corridors import flat_corridor_exists
+from recon_opt.world.seabed import random_seabed, seabed_from_ascii
+from recon_opt.world.survey import cells_along, lawnmower_route, lawnmower_shares, route_length_m
 
 QUICK = MissionConfig(time_limit=0.5)
 

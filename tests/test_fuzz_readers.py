@@ -15,20 +15,20 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from recon_opt.benchmarks import read_op, read_oplib
-from recon_opt.io import (
+from recon_opt.formats.benchmarks import read_op, read_oplib
+from recon_opt.formats.documents import (
     instance_to_dict,
     mission_log_to_dict,
     read_document,
     read_instance,
     read_seabed,
 )
-from recon_opt.mission import MissionConfig, run_mission, run_phase1
+from recon_opt.mission.loop import MissionConfig, run_mission, run_phase1
 from recon_opt.models import ReconInputError
-from recon_opt.pddl_check import check_texts
-from recon_opt.pddl_export import domain_text, plan_text, problem_text
-from recon_opt.replay import MissionSpec, spec_from_dict, spec_to_dict
-from recon_opt.seabed import random_seabed
+from recon_opt.options.replay import MissionSpec, spec_from_dict, spec_to_dict
+from recon_opt.pddl.check import check_texts
+from recon_opt.pddl.export import domain_text, plan_text, problem_text
+from recon_opt.world.seabed import random_seabed
 
 DATA = Path(__file__).resolve().parent / "data" / "orienteering"
 FUZZ = settings(

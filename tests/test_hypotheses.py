@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from conftest import knowledge_from_text
 
-from recon_opt.hypotheses import build_instance, generate_hypotheses, waypoints_of_interest
 from recon_opt.models import AnchorLayers, CellState, HypothesisStatus, Knowledge, ReconInputError
-from recon_opt.seabed import random_seabed, supercover
-from recon_opt.survey import lawnmower_route, observe_route
+from recon_opt.world.hypotheses import build_instance, generate_hypotheses, waypoints_of_interest
+from recon_opt.world.seabed import random_seabed, supercover
+from recon_opt.world.survey import lawnmower_route, observe_route
 
 MAP_LONE = """
     .?.?#

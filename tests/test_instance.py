@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from recon_opt.hypotheses import generate_hypotheses
-from recon_opt.mission import run_phase1
+from recon_opt.mission.loop import run_phase1
 from recon_opt.models import HypothesisStatus, ReconInputError, ReconInstance
-from recon_opt.seabed import random_seabed, supercover
+from recon_opt.world.hypotheses import generate_hypotheses
+from recon_opt.world.seabed import random_seabed, supercover
 
 
 @pytest.mark.parametrize("seed", range(6))

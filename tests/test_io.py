@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from recon_opt.io import (
+from recon_opt.formats.documents import (
     instance_from_dict,
     instance_to_dict,
     knowledge_from_dict,
@@ -19,9 +19,9 @@ from recon_opt.io import (
     seabed_to_dict,
     write_document,
 )
-from recon_opt.mission import run_phase1
+from recon_opt.mission.loop import run_phase1
 from recon_opt.models import ReconInputError
-from recon_opt.seabed import random_seabed
+from recon_opt.world.seabed import random_seabed
 
 
 def test_round_trips(tmp_path: Path) -> None:
@@ -126,5 +126,10 @@ def test_bad_knowledge_and_seabed_documents() -> None:
         )
     with pytest.raises(ReconInputError, match="ragged"):
         seabed_from_dict(
-            {"schema": "recon_opt.seabed", "version": 1, "side_m": 2000, "rows": ["...", ".."]}
+            {
+                "schema": "recon_opt.seabed",
+                "version": 1,
+                "side_m": 2000,
+                "rows": ["...", ".."],
+            }
         )

@@ -13,12 +13,12 @@ import pytest
 from brute import brute_force, mf_reward
 from catalogue import random_problem
 
-from recon_opt.mission import run_phase1
+from recon_opt.mission.loop import run_phase1
 from recon_opt.models import EndRule, Objective, OrienteeringProblem, ReconInputError, SolveStatus
-from recon_opt.objectives import check_path, mf_value, path_value
-from recon_opt.orienteering import solve
-from recon_opt.seabed import random_seabed
 from recon_opt.solver.mf_model import MfModel
+from recon_opt.solver.objectives import check_path, mf_value, path_value
+from recon_opt.solver.orienteering import solve
+from recon_opt.world.seabed import random_seabed
 
 SEEDS = [s for s in range(216) if s % 9 in (0, 4, 8)]
 """72 catalogue problems, a third each with a free end, a fixed end and a closed tour."""
@@ -211,7 +211,7 @@ def test_command_line_objective(tmp_path, capsys) -> None:  # type: ignore[no-un
 
 def test_mission_objective_is_checked() -> None:
     """A mission objective other than coverage or mf is refused."""
-    from recon_opt.mission import MissionConfig
+    from recon_opt.mission.loop import MissionConfig
 
     with pytest.raises(ReconInputError, match="objective must be one of"):
         MissionConfig(objective="reward")

@@ -5,9 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from recon_opt.corridors import flat_corridor_exists
-from recon_opt.hypotheses import build_instance, generate_hypotheses
-from recon_opt.mission import (
+from recon_opt.mission.loop import (
     AuditError,
     MissionConfig,
     audit,
@@ -15,7 +13,9 @@ from recon_opt.mission import (
     run_mission,
 )
 from recon_opt.models import AnchorLayers, Knowledge, MissionLog, Outcome, ReconInputError, Seabed
-from recon_opt.seabed import random_seabed, seabed_from_ascii
+from recon_opt.world.corridors import flat_corridor_exists
+from recon_opt.world.hypotheses import build_instance, generate_hypotheses
+from recon_opt.world.seabed import random_seabed, seabed_from_ascii
 
 
 def expected(seabed_flat: bool) -> Outcome:

@@ -8,11 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from recon_opt.mission import run_phase1
+from recon_opt.mission.loop import run_phase1
 from recon_opt.models import ReconInputError
-from recon_opt.orienteering import solve
-from recon_opt.pddl_check import PddlSyntaxError, check_files, check_texts
-from recon_opt.pddl_export import (
+from recon_opt.pddl.check import PddlSyntaxError, check_files, check_texts
+from recon_opt.pddl.export import (
     DOMAINS,
     domain_text,
     expected_metric,
@@ -20,7 +19,8 @@ from recon_opt.pddl_export import (
     problem_text,
     write_export,
 )
-from recon_opt.seabed import random_seabed
+from recon_opt.solver.orienteering import solve
+from recon_opt.world.seabed import random_seabed
 
 
 def _instance(seed: int):  # type: ignore[no-untyped-def]
@@ -230,7 +230,7 @@ def test_finish_ends_the_mission() -> None:
 def test_a_sum_of_written_times_that_misses_by_a_bit_is_the_same_time() -> None:
     """POPF-TIF writes a leg at 860.383 for 372.678 and finish at 1233.061; in floating point
     the leg ends at 1233.0610000000001, which VAL takes as finish's time."""
-    from recon_opt.pddl_check import _instant
+    from recon_opt.pddl.check import _instant
 
     assert 860.383 + 372.678 != 1233.061
     assert _instant(860.383 + 372.678) == _instant(1233.061)

@@ -9,11 +9,11 @@ from pathlib import Path
 import pytest
 
 from recon_opt.cli import main
-from recon_opt.mission import run_phase1
+from recon_opt.fleet.rendezvous import rendezvous_problem
+from recon_opt.mission.loop import run_phase1
 from recon_opt.models import ReconInputError
-from recon_opt.orienteering import solve
-from recon_opt.pddl_check import check_files, check_texts
-from recon_opt.pddl_fleet import (
+from recon_opt.pddl.check import check_files, check_texts
+from recon_opt.pddl.fleet import (
     SURFACE_DURATION,
     expected_fleet_metric,
     fleet_domain_text,
@@ -21,8 +21,8 @@ from recon_opt.pddl_fleet import (
     fleet_problem_text,
     write_fleet_export,
 )
-from recon_opt.rendezvous import rendezvous_problem
-from recon_opt.seabed import random_seabed
+from recon_opt.solver.orienteering import solve
+from recon_opt.world.seabed import random_seabed
 
 WINDOW = (3600.0, 3900.0)
 PAIR = [("auv1", 1.5), ("auv2", 1.5)]

@@ -10,16 +10,16 @@ import pytest
 
 matplotlib.use("Agg")
 
-from recon_opt.mission import MissionConfig, run_mission, run_phase1
+from recon_opt.mission.loop import MissionConfig, run_mission, run_phase1
+from recon_opt.mission.summaries import final_knowledge
 from recon_opt.models import Knowledge, Outcome
-from recon_opt.plotting import (
+from recon_opt.report.figures import (
     barrier_cells,
     mission_figure,
     mission_frames,
     survey_figure,
 )
-from recon_opt.seabed import random_seabed, seabed_from_ascii
-from recon_opt.summaries import final_knowledge
+from recon_opt.world.seabed import random_seabed, seabed_from_ascii
 
 
 def labels(fig) -> set[str]:  # type: ignore[no-untyped-def]

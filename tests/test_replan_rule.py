@@ -7,12 +7,12 @@ import itertools
 
 import pytest
 
-from recon_opt.audit import audit
 from recon_opt.cli import main
-from recon_opt.corridors import flat_corridor_exists
-from recon_opt.mission import MissionConfig, run_mission
+from recon_opt.mission.audit import audit
+from recon_opt.mission.loop import MissionConfig, run_mission
 from recon_opt.models import ReconInputError
-from recon_opt.seabed import random_seabed
+from recon_opt.world.corridors import flat_corridor_exists
+from recon_opt.world.seabed import random_seabed
 
 KEPT = "flew on the rest of the last plan"
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from recon_opt.models import ReconInputError, Seabed
-from recon_opt.seabed import random_seabed, seabed_from_array, seabed_from_ascii
+from recon_opt.world.seabed import random_seabed, seabed_from_array, seabed_from_ascii
 
 
 def test_same_seed_same_seabed() -> None:

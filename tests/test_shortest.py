@@ -7,7 +7,7 @@ import itertools
 import numpy as np
 import pytest
 
-from recon_opt.shortest import shortest_distances, shortest_route
+from recon_opt.solver.shortest import shortest_distances, shortest_route
 
 
 def _length(d: np.ndarray, route: list[int]) -> float:

@@ -12,12 +12,12 @@ import pytest
 from brute import brute_force
 from catalogue import random_problem
 
-from recon_opt.mission import run_phase1
+from recon_opt.mission.loop import run_phase1
 from recon_opt.models import OrienteeringProblem
-from recon_opt.seabed import random_seabed
 from recon_opt.solver.fixing import restrict_for_mip
 from recon_opt.solver.lp import CutAndPrice
 from recon_opt.solver.model import ArcModel
+from recon_opt.world.seabed import random_seabed
 
 
 def never() -> bool:

@@ -9,7 +9,6 @@ from brute import brute_force
 from catalogue import random_problem
 
 from recon_opt.models import OrienteeringProblem
-from recon_opt.objectives import check_path, path_value
 from recon_opt.solver.construction import construct_from_visits, construct_greedy
 from recon_opt.solver.moves import (
     best_drop,
@@ -19,6 +18,7 @@ from recon_opt.solver.moves import (
     or_opt,
     two_opt,
 )
+from recon_opt.solver.objectives import check_path, path_value
 from recon_opt.solver.route import Route, Routes
 from recon_opt.solver.search import IteratedLocalSearch, RouteNeighbourhood
 from recon_opt.solver.stop import Progress

@@ -9,11 +9,10 @@ from pathlib import Path
 
 import pytest
 
-from recon_opt.benchmarks import read_op
-from recon_opt.mission import run_phase1
+from recon_opt.formats.benchmarks import read_op
+from recon_opt.mission.loop import run_phase1
 from recon_opt.models import ReconInputError, SolveStatus
-from recon_opt.orienteering import METHODS, solve
-from recon_opt.seabed import random_seabed
+from recon_opt.solver.orienteering import METHODS, solve
 from recon_opt.solver.params import SolveParams
 from recon_opt.solver.stop import (
     GapReached,
@@ -24,6 +23,7 @@ from recon_opt.solver.stop import (
     Stop,
     StopFlag,
 )
+from recon_opt.world.seabed import random_seabed
 
 DATA = Path(__file__).resolve().parent / "data" / "orienteering"
 TSILIGIRIDES = DATA / "tsiligirides" / "set1" / "tsiligirides_problem_1_budget_50.txt"

@@ -10,11 +10,11 @@ import pytest
 from brute import brute_force
 from catalogue import random_problem
 
-from recon_opt.mission import run_phase1
+from recon_opt.mission.loop import run_phase1
 from recon_opt.models import EndRule, OrienteeringProblem, ReconInputError, SolveStatus
-from recon_opt.objectives import check_path, mf_value, path_value
-from recon_opt.orienteering import solve
-from recon_opt.seabed import random_seabed
+from recon_opt.solver.objectives import check_path, mf_value, path_value
+from recon_opt.solver.orienteering import solve
+from recon_opt.world.seabed import random_seabed
 
 SEEDS = range(216)
 
@@ -212,21 +212,10 @@ def test_thread_counts_can_change_within_a_process() -> None:
     """HiGHS keeps one scheduler per process: solves with 2 threads, then 1, then a temporal LP,
     then 1 again all run (a run with another count than the scheduler's used to fail with
     status "Not Set", which a test collected after a temporal LP showed)."""
-    from recon_opt.temporal_lp import schedule
+    from recon_opt.solver.temporal_lp import schedule
 
     p = OrienteeringProblem.from_node_prizes([[0, 2, 2], [2, 0, 3], [2, 3, 0]], [0, 4, 5], budget=4)
     assert solve(p, method="mip", threads=2).status is SolveStatus.OPTIMAL
     assert solve(p, method="mip", threads=1).status is SolveStatus.OPTIMAL
     assert schedule({"auv": [1.0, 2.0]}).status is SolveStatus.OPTIMAL
     assert solve(p, method="mip").status is SolveStatus.OPTIMAL
-
-
-def test_the_earlier_signature_still_solves() -> None:
-    """``recon_opt.solvers.solve(problem, method, time_limit, seed)``, as session-4 code called
-    it, gives the result of the keyword call."""
-    from recon_opt import solvers
-
-    p = OrienteeringProblem.from_node_prizes([[0, 2, 2], [2, 0, 3], [2, 3, 0]], [0, 4, 5], budget=4)
-    old = solvers.solve(p, "heuristic", 2.0, 3)
-    new = solve(p, method="heuristic", time_limit=2.0, seed=3)
-    assert (old.path, old.objective) == (new.path, new.objective)

@@ -17,8 +17,8 @@ from recon_opt import __version__
 from recon_opt.cli import main
 from recon_opt.models import ReconInputError
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS
-from recon_opt.provenance import code_version
 from recon_opt.studies.fleet_report import fleet_label, fleet_table, write_fleet_figure
+from recon_opt.studies.provenance import code_version
 from recon_opt.studies.runner import run_study
 from recon_opt.studies.spec import read_spec
 from recon_opt.studies.store import ResultStore

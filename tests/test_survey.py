@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from recon_opt.models import Knowledge
-from recon_opt.seabed import random_seabed
-from recon_opt.survey import cells_along, lawnmower_route, observe_route, route_length_m
+from recon_opt.world.seabed import random_seabed
+from recon_opt.world.survey import cells_along, lawnmower_route, observe_route, route_length_m
 
 
 @pytest.mark.parametrize("n", [3, 4, 5, 8, 13, 20, 31])

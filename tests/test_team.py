@@ -16,11 +16,11 @@ import numpy as np
 import pytest
 from brute import brute_force_team
 
-from recon_opt.benchmarks import read_top
 from recon_opt.cli import main
+from recon_opt.formats.benchmarks import read_top
 from recon_opt.models import EndRule, Objective, OrienteeringProblem, ReconInputError, Vehicle
-from recon_opt.objectives import PlanError, check_plan, plan_length, plan_value
-from recon_opt.orienteering import solve
+from recon_opt.solver.objectives import PlanError, check_plan, plan_length, plan_value
+from recon_opt.solver.orienteering import solve
 from recon_opt.solver.team_model import TeamModel
 from recon_opt.solver.team_moves import TeamNeighbourhood, TeamRoutes, construct_team
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from recon_opt.models import Happening, ReconInputError, Rendezvous, SolveStatus, Window
-from recon_opt.temporal_lp import schedule
+from recon_opt.solver.temporal_lp import schedule
 
 END, START = Happening.END, Happening.START
 

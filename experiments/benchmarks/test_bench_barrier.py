@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import pytest
 
-from recon_opt.barrier import minimum_barrier
 from recon_opt.models import Knowledge
-from recon_opt.seabed import random_seabed
-from recon_opt.survey import lawnmower_route, observe_route
+from recon_opt.world.barrier import minimum_barrier
+from recon_opt.world.seabed import random_seabed
+from recon_opt.world.survey import lawnmower_route, observe_route
 
 
 @pytest.mark.parametrize("n", [20, 50])

@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import pytest
 
-from recon_opt.hypotheses import build_instance
 from recon_opt.models import AnchorLayers, Knowledge
-from recon_opt.seabed import random_seabed
-from recon_opt.survey import lawnmower_route, observe_route
+from recon_opt.world.hypotheses import build_instance
+from recon_opt.world.seabed import random_seabed
+from recon_opt.world.survey import lawnmower_route, observe_route
 
 
 @pytest.mark.parametrize("n", [20, 50])
@@ -20,7 +20,7 @@ def test_build_instance_after_lawnmower(benchmark, n: int, seed: int) -> None:  
     sb = random_seabed(n, 0.5, 2.0, seed)
 
     def formulate() -> int:
-        from recon_opt.seabed import supercover
+        from recon_opt.world.seabed import supercover
 
         supercover.cache_clear()  # measure the cold path
         kn = observe_route(Knowledge.unknown(n), sb, lawnmower_route(n))

@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import pytest
 
-from recon_opt.mission import run_phase1
-from recon_opt.orienteering import solve
-from recon_opt.pddl_check import check_texts
-from recon_opt.pddl_export import domain_text, plan_text, problem_text
-from recon_opt.seabed import random_seabed
+from recon_opt.mission.loop import run_phase1
+from recon_opt.pddl.check import check_texts
+from recon_opt.pddl.export import domain_text, plan_text, problem_text
+from recon_opt.solver.orienteering import solve
+from recon_opt.world.seabed import random_seabed
 
 
 @pytest.fixture(scope="module")

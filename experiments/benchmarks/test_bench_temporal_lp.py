@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from recon_opt.models.schedule import Happening, Rendezvous, Window
-from recon_opt.temporal_lp import schedule
+from recon_opt.solver.temporal_lp import schedule
 
 LEGS = 25
 EPS = 0.001

@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from recon_opt.models import EndRule, OrienteeringProblem
-from recon_opt.shortest import shortest_distances
+from recon_opt.solver.shortest import shortest_distances
 
 __all__ = ["CandidateArcs"]
 

@@ -46,10 +46,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from recon_opt.models import EndRule, OrienteeringProblem
-from recon_opt.objectives import decay_factors
 from recon_opt.solver.arcs import CandidateArcs
 from recon_opt.solver.cuts import Row, add_rows
 from recon_opt.solver.highs import InterruptibleHighs
+from recon_opt.solver.objectives import decay_factors
 
 __all__ = ["MfModel"]
 

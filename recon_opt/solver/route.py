@@ -18,13 +18,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from recon_opt.models import EndRule, Objective, OrienteeringProblem
-from recon_opt.shortest import shortest_route
+from recon_opt.solver.shortest import shortest_route
 
 if TYPE_CHECKING:
     from scipy.sparse import csr_matrix
 
-    from recon_opt.solver.decay import Decay
-    from recon_opt.solver.discount import Discount
+    from recon_opt.solver.expected_kernel import Discount
+    from recon_opt.solver.mf_kernel import Decay
 
 __all__ = ["TOL", "Route", "Routes"]
 
@@ -88,13 +88,13 @@ class Routes:
         self.discount: Discount | None = None
         """The expected objective's arithmetic, when that is the objective."""
         if p.objective is Objective.EXPECTED:
-            from recon_opt.solver.discount import Discount  # numba, imported when needed
+            from recon_opt.solver.expected_kernel import Discount  # numba, imported when needed
 
             self.discount = Discount(p)
         self.decay: Decay | None = None
         """The mf metric's arithmetic, when that is the objective."""
         if p.objective is Objective.MF:
-            from recon_opt.solver.decay import Decay  # numba, imported when needed
+            from recon_opt.solver.mf_kernel import Decay  # numba, imported when needed
 
             self.decay = Decay(p)
         self.ordered: Decay | Discount | None = self.decay or self.discount

@@ -1,7 +1,7 @@
 """One solve in progress: its problem, settings and criteria, the best checked path and bound.
 
 Every path any stage finds is offered to :class:`Incumbents`, which checks it
-and values it again with :mod:`recon_opt.objectives` (code the solver does
+and values it again with :mod:`recon_opt.solver.objectives` (code the solver does
 not share) before it can become the incumbent; every bound passes through
 :meth:`Incumbents.tighten`, which keeps the least.
 """
@@ -17,10 +17,10 @@ from typing import Any
 import numpy as np
 
 from recon_opt.models import Incumbent, OrienteeringProblem, SolveStatus
-from recon_opt.objectives import PlanError, check_path, check_plan, path_value, plan_value
 from recon_opt.solver.lp import CutAndPrice
 from recon_opt.solver.mf_model import MfModel
 from recon_opt.solver.model import ArcModel
+from recon_opt.solver.objectives import PlanError, check_path, check_plan, path_value, plan_value
 from recon_opt.solver.params import SolveParams
 from recon_opt.solver.route import Routes
 from recon_opt.solver.search import IteratedLocalSearch, RouteNeighbourhood

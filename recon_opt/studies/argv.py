@@ -34,9 +34,9 @@ OUTPUT_OPTIONS = frozenset(
 def _parser() -> argparse.ArgumentParser:
     """The parsers of the commands a study runs (``survey``, ``mission``, ``solve``), as the
     command line has them; built once (a spec of thousands of tasks is checked in seconds)."""
-    from recon_opt.commands.mission import add_parser as mission_parser
-    from recon_opt.commands.solve import add_parser as solve_parser
-    from recon_opt.commands.survey import add_parser as survey_parser
+    from recon_opt.cli.mission import add_parser as mission_parser
+    from recon_opt.cli.solve import add_parser as solve_parser
+    from recon_opt.cli.survey import add_parser as survey_parser
 
     parser = argparse.ArgumentParser(prog="recon-opt")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -91,12 +91,12 @@ def round_settings(words: list[str]) -> argparse.Namespace:
 def check_argv(argv: list[str]) -> None:
     """Parse ``argv`` and settle its settings (seabed, mission config, solve criteria) without
     running anything; raises :class:`ReconInputError` naming what is wrong."""
-    from recon_opt.commands.mission import spec_of
+    from recon_opt.cli.mission import spec_of
 
     if argv[0] == "round":
         survey, solve = split_round(argv)
         args = parse(survey)
-        from recon_opt.commands.shared import make_seabed
+        from recon_opt.cli.shared import make_seabed
         from recon_opt.models.checks import check_positive
 
         make_seabed(args)
@@ -107,6 +107,6 @@ def check_argv(argv: list[str]) -> None:
     if argv[0] == "mission":
         spec_of(args)
     elif argv[0] == "solve":
-        from recon_opt.commands.solve import problem_of
+        from recon_opt.cli.solve import problem_of
 
         problem_of(args)

@@ -16,8 +16,8 @@ from pathlib import Path
 from statistics import median
 from typing import Any
 
+from recon_opt.formats.tables import markdown_table, table
 from recon_opt.studies.report import p90, right_outcome, seabed_of
-from recon_opt.tables import markdown_table, table
 
 __all__ = ["fleet_label", "fleet_rows", "fleet_table", "write_fleet_figure"]
 
@@ -127,7 +127,7 @@ def write_fleet_figure(rows: list[dict[str, Any]], directory: Path) -> Path | No
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from recon_opt.plotting import save_figure
+    from recon_opt.report.figures import save_figure
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), layout="constrained")
     for ax, at, what in ((axes[0], 1, "makespan"), (axes[1], 2, "total distance")):

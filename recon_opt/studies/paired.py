@@ -16,9 +16,9 @@ from collections.abc import Iterable
 from statistics import median
 from typing import Any
 
+from recon_opt.formats.tables import markdown_table, table
 from recon_opt.models import ReconInputError
 from recon_opt.studies.report import method_of, p90, right_outcome, seabed_of
-from recon_opt.tables import markdown_table, table
 
 __all__ = ["DEFAULT_REFERENCE", "paired_table"]
 

@@ -19,7 +19,7 @@ from pathlib import Path
 from statistics import median
 from typing import Any
 
-from recon_opt.tables import markdown_table, table
+from recon_opt.formats.tables import markdown_table, table
 
 __all__ = [
     "SEABED_OPTIONS",
@@ -243,7 +243,7 @@ def write_figures(rows: list[dict[str, Any]], directory: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from recon_opt.plotting import save_figure
+    from recon_opt.report.figures import save_figure
 
     written = []
     missions = [r for r in rows if r.get("kind") == "mission" and r.get("error") is None]

@@ -20,7 +20,7 @@ from recon_opt.studies.spec import Task
 from recon_opt.studies.store import ResultStore
 from recon_opt.studies.tasks import run_task
 
-__all__ = ["Progress", "StudyOutcome", "run_study"]
+__all__ = ["ProgressLine", "StudyOutcome", "run_study"]
 
 _POLL_S = 0.2
 """How often the runner looks at the stop flag while it waits for tasks."""
@@ -38,7 +38,7 @@ class StudyOutcome:
     wall_s: float
 
 
-class Progress:
+class ProgressLine:
     """A one-line progress bar on standard error: count, rate and the time left."""
 
     def __init__(self, total: int, stream: Any = sys.stderr):
@@ -96,7 +96,7 @@ def run_study(
     scheduler: str | None = None,
     stop: threading.Event | None = None,
     on_row: Callable[[dict[str, Any]], None] | None = None,
-    progress: Progress | None = None,
+    progress: ProgressLine | None = None,
 ) -> StudyOutcome:
     """Run the tasks not yet in ``store`` on ``workers`` local worker processes (or on the
     cluster at ``scheduler``), writing each row as it arrives; compact the store at the end."""

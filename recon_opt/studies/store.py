@@ -16,8 +16,8 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from recon_opt.formats.outputs import replacing
 from recon_opt.models import ReconInputError
-from recon_opt.outputs import replacing
 
 __all__ = ["ResultStore"]
 

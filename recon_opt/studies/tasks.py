@@ -17,8 +17,8 @@ import traceback
 from typing import Any
 
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS
-from recon_opt.provenance import code_version
 from recon_opt.studies.argv import parse, round_settings, split_round
+from recon_opt.studies.provenance import code_version
 from recon_opt.studies.spec import Task
 
 __all__ = ["run_task"]
@@ -39,11 +39,11 @@ SOLVE_FIELDS = ("status", "objective", "bound", "gap", "runtime", "time_to_first
 
 
 def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
-    from recon_opt.baselines import run_baseline
-    from recon_opt.commands.mission import spec_of
-    from recon_opt.corridors import flat_corridor_exists
-    from recon_opt.io import log_to_dict
-    from recon_opt.replay import fly
+    from recon_opt.cli.mission import spec_of
+    from recon_opt.formats.documents import log_to_dict
+    from recon_opt.mission.baselines import run_baseline
+    from recon_opt.options.replay import fly
+    from recon_opt.world.corridors import flat_corridor_exists
 
     spec = spec_of(args)
     log = fly(spec)
@@ -65,7 +65,7 @@ def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _solve_row(problem: Any, args: argparse.Namespace) -> dict[str, Any]:
-    from recon_opt.commands.shared import solve_as_asked
+    from recon_opt.cli.shared import solve_as_asked
 
     r = solve_as_asked(problem, args)
     row = {k: getattr(r, k) for k in SOLVE_FIELDS}
@@ -82,14 +82,14 @@ def _run(task: Task) -> dict[str, Any]:
     if task.kind == "mission":
         return _mission_row(parse(argv))
     if task.kind == "round":
-        from recon_opt.commands.shared import make_seabed
-        from recon_opt.mission import run_phase1
+        from recon_opt.cli.shared import make_seabed
+        from recon_opt.mission.loop import run_phase1
 
         survey, solve = split_round(argv)
         args = parse(survey)
         instance = run_phase1(make_seabed(args), lam=args.lam, beta=args.beta).instance
         return _solve_row(instance, round_settings(solve))
-    from recon_opt.commands.solve import problem_of
+    from recon_opt.cli.solve import problem_of
 
     args = parse(argv)
     return _solve_row(problem_of(args), args)
@@ -97,8 +97,8 @@ def _run(task: Task) -> dict[str, Any]:
 
 def run_task(task: Task) -> dict[str, Any]:
     """Run ``task`` and return its row: key, kind, every option, the summary fields, the
-    worker, the code that ran (:func:`~recon_opt.provenance.code_version`), the wall time, and
-    ``error`` (None, or what went wrong)."""
+    worker, the code that ran (:func:`~recon_opt.studies.provenance.code_version`), the wall
+    time, and ``error`` (None, or what went wrong)."""
     began = time.perf_counter()
     row: dict[str, Any] = {"key": task.key, "kind": task.kind, **dict(task.options)}
     try:

@@ -1,0 +1,73 @@
+"""The ``recon-opt`` commands: argparse subcommands over the library, no logic of their own.
+
+One module a command (``survey``, ``mission``, ``export`` with ``check``, ``solve``, ``study``);
+:func:`recon_opt.cli.main` installs the signal handlers and then calls :func:`run`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import threading
+from collections.abc import Sequence
+
+from recon_opt import __version__
+from recon_opt.cli import export, mission, solve, study, survey
+from recon_opt.cli.shared import INTERRUPTED_EXIT
+from recon_opt.models import ReconInputError
+
+__all__ = ["INTERRUPTED_EXIT", "parser", "run"]
+
+
+def parser() -> argparse.ArgumentParser:
+    """The command line's parser."""
+    p = argparse.ArgumentParser(
+        prog="recon-opt",
+        description="Plan autonomous underwater reconnaissance: find a safe corridor.",
+    )
+    p.add_argument("--version", action="version", version=f"recon-opt {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for build in (
+        survey.add_parser,
+        mission.add_parser,
+        export.add_export_parser,
+        export.add_check_parser,
+        solve.add_parser,
+        study.add_parser,
+    ):
+        build(sub)
+    return p
+
+
+def run(
+    argv: Sequence[str] | None, stop: threading.Event, working: threading.Event | None = None
+) -> int:
+    """Parse ``argv`` and run its command; ``stop`` is the flag the signals set, and
+    ``working`` is set when the command starts its work (from then on a signal only sets
+    ``stop``).
+
+    Returns the exit status: 0 ok, 1 a solve without a path, an invalid plan or a replay
+    that differs, 2 bad input (one line on standard error), 130 interrupted, 141 a closed
+    pipe.
+    """
+    try:
+        args = parser().parse_args(argv)
+    except SystemExit as exc:  # argparse has printed its message
+        return int(exc.code or 0)
+    if stop.is_set():
+        return INTERRUPTED_EXIT
+    args.stop = stop
+    if working is not None:
+        working.set()
+    try:
+        return int(args.func(args))
+    except ReconInputError as exc:
+        print(f"recon-opt: error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        # the reader went away (``| head``): stop quietly, as other command-line tools do
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+        return 141  # 128 + SIGPIPE, what a shell reports for such a pipe

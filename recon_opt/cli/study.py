@@ -1,0 +1,126 @@
+"""``recon-opt study``: run a sweep of missions and solves on dask.distributed, resumably; and
+``recon-opt study report DIR``: its tables and figures."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+from recon_opt.cli.shared import INTERRUPTED_EXIT
+from recon_opt.models import ReconInputError
+
+__all__ = ["add_parser"]
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser(
+        "study",
+        help="run a study spec (missions and solves over grids of options) on dask, or report it",
+        description="Run every task of a TOML study spec on a dask.distributed cluster (a local "
+        "one of --workers processes by default), writing each result as it finishes into "
+        "DIR/results.parquet; the same command again resumes. 'recon-opt study report DIR' "
+        "prints the tables and writes the figures of a study folder.",
+    )
+    p.add_argument("target", help="the study spec (TOML), or 'report'")
+    p.add_argument("directory", nargs="?", type=Path, help="with 'report': the study folder")
+    p.add_argument("--out", type=Path, help="the study folder (results.parquet, parts/)")
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=os.cpu_count() or 1,
+        help=f"local worker processes, one thread each (default: the cores, {os.cpu_count()})",
+    )
+    p.add_argument(
+        "--scheduler",
+        help="run on an existing cluster at this address (tcp://HOST:PORT) instead",
+    )
+    p.add_argument("--markdown", action="store_true", help="with 'report': the tables in Markdown")
+    p.add_argument(
+        "--against",
+        metavar="METHOD",
+        help="with 'report': pair every mission method with this one, seabed by seabed "
+        "(default: auto+barrier, what 'recon-opt mission' flies, if the study flew it)",
+    )
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.target == "report":
+        return _report(args)
+    if args.directory is not None:
+        raise ReconInputError(f"one spec at a time: {str(args.directory)!r} is one too many")
+    if args.out is None:
+        raise ReconInputError("--out DIR is needed: the folder the study's results go to")
+    if not (isinstance(args.workers, int) and args.workers >= 1):
+        raise ReconInputError(f"workers must be a whole number >= 1, got {args.workers!r}")
+    from recon_opt.formats.outputs import check_directory, write_text_atomically
+    from recon_opt.studies.runner import ProgressLine, run_study
+    from recon_opt.studies.spec import read_spec
+    from recon_opt.studies.store import ResultStore
+
+    spec = Path(args.target)
+    tasks = read_spec(spec)
+    check_directory(args.out, True, (), "--out")
+    store = ResultStore(args.out)
+    write_text_atomically(args.out / "spec.toml", spec.read_text(encoding="utf-8"))
+    done = store.done_keys()
+    todo = sum(t.key not in done for t in tasks)
+    where = args.scheduler or f"a local cluster of {args.workers} workers"
+    print(
+        f"study       {len(tasks)} tasks, {len(tasks) - todo} already in {args.out}; "
+        f"{todo} to run on {where}"
+    )
+    outcome = run_study(
+        tasks, store, args.workers, args.scheduler, args.stop, progress=ProgressLine(todo)
+    )
+    print(
+        f"finished    {outcome.finished} tasks ({outcome.failed} with an error) in "
+        f"{outcome.wall_s:.1f} s; {len(store.rows())} rows in {store.path}"
+    )
+    if outcome.interrupted:
+        print("interrupted: what finished is kept; the same command resumes", file=sys.stderr)
+        return INTERRUPTED_EXIT
+    return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    from recon_opt.formats.outputs import check_file, is_own_file
+    from recon_opt.studies.fleet_report import fleet_rows, fleet_table, write_fleet_figure
+    from recon_opt.studies.paired import paired_table
+    from recon_opt.studies.report import code_summary, mission_table, solver_table, write_figures
+    from recon_opt.studies.store import ResultStore
+
+    if args.directory is None:
+        raise ReconInputError("study report needs the study folder: recon-opt study report DIR")
+    if (
+        not (args.directory / "results.parquet").exists()
+        and not (args.directory / "parts").is_dir()
+    ):
+        raise ReconInputError(f"{str(args.directory)!r} holds no study results")
+    for name in ("missions.png", "solver_gaps.png", "fleets.png"):
+        check_file(args.directory / name, False, "study figure", own=is_own_file)
+    every = ResultStore(args.directory).rows()
+    errors = [r for r in every if r.get("error") is not None]
+    fleets = fleet_rows(every)
+    in_fleets = {id(r) for r in fleets}
+    rows = [r for r in every if id(r) not in in_fleets]
+    paired = paired_table(rows, args.against, args.markdown)
+    if fleets:
+        print(fleet_table(fleets, args.markdown), end="\n\n")
+    if any(r.get("kind") == "mission" for r in rows):
+        print(mission_table(rows, args.markdown), end="\n\n")
+    if paired is not None:
+        print(paired, end="\n\n")
+    if any(r.get("kind") in ("solve", "round") for r in rows):
+        print(solver_table(rows, args.markdown), end="\n\n")
+    figures = [*write_figures(rows, args.directory), write_fleet_figure(fleets, args.directory)]
+    for path in figures:
+        if path is not None:
+            print(f"figure      written to {path}")
+    print(f"code        {code_summary(every)}")
+    if errors:
+        print(f"errors      {len(errors)} tasks ended with an error, e.g. {errors[0]['error']}")
+    return 0

@@ -1,0 +1,63 @@
+"""``recon-opt survey``: phase 1 on a seabed, the first planning round, its figure."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from recon_opt.cli.shared import (
+    figure_arg,
+    make_seabed,
+    reward_args,
+    save_map,
+    save_map_arg,
+    seabed_args,
+)
+
+__all__ = ["add_parser"]
+
+
+def add_parser(sub: Any) -> None:
+
+    survey = sub.add_parser(
+        "survey",
+        help="phase 1: fly the lawnmower, build the first planning instance, draw it",
+        description="Fly the phase-1 lawnmower over a seabed, formulate the first phase-2 "
+        "instance (hypotheses, waypoints of interest, rewards), print its size and draw it.",
+    )
+    seabed_args(survey)
+    reward_args(survey)
+    survey.add_argument("--out", type=Path, help="write the instance as JSON to this file")
+    survey.add_argument(
+        "--figure", type=Path, help="write the survey figure (.png, .svg or .pdf) to this file"
+    )
+    save_map_arg(survey)
+    survey.add_argument("--force", action="store_true", help="overwrite existing output files")
+    survey.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from recon_opt.formats.documents import instance_to_dict, write_document
+    from recon_opt.formats.outputs import check_file
+    from recon_opt.mission.loop import run_phase1
+
+    check_file(args.out, args.force, "--out")
+    check_file(args.save_map, args.force, "--save-map")
+    figure_arg(args)
+    seabed = make_seabed(args)
+    result = run_phase1(seabed, lam=args.lam, beta=args.beta)
+    print(result.summary())
+    print()
+    save_map(args, seabed)
+    if args.out is not None:
+        write_document(instance_to_dict(result.instance), args.out, force=True)
+        print(f"instance    written to {args.out}")
+    if args.figure is not None:
+        from recon_opt.cli.shared import use_agg
+
+        use_agg()
+        from recon_opt.report.figures import save_figure, survey_figure
+
+        print(f"figure      written to {save_figure(survey_figure(result), args.figure)}")
+    return 0

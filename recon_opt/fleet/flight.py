@@ -1,0 +1,733 @@
+"""A fleet mission (the paper's §7): several AUVs that share what they learn only when they
+surface together inside a common time window.
+
+Phase 1 is the lawnmower cut into one consecutive piece per vehicle, of lengths proportional
+to their speeds (:func:`~recon_opt.world.survey.lawnmower_shares`), every second piece flown
+backwards so that neighbours end where they meet; by default each vehicle is launched at the
+start of its piece.  The first rendezvous is at the cell nearest the pieces' ends, in the
+first window, which opens when the last vehicle can be there; until then each plans alone on
+what it has seen.  The other windows open every period after it.
+
+At each rendezvous the vehicles exchange what they know (lost with probability
+``comms_loss``, seeded).  With the knowledge pooled, the fleet is planned centrally: no
+passage proven ends the mission; a confident candidate corridor is traversed by the fastest
+vehicle, in phase 3's order (from the nearer end, or the ``expected`` order's end; a fleet takes
+no ``least-certain`` order, whose detours its task cannot time), and the next rendezvous is at
+its far end; a barrier likelier than the candidate is checked by the fastest vehicle (weighed
+before the candidate with ``barrier_first``); with no waypoint left it surveys one more column.
+Every other vehicle gets its path of one team orienteering round
+(:func:`~recon_opt.fleet.rendezvous.rendezvous_problem`) to the next rendezvous (the waypoint
+nearest the centre of the search, :func:`~recon_opt.fleet.rendezvous.rendezvous_place`),
+within what it can fly before that window closes: the first that opens at least half a period
+later and that every vehicle's committed route fits.  With the exchange lost, by the fleet's
+standing rule they meet again at the same place in the first window half a period later, and
+each plans alone on its own knowledge.
+
+Between rendezvous a vehicle flies its plan leg by leg; a planned waypoint found flat makes it
+replan alone — a fixed-end orienteering from where it is to the rendezvous, within the time
+left before the window closes, with the other vehicles' planned waypoints assumed complex — so
+that it keeps its commitment.  The mission ends when a vehicle confirms a corridor or when
+what a vehicle knows (alone, or pooled at a rendezvous) proves no passage; the other vehicles
+stop then (a leg under way counts whole).  It also ends when a vehicle could not make the next
+rendezvous on its endurance.  Time flows only while flying (planning is counted apart, as in
+the single-vehicle mission).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from recon_opt.fleet.log import audit_fleet, fleet_log
+from recon_opt.fleet.rendezvous import next_window, rendezvous_place, rendezvous_problem
+from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, DecidedError, FleetVehicle, pool
+from recon_opt.mission.audit import AuditError
+from recon_opt.mission.confirmation import END_ORDERS, end_first, traverse
+from recon_opt.mission.loop import (
+    MissionConfig,
+    SingleFlight,
+    column_to_survey,
+    flat_cause,
+    round_step,
+)
+from recon_opt.mission.vehicle import EnduranceSpentError, StoppedError
+from recon_opt.models import (
+    AnchorLayers,
+    Cell,
+    CellState,
+    Corridor,
+    Knowledge,
+    Outcome,
+    Phase,
+    ReconInputError,
+    ReconInstance,
+    Replan,
+    RoundRecord,
+    RoundStatus,
+    Seabed,
+    SolveStatus,
+)
+from recon_opt.models.fleet import (
+    DEFAULT_ENDURANCE_M,
+    Asset,
+    Decision,
+    FleetLog,
+    Surfacing,
+    default_period,
+)
+from recon_opt.solver.orienteering import solve
+from recon_opt.solver.stop import Stop, StopFlag
+from recon_opt.world.corridors import candidate_corridor, no_passage_proven
+from recon_opt.world.hypotheses import build_instance, generate_hypotheses
+from recon_opt.world.survey import cells_along, lawnmower_shares, route_length_m
+
+__all__ = ["FleetConfig", "audit_fleet", "run_fleet_mission"]
+
+
+@dataclass(frozen=True, slots=True)
+class FleetConfig:
+    """A fleet and its rendezvous.
+
+    Parameters
+    ----------
+    assets
+        The vehicles, at least one, with distinct names.
+    rendezvous_every_s
+        Period of the surfacing windows (the first opens at the lawnmower's end); default
+        (None) :func:`~recon_opt.models.fleet.default_period`: 1800 s per vehicle beyond the
+        first.
+    window_s
+        How long a window stays open, shorter than the period; default (None) a sixth of the
+        period.
+    comms_loss
+        Chance that a surfacing exchange fails, in [0, 1]; default 0.
+    surfacing
+        False: the baseline of vehicles that never surface together — each flies its piece of
+        the lawnmower, the rest of it, then the single-vehicle mission on what it alone
+        observes, and the first to decide ends the mission (no rendezvous; the period and
+        window are not used); default True.
+    """
+
+    assets: tuple[Asset, ...]
+    rendezvous_every_s: float | None = None
+    window_s: float | None = None
+    comms_loss: float = 0.0
+    surfacing: bool = True
+
+    def __post_init__(self) -> None:
+        assets = tuple(self.assets)
+        object.__setattr__(self, "assets", assets)
+        if not assets or not all(isinstance(a, Asset) for a in assets):
+            raise ReconInputError("a fleet needs at least one vehicle (an Asset each)")
+        names = [a.name for a in assets]
+        dup = next((x for x in names if names.count(x) > 1), None)
+        if dup is not None:
+            raise ReconInputError(f"vehicle name {dup!r} appears twice in the fleet")
+        if self.rendezvous_every_s is None:
+            object.__setattr__(self, "rendezvous_every_s", default_period(len(assets)))
+        every = self.rendezvous_every_s
+        if not (isinstance(every, int | float) and math.isfinite(every) and every > 0):
+            raise ReconInputError(f"rendezvous every must be positive seconds, got {every!r}")
+        if self.window_s is None:
+            object.__setattr__(self, "window_s", every / 6)
+        length, loss = self.window_s, self.comms_loss
+        if not (isinstance(length, int | float) and 2 * ARRIVAL_MARGIN_S < length < every):
+            raise ReconInputError(
+                f"window must be more than {2 * ARRIVAL_MARGIN_S:g} s and shorter than the "
+                f"rendezvous period {every:g} s, got {length!r}"
+            )
+        if not (isinstance(loss, int | float) and 0.0 <= loss <= 1.0):
+            raise ReconInputError(f"comms loss must be a chance in [0, 1], got {loss!r}")
+        if not isinstance(self.surfacing, bool):
+            raise ReconInputError(f"surfacing must be true or false, got {self.surfacing!r}")
+        if not self.surfacing and loss > 0:
+            raise ReconInputError(
+                f"comms loss {loss!r} needs surfacing: vehicles that never surface exchange nothing"
+            )
+
+    @property
+    def period(self) -> float:
+        """The period of the surfacing windows in seconds."""
+        assert self.rendezvous_every_s is not None
+        return float(self.rendezvous_every_s)
+
+    @property
+    def window(self) -> float:
+        """How long a window stays open in seconds."""
+        assert self.window_s is not None
+        return float(self.window_s)
+
+    @classmethod
+    def identical(cls, k: int, endurance_m: float | None = None, **settings: Any) -> FleetConfig:
+        """``k`` identical vehicles ``auv1`` … ``auvk`` (default speed and endurance), with
+        the other fields as ``settings``."""
+        if isinstance(k, bool) or not isinstance(k, int) or k < 1:
+            raise ReconInputError(f"vehicles must be a whole number >= 1, got {k!r}")
+        endurance = DEFAULT_ENDURANCE_M if endurance_m is None else endurance_m
+        assets = tuple(Asset(f"auv{i + 1}", endurance_m=endurance) for i in range(k))
+        return cls(assets, **settings)
+
+
+@dataclass(frozen=True, slots=True)
+class _Task:
+    """A committed route for one vehicle instead of its part of the team round."""
+
+    vehicle: FleetVehicle
+    kind: str
+    route: tuple[Cell, ...]
+    end: Cell | None = None
+    corridor: Corridor | None = None
+    barrier: tuple[Cell, ...] = ()
+    whole: bool = True
+    """False: only the beginning of it, as far as the time allows."""
+
+
+def _nearest_first(start: Cell, cells: Sequence[Cell]) -> list[Cell]:
+    """``cells`` in the order the barrier check flies them when every one is complex."""
+    left, here, order = set(cells), start, []
+    while left:
+        here = min(left, key=lambda c: (math.dist(c, here), c))
+        left.discard(here)
+        order.append(here)
+    return order
+
+
+def _check_in_order(v: FleetVehicle, task: _Task) -> RoundRecord:
+    """Fly the task's route through the barrier's cells, skipping those known, until one is
+    known flat (every one complex is the longest this can be: what the window was chosen
+    for; a route cut short ends at a cell on the way); the record has status
+    :attr:`RoundStatus.BARRIER`."""
+    flown: list[Cell] = [v.pos]
+    barrier = set(task.barrier)
+    for cell in task.route:
+        if any(v.knowledge.at(c) is CellState.FLAT for c in barrier):
+            break
+        if cell not in barrier or v.knowledge.at(cell) is CellState.UNKNOWN:
+            v.fly(cell, Phase.PLAN)
+            flown.append(cell)
+    note = f"{v.asset.name}: barrier check of {len(task.barrier)} cells, {len(flown) - 1} flown to"
+    return RoundRecord(
+        v.round, 0, 0, RoundStatus.BARRIER, math.nan, None, None, 0.0, tuple(flown), note
+    )
+
+
+def _reach(here: Cell, part: Sequence[Cell]) -> float:
+    """How far ``here`` is from the nearer end of ``part``."""
+    return min(math.dist(here, part[0]), math.dist(here, part[-1]))
+
+
+class _Solo(SingleFlight):
+    """A vehicle of a fleet that never surfaces: the single-vehicle mission on what it alone
+    observes, its rounds and replans kept on its clock."""
+
+    def __init__(self, fleet: FleetFlight, v: FleetVehicle, lawnmower: Sequence[Cell]):
+        super().__init__(fleet.seabed, fleet.cfg, None, fleet.stop, v, lawnmower)
+        self.fleet, self.fleet_vehicle = fleet, v
+
+    def _record(self, record: RoundRecord) -> None:
+        self.fleet._record(record, (self.fleet_vehicle,))
+
+    def _replanned(self, replan: Replan) -> None:
+        self.fleet_vehicle.replans.append((self.fleet_vehicle.clock, replan))
+
+
+class FleetFlight:
+    """One fleet mission in the air: its vehicles, rendezvous and rounds so far."""
+
+    def __init__(
+        self,
+        seabed: Seabed,
+        fleet: FleetConfig,
+        cfg: MissionConfig,
+        on_round: Callable[[RoundRecord], None] | None,
+        stop: threading.Event,
+    ):
+        n = seabed.n
+        self.seabed, self.fleet, self.cfg, self.on_round, self.stop = (
+            seabed,
+            fleet,
+            cfg,
+            on_round,
+            stop,
+        )
+        shares = lawnmower_shares(n, [a.speed_mps for a in fleet.assets])
+        self.shares = tuple(s[::-1] if k % 2 else s for k, s in enumerate(shares))
+        for a in fleet.assets:
+            if a.start is not None and not (a.start[0] < n and a.start[1] < n):
+                raise ReconInputError(
+                    f"vehicle {a.name!r}: start {list(a.start)} is outside the {n}x{n} grid"
+                )
+        self.vehicles = [
+            FleetVehicle(seabed, a, a.start or share[0], stop)
+            for a, share in zip(fleet.assets, self.shares, strict=True)
+        ]
+        self.comms = np.random.default_rng([cfg.seed, 13])
+        self.surfacings: list[Surfacing] = []
+        self.rounds: list[tuple[float, RoundRecord]] = []
+        self.round = 0
+        self.decision: Decision | None = None
+        self.origin = 0.0
+        """When the first window opens (the lawnmower's end); the others follow every period."""
+
+    # ----------------------------------------------------------------- the mission
+    def fly(self) -> Outcome:
+        """Phase 1, then rendezvous and the flights between them until a decision, the
+        endurance or the stop."""
+        try:
+            if not self.fleet.surfacing:
+                return self._never_surface()
+            place, window = self._lawnmower()
+            while self.decision is None:
+                self._meet(place, window)
+                last = self.surfacings[-1]
+                if any(no_passage_proven(v.knowledge) for v in self.vehicles):
+                    self.decision = Decision(last.time_s, Outcome.NO_PASSAGE)
+                    break
+                place, window = self._central(place) if last.exchanged else self._alone(place)
+            return self.decision.outcome
+        except EnduranceSpentError:
+            return Outcome.ENDURANCE
+        except StoppedError:
+            return Outcome.INTERRUPTED
+
+    def _lawnmower(self) -> tuple[Cell, tuple[float, float]]:
+        """Every vehicle flies its piece, then plans alone to the first rendezvous: the cell
+        nearest the pieces' ends, when the last vehicle can be there (the windows' origin)."""
+        ends = np.array([s[-1] for s in self.shares], dtype=np.float64).mean(axis=0)
+        place = (round(ends[0]), round(ends[1]))
+        self.origin = max(
+            v.seconds_to(place, s) for v, s in zip(self.vehicles, self.shares, strict=True)
+        )
+        window = self._window(place, [s for s in self.shares], lead=0.0)
+
+        def lawnmower(v: FleetVehicle, share: tuple[Cell, ...]) -> None:
+            v.fly_route(list(share), Phase.SURVEY)
+            self._search(v, None, place, window, "after the lawnmower")
+
+        for v, share in zip(self.vehicles, self.shares, strict=True):
+            self._each(v, lawnmower, v, share)
+        self._settle()
+        return place, window
+
+    def _never_surface(self) -> Outcome:
+        """The baseline without rendezvous: each vehicle flies a single-vehicle mission of its
+        own, its lawnmower piece first; the first decision ends the fleet."""
+
+        def solo(v: FleetVehicle, k: int) -> None:
+            flight = _Solo(self, v, self._whole_lawnmower(k))
+            outcome, corridor = flight.fly()
+            v.attempts = flight.attempts
+            if outcome is Outcome.INTERRUPTED:
+                raise StoppedError
+            if outcome is not Outcome.ENDURANCE:
+                self._decide(Decision(v.clock, outcome, k, corridor))
+
+        for k, v in enumerate(self.vehicles):
+            self._each(v, solo, v, k)
+        self._settle()
+        return Outcome.ENDURANCE if self.decision is None else self.decision.outcome
+
+    def _whole_lawnmower(self, k: int) -> list[Cell]:
+        """Vehicle ``k``'s lawnmower: its piece, then the pieces before it and those after it,
+        the nearer part first, each from its nearer end."""
+        pieces = [s[::-1] if j % 2 else s for j, s in enumerate(self.shares)]
+        parts = [
+            [c for j, p in enumerate(pieces[:k]) for c in p[bool(j) :]],
+            [c for j, p in enumerate(pieces[k + 1 :]) for c in p[bool(j) :]],
+        ]
+        route = list(self.shares[k])
+        for part in sorted((p for p in parts if p), key=lambda p: _reach(route[-1], p)):
+            route.extend(
+                part
+                if math.dist(route[-1], part[0]) <= math.dist(route[-1], part[-1])
+                else part[::-1]
+            )
+        return route
+
+    def _window(
+        self, place: Cell, routes: Sequence[Sequence[Cell]], lead: float
+    ) -> tuple[float, float]:
+        """The first window each vehicle can make along its committed route to ``place``."""
+        now = max(v.clock for v in self.vehicles)
+        needs = [
+            v.clock - now + v.seconds_to(place, via) + 2 * ARRIVAL_MARGIN_S
+            for v, via in zip(self.vehicles, routes, strict=True)
+        ]
+        f = self.fleet
+        return next_window(now, needs, f.period, f.window, lead, self.origin)
+
+    def _meet(self, place: Cell, window: tuple[float, float]) -> None:
+        """Every vehicle on the surface at ``place`` together in ``window``, exchanging (or
+        not)."""
+        for v in self.vehicles:
+            if v.pos != place or v.clock > window[1] - ARRIVAL_MARGIN_S + 1e-6:
+                raise AuditError(f"{v.asset.name} missed the rendezvous at {place} in {window}")
+        t = max(window[0], *(v.clock for v in self.vehicles))
+        for v in self.vehicles:
+            v.clock = t
+        exchanged = len(self.vehicles) == 1 or bool(self.comms.random() >= self.fleet.comms_loss)
+        if exchanged:
+            pool(self.vehicles, self.seabed)
+        names = tuple(v.asset.name for v in self.vehicles)
+        legs = tuple(len(v.legs) for v in self.vehicles)
+        self.surfacings.append(Surfacing(t, place, window, names, exchanged, legs))
+
+    def _each(self, v: FleetVehicle, flight: Callable[..., None], *args: Any) -> None:
+        """Fly one vehicle, ``flight(*args)``, until the next rendezvous or until what it
+        knows decides the mission."""
+        v.scouted = False
+        try:
+            flight(*args)
+        except DecidedError as decided:
+            k = self.vehicles.index(v)
+            self._decide(Decision(v.clock, decided.outcome, k, decided.corridor))
+
+    def _decide(self, decision: Decision) -> None:
+        if self.decision is None or decision.time_s < self.decision.time_s:
+            self.decision = decision
+
+    def _settle(self) -> None:
+        """After every vehicle has flown: with a decision, the others stop at its time."""
+        if self.decision is not None:
+            for v in self.vehicles:
+                v.cut_at(self.decision.time_s)
+            self.rounds = [(s, r) for s, r in self.rounds if s < self.decision.time_s]
+
+    # ---------------------------------------------------------- between rendezvous
+    def _central(self, here: Cell) -> tuple[Cell, tuple[float, float]]:
+        """Plan the fleet on the pooled knowledge and fly until the next rendezvous."""
+        cfg = self.cfg
+        self.round += 1
+        for v in self.vehicles:
+            v.round = self.round
+        first = self.vehicles[0]
+        knowledge, layers = first.knowledge, first.layers
+        instance = build_instance(knowledge, layers, here, cfg.lam, cfg.beta)
+        tasks = self._tasks(knowledge, layers, instance, here)
+        ends = [t.end for t in tasks if t.end is not None]
+        place = ends[0] if ends else rendezvous_place(instance)
+        routes = {id(t.vehicle): t.route for t in tasks}
+        window = self._window(
+            place, [routes.get(id(v), ()) for v in self.vehicles], self.fleet.period / 2
+        )
+        planners = [v for v in self.vehicles if id(v) not in routes]
+        plans = self._plan(instance, place, planners, window[1], "team of ")
+        for v in self.vehicles:
+            v.others = {
+                c for w, plan in zip(planners, plans, strict=True) if w is not v for c in plan
+            }
+        for task in tasks:
+            self._each(task.vehicle, self._fly_task, task, place, window)
+        for v, plan in zip(planners, plans, strict=True):
+            self._each(v, self._search, v, plan, place, window, "")
+        self._settle()
+        return place, window
+
+    def _alone(self, here: Cell) -> tuple[Cell, tuple[float, float]]:
+        """The exchange was lost: each vehicle plans alone to meet again here, ``m`` periods
+        later (less half of one) after the ``m``-th lost exchange in a row."""
+        lost = 0
+        for s in reversed(self.surfacings):
+            if s.exchanged:
+                break
+            lost += 1
+        every = self.fleet.period
+        window = self._window(here, [() for _ in self.vehicles], (lost - 0.5) * every)
+
+        def alone(v: FleetVehicle) -> None:
+            v.others = set()
+            self._search(v, None, here, window, "alone, exchange lost")
+
+        for v in self.vehicles:
+            self._each(v, alone, v)
+        self._settle()
+        return here, window
+
+    def _tasks(
+        self, knowledge: Knowledge, layers: AnchorLayers, instance: ReconInstance, here: Cell
+    ) -> list[_Task]:
+        """Phase 3 or a barrier check for the fastest vehicle, if due; with no waypoint left,
+        one more column for each vehicle while columns are left."""
+        fastest = max(self.vehicles, key=lambda v: v.asset.speed_mps)
+        due = self._due(fastest, knowledge, layers, here)
+        if due is not None:
+            return [due]
+        if instance.n_waypoints > 0:
+            return []
+        tasks = []
+        for v in sorted(self.vehicles, key=lambda v: -v.asset.speed_mps):
+            col = column_to_survey(layers)
+            if col is None:
+                break
+            layers = layers.with_survey_column(col)
+            tasks.append(self._survey(v, col, here))
+        if not tasks:
+            raise AuditError("every column is surveyed, yet neither a corridor nor no passage")
+        return tasks
+
+    def _due(
+        self, v: FleetVehicle, knowledge: Knowledge, layers: AnchorLayers, here: Cell
+    ) -> _Task | None:
+        """For ``v`` at ``here``, as the single vehicle decides at each round: a confident
+        candidate corridor to traverse (its far end the task's end), else a barrier likelier
+        than the candidate to check (with the barrier check on), else None; with
+        ``barrier_first`` the barrier is weighed first."""
+        cfg = self.cfg
+        hyps = generate_hypotheses(knowledge, layers, cfg.beta)
+        cand = candidate_corridor(knowledge, layers, hyps)
+        step = round_step(cfg, knowledge, cand)
+        if step.barrier:
+            cells = tuple(_nearest_first(here, step.barrier))
+            return _Task(v, "barrier", cells, barrier=step.barrier)
+        if step.corridor is not None:
+            verts = tuple(end_first(step.corridor, knowledge, here, cfg.phase3_order))
+            return _Task(v, "confirm", verts, end=verts[-1], corridor=step.corridor)
+        return None
+
+    def _survey(self, v: FleetVehicle, col: int, here: Cell) -> _Task:
+        """Column ``col`` for ``v``, from its end nearer ``here``."""
+        ends = sorted([(0, col), (self.seabed.n - 1, col)], key=lambda c: math.dist(c, here))
+        return _Task(v, "survey", tuple(ends))
+
+    def _fly_task(self, task: _Task, place: Cell, window: tuple[float, float]) -> None:
+        """Fly a task, then search alone on the way to ``place``."""
+        if self._flown(task):
+            self._search(task.vehicle, None, place, window, f"{task.kind} done")
+
+    def _flown(self, task: _Task) -> bool:
+        """Fly ``task``; False if it confirmed the corridor (the mission is decided)."""
+        v = task.vehicle
+        if task.kind == "barrier":
+            self._record(_check_in_order(v, task), (v,))
+        elif task.kind == "confirm" and task.whole:
+            assert task.corridor is not None
+            v.attempts += 1
+            if traverse(v, task.corridor, self.cfg.phase3_order):
+                k = self.vehicles.index(v)
+                self._decide(Decision(v.clock, Outcome.CORRIDOR, k, task.corridor))
+                return False
+        elif task.kind == "confirm":
+            v.fly_route(list(task.route), Phase.CONFIRM)
+        else:
+            v.fly_route(list(task.route), Phase.SURVEY)
+            if task.whole:
+                v.layers = v.layers.with_survey_column(task.route[0][1])
+        return True
+
+    def _search(
+        self,
+        v: FleetVehicle,
+        plan: list[Cell] | None,
+        place: Cell,
+        window: tuple[float, float],
+        why: str,
+    ) -> None:
+        """Fly ``plan``'s waypoints (None: decide first, as below) and then to ``place``.  At
+        a flat waypoint, decide alone on what it knows, as the single vehicle does at each
+        round but within the time left before the window closes: traverse a confident
+        candidate corridor, or check a likelier barrier, when it fits; else plan again."""
+        while True:
+            if plan is not None:
+                found = v.fly_plan(plan)
+                if found is None:
+                    break
+                cell, seen_before = found
+                v.layers = v.layers.with_anchor(cell)
+                v.replans.append((v.clock, Replan(v.round, flat_cause(cell, seen_before), cell)))
+                why = f"after {list(cell)}"
+            task = self._task_alone(v, place, window[1])
+            if task is not None:
+                if not self._flown(task):
+                    return
+                plan = None
+                continue
+            plan = self._replan(v, place, window[1], why)
+        v.fly(place, Phase.PLAN)
+
+    def _task_alone(self, v: FleetVehicle, place: Cell, deadline: float) -> _Task | None:
+        """A confident corridor, a likelier barrier, or with no waypoint left a column to
+        survey, for ``v`` on its own knowledge, if its route and the way on to ``place`` fit
+        before ``deadline``; else once between rendezvous the part of it that fits."""
+        task = self._due(v, v.knowledge, v.layers, v.pos)
+        if task is None:
+            cfg = self.cfg
+            instance = build_instance(v.assumed(), v.layers, v.pos, cfg.lam, cfg.beta)
+            col = column_to_survey(v.layers) if instance.n_waypoints == 0 else None
+            if col is None:
+                return None
+            task = self._survey(v, col, v.pos)
+        if self._fits(v, task.route, place, deadline):
+            return task
+        if v.scouted:
+            return None
+        # not the whole of it: as far along as the time allows, once between rendezvous
+        v.scouted = True
+        part = self._part(v, task.route, place, deadline)
+        return dataclasses.replace(task, route=part, whole=False) if part else None
+
+    @staticmethod
+    def _fits(v: FleetVehicle, route: Sequence[Cell], place: Cell, deadline: float) -> bool:
+        """Whether ``v`` can fly ``route`` and on to ``place`` before ``deadline`` and within
+        its endurance."""
+        seconds = v.seconds_to(place, route)
+        fits = v.clock + seconds <= deadline - 2 * ARRIVAL_MARGIN_S
+        return fits and seconds * v.asset.speed_mps <= v.endurance_m - v.distance
+
+    def _part(
+        self, v: FleetVehicle, route: Sequence[Cell], place: Cell, deadline: float
+    ) -> tuple[Cell, ...]:
+        """The longest beginning of ``route`` (its turning points, then a cell on the next
+        leg) that ``v`` can fly and still reach ``place`` before ``deadline``."""
+        best: tuple[Cell, ...] = ()
+        done: list[Cell] = []
+        here = v.pos
+        for vertex in route:
+            for cell in cells_along([here, vertex])[1:]:
+                trial = (*done, cell)
+                if not self._fits(v, trial, place, deadline):
+                    return best
+                best = trial
+            done.append(vertex)
+            here = vertex
+        return best
+
+    # ------------------------------------------------------------------ planning
+    def _replan(self, v: FleetVehicle, place: Cell, deadline: float, why: str) -> list[Cell]:
+        """``v`` alone, on its own knowledge: waypoints from where it is to ``place`` by
+        ``deadline``."""
+        cfg = self.cfg
+        instance = build_instance(v.assumed(), v.layers, v.pos, cfg.lam, cfg.beta)
+        return self._plan(instance, place, [v], deadline, f"{why}: ")[0]
+
+    def _plan(
+        self,
+        instance: ReconInstance,
+        place: Cell,
+        vehicles: Sequence[FleetVehicle],
+        deadline: float,
+        note: str,
+    ) -> list[list[Cell]]:
+        """One round for ``vehicles`` from the instance's start to ``place`` by ``deadline``:
+        per vehicle, the waypoints to fly (the start and ``place`` left out)."""
+        if not vehicles:
+            return []
+        budgets = [v.budget_until(deadline) for v in vehicles]
+        direct = route_length_m([instance.start.cell, place], self.seabed.cell_m)
+        if instance.n_waypoints == 0 or min(budgets) < direct + 1e-6:
+            return [[] for _ in vehicles]
+        self.round += 1
+        for v in vehicles:
+            v.round = self.round
+        cfg = self.cfg
+        names = [v.asset.name for v in vehicles]
+        problem, cells = rendezvous_problem(instance, place, budgets, names)
+        began = time.perf_counter()
+        result = solve(
+            problem,
+            method=cfg.planner,
+            stop=Stop(StopFlag(self.stop)),
+            time_limit=cfg.time_limit,
+            iterations=cfg.iterations,
+            gap_tolerance=cfg.gap_tolerance,
+            seed=cfg.seed + self.round,
+            threads=cfg.threads,
+        )
+        elapsed = time.perf_counter() - began
+        paths = result.paths if result.status is not SolveStatus.INFEASIBLE else ()
+        if len(paths) != len(vehicles):
+            paths = tuple((0,) for _ in vehicles)
+        bound = result.bound if math.isfinite(result.bound) else None
+        gap = result.gap if math.isfinite(result.gap) else None
+        status = RoundStatus.of(result.status)
+        shared = (self.round, instance.n_waypoints, len(instance.hypotheses), status)
+        plans = []
+        for k, (v, path) in enumerate(zip(vehicles, paths, strict=True)):
+            route = tuple(cells[i] for i in path)
+            time_s = elapsed if k == 0 else 0.0
+            record = RoundRecord(
+                *shared, result.objective, bound, gap, time_s, route, note + ", ".join(names)
+            )
+            v.records.append((v.clock, record))
+            if k == 0:
+                self._record(record, ())
+            plans.append([c for c in route[1:] if c != place])
+        return plans
+
+    def _record(self, record: RoundRecord, vehicles: Sequence[FleetVehicle]) -> None:
+        t = max((v.clock for v in vehicles), default=min(v.clock for v in self.vehicles))
+        self.rounds.append((t, record))
+        for v in vehicles:
+            v.records.append((v.clock, record))
+        if self.on_round is not None:
+            self.on_round(record)
+
+
+def run_fleet_mission(
+    seabed: Seabed,
+    fleet: FleetConfig,
+    config: MissionConfig | None = None,
+    on_round: Callable[[RoundRecord], None] | None = None,
+    stop: threading.Event | None = None,
+) -> FleetLog:
+    """Fly a fleet mission over ``seabed`` and audit it.
+
+    Parameters
+    ----------
+    seabed
+        The ground truth.
+    fleet
+        The vehicles and their rendezvous.
+    config
+        How the rounds are planned (planner, time limit, λ, β, confidence, seed, …); its
+        endurance is not used (each vehicle has its own); default :class:`MissionConfig()`.
+    on_round
+        Called after each round is planned.
+    stop
+        Once set, the fleet stops before its next leg (outcome ``INTERRUPTED``).
+
+    Examples
+    --------
+    >>> from recon_opt.world.seabed import random_seabed
+    >>> log = run_fleet_mission(random_seabed(n=12, seed=3), FleetConfig.identical(2))
+    >>> log.outcome.value, len(log.vehicles), log.makespan_s > 0
+    ('corridor', 2, True)
+    """
+    cfg = config or MissionConfig()
+    if cfg.planner == "greedy":
+        raise ReconInputError("a fleet is planned as a team: planner auto, mip or heuristic")
+    if cfg.horizon_m is not None:
+        raise ReconInputError("a fleet's rounds end at its rendezvous: it takes no horizon")
+    if cfg.replan != "always":
+        raise ReconInputError(
+            "a fleet's vehicles replan alone to keep their rendezvous: it takes no replan rule"
+        )
+    if cfg.phase3_order not in END_ORDERS:
+        raise ReconInputError(
+            "a fleet's corridor is flown along from one end, as its task says: phase 3 order "
+            f"{' or '.join(END_ORDERS)}, got {cfg.phase3_order!r}"
+        )
+    if cfg.objective != "coverage":
+        raise ReconInputError(
+            f"a fleet is planned on the coverage objective, got objective {cfg.objective!r}"
+        )
+    began = time.perf_counter()
+    flight = FleetFlight(seabed, fleet, cfg, on_round, stop or threading.Event())
+    outcome = flight.fly()
+    log = fleet_log(
+        flight.vehicles,
+        flight.surfacings,
+        [r for _, r in flight.rounds],
+        flight.decision,
+        outcome,
+        cfg,
+        time.perf_counter() - began,
+    )
+    audit_fleet(log, seabed)
+    return log

@@ -1,0 +1,117 @@
+"""The baselines a mission is compared with (SPEC §7): full coverage, SeeByte, the oracle."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from recon_opt.mission.audit import audit
+from recon_opt.mission.vehicle import AUV, EnduranceSpentError
+from recon_opt.models import Cell, MissionLog, Outcome, Phase, ReconInputError, Seabed
+from recon_opt.world.corridors import corners, known_corridor, shortest_corridor
+from recon_opt.world.survey import cells_along, lawnmower_route
+
+__all__ = ["BASELINES", "boustrophedon_route", "run_baseline", "seebyte_lanes"]
+
+BASELINES = ("full", "seebyte", "oracle")
+
+
+def boustrophedon_route(n: int) -> list[Cell]:
+    """Every row in turn, alternating direction: full coverage with a 100 m swath."""
+    route: list[Cell] = []
+    for r in range(n):
+        row = [(r, 0), (r, n - 1)]
+        route.extend(row if r % 2 == 0 else row[::-1])
+    return route
+
+
+def seebyte_lanes(n: int) -> list[list[Cell]]:
+    """Diagonal lanes of the SeeByte scheme, in flying order: d1, d2, then both shifted by 3."""
+    lanes: list[list[Cell]] = []
+    for k in sorted(range(-(n - 1), n, 3), key=lambda k: (abs(k), -k)):
+        # parallel to d1 (top-left to bottom-right): cells with c − r = k
+        r0 = max(0, -k)
+        r1 = min(n - 1, n - 1 - k)
+        lanes.append([(r0, r0 + k), (r1, r1 + k)])
+        # parallel to d2 (bottom-left to top-right): cells with r + c = n − 1 + k
+        s = n - 1 + k
+        c0 = max(0, s - (n - 1))
+        c1 = min(n - 1, s)
+        lanes.append([(s - c0, c0), (s - c1, c1)])
+    return lanes
+
+
+def run_baseline(seabed: Seabed, kind: str, endurance_m: float = 100_000.0) -> MissionLog:
+    """A baseline mission: ``full`` (boustrophedon), ``seebyte`` (diagonal / side / diagonal)
+    or ``oracle`` (knows the seabed), each followed by the shortest flat corridor.
+
+    Full coverage flies every row.  SeeByte's scheme (paper §1, Figure 2) is
+    read as: fly diagonal d1, a leg to the next lane along the side, diagonal
+    d2, and so on with lanes shifted by three cells (a diagonal's supercover
+    is three cells wide), skipping lanes with nothing new; cells the lanes
+    left unseen are then visited nearest first, until every cell is
+    classified.  Both then fly from where they are to the nearer end of
+    the shortest flat corridor (fewest cells, 4-connected) and along it.  The
+    oracle flies the lawnmower, then the corridor: nearly a lower bound, not a
+    competitor (a mission that confirms a corridor with a shorter approach can
+    fly a little less).  Without a corridor, full and SeeByte end with "no passage"
+    once all is classified; the oracle after the lawnmower.
+    """
+    if kind not in BASELINES:
+        raise ReconInputError(f"baseline must be one of {', '.join(BASELINES)}, got {kind!r}")
+    t0 = time.perf_counter()
+    n = seabed.n
+    v = AUV(seabed, endurance_m)
+    outcome = Outcome.ENDURANCE
+    corridor = shortest_corridor(seabed.flat, seabed.cell_m)
+    try:
+        if kind == "full":
+            v.fly_route(boustrophedon_route(n)[1:], Phase.COVERAGE)
+        elif kind == "seebyte":
+            for lane in seebyte_lanes(n):
+                if not v.knowledge.unknown_mask.any():
+                    break
+                cover = set(cells_along(lane))
+                if not any(v.knowledge.unknown_mask[c] for c in cover):
+                    continue
+                if math.dist(v.pos, lane[1]) < math.dist(v.pos, lane[0]):
+                    lane = lane[::-1]
+                v.fly_route(lane, Phase.COVERAGE)
+            # cells the lanes' ends left unseen, nearest first
+            while v.knowledge.unknown_mask.any():
+                left = [(int(r), int(c)) for r, c in np.argwhere(v.knowledge.unknown_mask)]
+                v.fly(min(left, key=lambda c: math.dist(c, v.pos)), Phase.COVERAGE)
+        else:
+            v.fly_route(list(lawnmower_route(n))[1:], Phase.SURVEY)
+        if corridor is None:
+            outcome = Outcome.NO_PASSAGE
+        else:
+            verts = list(corridor.vertices)
+            if math.dist(v.pos, verts[-1]) < math.dist(v.pos, verts[0]):
+                verts.reverse()
+            v.fly_route(corners(verts), Phase.CONFIRM)
+            outcome = Outcome.CORRIDOR
+    except EnduranceSpentError:
+        outcome = Outcome.ENDURANCE
+    known = known_corridor(v.knowledge) if outcome is Outcome.CORRIDOR else None
+    log = MissionLog(
+        method=kind,
+        n=n,
+        side_m=seabed.side_m,
+        legs=tuple(v.legs),
+        rounds=(),
+        replans=(),
+        outcome=outcome,
+        corridor=corridor.vertices if corridor and outcome is Outcome.CORRIDOR else (),
+        corridor_cells=corridor.cells if corridor and outcome is Outcome.CORRIDOR else (),
+        corridor_length_m=corridor.length_m if corridor and outcome is Outcome.CORRIDOR else 0.0,
+        observed_fraction=v.knowledge.observed_fraction,
+        known_corridor=known.vertices if known else (),
+        known_corridor_length_m=known.length_m if known else 0.0,
+        wall_time_s=time.perf_counter() - t0,
+    )
+    if kind != "oracle":
+        audit(log, seabed)
+    return log

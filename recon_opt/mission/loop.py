@@ -1,0 +1,644 @@
+"""The three-phase mission (SPEC §6); the baselines it is compared with are in
+:mod:`recon_opt.mission.baselines`.
+
+Phase 1 flies the coarse lawnmower.  Phase 2 repeats rounds: hypotheses and
+waypoints from what is known; if a candidate corridor is confident enough
+(at least ``confidence`` of its cells known flat) go to phase 3, else check
+the smallest open barrier if it is likelier than the candidate (the barrier
+check; with ``barrier_first`` the barrier is weighed before the candidate's
+confidence), else plan with a time bound and fly the plan leg by leg,
+observing every cell a leg touches.  A planned waypoint found flat is a plan
+failure: it becomes an anchor and the round is planned again.  Phase 3 flies from the vehicle to
+the nearer end of the candidate and along it (or in another order, see
+:mod:`recon_opt.mission.confirmation`); all flat ends the mission,
+a complex cell sends it back to phase 2.  When no waypoint is left to
+check, one more column is surveyed.  The mission also ends when no passage
+is proven or the endurance would run out.  Every mission is audited
+against the ground truth.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from recon_opt.formats.tables import table
+from recon_opt.mission.audit import AuditError, audit
+from recon_opt.mission.baselines import BASELINES, run_baseline
+from recon_opt.mission.confirmation import PHASE3_ORDERS, traverse
+from recon_opt.mission.summaries import final_knowledge, mission_summary
+from recon_opt.mission.vehicle import AUV, EnduranceSpentError, StoppedError
+from recon_opt.models import (
+    AnchorLayers,
+    Cell,
+    CellState,
+    Corridor,
+    Knowledge,
+    MissionLog,
+    OrienteeringProblem,
+    Outcome,
+    Phase,
+    ReconInputError,
+    ReconInstance,
+    Replan,
+    RoundRecord,
+    RoundStatus,
+    Seabed,
+    waypoint_id,
+)
+from recon_opt.models.checks import check_positive, check_seed
+from recon_opt.models.fleet import DEFAULT_ENDURANCE_M
+from recon_opt.solver.objectives import PlanError, check_path, path_value
+from recon_opt.solver.orienteering import DEFAULT_TIME_LIMIT, solve
+from recon_opt.solver.stop import Stop, StopFlag
+from recon_opt.world.barrier import barrier_is_likelier, minimum_barrier
+from recon_opt.world.corridors import (
+    candidate_corridor,
+    flat_corridor_exists,
+    known_corridor,
+    no_passage_proven,
+)
+from recon_opt.world.flat_chance import flat_chance
+from recon_opt.world.hypotheses import (
+    DEFAULT_BETA,
+    DEFAULT_LAMBDA,
+    HypothesisSet,
+    build_instance,
+    generate_hypotheses,
+)
+from recon_opt.world.survey import lawnmower_route, observe_route, route_length_m
+
+__all__ = [
+    "BASELINES",
+    "PLANNERS",
+    "AuditError",
+    "MissionConfig",
+    "Phase1Result",
+    "SingleFlight",
+    "audit",
+    "final_knowledge",
+    "mission_summary",
+    "run_baseline",
+    "run_mission",
+    "run_phase1",
+]
+
+PLANNERS = ("auto", "mip", "heuristic", "greedy")
+REPLAN_RULES = ("always", "better")
+"""When a plan abandoned at a flat waypoint gives way to a new one: ``always``, or only when
+the new one is ``better`` than the rest of the old one by more than the round's gap."""
+DEFAULT_ROUND_GAP = 0.05
+"""A round's plan is accepted once proven within this relative gap: plans are abandoned
+after a leg or two about as often as not, so a proof to the last percent rarely pays."""
+DEFAULT_CONFIDENCE = 0.25
+"""Known-flat fraction of a candidate corridor's cells that starts phase 3."""
+DEFAULT_ROUND_ITERATIONS = 200
+"""Perturbations of the search per round at most: missions count the search's work, not its
+seconds, so that one seed fixes a mission on any machine (a round that reaches its time
+bound first is the exception, and its record says TIME_LIMIT).  On the quick start's
+seabed 100 and 200 fly the same mission as a search bounded by the clock alone."""
+
+
+@dataclass(frozen=True, slots=True)
+class MissionConfig:
+    """How a mission is flown.
+
+    Parameters
+    ----------
+    planner
+        ``auto`` (default), ``mip``, ``heuristic`` or ``greedy`` (the waypoint
+        with the best reward per metre, one at a time).
+    time_limit
+        Planning time bound per round in seconds; default 10 (the paper's).
+    iterations
+        Perturbations of the search per round at most; default
+        :data:`DEFAULT_ROUND_ITERATIONS` (None: only the clock bounds the
+        search, and missions no longer repeat exactly).  Rounds that end
+        before their time bound repeat exactly, and so does the mission.
+    endurance_m
+        Distance the vehicle can travel; default 100 km.
+    lam, beta
+        λ and β of the rewards; defaults 100 and 1.
+    confidence
+        Known-flat fraction of a candidate corridor's cells needed to enter
+        phase 3; default 0.25 (0.75 before issue 16's study).
+    seed
+        Seed of the planners' random choices; default 0.
+    threads
+        HiGHS threads; default 1.
+    gap_tolerance
+        A round's plan is accepted once proven within this relative gap of
+        the optimum; default :data:`DEFAULT_ROUND_GAP` (5 %).
+    barrier_check
+        Before planning a round, weigh the smallest open barrier (the fewest
+        unknown cells that, all complex, prove no passage) against the
+        candidate corridor, and if the barrier is at least
+        :data:`~recon_opt.world.barrier.BARRIER_ODDS` times likelier to hold, fly to
+        its cells (nearest first) until it holds or one is found flat (SPEC §6:
+        the loop runs until it concludes that no passage exists); default True.
+        False gives the paper's literal loop.
+    barrier_first
+        With the barrier check, weigh the barrier before the candidate corridor's
+        confidence: a likelier barrier is checked even when the candidate is confident
+        enough for phase 3; default True (issue 16's study).  False: phase 3 first, the
+        barrier weighed only against a candidate short of ``confidence`` (the loop before
+        the study).  No effect without the check.
+    objective
+        What the rounds' plans maximise: ``"coverage"`` (default: each hypothesis disproved
+        counts once), ``"mf"`` (the paper's decaying rewards, Figure 8) or ``"expected"``
+        (coverage as the plan will be flown: each waypoint and the leg to it weighted by the
+        chance that no waypoint before it is found flat, from
+        :func:`~recon_opt.world.flat_chance.flat_chance` on what is known).
+    horizon_m
+        A receding horizon: each round's plan (by ``auto``, ``mip`` or ``heuristic``) is at
+        most this long in metres (a round whose best plan is worth less than its distance
+        still flies to the best reward per metre), and the next round is planned where it
+        ends (issue 16); default None (no horizon: the plan runs until a waypoint is found
+        flat or it ends).
+    replan
+        After a plan is abandoned at a waypoint found flat, the next round's plan is flown
+        ``"always"`` (default), or only when it is ``"better"``: worth more than the rest of the
+        abandoned plan (its waypoints still of interest, in order, valued on the new round's
+        problem) by more than ``gap_tolerance`` of its value; else the rest is flown on (issue
+        16: replan only when what was learnt changes the best plan).
+    phase3_order
+        The order in which phase 3 flies a candidate corridor, one of
+        :data:`~recon_opt.mission.confirmation.PHASE3_ORDERS`: ``"expected"`` (default since issue
+        16's study: the end whose attempt is shorter in expectation), ``"nearer-end"`` (the
+        default before it) or ``"least-certain"`` (its unknown cells first, least likely flat
+        first); see :mod:`recon_opt.mission.confirmation`.
+    """
+
+    planner: str = "auto"
+    time_limit: float = DEFAULT_TIME_LIMIT
+    iterations: int | None = DEFAULT_ROUND_ITERATIONS
+    endurance_m: float = DEFAULT_ENDURANCE_M
+    lam: float = DEFAULT_LAMBDA
+    beta: float = DEFAULT_BETA
+    confidence: float = DEFAULT_CONFIDENCE
+    seed: int = 0
+    threads: int = 1
+    gap_tolerance: float = DEFAULT_ROUND_GAP
+    barrier_check: bool = True
+    barrier_first: bool = True
+    objective: str = "coverage"
+    horizon_m: float | None = None
+    replan: str = "always"
+    phase3_order: str = "expected"
+
+    def __post_init__(self) -> None:
+        if self.planner not in PLANNERS:
+            raise ReconInputError(
+                f"planner must be one of {', '.join(PLANNERS)}, got {self.planner!r}"
+            )
+        if not (math.isfinite(self.time_limit) and self.time_limit > 0):
+            raise ReconInputError(f"time limit must be positive seconds, got {self.time_limit!r}")
+        if not (math.isfinite(self.endurance_m) and self.endurance_m > 0):
+            raise ReconInputError(
+                f"endurance must be a positive distance, got {self.endurance_m!r}"
+            )
+        if not 0.0 <= self.confidence <= 1.0:
+            raise ReconInputError(f"confidence must lie in [0, 1], got {self.confidence!r}")
+        check_seed(self.seed)
+        if self.objective not in ("coverage", "mf", "expected"):
+            raise ReconInputError(
+                f"objective must be one of 'coverage', 'mf', 'expected', got {self.objective!r}"
+            )
+        if self.objective == "expected" and self.planner == "mip":
+            raise ReconInputError("the expected objective is planned by auto or heuristic, not mip")
+        check_positive(self.lam, "lam (λ)")
+        if self.horizon_m is not None:
+            check_positive(self.horizon_m, "horizon")
+        if self.replan not in REPLAN_RULES:
+            raise ReconInputError(
+                f"replan must be one of {', '.join(REPLAN_RULES)}, got {self.replan!r}"
+            )
+        if self.phase3_order not in PHASE3_ORDERS:
+            raise ReconInputError(
+                f"phase3_order must be one of {', '.join(PHASE3_ORDERS)}, got {self.phase3_order!r}"
+            )
+        it = self.iterations
+        if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
+            raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class RoundStep:
+    """What a round of phase 2 does before any planning: check ``barrier`` (its cells),
+    traverse ``corridor`` (phase 3), or, both None, plan the round."""
+
+    barrier: tuple[Cell, ...] | None = None
+    corridor: Corridor | None = None
+
+
+def round_step(cfg: MissionConfig, knowledge: Knowledge, cand: Corridor | None) -> RoundStep:
+    """The round's step for a vehicle knowing ``knowledge``, with candidate corridor ``cand``.
+
+    The candidate is traversed if it is confident (known flat fraction at least
+    ``cfg.confidence``); with the barrier check, the smallest open barrier is checked
+    instead if it is likelier than the candidate, weighed for every candidate with
+    ``cfg.barrier_first`` and only for one short of the confidence without.  One rule for
+    the single vehicle and the fleet.
+    """
+    confident = cand is not None and cand.known_flat_fraction >= cfg.confidence
+    if cfg.barrier_check and (cfg.barrier_first or not confident):
+        barrier = minimum_barrier(knowledge)
+        if barrier and barrier_is_likelier(knowledge, barrier, cand):
+            return RoundStep(barrier=barrier)
+    return RoundStep(corridor=cand if confident else None)
+
+
+def check_barrier(vehicle: AUV, barrier: tuple[Cell, ...], elapsed: float) -> RoundRecord:
+    """Fly to the barrier's cells, nearest first, until one is found flat or all are known;
+    the round's record has status :attr:`RoundStatus.BARRIER` and ``elapsed`` as planning time."""
+    left = set(barrier)
+    flown: list[Cell] = [vehicle.pos]
+    while left:
+        target = min(left, key=lambda c: (math.dist(c, vehicle.pos), c))
+        vehicle.fly(target, Phase.PLAN)
+        flown.append(target)
+        known = vehicle.knowledge
+        if any(known.at(c) is CellState.FLAT for c in barrier):
+            break
+        left = {c for c in left if known.at(c) is CellState.UNKNOWN}
+    note = f"barrier check of {len(barrier)} cells, {len(flown) - 1} flown to"
+    return RoundRecord(
+        vehicle.round, 0, 0, RoundStatus.BARRIER, math.nan, None, None, elapsed, tuple(flown), note
+    )
+
+
+def column_to_survey(layers: AnchorLayers) -> int | None:
+    """The middle column of the widest gap between survey columns, or None if none is left."""
+    cols = layers.survey_columns
+    widths = [(b - a, a, b) for a, b in itertools.pairwise(cols) if b - a >= 2]
+    if not widths:
+        return None
+    _, a, b = max(widths)
+    return (a + b) // 2
+
+
+def _greedy_target(instance: ReconInstance) -> int:
+    """The waypoint with the best reward per metre from the start."""
+    rewards = np.array([instance.reward(i) for i in range(1, instance.n_waypoints + 1)])
+    dist = np.maximum(instance.distances[0, 1:], 1e-9)
+    return int(np.argmax(rewards / dist)) + 1
+
+
+def _rest_kept(
+    problem: OrienteeringProblem,
+    instance: ReconInstance,
+    rest: Sequence[Cell],
+    new_value: float,
+    tolerance: float,
+) -> tuple[list[int], float] | None:
+    """The path of ``rest``'s cells that are still waypoints of ``instance`` (start first) and
+    its value on ``problem``, if it is feasible and worth at least the new plan's value less
+    ``tolerance`` of it; else None."""
+    node_of = {w.cell: i for i, w in enumerate(instance.nodes)}
+    path = [0, *(node_of[c] for c in rest if c in node_of and node_of[c] != 0)]
+    if len(path) < 2:
+        return None
+    try:
+        check_path(problem, path)
+    except PlanError:
+        return None
+    value = path_value(problem, path)
+    return (path, value) if value >= new_value - tolerance * abs(new_value) else None
+
+
+def _plan(
+    instance: ReconInstance,
+    config: MissionConfig,
+    round_no: int,
+    stop: threading.Event,
+    knowledge: Knowledge,
+    rest: Sequence[Cell] = (),
+) -> tuple[list[int], RoundRecord]:
+    """Plan one round on what is known; returns node indices of the path (start first) and the
+    round's record.  ``rest`` is what was left of an abandoned plan: under the ``better``
+    replanning rule it is flown on unless the new plan is worth more by more than the gap."""
+    t = time.perf_counter()
+    note = ""
+    if config.planner == "greedy":
+        path = [0, _greedy_target(instance)]
+        status, objective, bound, gap = RoundStatus.FEASIBLE, float("nan"), None, None
+    else:
+        problem: ReconInstance | OrienteeringProblem = instance
+        if config.objective == "expected":
+            chance = flat_chance(knowledge)
+            at = [chance[w.cell] for w in instance.nodes]
+            problem = OrienteeringProblem.from_recon(instance, "expected", at)
+        result = solve(
+            problem,
+            method=config.planner,
+            stop=Stop(StopFlag(stop)),
+            time_limit=config.time_limit,
+            iterations=config.iterations,
+            gap_tolerance=config.gap_tolerance,
+            seed=config.seed + round_no,
+            threads=config.threads,
+            objective=config.objective,
+        )
+        path = list(result.path)
+        status, objective = RoundStatus.of(result.status), result.objective
+        bound = result.bound if math.isfinite(result.bound) else None
+        gap = result.gap if math.isfinite(result.gap) else None
+        if len(path) < 2:
+            # nothing is worth its distance: take the best reward per metre, so the round learns
+            path = [0, _greedy_target(instance)]
+            note = "empty plan; flew to the best reward per metre"
+        elif config.replan == "better" and rest:
+            valued = (
+                problem
+                if isinstance(problem, OrienteeringProblem)
+                else OrienteeringProblem.from_recon(instance, config.objective)
+            )
+            kept = _rest_kept(valued, instance, rest, objective, config.gap_tolerance)
+            if kept is not None:
+                note = f"flew on the rest of the last plan: {kept[1]:,.1f} against {objective:,.1f}"
+                path, objective, gap = kept[0], kept[1], None
+    elapsed = time.perf_counter() - t
+    cells = tuple(instance.nodes[i].cell for i in path)
+    record = RoundRecord(
+        round_no,
+        instance.n_waypoints,
+        len(instance.hypotheses),
+        status,
+        objective,
+        bound,
+        gap,
+        elapsed,
+        cells,
+        note,
+    )
+    return path, record
+
+
+# ------------------------------------------------------------------------ phase 1
+@dataclass(frozen=True, slots=True)
+class Phase1Result:
+    """What the vehicle knows and has to plan after the lawnmower.
+
+    Parameters
+    ----------
+    seabed
+        The ground truth surveyed.
+    route
+        The lawnmower's turning points.
+    distance_m
+        Length of the lawnmower in metres.
+    knowledge
+        What is known after it.
+    layers
+        The initial anchor layers.
+    hypotheses
+        Every hypothesis between the layers.
+    instance
+        The first phase-2 planning problem, from the vehicle's final cell.
+    candidate
+        The best candidate corridor in the anchor graph, if any.
+    """
+
+    seabed: Seabed
+    route: tuple[Cell, ...]
+    distance_m: float
+    knowledge: Knowledge
+    layers: AnchorLayers
+    hypotheses: HypothesisSet
+    instance: ReconInstance
+    candidate: Corridor | None
+
+    def summary(self) -> str:
+        """A readable account of the survey and the first planning round."""
+        sb, inst, hs = self.seabed, self.instance, self.hypotheses
+        layers = self.layers.anchors_by_layer(self.knowledge)
+        exists = flat_corridor_exists(sb)
+        observed = self.knowledge.observed_fraction
+        lines = [
+            f"seabed      {sb.n}x{sb.n} cells of {sb.cell_m:.0f} m, {sb.flat_fraction:.0%} flat; "
+            f"a flat corridor {'exists' if exists else 'does not exist'} in truth",
+            f"lawnmower   {self.distance_m / 1000:.2f} km, observed {observed:.1%} "
+            f"of the area, vehicle now at {inst.start.id}",
+            "",
+            table(["layer", "anchors"], [[name, len(cells)] for name, cells in layers.items()]),
+            "",
+            table(
+                ["hypotheses", "count"],
+                [
+                    ["open", len(hs.open)],
+                    ["confirmed", len(hs.confirmed)],
+                    ["discarded", len(hs.discarded)],
+                    ["in the instance", len(inst.hypotheses)],
+                ],
+            ),
+            "",
+            f"waypoints   {inst.n_waypoints} of interest; total reward {inst.total_reward:,.1f} "
+            f"(λ = {inst.lam:g} m per unit weight, β = {inst.beta:g})",
+        ]
+        if self.candidate is not None:
+            c = self.candidate
+            lines.append(
+                f"candidate   corridor through {len(c.vertices)} anchors, "
+                f"{c.length_m / 1000:.2f} km, "
+                f"{c.known_flat_fraction:.0%} of its {len(c.cells)} cells known flat"
+            )
+        else:
+            lines.append("candidate   no candidate corridor in the anchor graph")
+        return "\n".join(lines)
+
+
+def run_phase1(
+    seabed: Seabed, lam: float = DEFAULT_LAMBDA, beta: float = DEFAULT_BETA
+) -> Phase1Result:
+    """Fly the lawnmower over ``seabed`` and formulate the first planning round.
+
+    Examples
+    --------
+    >>> from recon_opt.world.seabed import random_seabed
+    >>> p1 = run_phase1(random_seabed(n=20, seed=0))
+    >>> round(p1.distance_m), p1.instance.start.id
+    (7600, 'wp_r19_c19')
+    """
+    n = seabed.n
+    route = lawnmower_route(n)
+    knowledge = observe_route(Knowledge.unknown(n, seabed.side_m), seabed, route)
+    layers = AnchorLayers.initial(n)
+    hypotheses = generate_hypotheses(knowledge, layers, beta)
+    instance = build_instance(knowledge, layers, route[-1], lam, beta)
+    return Phase1Result(
+        seabed=seabed,
+        route=route,
+        distance_m=route_length_m(route, seabed.cell_m),
+        knowledge=knowledge,
+        layers=layers,
+        hypotheses=hypotheses,
+        instance=instance,
+        candidate=candidate_corridor(knowledge, layers, hypotheses),
+    )
+
+
+# ------------------------------------------------------------------- the mission
+def run_mission(
+    seabed: Seabed,
+    config: MissionConfig | None = None,
+    on_round: Callable[[RoundRecord], None] | None = None,
+    stop: threading.Event | None = None,
+) -> MissionLog:
+    """Fly the three-phase mission over ``seabed`` and audit it.
+
+    Parameters
+    ----------
+    seabed
+        The ground truth.
+    config
+        How to fly; default :class:`MissionConfig()`.
+    on_round
+        Called after each round is planned (for progress displays).
+    stop
+        Once set (by a signal handler, another thread), the mission stops
+        before its next leg — a round being planned stops within about a
+        second — with the outcome :attr:`Outcome.INTERRUPTED`.
+
+    Examples
+    --------
+    >>> from recon_opt.world.seabed import seabed_from_ascii
+    >>> sb = seabed_from_ascii("#####\\n.....\\n#####\\n#####\\n#####")
+    >>> log = run_mission(sb, MissionConfig(planner="greedy"))
+    >>> log.outcome.value, log.corridor[0], log.corridor[-1]
+    ('corridor', (1, 0), (1, 4))
+    """
+    cfg = config or MissionConfig()
+    t0 = time.perf_counter()
+    flight = SingleFlight(seabed, cfg, on_round, stop or threading.Event())
+    outcome, confirmed = flight.fly()
+    v = flight.vehicle
+    known = known_corridor(v.knowledge) if outcome is Outcome.CORRIDOR else None
+    log = MissionLog(
+        method=cfg.planner
+        + ("+barrier" if cfg.barrier_check else "")
+        + ("" if cfg.objective == "coverage" else f"+{cfg.objective}"),
+        n=seabed.n,
+        side_m=seabed.side_m,
+        legs=tuple(v.legs),
+        rounds=tuple(flight.rounds),
+        replans=tuple(flight.replans),
+        outcome=outcome,
+        corridor=confirmed.vertices if confirmed else (),
+        corridor_cells=confirmed.cells if confirmed else (),
+        corridor_length_m=confirmed.length_m if confirmed else 0.0,
+        observed_fraction=v.knowledge.observed_fraction,
+        phase3_attempts=flight.attempts,
+        known_corridor=known.vertices if known else (),
+        known_corridor_length_m=known.length_m if known else 0.0,
+        wall_time_s=time.perf_counter() - t0,
+    )
+    audit(log, seabed)
+    return log
+
+
+class SingleFlight:
+    """One vehicle's mission in the air: the vehicle, its anchor layers, and the rounds so
+    far.
+
+    Parameters
+    ----------
+    seabed, cfg, on_round, stop
+        As :func:`run_mission`'s.
+    vehicle
+        The vehicle to fly; default a new one at the lawnmower's start with the
+        configuration's endurance.
+    lawnmower
+        The turning points of phase 1 from the vehicle (every survey column of
+        :meth:`AnchorLayers.initial` flown whole); default the lawnmower from its start.
+    """
+
+    def __init__(
+        self,
+        seabed: Seabed,
+        cfg: MissionConfig,
+        on_round: Callable[[RoundRecord], None] | None,
+        stop: threading.Event,
+        vehicle: AUV | None = None,
+        lawnmower: Sequence[Cell] | None = None,
+    ):
+        self.seabed, self.cfg, self.on_round, self.stop = seabed, cfg, on_round, stop
+        self.vehicle = vehicle or AUV(seabed, cfg.endurance_m, stop=stop)
+        self.lawnmower = tuple(lawnmower_route(seabed.n)[1:] if lawnmower is None else lawnmower)
+        self.layers = AnchorLayers.initial(seabed.n)
+        self.rounds: list[RoundRecord] = []
+        self.replans: list[Replan] = []
+        self.attempts = 0
+        self.rest: tuple[Cell, ...] = ()
+        """What is left of the last plan, abandoned at a waypoint found flat."""
+
+    def fly(self) -> tuple[Outcome, Corridor | None]:
+        """Phase 1, then rounds until a decision, the endurance or the stop."""
+        v = self.vehicle
+        try:
+            v.fly_route(list(self.lawnmower), Phase.SURVEY)
+            while not no_passage_proven(v.knowledge):
+                hyps = generate_hypotheses(v.knowledge, self.layers, self.cfg.beta)
+                cand = candidate_corridor(v.knowledge, self.layers, hyps)
+                v.round += 1
+                began = time.perf_counter()
+                step = round_step(self.cfg, v.knowledge, cand)
+                if step.barrier:
+                    self._record(check_barrier(v, step.barrier, time.perf_counter() - began))
+                    self.rest = ()
+                elif step.corridor is not None:
+                    self.attempts, self.rest = self.attempts + 1, ()
+                    if traverse(v, step.corridor, self.cfg.phase3_order):
+                        return Outcome.CORRIDOR, step.corridor
+                else:
+                    self._plan_round(hyps)
+            return Outcome.NO_PASSAGE, None
+        except EnduranceSpentError:
+            return Outcome.ENDURANCE, None
+        except StoppedError:
+            return Outcome.INTERRUPTED, None
+
+    def _record(self, record: RoundRecord) -> None:
+        self.rounds.append(record)
+        if self.on_round is not None:
+            self.on_round(record)
+
+    def _replanned(self, replan: Replan) -> None:
+        self.replans.append(replan)
+
+    def _plan_round(self, hyps: HypothesisSet) -> None:
+        """Plan a round on its hypotheses ``hyps`` and fly it until a planned waypoint is
+        flat; with no waypoint left, survey one more column."""
+        v, cfg = self.vehicle, self.cfg
+        instance = build_instance(
+            v.knowledge, self.layers, v.pos, cfg.lam, cfg.beta, cfg.horizon_m, hyps
+        )
+        if instance.n_waypoints == 0:
+            col = column_to_survey(self.layers)
+            if col is None:
+                raise AuditError("every column is surveyed, yet neither a corridor nor no passage")
+            ends = sorted([(0, col), (self.seabed.n - 1, col)], key=lambda c: math.dist(c, v.pos))
+            v.fly_route(ends, Phase.SURVEY)
+            self.layers = self.layers.with_survey_column(col)
+            return
+        path, record = _plan(instance, cfg, v.round, self.stop, v.knowledge, self.rest)
+        self._record(record)
+        cells = [instance.nodes[node].cell for node in path[1:]]
+        found = v.fly_plan(cells)
+        self.rest = ()
+        if found is not None:
+            # the plan assumed it complex: a new anchor, and plan again
+            cell, seen_before = found
+            self.rest = tuple(cells[cells.index(cell) + 1 :])
+            self.layers = self.layers.with_anchor(cell)
+            self._replanned(Replan(v.round, flat_cause(cell, seen_before), cell))
+
+
+def flat_cause(cell: Cell, seen_before: bool) -> str:
+    """Why a plan was abandoned at ``cell``, for its :class:`Replan`."""
+    return f"{waypoint_id(cell)} {'seen flat on the way' if seen_before else 'found flat'}"

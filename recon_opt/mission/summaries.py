@@ -1,0 +1,128 @@
+"""What a mission did, for people: the summary table and the knowledge at its end."""
+
+from __future__ import annotations
+
+import statistics
+from collections.abc import Sequence
+
+from recon_opt.formats.tables import table
+from recon_opt.models import Cell, Knowledge, MissionLog, Outcome, Seabed
+from recon_opt.models.fleet import FleetLog
+
+__all__ = ["final_knowledge", "fleet_summary", "mission_summary", "observed_by"]
+
+
+def final_knowledge(log: MissionLog, seabed: Seabed) -> Knowledge:
+    """What the vehicle knew at the end of ``log``: the start and every cell its legs observed."""
+    return observed_by([log], seabed)
+
+
+def observed_by(logs: Sequence[MissionLog], seabed: Seabed) -> Knowledge:
+    """What the vehicles of ``logs`` observed together: their starts and every cell their legs
+    observed (a log without legs counts cell (0, 0), the single vehicle's launch)."""
+    cells: list[Cell] = []
+    for log in logs:
+        cells.append(log.legs[0].start if log.legs else (0, 0))
+        cells.extend(c for leg in log.legs for c in leg.observed)
+    return Knowledge.unknown(seabed.n, seabed.side_m).observe(cells, seabed)
+
+
+def mission_summary(log: MissionLog, oracle: MissionLog | None = None) -> str:
+    """A readable account of a mission: outcome, distance, rounds, replans, planning time."""
+    km = log.distance_m / 1000
+    lines = [f"outcome     {log.outcome.value.replace('_', ' ')} ({log.method})"]
+    ratio = ""
+    decided = log.outcome in (Outcome.CORRIDOR, Outcome.NO_PASSAGE)
+    if oracle is not None and oracle.distance_m > 0 and decided:
+        times_oracle = log.distance_m / oracle.distance_m
+        ratio = f", {times_oracle:.2f} × the oracle's {oracle.distance_m / 1000:.1f} km"
+    lines.append(f"distance    {km:.2f} km{ratio}")
+    if log.corridor:
+        lines.append(
+            f"corridor    {len(log.corridor_cells)} cells, {log.corridor_length_m / 1000:.2f} km, "
+            f"from {log.corridor[0]} to {log.corridor[-1]}"
+        )
+    if log.known_corridor:
+        lines.append(
+            f"shortest    {log.known_corridor_length_m / 1000:.2f} km through cells known flat, "
+            f"from {log.known_corridor[0]} to {log.known_corridor[-1]} "
+            f"({len(log.known_corridor)} turning points)"
+        )
+    times = sorted(r.planning_time_s for r in log.rounds)
+    if times:
+        median = statistics.median(times)
+        lines.append(
+            f"rounds      {len(log.rounds)} planned, {len(log.replans)} replans, "
+            f"{log.phase3_attempts} corridor attempts; planning {log.planning_time_s:.1f} s "
+            f"(median {median:.2f} s, max {times[-1]:.2f} s per round)"
+        )
+    lines.append(
+        f"observed    {log.observed_fraction:.1%} of the area; "
+        f"wall time {_seconds(log.wall_time_s)}"
+    )
+    lines.append("")
+    lines.append(
+        table(
+            ["phase", "km"], [[p, round(d / 1000, 2)] for p, d in log.distance_by_phase().items()]
+        )
+    )
+    return "\n".join(lines)
+
+
+def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
+    """A readable account of a fleet mission: outcome, makespan, each vehicle, each rendezvous."""
+    first = log.vehicles[0]
+    names = ", ".join(a.name for a in log.assets)
+    lines = [
+        f"outcome     {log.outcome.value.replace('_', ' ')} ({log.method}, "
+        f"{len(log.assets)} vehicles: {names})"
+    ]
+    ratio = ""
+    if oracle is not None and oracle.distance_m > 0 and log.outcome in _DECIDED:
+        ratio = f", {log.distance_m / oracle.distance_m:.2f} × the oracle's"
+    lines.append(
+        f"makespan    {log.makespan_s / 60:.1f} min to the decision; "
+        f"distance {log.distance_m / 1000:.2f} km over the fleet{ratio}"
+    )
+    if first.corridor:
+        lines.append(
+            f"corridor    {len(first.corridor_cells)} cells, "
+            f"{first.corridor_length_m / 1000:.2f} km, "
+            f"from {first.corridor[0]} to {first.corridor[-1]}"
+        )
+    lost = sum(not s.exchanged for s in log.surfacings)
+    lines.append(
+        f"rounds      {len(log.rounds)} planned, {log.replans} replans; planning "
+        f"{log.planning_time_s:.1f} s; {len(log.surfacings)} rendezvous ({lost} exchanges lost)"
+    )
+    lines.append(
+        f"observed    {log.observed_fraction:.1%} of the area; "
+        f"wall time {_seconds(log.wall_time_s)}"
+    )
+    rows = [
+        [a.name, f"{a.speed_mps:g}", round(v.distance_m / 1000, 2), len(v.legs), len(v.replans)]
+        for a, v in zip(log.assets, log.vehicles, strict=True)
+    ]
+    lines += ["", table(["vehicle", "m/s", "km", "legs", "replans"], rows)]
+    if log.surfacings:
+        meets = [
+            [f"{s.time_s / 60:.1f}", list(s.place), "yes" if s.exchanged else "lost"]
+            for s in log.surfacings
+        ]
+        lines += ["", table(["rendezvous (min)", "place", "exchanged"], meets)]
+    return "\n".join(lines)
+
+
+_DECIDED = (Outcome.CORRIDOR, Outcome.NO_PASSAGE)
+
+
+def _seconds(t: float) -> str:
+    """A measured duration, in milliseconds below a hundredth of a second (a baseline's few
+    milliseconds are not "0.00 s").
+
+    Examples
+    --------
+    >>> _seconds(2.345), _seconds(0.0042)
+    ('2.35 s', '4.2 ms')
+    """
+    return f"{t:.2f} s" if t >= 0.01 else f"{t * 1000:.1f} ms"

@@ -1,0 +1,79 @@
+"""The simulated AUV: where it is, what it knows, where it has been, and how far it may go.
+
+A vehicle flies straight legs between cell centres and observes every cell a leg touches
+(the leg's supercover); it refuses a leg past its endurance, and any leg once the stop flag
+is set.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Sequence
+
+from recon_opt.models import Cell, CellState, Knowledge, Leg, Phase, Seabed
+from recon_opt.world.survey import cells_along, route_length_m
+
+__all__ = ["AUV", "EnduranceSpentError", "StoppedError"]
+
+
+class EnduranceSpentError(Exception):
+    """The next leg would take the vehicle past its endurance."""
+
+
+class StoppedError(Exception):
+    """The stop flag was set: the vehicle flies no further leg."""
+
+
+class AUV:
+    """The simulated AUV: where it is, what it knows, where it has been."""
+
+    def __init__(
+        self,
+        seabed: Seabed,
+        endurance_m: float,
+        start: Cell = (0, 0),
+        stop: threading.Event | None = None,
+    ):
+        self.seabed = seabed
+        self.stop = stop or threading.Event()
+        self.knowledge = Knowledge.unknown(seabed.n, seabed.side_m)
+        self.knowledge = self.knowledge.observe([start], seabed)
+        self.pos = start
+        self.endurance_m = endurance_m
+        self.legs: list[Leg] = []
+        self.distance = 0.0
+        self.round = 0
+
+    def fly(self, target: Cell, phase: Phase) -> None:
+        """Fly straight to ``target``, observing every cell the leg touches."""
+        if self.stop.is_set():
+            raise StoppedError
+        if target == self.pos:
+            return
+        length = route_length_m([self.pos, target], self.seabed.cell_m)
+        if self.distance + length > self.endurance_m + 1e-9:
+            raise EnduranceSpentError
+        cells = cells_along([self.pos, target])
+        unknown = self.knowledge.unknown_mask
+        new = tuple(c for c in cells if unknown[c])
+        self.knowledge = self.knowledge.observe(new, self.seabed)
+        self.legs.append(Leg(self.pos, target, length, phase, self.round, new))
+        self.distance += length
+        self.pos = target
+
+    def fly_route(self, route: list[Cell], phase: Phase) -> None:
+        """Fly through every cell of ``route`` in turn."""
+        for cell in route:
+            self.fly(cell, phase)
+
+    def fly_plan(self, waypoints: Sequence[Cell]) -> tuple[Cell, bool] | None:
+        """Fly to each of a plan's waypoints in turn, assumed complex, and stop at the first
+        one that is flat: return it and whether it was seen flat on the way to another
+        (a waypoint already known is not flown to).  None when every one was complex."""
+        for cell in waypoints:
+            seen_before = self.knowledge.at(cell) is not CellState.UNKNOWN
+            if not seen_before:
+                self.fly(cell, Phase.PLAN)
+            if self.knowledge.at(cell) is CellState.FLAT:
+                return cell, seen_before
+        return None

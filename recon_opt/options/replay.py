@@ -1,0 +1,183 @@
+"""A mission's log is enough to fly it again: what was flown, on what seabed, with what settings.
+
+A :class:`MissionSpec` holds the seabed itself (not only the seed that made it), where it
+came from, the package version, and the mission's configuration or the baseline flown.
+Every mission log the command line writes carries one (``"replay"``); :func:`fly` flies it
+again, and :func:`differences` says whether the new flight matches the old one.  A mission
+repeats exactly when its planner does: greedy, the baselines, and planners bounded by
+iterations whose rounds end before their time bound.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from recon_opt import __version__
+from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
+from recon_opt.formats.documents import (
+    Document,
+    check_header,
+    header,
+    seabed_from_dict,
+    seabed_to_dict,
+)
+from recon_opt.mission.baselines import BASELINES, run_baseline
+from recon_opt.mission.loop import MissionConfig, run_mission
+from recon_opt.models import MissionLog, ReconInputError, RoundRecord, Seabed
+from recon_opt.models.fleet import DEFAULT_ENDURANCE_M, Asset, FleetLog
+
+__all__ = [
+    "PREDATED_SETTINGS",
+    "MissionSpec",
+    "differences",
+    "fly",
+    "spec_from_dict",
+    "spec_to_dict",
+]
+
+PREDATED_SETTINGS: dict[str, Any] = {"barrier_first": False, "phase3_order": "nearer-end"}
+"""Settings whose default changed after logs without them were written: such a log is flown
+again with the value that its code used (the barrier weighed first and phase 3's ``expected``
+order became the defaults with issue 16's study)."""
+
+
+@dataclass(frozen=True)
+class MissionSpec:
+    """A mission to fly: a seabed and either a planner's configuration or a baseline.
+
+    Parameters
+    ----------
+    seabed
+        The ground truth.
+    config
+        The planner mission's settings (None for a baseline).
+    baseline
+        ``full``, ``seebyte`` or ``oracle`` (None for a planner mission).
+    endurance_m
+        A baseline's endurance (a planner mission's is in its config).
+    source
+        Where the seabed came from (generator arguments or a map file), for people.
+    fleet
+        A fleet mission's vehicles and rendezvous (None: one vehicle).
+    """
+
+    seabed: Seabed
+    config: MissionConfig | None = None
+    baseline: str | None = None
+    endurance_m: float = DEFAULT_ENDURANCE_M
+    source: dict[str, Any] = field(default_factory=dict)
+    fleet: FleetConfig | None = None
+
+    def __post_init__(self) -> None:
+        if (self.config is None) == (self.baseline is None):
+            raise ReconInputError("a mission is a planner's config or a baseline, exactly one")
+        if self.fleet is not None and self.baseline is not None:
+            raise ReconInputError("a baseline flies one vehicle: it has no fleet")
+        if self.baseline is not None and self.baseline not in BASELINES:
+            names = ", ".join(BASELINES)
+            raise ReconInputError(f"baseline must be one of {names}, got {self.baseline!r}")
+
+
+def fly(
+    spec: MissionSpec,
+    on_round: Callable[[RoundRecord], None] | None = None,
+    stop: threading.Event | None = None,
+) -> MissionLog | FleetLog:
+    """Fly the mission ``spec`` describes."""
+    if spec.baseline is not None:
+        return run_baseline(spec.seabed, spec.baseline, spec.endurance_m)
+    if spec.fleet is not None:
+        return run_fleet_mission(spec.seabed, spec.fleet, spec.config, on_round, stop)
+    return run_mission(spec.seabed, spec.config, on_round=on_round, stop=stop)
+
+
+def spec_to_dict(spec: MissionSpec) -> Document:
+    """The spec as the ``replay`` object of a mission log."""
+    return {
+        **header("replay"),
+        "recon_opt_version": __version__,
+        "seabed": seabed_to_dict(spec.seabed),
+        "seabed_source": spec.source,
+        "config": dataclasses.asdict(spec.config) if spec.config is not None else None,
+        "baseline": spec.baseline,
+        "endurance_m": spec.endurance_m,
+        "fleet": _fleet_to_dict(spec.fleet) if spec.fleet is not None else None,
+    }
+
+
+def _fleet_to_dict(fleet: FleetConfig) -> Document:
+    doc = dataclasses.asdict(fleet)
+    for a in doc["assets"]:
+        a["start"] = list(a["start"]) if a["start"] is not None else None
+    return doc
+
+
+def _fleet_from_dict(doc: object) -> FleetConfig:
+    if not isinstance(doc, dict):
+        raise ReconInputError(f"field 'replay.fleet' must be an object, got {doc!r}")
+    assets = doc.get("assets")
+    if not isinstance(assets, list) or not all(isinstance(a, dict) for a in assets):
+        raise ReconInputError("field 'replay.fleet.assets' must be a list of objects")
+    try:
+        vehicles = tuple(
+            Asset(**{**a, "start": tuple(a["start"]) if a.get("start") is not None else None})
+            for a in assets
+        )
+        settings = {k: v for k, v in doc.items() if k != "assets"}
+        return FleetConfig(vehicles, **settings)
+    except TypeError as exc:
+        raise ReconInputError(f"field 'replay.fleet': {exc}") from None
+
+
+def spec_from_dict(doc: object) -> MissionSpec:
+    """The spec of a mission log's ``replay`` object (or of a whole mission log)."""
+    if isinstance(doc, dict) and doc.get("schema") == "recon_opt.mission":
+        if not isinstance(doc.get("replay"), dict):
+            raise ReconInputError("the mission log has no 'replay' object to fly it again from")
+        doc = doc["replay"]
+    d = check_header(doc, "replay")
+    config = d.get("config")
+    cfg = None
+    if config is not None:
+        if not isinstance(config, dict):
+            raise ReconInputError(f"field 'replay.config' must be an object, got {config!r}")
+        names = {f.name for f in dataclasses.fields(MissionConfig)}
+        unknown = sorted(set(config) - names)
+        if unknown:
+            raise ReconInputError(f"field 'replay.config' has an unknown setting {unknown[0]!r}")
+        try:
+            cfg = MissionConfig(**{**PREDATED_SETTINGS, **config})
+        except TypeError as exc:
+            raise ReconInputError(f"field 'replay.config': {exc}") from None
+    endurance = d.get("endurance_m", DEFAULT_ENDURANCE_M)
+    if not (isinstance(endurance, int | float) and math.isfinite(endurance) and endurance > 0):
+        raise ReconInputError(f"field 'replay.endurance_m' must be > 0, got {endurance!r}")
+    source = d.get("seabed_source", {})
+    fleet = d.get("fleet")
+    return MissionSpec(
+        seabed_from_dict(d.get("seabed")),
+        cfg,
+        d.get("baseline"),
+        float(endurance),
+        source if isinstance(source, dict) else {},
+        _fleet_from_dict(fleet) if fleet is not None else None,
+    )
+
+
+def differences(log: MissionLog | FleetLog, recorded: Document) -> list[str]:
+    """How ``log`` differs from a recorded mission log in outcome, distance and corridor
+    (empty when it flew the same mission)."""
+    out = []
+    if log.outcome.value != recorded.get("outcome"):
+        out.append(f"outcome {log.outcome.value} (recorded {recorded.get('outcome')})")
+    distance = recorded.get("distance_m")
+    if not (isinstance(distance, int | float) and abs(log.distance_m - distance) <= 1e-6):
+        out.append(f"distance {log.distance_m:.3f} m (recorded {distance})")
+    if [list(c) for c in log.corridor] != recorded.get("corridor"):
+        out.append("corridor")
+    return out

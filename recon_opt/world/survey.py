@@ -1,0 +1,109 @@
+"""Phase 1, the coarse lawnmower (SPEC §2), and observation along any path."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+
+from recon_opt.models import Cell, Knowledge, ReconInputError, Seabed
+from recon_opt.world.seabed import supercover
+
+__all__ = [
+    "cells_along",
+    "lawnmower_route",
+    "lawnmower_shares",
+    "observe_route",
+    "route_length_m",
+]
+
+
+def lawnmower_route(n: int) -> tuple[Cell, ...]:
+    """The turning points of the phase-1 lawnmower on an ``n × n`` grid.
+
+    Down column 0, along row ``n − 1`` to column ``n // 2``, up column
+    ``n // 2``, along row 0 to column ``n − 1``, down column ``n − 1``.
+
+    Examples
+    --------
+    >>> lawnmower_route(20)
+    ((0, 0), (19, 0), (19, 10), (0, 10), (0, 19), (19, 19))
+    """
+    if isinstance(n, bool) or not isinstance(n, int) or n < 3:
+        raise ReconInputError(f"n must be an integer of at least 3, got n={n!r}")
+    mid, last = n // 2, n - 1
+    return ((0, 0), (last, 0), (last, mid), (0, mid), (0, last), (last, last))
+
+
+def lawnmower_shares(n: int, weights: Sequence[float]) -> tuple[tuple[Cell, ...], ...]:
+    """The lawnmower cut into consecutive pieces, one per vehicle, of lengths proportional to
+    ``weights`` (the vehicles' speeds: they finish together); each piece is its turning points.
+
+    The pieces observe together what the whole lawnmower observes.
+
+    Examples
+    --------
+    >>> lawnmower_shares(20, [1, 1])
+    (((0, 0), (19, 0), (19, 10), (10, 10)), ((10, 10), (0, 10), (0, 19), (19, 19)))
+    """
+    route = lawnmower_route(n)
+    steps: list[Cell] = [route[0]]
+    for a, b in itertools.pairwise(route):
+        dr, dc = (b[0] > a[0]) - (b[0] < a[0]), (b[1] > a[1]) - (b[1] < a[1])
+        while steps[-1] != b:
+            steps.append((steps[-1][0] + dr, steps[-1][1] + dc))
+    total = sum(weights)
+    cuts = [0]
+    for k in range(1, len(weights)):
+        cuts.append(round(len(steps[1:]) * sum(weights[:k]) / total))
+    cuts.append(len(steps) - 1)
+    if any(b <= a for a, b in itertools.pairwise(cuts)):
+        raise ReconInputError(
+            f"the {len(steps) - 1} cells of the lawnmower cannot be shared by {len(weights)} "
+            "vehicles in these proportions"
+        )
+    return tuple(_turning_points(steps[a : b + 1]) for a, b in itertools.pairwise(cuts))
+
+
+def _turning_points(cells: Sequence[Cell]) -> tuple[Cell, ...]:
+    """The first cell, every cell where the direction changes, and the last."""
+    keep = [cells[0]]
+    for prev, here, nxt in zip(cells, cells[1:], cells[2:], strict=False):
+        if (here[0] - prev[0], here[1] - prev[1]) != (nxt[0] - here[0], nxt[1] - here[1]):
+            keep.append(here)
+    if len(cells) > 1:
+        keep.append(cells[-1])
+    return tuple(keep)
+
+
+def cells_along(route: Sequence[Cell]) -> tuple[Cell, ...]:
+    """Cells observed along a route of cell centres, in the order first touched.
+
+    A single-cell route observes that cell.
+    """
+    if not route:
+        return ()
+    seen: dict[Cell, None] = {route[0]: None}
+    for a, b in itertools.pairwise(route):
+        if a == b:
+            continue
+        # order the leg's cells by distance from its start
+        ax, ay = a[1], a[0]
+        leg = sorted(supercover(a, b), key=lambda c: (c[1] - ax) ** 2 + (c[0] - ay) ** 2)
+        for cell in leg:
+            seen.setdefault(cell, None)
+    return tuple(seen)
+
+
+def observe_route(knowledge: Knowledge, seabed: Seabed, route: Sequence[Cell]) -> Knowledge:
+    """Knowledge after travelling ``route``: every touched cell takes its true state."""
+    n = knowledge.n
+    for cell in route:
+        if not (0 <= cell[0] < n and 0 <= cell[1] < n):
+            raise ReconInputError(f"route cell {cell} is outside the {n}x{n} grid")
+    return knowledge.observe(cells_along(route), seabed)
+
+
+def route_length_m(route: Sequence[Cell], cell_m: float) -> float:
+    """Length in metres of a route of cell centres with cells of side ``cell_m``."""
+    return cell_m * sum(math.hypot(a[0] - b[0], a[1] - b[1]) for a, b in itertools.pairwise(route))
