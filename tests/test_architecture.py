@@ -61,27 +61,30 @@ def test_the_front_door_is_short() -> None:
     assert lines["solve"] <= 60
 
 
-def _imported(tree: ast.AST) -> set[str]:
-    """The package modules a tree imports, at any depth of code but a type checker's block."""
+def _imported(tree: ast.AST, modules: set[str]) -> set[str]:
+    """The package modules a tree imports, at any depth of code but a type checker's block:
+    ``from P import m`` of a submodule ``m`` imports ``P.m``; of any other name, ``P``."""
     for node in ast.walk(tree):
         if isinstance(node, ast.If) and getattr(node.test, "id", None) == "TYPE_CHECKING":
             node.body = []
     found: set[str] = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            if node.module.startswith("recon_opt"):
-                found.add(node.module)
-                found.update(f"{node.module}.{a.name}" for a in node.names)
+            for a in node.names:
+                sub = f"{node.module}.{a.name}"
+                found.add(sub if sub in modules else node.module)
         elif isinstance(node, ast.Import):
-            found.update(a.name for a in node.names if a.name.startswith("recon_opt"))
-    return found
+            found.update(a.name for a in node.names)
+    return found & modules
 
 
 def _imports() -> dict[str, set[str]]:
     """Each module of the package and the package modules it imports."""
-    graph = {_name(p): _imported(ast.parse(p.read_text(encoding="utf-8"))) for p in MODULES}
-    modules = set(graph)
-    return {m: {d for d in deps if d in modules and d != m} for m, deps in graph.items()}
+    modules = {_name(p) for p in MODULES}
+    graph = {
+        _name(p): _imported(ast.parse(p.read_text(encoding="utf-8")), modules) for p in MODULES
+    }
+    return {m: deps - {m} for m, deps in graph.items()}
 
 
 def _acyclic(graph: dict[str, set[str]], what: str) -> None:

@@ -7,18 +7,17 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from recon_opt.cli.shared import (
-    INTERRUPTED_EXIT,
-    dumps,
+from recon_opt.cli.shared import INTERRUPTED_EXIT, dumps
+from recon_opt.models import ReconInputError
+from recon_opt.options.arguments import (
     fleet_args,
     iterations_arg,
-    make_seabed,
     objective_arg,
     seabed_args,
-    solve_as_asked,
     time_limit_arg,
 )
-from recon_opt.models import ReconInputError
+from recon_opt.options.seabed import make_seabed
+from recon_opt.options.solve import solve_as_asked
 
 __all__ = ["add_check_parser", "add_export_parser"]
 

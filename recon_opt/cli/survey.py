@@ -3,22 +3,16 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import Any
 
-from recon_opt.cli.shared import (
-    figure_arg,
-    make_seabed,
-    reward_args,
-    save_map,
-    save_map_arg,
-    seabed_args,
-)
+from recon_opt.cli.shared import figure_arg, save_map, use_agg
+from recon_opt.options.seabed import make_seabed
 
 __all__ = ["add_parser"]
 
 
 def add_parser(sub: Any) -> None:
+    from recon_opt.options.survey import add_survey_options
 
     survey = sub.add_parser(
         "survey",
@@ -26,14 +20,7 @@ def add_parser(sub: Any) -> None:
         description="Fly the phase-1 lawnmower over a seabed, formulate the first phase-2 "
         "instance (hypotheses, waypoints of interest, rewards), print its size and draw it.",
     )
-    seabed_args(survey)
-    reward_args(survey)
-    survey.add_argument("--out", type=Path, help="write the instance as JSON to this file")
-    survey.add_argument(
-        "--figure", type=Path, help="write the survey figure (.png, .svg or .pdf) to this file"
-    )
-    save_map_arg(survey)
-    survey.add_argument("--force", action="store_true", help="overwrite existing output files")
+    add_survey_options(survey)
     survey.set_defaults(func=run)
 
 
@@ -54,8 +41,6 @@ def run(args: argparse.Namespace) -> int:
         write_document(instance_to_dict(result.instance), args.out, force=True)
         print(f"instance    written to {args.out}")
     if args.figure is not None:
-        from recon_opt.cli.shared import use_agg
-
         use_agg()
         from recon_opt.report.figures import save_figure, survey_figure
 

@@ -1,8 +1,9 @@
-"""A study task's command line, read by the command line's own parsers and checked.
+"""A study task's command line, read by the options the command line reads, and checked.
 
 A study's option means exactly what the command's option means: each task is the command line
 that runs it (``mission …``, ``solve FILE …``, or for a generated round ``round SURVEY-OPTIONS
--- SOLVE-OPTIONS``), parsed by the parsers of ``recon-opt survey``, ``mission`` and ``solve``.
+-- SOLVE-OPTIONS``), parsed with the options of ``recon-opt survey``, ``mission`` and ``solve``
+from :mod:`recon_opt.options`.
 """
 
 from __future__ import annotations
@@ -32,16 +33,21 @@ OUTPUT_OPTIONS = frozenset(
 
 @functools.cache
 def _parser() -> argparse.ArgumentParser:
-    """The parsers of the commands a study runs (``survey``, ``mission``, ``solve``), as the
-    command line has them; built once (a spec of thousands of tasks is checked in seconds)."""
-    from recon_opt.cli.mission import add_parser as mission_parser
-    from recon_opt.cli.solve import add_parser as solve_parser
-    from recon_opt.cli.survey import add_parser as survey_parser
+    """A parser of the commands a study runs (``survey``, ``mission``, ``solve``) with the
+    options the command line gives them; built once (a spec of thousands of tasks is checked
+    in seconds)."""
+    from recon_opt.options.mission import add_mission_options
+    from recon_opt.options.solve import add_solve_options
+    from recon_opt.options.survey import add_survey_options
 
     parser = argparse.ArgumentParser(prog="recon-opt")
     sub = parser.add_subparsers(dest="command", required=True)
-    for build in (survey_parser, mission_parser, solve_parser):
-        build(sub)
+    for name, add_options in (
+        ("survey", add_survey_options),
+        ("mission", add_mission_options),
+        ("solve", add_solve_options),
+    ):
+        add_options(sub.add_parser(name))
     return parser
 
 
@@ -91,13 +97,13 @@ def round_settings(words: list[str]) -> argparse.Namespace:
 def check_argv(argv: list[str]) -> None:
     """Parse ``argv`` and settle its settings (seabed, mission config, solve criteria) without
     running anything; raises :class:`ReconInputError` naming what is wrong."""
-    from recon_opt.cli.mission import spec_of
+    from recon_opt.options.mission import spec_of
 
     if argv[0] == "round":
         survey, solve = split_round(argv)
         args = parse(survey)
-        from recon_opt.cli.shared import make_seabed
         from recon_opt.models.checks import check_positive
+        from recon_opt.options.seabed import make_seabed
 
         make_seabed(args)
         check_positive(args.lam, "lam (λ)")
@@ -107,6 +113,6 @@ def check_argv(argv: list[str]) -> None:
     if argv[0] == "mission":
         spec_of(args)
     elif argv[0] == "solve":
-        from recon_opt.cli.solve import problem_of
+        from recon_opt.options.solve import problem_of
 
         problem_of(args)

@@ -1,8 +1,8 @@
 """One task of a study, as a worker runs it: a mission, or a solve, turned into a row.
 
-A task is the command line that runs it; the worker parses it with the command line's own
-parser, so a study's option means exactly what the command's option means.  A task never
-raises: its row carries the error instead.
+A task is the command line that runs it; the worker parses it with the command line's
+options (:mod:`recon_opt.studies.argv`), so a study's option means exactly what the command's
+option means.  A task never raises: its row carries the error instead.
 """
 
 from __future__ import annotations
@@ -39,9 +39,9 @@ SOLVE_FIELDS = ("status", "objective", "bound", "gap", "runtime", "time_to_first
 
 
 def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
-    from recon_opt.cli.mission import spec_of
     from recon_opt.formats.documents import log_to_dict
     from recon_opt.mission.baselines import run_baseline
+    from recon_opt.options.mission import spec_of
     from recon_opt.options.replay import fly
     from recon_opt.world.corridors import flat_corridor_exists
 
@@ -65,7 +65,7 @@ def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _solve_row(problem: Any, args: argparse.Namespace) -> dict[str, Any]:
-    from recon_opt.cli.shared import solve_as_asked
+    from recon_opt.options.solve import solve_as_asked
 
     r = solve_as_asked(problem, args)
     row = {k: getattr(r, k) for k in SOLVE_FIELDS}
@@ -82,14 +82,14 @@ def _run(task: Task) -> dict[str, Any]:
     if task.kind == "mission":
         return _mission_row(parse(argv))
     if task.kind == "round":
-        from recon_opt.cli.shared import make_seabed
         from recon_opt.mission.loop import run_phase1
+        from recon_opt.options.seabed import make_seabed
 
         survey, solve = split_round(argv)
         args = parse(survey)
         instance = run_phase1(make_seabed(args), lam=args.lam, beta=args.beta).instance
         return _solve_row(instance, round_settings(solve))
-    from recon_opt.cli.solve import problem_of
+    from recon_opt.options.solve import problem_of
 
     args = parse(argv)
     return _solve_row(problem_of(args), args)

@@ -1,0 +1,132 @@
+"""The option groups the commands share, as argparse arguments: the seabed, the rewards, what a
+plan is worth, the solve's limits, a fleet's vehicles and windows, and the map to save.
+
+Each group is defined once here, so an option means one thing on every command and in every
+study task that gives it.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+__all__ = [
+    "fleet_args",
+    "iterations_arg",
+    "objective_arg",
+    "reward_args",
+    "save_map_arg",
+    "seabed_args",
+    "time_limit_arg",
+]
+
+
+def iterations_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--iterations",
+        type=int,
+        help="perturbations of the search at most (per round): with --seed, runs that end "
+        "before the time limit repeat exactly",
+    )
+
+
+def objective_arg(p: argparse.ArgumentParser) -> None:
+    """``--objective coverage|mf|expected``: what a plan is worth."""
+    from recon_opt.models import Objective
+
+    p.add_argument(
+        "--objective",
+        choices=[o.value for o in Objective],
+        default=Objective.COVERAGE.value,
+        help="what a plan is worth: coverage (each hypothesis disproved counts once; default), "
+        "mf (the paper's decaying rewards, its Figure 8) or expected (coverage as the plan will "
+        "be flown, cut short at the first waypoint found flat; a mission estimates the chances)",
+    )
+
+
+def time_limit_arg(p: argparse.ArgumentParser, what: str) -> None:
+    from recon_opt.solver.orienteering import DEFAULT_TIME_LIMIT
+
+    p.add_argument(
+        "--time-limit",
+        type=float,
+        default=DEFAULT_TIME_LIMIT,
+        help=f"{what} (default {DEFAULT_TIME_LIMIT:g})",
+    )
+
+
+def seabed_args(p: argparse.ArgumentParser) -> None:
+    from recon_opt.models import DEFAULT_SIDE_M
+
+    g = p.add_argument_group("seabed")
+    g.add_argument("--seed", type=int, default=0, help="random seed of the seabed (default 0)")
+    g.add_argument("--n", type=int, default=20, help="cells along each side (default 20)")
+    g.add_argument("--flat", type=float, default=0.5, help="flat fraction in [0, 1] (default 0.5)")
+    g.add_argument(
+        "--corr", type=float, default=2.0, help="correlation length in cells, >= 0 (default 2)"
+    )
+    g.add_argument(
+        "--map",
+        type=Path,
+        help="ASCII map ('.' flat, '#' complex) or seabed JSON; overrides the generator",
+    )
+    g.add_argument(
+        "--side",
+        type=float,
+        default=DEFAULT_SIDE_M,
+        help=f"side of the area in metres (default {DEFAULT_SIDE_M:g})",
+    )
+
+
+def fleet_args(
+    p: argparse.ArgumentParser,
+    vehicles: str,
+    every: str,
+    defaults: tuple[float | None, float | None],
+    shown: tuple[str, str],
+) -> Any:
+    """``--vehicles``, ``--rendezvous-every`` and ``--window`` in a "fleet" group, returned
+    for more; ``vehicles`` and ``every`` say what the first two mean to the command,
+    ``defaults`` are the last two's and ``shown`` how their help says them."""
+    g = p.add_argument_group("fleet (the paper's §7)")
+    g.add_argument("--vehicles", type=int, default=1, help=vehicles)
+    g.add_argument(
+        "--rendezvous-every",
+        type=float,
+        default=defaults[0],
+        help=f"{every} (default {shown[0]})",
+    )
+    g.add_argument(
+        "--window",
+        type=float,
+        default=defaults[1],
+        help=f"seconds a surfacing window stays open (default {shown[1]})",
+    )
+    return g
+
+
+def reward_args(p: argparse.ArgumentParser) -> None:
+    """``--lam`` and ``--beta``: the rewards of the hypotheses."""
+    from recon_opt.world.hypotheses import DEFAULT_BETA, DEFAULT_LAMBDA
+
+    p.add_argument(
+        "--lam",
+        type=float,
+        default=DEFAULT_LAMBDA,
+        help=f"λ, metres per unit of hypothesis weight, > 0 (default {DEFAULT_LAMBDA:g})",
+    )
+    p.add_argument(
+        "--beta",
+        type=float,
+        default=DEFAULT_BETA,
+        help=f"β of the weights (default {DEFAULT_BETA:g})",
+    )
+
+
+def save_map_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--save-map",
+        type=Path,
+        help="write the seabed as an ASCII map ('.' flat, '#' complex) that --map reads back",
+    )

@@ -1,0 +1,294 @@
+"""A mission as the options ask for it: the options of ``recon-opt mission`` (seabed, planner,
+the loop's rules, rewards, fleet, outputs) and the mission they describe, a
+:class:`~recon_opt.options.replay.MissionSpec`: a planner's, a baseline's, a fleet's, or a
+logged mission's to fly again."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from recon_opt.models import ReconInputError
+from recon_opt.options.arguments import (
+    fleet_args,
+    objective_arg,
+    reward_args,
+    save_map_arg,
+    seabed_args,
+    time_limit_arg,
+)
+from recon_opt.options.seabed import make_seabed, seabed_source
+
+if TYPE_CHECKING:
+    from recon_opt.fleet.flight import FleetConfig
+    from recon_opt.options.replay import MissionSpec
+
+__all__ = ["FLIGHT_OPTIONS", "add_mission_options", "fleet_of", "spec_of"]
+
+FLIGHT_OPTIONS = (
+    "seed",
+    "n",
+    "flat",
+    "corr",
+    "map",
+    "side",
+    "planner",
+    "baseline",
+    "time_limit",
+    "iterations",
+    "endurance",
+    "gap",
+    "confidence",
+    "horizon",
+    "replan",
+    "phase3_order",
+    "barrier_check",
+    "barrier_first",
+    "lam",
+    "beta",
+    "planner_seed",
+    "threads",
+    "objective",
+    "vehicles",
+    "fleet",
+    "rendezvous_every",
+    "window",
+    "comms_loss",
+    "never_surface",
+)
+"""The options that say what to fly: a replay takes them all from its log."""
+
+
+def add_mission_options(p: argparse.ArgumentParser) -> None:
+    """Every option of ``recon-opt mission``, in the order its help lists them; the parser's
+    ``flight_defaults`` are the defaults of :data:`FLIGHT_OPTIONS` (a replay refuses others)."""
+    from recon_opt.mission import loop as m
+    from recon_opt.mission.baselines import BASELINES
+
+    seabed_args(p)
+    p.add_argument("--planner", choices=m.PLANNERS, help="the phase-2 planner (default auto)")
+    p.add_argument("--baseline", choices=BASELINES, help="fly a baseline instead of a planner")
+    _planner_limits(p)
+    _loop_rules(p)
+    reward_args(p)
+    objective_arg(p)
+    p.add_argument(
+        "--planner-seed", type=int, help="seed of the planner's search (default: --seed)"
+    )
+    p.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")
+    _fleet_options(p)
+    _outputs(p)
+    p.set_defaults(flight_defaults={o: p.get_default(o) for o in FLIGHT_OPTIONS})
+
+
+def _planner_limits(p: argparse.ArgumentParser) -> None:
+    """A round's time limit and iterations, the endurance, the gap at which a plan is taken."""
+    from recon_opt.mission import loop as m
+    from recon_opt.models.fleet import DEFAULT_ENDURANCE_M
+
+    time_limit_arg(p, "planning seconds per round")
+    p.add_argument(
+        "--iterations",
+        type=int,
+        default=m.DEFAULT_ROUND_ITERATIONS,
+        help="perturbations of the search per round at most: missions repeat exactly on any "
+        f"machine unless a round reaches its time limit (default {m.DEFAULT_ROUND_ITERATIONS})",
+    )
+    p.add_argument(
+        "--endurance",
+        type=float,
+        default=DEFAULT_ENDURANCE_M,
+        help=f"endurance in metres (default {DEFAULT_ENDURANCE_M:g})",
+    )
+    p.add_argument(
+        "--gap",
+        type=float,
+        default=m.DEFAULT_ROUND_GAP,
+        help="accept a round's plan once within this relative gap "
+        f"(default {m.DEFAULT_ROUND_GAP:g})",
+    )
+
+
+def _loop_rules(p: argparse.ArgumentParser) -> None:
+    """When phase 3 starts, the horizon, the replanning rule, phase 3's order, the barrier."""
+    from recon_opt.mission import loop as m
+    from recon_opt.mission.confirmation import PHASE3_ORDERS
+    from recon_opt.world.barrier import BARRIER_ODDS
+
+    p.add_argument(
+        "--confidence",
+        type=float,
+        default=m.DEFAULT_CONFIDENCE,
+        help="known-flat fraction of a candidate corridor that starts phase 3 "
+        f"(default {m.DEFAULT_CONFIDENCE:g})",
+    )
+    p.add_argument(
+        "--horizon",
+        type=float,
+        help="a receding horizon: each round's plan at most this many metres (default none)",
+    )
+    p.add_argument(
+        "--replan",
+        choices=m.REPLAN_RULES,
+        default="always",
+        help="after a waypoint is found flat, fly the next round's plan always (default), or "
+        "only when it is better than the rest of the last plan by more than --gap",
+    )
+    p.add_argument(
+        "--phase3-order",
+        choices=PHASE3_ORDERS,
+        default=m.MissionConfig().phase3_order,
+        help="the order phase 3 flies a candidate corridor in: from its nearer end, from the "
+        "end whose attempt is shorter in expectation (default), or its unknown cells first, "
+        "least likely flat first",
+    )
+    p.add_argument(
+        "--barrier-check",
+        action=argparse.BooleanOptionalAction,
+        default=m.MissionConfig().barrier_check,
+        help=f"before a round, check the smallest open barrier when it is {BARRIER_ODDS:g} "
+        "times likelier than the candidate corridor (SPEC §6; on by default; "
+        "--no-barrier-check flies the paper's literal loop)",
+    )
+    p.add_argument(
+        "--barrier-first",
+        action=argparse.BooleanOptionalAction,
+        default=m.MissionConfig().barrier_first,
+        help="with the barrier check, weigh the barrier first: check a likelier barrier even "
+        "when the candidate corridor is confident enough for phase 3 (default on)",
+    )
+
+
+def _outputs(p: argparse.ArgumentParser) -> None:
+    """``--replay`` and what the mission writes: JSON, the log, the figure, frames, the map."""
+    p.add_argument(
+        "--replay",
+        type=Path,
+        help="fly the mission of a log (--log) again: the same seabed and settings; exit 1 "
+        "if the outcome, distance or corridor differ",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--log", type=Path, help="write the whole mission log as JSON ('-': stdout)")
+    p.add_argument("--figure", type=Path, help="write the mission figure (.png, .svg or .pdf)")
+    p.add_argument("--frames", type=Path, help="write one PNG per round and a GIF here")
+    save_map_arg(p)
+    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+
+
+def _fleet_options(p: argparse.ArgumentParser) -> None:
+    """The fleet's group: ``--vehicles`` or ``--fleet``, the windows, losses, the baseline."""
+    from recon_opt.models.fleet import DEFAULT_RENDEZVOUS_EVERY_S
+
+    g = fleet_args(
+        p,
+        "fly K identical AUVs as a fleet (default 1: one vehicle, no rendezvous)",
+        "seconds between surfacing windows",
+        (None, None),
+        (f"{DEFAULT_RENDEZVOUS_EVERY_S:g} per vehicle beyond the first", "a sixth of the period"),
+    )
+    g.add_argument(
+        "--fleet",
+        type=Path,
+        help="a fleet file (TOML): per [[vehicle]] a name, speed, endurance and start",
+    )
+    g.add_argument(
+        "--comms-loss",
+        type=float,
+        default=0.0,
+        help="chance that a surfacing exchange fails, seeded by --planner-seed (default 0)",
+    )
+    g.add_argument(
+        "--never-surface",
+        action=argparse.BooleanOptionalAction,
+        default=False,
+        help="the baseline: vehicles that never surface together, each flying a mission of its "
+        "own from its lawnmower piece; the first to decide ends the fleet",
+    )
+
+
+_FLEET_ONLY = (
+    ("--rendezvous-every", "rendezvous_every", None),
+    ("--window", "window", None),
+    ("--comms-loss", "comms_loss", 0.0),
+    ("--never-surface", "never_surface", False),
+)
+"""The options only a fleet takes: flag, name and default."""
+
+
+def _given(args: argparse.Namespace, options: tuple[tuple[str, str, Any], ...]) -> list[str]:
+    """The flags of ``options`` given other than their defaults."""
+    return [flag for flag, name, default in options if getattr(args, name) != default]
+
+
+def fleet_of(args: argparse.Namespace) -> FleetConfig | None:
+    """The fleet the arguments ask for, or None for one vehicle."""
+    from recon_opt.fleet.file import read_fleet
+    from recon_opt.fleet.flight import FleetConfig
+
+    if args.fleet is not None and args.vehicles != 1:
+        raise ReconInputError("--vehicles and --fleet exclude each other: the file lists them")
+    if args.vehicles < 1:
+        raise ReconInputError(f"--vehicles must be at least 1, got {args.vehicles}")
+    if args.fleet is None and args.vehicles == 1:
+        if given := _given(args, _FLEET_ONLY):
+            raise ReconInputError(f"{given[0]} needs a fleet: --vehicles K (K > 1) or --fleet")
+        return None
+    if args.baseline is not None:
+        raise ReconInputError("--baseline flies one vehicle: it cannot be given with a fleet")
+    if args.never_surface and (given := _given(args, _FLEET_ONLY[:3])):
+        raise ReconInputError(f"--never-surface has no rendezvous: {given[0]} cannot be given")
+    settings = {
+        "rendezvous_every_s": args.rendezvous_every,
+        "window_s": args.window,
+        "comms_loss": args.comms_loss,
+        "surfacing": not args.never_surface,
+    }
+    if args.fleet is not None:
+        if args.endurance != args.flight_defaults["endurance"]:
+            raise ReconInputError("--endurance is per vehicle in the fleet file, not on --fleet")
+        return FleetConfig(read_fleet(args.fleet), **settings)
+    return FleetConfig.identical(args.vehicles, args.endurance, **settings)
+
+
+def spec_of(args: argparse.Namespace) -> MissionSpec:
+    """What to fly: the arguments' mission, or a log's with ``--replay``."""
+    from recon_opt.formats.documents import read_document
+    from recon_opt.mission.loop import MissionConfig
+    from recon_opt.options.replay import MissionSpec, spec_from_dict
+
+    if args.replay is not None:
+        given = [o for o, d in args.flight_defaults.items() if getattr(args, o) != d]
+        if given:
+            option = "--" + given[0].replace("_", "-")
+            raise ReconInputError(f"--replay flies the logged mission: {option} cannot be given")
+        args.recorded = read_document(args.replay)
+        return spec_from_dict(args.recorded)
+    if args.baseline is not None and args.planner is not None:
+        raise ReconInputError("--planner and --baseline exclude each other: baselines do not plan")
+    if args.endurance <= 0:
+        raise ReconInputError(f"endurance must be a positive distance, got {args.endurance}")
+    fleet = fleet_of(args)
+    seabed, source = make_seabed(args), seabed_source(args)
+    if args.baseline is not None:
+        baseline, endurance = args.baseline, args.endurance
+        return MissionSpec(seabed, baseline=baseline, endurance_m=endurance, source=source)
+    config = MissionConfig(
+        planner=args.planner or "auto",
+        time_limit=args.time_limit,
+        iterations=args.iterations,
+        endurance_m=args.endurance,
+        lam=args.lam,
+        beta=args.beta,
+        confidence=args.confidence,
+        seed=args.seed if args.planner_seed is None else args.planner_seed,
+        threads=args.threads,
+        gap_tolerance=args.gap,
+        barrier_check=args.barrier_check,
+        barrier_first=args.barrier_first,
+        objective=args.objective,
+        horizon_m=args.horizon,
+        replan=args.replan,
+        phase3_order=args.phase3_order,
+    )
+    return MissionSpec(seabed, config, source=source, fleet=fleet)

@@ -1,0 +1,131 @@
+"""A solve as the options ask for it: the problem file read by its format, the method, limits,
+seed, objective and HiGHS settings, and the solve itself stopped by the stop flag."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from recon_opt.models import Incumbent, OrienteeringProblem, ReconInputError, ReconInstance
+from recon_opt.options.arguments import iterations_arg, objective_arg, time_limit_arg
+
+if TYPE_CHECKING:
+    from recon_opt.models import SolveResult
+
+__all__ = ["READERS", "add_solve_options", "problem_format", "problem_of", "solve_as_asked"]
+
+
+def _read_recon(path: Path) -> ReconInstance:
+    from recon_opt.formats.documents import read_instance
+
+    return read_instance(path)
+
+
+def _read_op(path: Path) -> OrienteeringProblem:
+    from recon_opt.formats.benchmarks import read_op
+
+    return read_op(path)
+
+
+def _read_top(path: Path) -> OrienteeringProblem:
+    from recon_opt.formats.benchmarks import read_top
+
+    return read_top(path)
+
+
+def _read_oplib(path: Path) -> OrienteeringProblem:
+    from recon_opt.formats.benchmarks import read_oplib
+
+    return read_oplib(path)
+
+
+READERS: dict[str, Callable[[Path], OrienteeringProblem | ReconInstance]] = {
+    "recon": _read_recon,
+    "op": _read_op,
+    "oplib": _read_oplib,
+    "top": _read_top,
+}
+"""The readers of ``solve --format``."""
+
+_SUFFIXES = {".json": "recon", ".txt": "op", ".oplib": "oplib"}
+
+
+def add_solve_options(solve: argparse.ArgumentParser) -> None:
+    """The options of ``recon-opt solve``: the file, its format, the method and its limits."""
+    from recon_opt.solver.orienteering import METHODS
+    from recon_opt.solver.params import OrderRows, SolveParams
+
+    solve.add_argument("file", type=Path, help="the instance file")
+    solve.add_argument(
+        "--format",
+        choices=tuple(READERS),
+        help="file format (default: from the suffix: .json recon, .txt op, .oplib oplib; "
+        "top: a team orienteering file)",
+    )
+    solve.add_argument(
+        "--method",
+        choices=tuple(METHODS),
+        default="auto",
+        help="auto (heuristic, then the MIP warm-started by it; default), mip, heuristic",
+    )
+    time_limit_arg(solve, "wall-clock seconds")
+    iterations_arg(solve)
+    objective_arg(solve)
+    solve.add_argument("--seed", type=int, default=0, help="seed of the heuristic (default 0)")
+    solve.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")
+    gap = SolveParams().flow_rows_gap
+    solve.add_argument(
+        "--order-rows",
+        choices=[o.value for o in OrderRows],
+        default=OrderRows.AUTO.value,
+        help="budget problems: the MIP rows that order a path (default auto: flow rows on "
+        f"large problems with a gap above {100 * gap:g} %%, distance rows otherwise)",
+    )
+    solve.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def problem_format(path: Path, given: str | None) -> str:
+    """The format of ``path``: ``given``, or the one its suffix names."""
+    if given is not None:
+        return given
+    suffix = path.suffix.lower()
+    if suffix not in _SUFFIXES:
+        names = "|".join(READERS)
+        raise ReconInputError(
+            f"cannot tell the format of {str(path)!r} from its name: pass --format {names}"
+        )
+    return _SUFFIXES[suffix]
+
+
+def problem_of(args: argparse.Namespace) -> OrienteeringProblem | ReconInstance:
+    """The problem in ``args.file``, read by its format."""
+    fmt = problem_format(args.file, args.format)
+    if not args.file.exists():
+        raise ReconInputError(f"file {str(args.file)!r} does not exist")
+    return READERS[fmt](args.file)
+
+
+def solve_as_asked(
+    problem: OrienteeringProblem | ReconInstance,
+    args: argparse.Namespace,
+    on_best: Callable[[Incumbent], None] | None = None,
+) -> SolveResult:
+    """``problem`` solved with the solve options of ``args`` (those a command has: method,
+    time limit, iterations, seed, objective, threads, order rows), stopped by its stop flag."""
+    from recon_opt.solver.orienteering import solve
+    from recon_opt.solver.stop import Stop, StopFlag
+
+    settings = {k: getattr(args, k) for k in ("threads", "order_rows") if hasattr(args, k)}
+    return solve(
+        problem,
+        method=args.method,
+        stop=Stop(StopFlag(args.stop)),
+        time_limit=args.time_limit,
+        iterations=args.iterations,
+        seed=args.seed,
+        on_best=on_best,
+        objective=args.objective,
+        **settings,
+    )
