@@ -120,11 +120,12 @@ def test_save_map_round_trip(tmp_path: Path, capsys: pytest.CaptureFixture[str])
 
 def test_the_shortest_known_corridor_is_reported(capsys: pytest.CaptureFixture[str]) -> None:
     """On an all-flat seabed the mission confirms a corridor along its surveyed cells and
-    reports beside it the straight row of 1.9 km through cells known flat."""
+    reports beside it the straight row of 1.9 km through cells known flat; with ``--log -``
+    standard output is the log alone and the summary is on standard error."""
     assert main(["mission", "--flat", "1", "--log", "-"]) == 0
-    out = capsys.readouterr().out
-    assert "shortest    1.90 km through cells known flat" in out
-    doc = json.loads(out[out.index('{"schema": "recon_opt.mission"') :])
+    out, err = capsys.readouterr()
+    assert "shortest    1.90 km through cells known flat" in err
+    doc = json.loads(out)
     assert doc["outcome"] == "corridor"
     assert doc["known_corridor_length_m"] == pytest.approx(1900.0)
     assert len(doc["known_corridor"]) == 2  # one straight leg

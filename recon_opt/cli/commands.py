@@ -47,9 +47,9 @@ def run(
     ``working`` is set when the command starts its work (from then on a signal only sets
     ``stop``).
 
-    Returns the exit status: 0 ok, 1 a solve without a path, an invalid plan or a replay
-    that differs, 2 bad input (one line on standard error), 130 interrupted, 141 a closed
-    pipe.
+    Returns the exit status: 0 ok, 1 a solve without a path, an invalid plan, a replay
+    that differs or an output that could not be written (one line on standard error), 2 bad
+    input (one line on standard error), 130 interrupted, 141 a closed pipe.
     """
     try:
         args = parser().parse_args(argv)
@@ -61,13 +61,33 @@ def run(
     if working is not None:
         working.set()
     try:
-        return int(args.func(args))
+        status = int(args.func(args))
+        sys.stdout.flush()  # a full disk behind standard output is an error of this command
+        return status
     except ReconInputError as exc:
         print(f"recon-opt: error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:
         # the reader went away (``| head``): stop quietly, as other command-line tools do
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        os.close(devnull)
+        _stdout_to_devnull()
         return 141  # 128 + SIGPIPE, what a shell reports for such a pipe
+    except OSError as exc:  # a full disk, a read-only file system, an output gone away
+        _stdout_to_devnull()
+        print(f"recon-opt: error: {_unwritable(exc)}", file=sys.stderr)
+        return 1
+
+
+def _unwritable(exc: OSError) -> str:
+    """What could not be written, and why, in one line (inputs are read by readers that say
+    what is wrong with them, so an OSError that reaches here is an output's)."""
+    reason = exc.strerror or str(exc) or type(exc).__name__
+    what = repr(str(exc.filename)) if exc.filename is not None else "the output"
+    return f"cannot write {what}: {reason} (no output is left half-written)"
+
+
+def _stdout_to_devnull() -> None:
+    """Standard output from here on goes nowhere, so that the interpreter's last flush of
+    what is still buffered for it cannot fail again."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    os.close(devnull)

@@ -43,16 +43,23 @@ def add_parser(sub: Any) -> None:
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
-    from recon_opt.formats.outputs import check_directory, check_file
+    from recon_opt.formats.outputs import check_directory, check_distinct, check_file
+    from recon_opt.report.figures import FRAME_FILES
 
     if args.json and args.log is not None and str(args.log) == "-":
         raise ReconInputError("--log - and --json both write to standard output: choose one")
     check_file(args.log, args.force, "--log")
     check_file(args.save_map, args.force, "--save-map")
     figure_arg(args)
-    check_directory(
-        args.frames, args.force, ("round_*.png", "step_*.png", "mission.gif"), "--frames"
+    check_distinct(
+        {
+            "--log": args.log,
+            "--save-map": args.save_map,
+            "--figure": args.figure,
+            "--frames": args.frames,
+        }
     )
+    check_directory(args.frames, args.force, FRAME_FILES, "--frames")
 
 
 def _round_line(record: Any) -> str:
@@ -80,7 +87,13 @@ def run(args: argparse.Namespace) -> int:
     began = time.perf_counter()
     _check_outputs(args)
     spec = spec_of(args)
-    say = (lambda text: None) if args.json else print
+    # with ``--log -`` standard output holds the log alone: the summary goes to standard error
+    text_out = sys.stderr if args.log is not None and str(args.log) == "-" else sys.stdout
+
+    def say(text: str) -> None:
+        if not args.json:
+            print(text, file=text_out)
+
     progress = None if args.json else (lambda r: print(_round_line(r), file=sys.stderr))
     log = fly(spec, on_round=progress, stop=args.stop)
     oracle = run_baseline(spec.seabed, "oracle", spec.endurance_m)
@@ -100,11 +113,9 @@ def run(args: argparse.Namespace) -> int:
             ]
         print(dumps({**fields, **extra}))
     elif isinstance(log, FleetLog):
-        print(fleet_summary(log, oracle))
-        print()
+        say(fleet_summary(log, oracle) + "\n")
     else:
-        print(mission_summary(log, oracle))
-        print()
+        say(mission_summary(log, oracle) + "\n")
     if args.replay is not None:
         same = "the same outcome, distance and corridor"
         verdict = f"{same} as {args.replay}" if not changed else f"differs: {', '.join(changed)}"

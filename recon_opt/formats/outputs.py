@@ -22,14 +22,17 @@ from recon_opt.models import ReconInputError
 
 __all__ = [
     "FIGURE_FORMATS",
+    "MIN_FREE_BYTES",
     "TAG",
     "check_directory",
+    "check_distinct",
     "check_file",
     "figure_path",
     "is_own_file",
     "replacing",
     "staging_directory",
     "write_text_atomically",
+    "write_texts_together",
 ]
 
 TAG = "recon_opt"
@@ -37,6 +40,10 @@ TAG = "recon_opt"
 
 FIGURE_FORMATS = ("png", "svg", "pdf")
 """The figure formats the command line writes (the file's suffix chooses)."""
+
+MIN_FREE_BYTES = 65_536
+"""An output's file system with less free space than this is refused before any work (a
+write that fails later still leaves no half-written file)."""
 
 _OWN_SCAN_BYTES = 4_000_000
 """How much of a file :func:`is_own_file` reads to find the tag (PDFs keep it at the end)."""
@@ -76,14 +83,20 @@ def is_own_file(path: str | Path) -> bool:
 
 
 def _probe(directory: Path, what: str) -> None:
-    """Make sure a file can be created in ``directory`` (by creating and removing one)."""
+    """Make sure a file can be created in ``directory`` (by creating and removing one), and
+    that its file system is not full."""
     try:
         fd, name = tempfile.mkstemp(prefix=".recon-opt-probe-", dir=directory)
         os.close(fd)
         os.unlink(name)
+        free = shutil.disk_usage(directory).free
     except OSError as exc:
         reason = exc.strerror or type(exc).__name__
         raise ReconInputError(f"{what}: cannot write in {str(directory)!r} ({reason})") from None
+    if free < MIN_FREE_BYTES:
+        raise ReconInputError(
+            f"{what}: the file system of {str(directory)!r} is full ({free} bytes free)"
+        )
 
 
 def check_file(
@@ -129,6 +142,31 @@ def check_directory(path: Path | None, force: bool, replaces: tuple[str, ...], w
                     )
 
 
+def check_distinct(outputs: dict[str, Path | None]) -> None:
+    """Refuse, before any work, two outputs (option name → path, None when not asked for)
+    that name one path: the second would replace the first.
+
+    Examples
+    --------
+    >>> check_distinct({"--log": Path("a.json"), "--figure": Path("a.png"), "--frames": None})
+    >>> check_distinct({"--log": Path("x.svg"), "--figure": Path("./x.svg")})
+    Traceback (most recent call last):
+    ...
+    recon_opt.models.errors.ReconInputError: --log and --figure both name 'x.svg': ...
+    """
+    seen: dict[Path, str] = {}
+    for option, path in outputs.items():
+        if path is None or str(path) == "-":
+            continue
+        key = path.resolve()
+        if key in seen:
+            raise ReconInputError(
+                f"{seen[key]} and {option} both name {str(path)!r}: give each output a path "
+                "of its own"
+            )
+        seen[key] = option
+
+
 @contextlib.contextmanager
 def replacing(path: str | Path) -> Iterator[Path]:
     """A temporary path beside ``path`` to write to; it replaces ``path`` when the block
@@ -148,10 +186,21 @@ def replacing(path: str | Path) -> Iterator[Path]:
     os.close(fd)
     tmp = Path(name)
     try:
-        yield tmp
-        os.replace(tmp, target)
+        try:
+            yield tmp
+            os.chmod(tmp, _created_mode())
+            os.replace(tmp, target)
+        except OSError as exc:  # name the file the user asked for, not the temporary one
+            raise OSError(exc.errno, exc.strerror, str(target)) from exc
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def _created_mode() -> int:
+    """The mode a new file gets from the umask (the temporary files are created private)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
 
 
 def write_text_atomically(path: str | Path, text: str) -> Path:
@@ -170,8 +219,29 @@ def staging_directory(directory: str | Path) -> Iterator[Path]:
     out.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=".recon-opt-", dir=out))
     try:
-        yield stage
+        try:
+            yield stage
+        except OSError as exc:
+            raise OSError(exc.errno, exc.strerror, str(out)) from exc
         for f in sorted(stage.iterdir()):
+            os.chmod(f, _created_mode())
             os.replace(f, out / f.name)
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+
+
+def write_texts_together(directory: str | Path, texts: dict[str, str]) -> dict[str, Path]:
+    """Write each of ``texts`` (file name → UTF-8 text) into ``directory``: all of them or,
+    if one cannot be written, none.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> out = write_texts_together(tempfile.mkdtemp(), {"a.txt": "A", "b.txt": "B"})
+    >>> sorted(p.read_text() for p in out.values())
+    ['A', 'B']
+    """
+    with staging_directory(directory) as stage:
+        for name, text in texts.items():
+            (stage / name).write_text(text, encoding="utf-8")
+    return {name: Path(directory) / name for name in texts}

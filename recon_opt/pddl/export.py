@@ -26,7 +26,7 @@ from collections.abc import Sequence
 from enum import Enum
 from pathlib import Path
 
-from recon_opt.formats.outputs import write_text_atomically
+from recon_opt.formats.outputs import write_texts_together
 from recon_opt.models import OrienteeringProblem, ReconInputError, ReconInstance, Schedule
 from recon_opt.models.checks import check_choice
 from recon_opt.solver.objectives import mf_value, path_value
@@ -273,7 +273,8 @@ def write_export(
     planner_goal: bool = False,
     force: bool = False,
 ) -> dict[str, Path]:
-    """Write ``domain.pddl``, ``problem.pddl`` and ``plan.pddl`` into ``directory``.
+    """Write ``domain.pddl``, ``problem.pddl`` and ``plan.pddl`` into ``directory``: the three
+    or, if one cannot be written, none.
 
     Existing files are overwritten only with ``force``.
     """
@@ -284,9 +285,11 @@ def write_export(
     clash = [str(p) for p in files.values() if p.exists()]
     if clash and not force:
         raise ReconInputError(f"{clash[0]!r} exists; pass --force to overwrite it")
-    out.mkdir(parents=True, exist_ok=True)
     plan, _ = plan_text(instance, path, epsilon, planner_goal)
-    write_text_atomically(files["domain"], domain_text(kind, planner_goal))
-    write_text_atomically(files["problem"], problem_text(instance, kind, planner_goal))
-    write_text_atomically(files["plan"], plan)
+    texts = {
+        "domain": domain_text(kind, planner_goal),
+        "problem": problem_text(instance, kind, planner_goal),
+        "plan": plan,
+    }
+    write_texts_together(out, {files[k].name: text for k, text in texts.items()})
     return files

@@ -27,7 +27,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from recon_opt.fleet.rendezvous import rendezvous_problem
-from recon_opt.formats.outputs import write_text_atomically
+from recon_opt.formats.outputs import write_texts_together
 from recon_opt.models import (
     Happening,
     ReconInputError,
@@ -243,9 +243,11 @@ def write_fleet_export(
     is checked by the caller)."""
     plan, _ = fleet_plan_text(instance, paths, vehicles, window, epsilon)
     out = Path(directory)
-    out.mkdir(parents=True, exist_ok=True)
     files = {name: out / f"{name}.pddl" for name in ("domain", "problem", "plan")}
-    write_text_atomically(files["domain"], fleet_domain_text())
-    write_text_atomically(files["problem"], fleet_problem_text(instance, vehicles, window))
-    write_text_atomically(files["plan"], plan)
+    texts = {
+        "domain": fleet_domain_text(),
+        "problem": fleet_problem_text(instance, vehicles, window),
+        "plan": plan,
+    }
+    write_texts_together(out, {files[k].name: text for k, text in texts.items()})
     return files

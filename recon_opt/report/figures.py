@@ -11,7 +11,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from recon_opt.formats.outputs import TAG, figure_path, replacing, staging_directory
+from recon_opt.formats.outputs import (
+    TAG,
+    figure_path,
+    is_own_file,
+    replacing,
+    staging_directory,
+)
 from recon_opt.models import (
     Cell,
     Corridor,
@@ -29,6 +35,7 @@ if TYPE_CHECKING:
     from recon_opt.world.hypotheses import HypothesisSet
 
 __all__ = [
+    "FRAME_FILES",
     "barrier_cells",
     "cell_xy",
     "draw_barrier",
@@ -440,6 +447,10 @@ def mission_frames(
     return write_frames(directory, len(ends), draw, "round", should_stop, on_frame)
 
 
+FRAME_FILES = ("round_*.png", "step_*.png", "mission.gif")
+"""The files a mission's or a fleet's frames are written as."""
+
+
 def write_frames(
     directory: str | Path,
     count: int,
@@ -452,8 +463,10 @@ def write_frames(
     GIF of them, ``mission.gif``; returns the paths (the GIF last).
 
     The frames are drawn into a temporary directory and moved into ``directory`` once all are
-    drawn; if ``should_stop()`` holds between two frames, nothing is written and None is
-    returned.  ``on_frame(k, total)`` is called after each frame.
+    drawn; frames an earlier mission wrote there that this one did not replace are removed
+    (only files this package wrote), so the folder shows one mission.  If ``should_stop()``
+    holds between two frames, nothing is written and None is returned.  ``on_frame(k,
+    total)`` is called after each frame.
     """
     try:
         with staging_directory(directory) as stage:
@@ -462,6 +475,11 @@ def write_frames(
                 raise _FramesStoppedError
     except _FramesStoppedError:
         return None
+    written = {p.name for p in frames}
+    for pattern in FRAME_FILES:
+        for stale in sorted(Path(directory).glob(pattern)):
+            if stale.name not in written and is_own_file(stale):
+                stale.unlink()
     return [Path(directory) / p.name for p in frames]
 
 

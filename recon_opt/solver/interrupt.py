@@ -17,7 +17,10 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from types import FrameType
 
-__all__ = ["sigint_sets", "signals_set"]
+__all__ = ["EARLY_STOP_NOTE", "sigint_sets", "signals_set"]
+
+EARLY_STOP_NOTE = b"recon-opt: interrupted before the command started: nothing was done\n"
+"""What a program says when a signal ends it before its work started."""
 
 
 @contextmanager
@@ -45,14 +48,16 @@ def signals_set(
 
     With ``working``, a signal that comes before ``working`` is set (while a program is still
     importing and reading its arguments, with nothing started or written) ends the process at
-    once with status 130 instead (``os._exit``: an exception raised there could surface inside
-    an extension module's import as an ImportError)."""
+    once with status 130 instead, saying so in one line on standard error (``os._exit``: an
+    exception raised there could surface inside an extension module's import as an
+    ImportError)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
 
     def handler(signum: int, frame: FrameType | None) -> None:
         if working is not None and not working.is_set():
+            os.write(2, EARLY_STOP_NOTE)
             os._exit(130)
         event.set()
 
