@@ -7,6 +7,7 @@ One module a command (``survey``, ``mission``, ``export`` with ``check``, ``solv
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
 import threading
@@ -72,7 +73,8 @@ def run(
         _stdout_to_devnull()
         return 141  # 128 + SIGPIPE, what a shell reports for such a pipe
     except OSError as exc:  # a full disk, a read-only file system, an output gone away
-        _stdout_to_devnull()
+        if exc.filename is None:  # standard output's: what is still buffered goes nowhere
+            _stdout_to_devnull()
         print(f"recon-opt: error: {_unwritable(exc)}", file=sys.stderr)
         return 1
 
@@ -89,5 +91,6 @@ def _stdout_to_devnull() -> None:
     """Standard output from here on goes nowhere, so that the interpreter's last flush of
     what is still buffered for it cannot fail again."""
     devnull = os.open(os.devnull, os.O_WRONLY)
-    os.dup2(devnull, sys.stdout.fileno())
+    with contextlib.suppress(OSError, ValueError):  # a stream without a descriptor of its own
+        os.dup2(devnull, sys.stdout.fileno())
     os.close(devnull)
