@@ -223,3 +223,47 @@ def test_a_frames_folder_shows_one_mission(here: Path) -> None:
     frames = [n for n in second if n.startswith("round_")]
     assert frames == [f"round_{k:03d}.png" for k in range(len(frames))]
     assert set(second) == {*frames, "mission.gif", "notes.txt"}
+
+
+def _huge_op_file(path: Path, points: int) -> Path:
+    lines = ["100 1", *(f"{k % 97} {k // 97} {k % 10}" for k in range(points))]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _huge_oplib_file(path: Path, points: int) -> Path:
+    path.write_text(
+        f"NAME : huge\nTYPE : OP\nDIMENSION : {points}\nCOST_LIMIT : 100\n"
+        "EDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\nEOF\n"
+    )
+    return path
+
+
+LIMITS = [
+    (["study", "SPEC", "--out", "o", "--workers", "100000"], "at most one worker per core"),
+    (["solve", "FILE", "--threads", "100000"], "threads must be at most the"),
+    (["mission", "--threads", "100000"], "threads must be at most the"),
+    (["solve", "HUGE"], "huge.txt of 600,002 points needs about"),
+    (["solve", "HUGE_OPLIB", "--format", "oplib"], "huge.oplib of 1,000,000 points needs about"),
+]
+
+
+@pytest.mark.parametrize(("argv", "message"), LIMITS)
+def test_what_the_machine_cannot_hold_is_refused_before_work(
+    here: Path, capsys: pytest.CaptureFixture[str], argv: list[str], message: str
+) -> None:
+    """Workers and threads past the cores, and benchmark files whose distances would not fit
+    in memory, are refused in one line before anything is allocated or started."""
+    spec = here / "spec.toml"
+    spec.write_text("[grid]\nseed = [0]\nn = [10]\n")
+    files = {
+        "SPEC": str(spec),
+        "FILE": str(_benchmark()),
+        "HUGE": str(_huge_op_file(here / "huge.txt", 600_002)),
+        "HUGE_OPLIB": str(_huge_oplib_file(here / "huge.oplib", 1_000_000)),
+    }
+    assert main([files.get(a, a) for a in argv]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert message in err[0]
+    assert not (here / "o").exists()

@@ -56,6 +56,12 @@ def run(args: argparse.Namespace) -> int:
         raise ReconInputError("--out DIR is needed: the folder the study's results go to")
     if not (isinstance(args.workers, int) and args.workers >= 1):
         raise ReconInputError(f"workers must be a whole number >= 1, got {args.workers!r}")
+    cores = os.cpu_count() or 1
+    if args.scheduler is None and args.workers > cores:
+        raise ReconInputError(
+            f"--workers {args.workers}: a local cluster runs at most one worker per core "
+            f"({cores} here); --scheduler ADDRESS runs on a bigger cluster"
+        )
     from recon_opt.formats.outputs import check_directory, write_text_atomically
     from recon_opt.studies.runner import ProgressLine, run_study
     from recon_opt.studies.spec import read_spec
@@ -68,13 +74,14 @@ def run(args: argparse.Namespace) -> int:
     write_text_atomically(args.out / "spec.toml", spec.read_text(encoding="utf-8"))
     done = store.done_keys()
     todo = sum(t.key not in done for t in tasks)
-    where = args.scheduler or f"a local cluster of {args.workers} workers"
+    workers = max(1, min(args.workers, todo))  # no worker without a task to run
+    where = args.scheduler or f"a local cluster of {workers} workers"
     print(
         f"study       {len(tasks)} tasks, {len(tasks) - todo} already in {args.out}; "
         f"{todo} to run on {where}"
     )
     outcome = run_study(
-        tasks, store, args.workers, args.scheduler, args.stop, progress=ProgressLine(todo)
+        tasks, store, workers, args.scheduler, args.stop, progress=ProgressLine(todo)
     )
     print(
         f"finished    {outcome.finished} tasks ({outcome.failed} with an error) in "

@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 
 from recon_opt.formats.documents import read_text
 from recon_opt.models import EndRule, OrienteeringProblem, ReconInputError, Vehicle
+from recon_opt.world.sizes import check_problem_fits
 
 __all__ = ["read_op", "read_oplib", "read_top", "tsplib_distances"]
 
@@ -84,6 +85,7 @@ def _points(
 ) -> tuple[NDArray[np.float64], list[float]]:
     """Exact Euclidean distances and scores of ``x y score`` lines (numbered from
     ``first_line`` in messages)."""
+    check_problem_fits(len(lines), name)
     xy, score = [], []
     for i, line in enumerate(lines, start=first_line):
         parts = line.split()
@@ -197,6 +199,7 @@ def read_oplib(path: str | Path) -> OrienteeringProblem:
     budget = _number(header["COST_LIMIT"], f"{name} COST_LIMIT")
     if n < 1:
         raise ReconInputError(f"{name}: DIMENSION must be >= 1, got {n}")
+    check_problem_fits(n, name)
     if budget < 0:
         raise ReconInputError(f"{name}: COST_LIMIT must be >= 0, got {budget}")
     kind = header["EDGE_WEIGHT_TYPE"]

@@ -28,6 +28,7 @@ __all__ = [
     "BYTES_PER_WAYPOINT_PAIR",
     "available_bytes",
     "check_hypotheses_fit",
+    "check_problem_fits",
     "check_waypoints_fit",
 ]
 
@@ -55,13 +56,18 @@ def available_bytes() -> float:
         return float("inf")
 
 
-def _refuse_beyond(needed: float, what: str) -> None:
+_LARGEST_ROUNDS = (
+    "the largest rounds that ran here were 130 x 130 (flat 0.7) in 5.8 GB and 160 x 160 "
+    "(flat 0.5) in 11 GB"
+)
+
+
+def _refuse_beyond(needed: float, what: str, hint: str = _LARGEST_ROUNDS) -> None:
     limit = available_bytes()
     if needed > limit:
         raise ReconInputError(
             f"{what} needs about {needed / 1e9:.1f} GB of memory, more than the "
-            f"{limit / 1e9:.1f} GB available; the largest rounds that ran here were 130 x 130 "
-            "(flat 0.7) in 5.8 GB and 160 x 160 (flat 0.5) in 11 GB"
+            f"{limit / 1e9:.1f} GB available; {hint}"
         )
 
 
@@ -82,4 +88,15 @@ def check_waypoints_fit(at_most: int) -> None:
     _refuse_beyond(
         _BASE_BYTES + BYTES_PER_WAYPOINT_PAIR * float(at_most) ** 2,
         f"a round of up to {at_most:,} waypoints (its unknown cells)",
+    )
+
+
+def check_problem_fits(nodes: int, what: str) -> None:
+    """Refuse an orienteering problem of ``nodes`` nodes (a benchmark file's points, counted
+    before their distances are computed) whose distances and solver model would not fit;
+    ``what`` names it in the message."""
+    _refuse_beyond(
+        _BASE_BYTES + BYTES_PER_WAYPOINT_PAIR * float(nodes) ** 2,
+        f"{what} of {nodes:,} points",
+        "its distances and solver model grow with the square of the points",
     )
