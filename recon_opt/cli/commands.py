@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from recon_opt import __version__
 from recon_opt.cli import export, mission, solve, study, survey
 from recon_opt.cli.shared import INTERRUPTED_EXIT
+from recon_opt.formats.extras import MissingExtraError
 from recon_opt.models import ReconInputError
 
 __all__ = ["INTERRUPTED_EXIT", "parser", "run"]
@@ -48,8 +49,8 @@ def run(
     ``stop``).
 
     Returns the exit status: 0 ok, 1 a solve without a path, an invalid plan or a replay
-    that differs, 2 bad input (one line on standard error), 130 interrupted, 141 a closed
-    pipe.
+    that differs, 2 bad input or a feature whose extra is not installed (one line on standard
+    error), 130 interrupted, 141 a closed pipe.
     """
     try:
         args = parser().parse_args(argv)
@@ -62,7 +63,7 @@ def run(
         working.set()
     try:
         return int(args.func(args))
-    except ReconInputError as exc:
+    except (ReconInputError, MissingExtraError) as exc:
         print(f"recon-opt: error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:

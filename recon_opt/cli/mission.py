@@ -253,10 +253,13 @@ def _fleet_of(args: argparse.Namespace) -> Any:
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
+    from recon_opt.formats.extras import require
     from recon_opt.formats.outputs import check_directory, check_file
 
     if args.json and args.log is not None and str(args.log) == "-":
         raise ReconInputError("--log - and --json both write to standard output: choose one")
+    if args.frames is not None:
+        require("figures")
     check_file(args.log, args.force, "--log")
     check_file(args.save_map, args.force, "--save-map")
     figure_arg(args)

@@ -208,10 +208,13 @@ def make_seabed(args: argparse.Namespace) -> Seabed:
 
 
 def figure_arg(args: argparse.Namespace) -> None:
-    """Check ``--figure`` before any work; a name without a suffix gets ``.png``."""
+    """Check ``--figure`` before any work (matplotlib installed, the file writable); a name
+    without a suffix gets ``.png``."""
+    from recon_opt.formats.extras import require
     from recon_opt.formats.outputs import check_file, figure_path, is_own_file
 
     if args.figure is not None:
+        require("figures")
         args.figure = figure_path(args.figure)
         check_file(args.figure, args.force, "--figure", own=is_own_file)
 

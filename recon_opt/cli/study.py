@@ -56,6 +56,9 @@ def run(args: argparse.Namespace) -> int:
         raise ReconInputError("--out DIR is needed: the folder the study's results go to")
     if not (isinstance(args.workers, int) and args.workers >= 1):
         raise ReconInputError(f"workers must be a whole number >= 1, got {args.workers!r}")
+    from recon_opt.formats.extras import require
+
+    require("studies")
     from recon_opt.formats.outputs import check_directory, write_text_atomically
     from recon_opt.studies.runner import ProgressLine, run_study
     from recon_opt.studies.spec import read_spec
@@ -87,6 +90,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace) -> int:
+    from recon_opt.formats.extras import require
+
+    require("studies", "figures")  # the results are Parquet, the report draws figures
     from recon_opt.formats.outputs import check_file, is_own_file
     from recon_opt.studies.fleet_report import fleet_rows, fleet_table, write_fleet_figure
     from recon_opt.studies.paired import paired_table

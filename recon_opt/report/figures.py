@@ -1,4 +1,6 @@
-"""Figures of seabeds, surveys, hypotheses and waypoints. Matplotlib is imported lazily.
+"""Figures of seabeds, surveys, hypotheses and waypoints. Matplotlib (the ``plot`` extra) is
+imported when a figure is drawn; without it a figure function raises
+:class:`~recon_opt.formats.extras.MissingExtraError`.
 
 Every drawing function takes ``ax=None`` (a new figure) and returns the axes.
 """
@@ -11,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from recon_opt.formats.extras import require
 from recon_opt.formats.outputs import TAG, figure_path, replacing, staging_directory
 from recon_opt.models import (
     Cell,
@@ -59,6 +62,7 @@ WAYPOINT = "#ff8c1a"
 def _axes(ax: Axes | None) -> Axes:
     if ax is not None:
         return ax
+    require("figures")
     import matplotlib.pyplot as plt
 
     _, new = plt.subplots(figsize=(6, 6))
@@ -136,9 +140,9 @@ def barrier_cells(knowledge: Knowledge) -> list[Cell]:
 
 def draw_barrier(cells: Sequence[Cell], n: int, side_m: float, ax: Axes | None = None) -> Axes:
     """Barrier cells outlined in red."""
+    ax = _axes(ax)
     from matplotlib.patches import Rectangle
 
-    ax = _axes(ax)
     size = side_m / n
     for k, (r, c) in enumerate(cells):
         ax.add_patch(
@@ -180,9 +184,9 @@ def draw_hypotheses(
     hypotheses: HypothesisSet, n: int, side_m: float, ax: Axes | None = None
 ) -> Axes:
     """Open hypotheses red, confirmed segments green (discarded ones are not drawn)."""
+    ax = _axes(ax)
     from matplotlib.collections import LineCollection
 
-    ax = _axes(ax)
     for status, colour, width, alpha, label in (
         (HypothesisStatus.OPEN, OPEN, 0.8, 0.45, "open hypothesis"),
         (HypothesisStatus.CONFIRMED, CONFIRMED, 2.0, 0.9, "confirmed segment"),
@@ -238,6 +242,7 @@ def draw_corridor(corridor: Corridor, n: int, side_m: float, ax: Axes | None = N
 def save_figure(fig: Any, path: str | Path) -> Path:
     """Write ``fig`` (PNG, SVG or PDF by the suffix; PNG without one), tagged as this
     package's, whole or not at all, and close it; returns the path written."""
+    require("figures")
     import matplotlib.pyplot as plt
 
     from recon_opt import __version__
@@ -265,6 +270,7 @@ def survey_figure(result: Phase1Result) -> Any:
     -------
     matplotlib.figure.Figure
     """
+    require("figures")
     import matplotlib.pyplot as plt
 
     sb, kn, inst = result.seabed, result.knowledge, result.instance
@@ -298,9 +304,9 @@ PHASE_COLOURS = {
 def draw_trajectory(log: MissionLog, ax: Axes | None = None, upto: int | None = None) -> Axes:
     """The legs flown, coloured by phase (the first ``upto`` legs if given), with the start and
     the end marked; legs of corridor attempts that failed are red and dashed."""
+    ax = _axes(ax)
     from matplotlib.collections import LineCollection
 
-    ax = _axes(ax)
     legs = log.legs if upto is None else log.legs[:upto]
     confirmed_round = max(
         (leg.round for leg in log.legs if leg.phase.value == "confirm"), default=None
@@ -359,6 +365,7 @@ def mission_figure(log: MissionLog, seabed: Seabed, knowledge: Knowledge) -> Any
     -------
     matplotlib.figure.Figure
     """
+    require("figures")
     import matplotlib.pyplot as plt
 
     n, side = log.n, log.side_m
@@ -407,6 +414,7 @@ def mission_frames(
 ) -> list[Path] | None:
     """One PNG per round (what was known and flown by then, ``round_000.png`` …) and an
     animated GIF of them, ``mission.gif``, written as :func:`write_frames` does."""
+    require("figures")
     state = np.zeros((log.n, log.n), dtype=int)
     ends: list[tuple[int, int]] = []  # (round, number of legs flown by its end)
     for i, leg in enumerate(log.legs):
@@ -455,6 +463,7 @@ def write_frames(
     drawn; if ``should_stop()`` holds between two frames, nothing is written and None is
     returned.  ``on_frame(k, total)`` is called after each frame.
     """
+    require("figures")
     try:
         with staging_directory(directory) as stage:
             frames = _draw_frames(stage, count, draw, name, should_stop, on_frame)

@@ -8,6 +8,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from recon_opt.formats.extras import require
 from recon_opt.mission.summaries import observed_by
 from recon_opt.models import Knowledge, Seabed
 from recon_opt.models.fleet import FleetLog
@@ -79,6 +80,7 @@ def fleet_figure(log: FleetLog, seabed: Seabed) -> Any:
     -------
     matplotlib.figure.Figure
     """
+    require("figures")
     import matplotlib.pyplot as plt
 
     first = log.vehicles[0]
@@ -132,6 +134,7 @@ def fleet_frames(
     to the decision and at each rendezvous, what the fleet had observed by then with each
     vehicle's legs finished by then and the rendezvous held; and ``mission.gif``, written as
     :func:`~recon_opt.report.figures.write_frames` does."""
+    require("figures")
     end = log.makespan_s
     times = sorted(
         {
