@@ -2,21 +2,25 @@
 
 from __future__ import annotations
 
+import dataclasses
+import itertools
+import math
 from collections import deque
 
 import numpy as np
 import pytest
 from conftest import knowledge_from_text
 
-from recon_opt.models import AnchorLayers, Knowledge
+from recon_opt.mission.loop import run_phase1
+from recon_opt.models import AnchorLayers, Cell, HypothesisStatus, Knowledge
 from recon_opt.world.corridors import (
     candidate_corridor,
     flat_corridor_exists,
     no_passage_proven,
     shortest_corridor,
 )
-from recon_opt.world.hypotheses import generate_hypotheses
-from recon_opt.world.seabed import random_seabed, seabed_from_ascii
+from recon_opt.world.hypotheses import HypothesisSet, generate_hypotheses
+from recon_opt.world.seabed import random_seabed, seabed_from_ascii, supercover
 
 
 def bfs_connects(ok: np.ndarray) -> bool:
@@ -128,3 +132,61 @@ def test_no_candidate_without_anchors() -> None:
     )
     layers = AnchorLayers.initial(5)
     assert candidate_corridor(kn, layers, generate_hypotheses(kn, layers)) is None
+
+
+def _least_weight(knowledge: Knowledge, layers: AnchorLayers, hyps: HypothesisSet) -> float:
+    """The least weight of a path of the anchor graph from column 0 to the last column, by
+    relaxing every edge until nothing changes (Bellman–Ford), with the graph built here."""
+    n, unknown = knowledge.n, knowledge.unknown_mask
+    anchors = layers.anchors(knowledge)
+    edges = [(h.a, h.b) for h in hyps.hypotheses if h.status is not HypothesisStatus.DISCARDED]
+    edges += [((r, c), nb) for r, c in anchors for nb in ((r + 1, c), (r, c + 1)) if nb in anchors]
+    dist = {a: 0.0 if a[1] == 0 else math.inf for a in anchors}
+    for _ in anchors:
+        for a, b in edges:
+            w = _edge_weight(a, b, n, unknown)
+            dist[a], dist[b] = min(dist[a], dist[b] + w), min(dist[b], dist[a] + w)
+    return min((d for a, d in dist.items() if a[1] == n - 1), default=math.inf)
+
+
+def _edge_weight(a: Cell, b: Cell, n: int, unknown: np.ndarray) -> float:
+    """An edge's weight: its unknown cells, each outweighing any detour, then its length."""
+    return sum(1 for c in supercover(a, b) if unknown[c]) * 4.0 * n + math.hypot(
+        a[0] - b[0], a[1] - b[1]
+    )
+
+
+def test_candidate_corridor_is_a_least_path(rng: np.random.Generator) -> None:
+    """On 60 small phase-1 worlds, some hypotheses then discarded or confirmed at random, the
+    candidate corridor is a path of the anchor graph between the sides, and of the least
+    weight a brute-force relaxation finds (None exactly when no path exists)."""
+    for _ in range(60):
+        n = int(rng.integers(5, 9))
+        sb = random_seabed(n, float(rng.uniform(0.3, 0.7)), 1.0, int(rng.integers(1 << 30)))
+        phase1 = run_phase1(sb)
+        kn, layers = phase1.knowledge, phase1.layers
+        statuses = list(HypothesisStatus)
+        hyps = dataclasses.replace(
+            phase1.hypotheses,
+            hypotheses=tuple(
+                dataclasses.replace(h, status=statuses[int(rng.integers(len(statuses)))])
+                if rng.random() < 0.3
+                else h
+                for h in phase1.hypotheses.hypotheses
+            ),
+        )
+        least = _least_weight(kn, layers, hyps)
+        cand = candidate_corridor(kn, layers, hyps)
+        if cand is None:
+            assert least == math.inf
+            continue
+        allowed = {frozenset((h.a, h.b)) for h in hyps.hypotheses}
+        anchors = layers.anchors(kn)
+        for a, b in itertools.pairwise(cand.vertices):
+            adjacent = abs(a[0] - b[0]) + abs(a[1] - b[1]) == 1
+            assert frozenset((a, b)) in allowed or (adjacent and a in anchors and b in anchors)
+        assert cand.vertices[0][1] == 0
+        assert cand.vertices[-1][1] == n - 1
+        legs = itertools.pairwise(cand.vertices)
+        weight = sum(_edge_weight(a, b, n, kn.unknown_mask) for a, b in legs)
+        assert weight == pytest.approx(least, rel=1e-12)
