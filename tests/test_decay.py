@@ -1,5 +1,5 @@
-"""The mf metric's compiled route arithmetic (solver/decay.py) against the array expressions
-it replaced, bit for bit, and its swap against the generic loop of the moves."""
+"""The mf metric's compiled route arithmetic (solver/mf_kernel.py) against plain array
+expressions, bit for bit, and its swap against the generic loop of the moves."""
 
 from __future__ import annotations
 

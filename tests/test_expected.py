@@ -188,7 +188,7 @@ def test_a_receding_horizon_bounds_every_plan() -> None:
     from recon_opt.world.survey import route_length_m
 
     sb = random_seabed(n=12, flat_fraction=0.55, seed=1)
-    # the loop before issue 16's default, which plans rounds on this seabed
+    # phase 3 at confidence 0.75, the barrier weighed after it: a loop that plans rounds here
     cfg = MissionConfig(horizon_m=500.0, time_limit=1.0, confidence=0.75, barrier_first=False)
     log = run_mission(sb, cfg)
     planned = [r for r in log.rounds if r.status.value != "BARRIER" and not r.note]

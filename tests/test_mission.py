@@ -180,7 +180,7 @@ def test_planted_flat_waypoint_triggers_one_replan() -> None:
     naming it, and the next round's instance joins the new anchor to its layers.  Seed 9 is
     the first whose greedy mission has two rounds and a complex first waypoint."""
     base = random_seabed(12, 0.5, 1.5, 9)
-    # the loop before issue 16's default, which plans rounds on this seabed
+    # phase 3 at confidence 0.75, the barrier weighed after it: a loop that plans rounds here
     loop = MissionConfig(planner="greedy", confidence=0.75, barrier_first=False)
     log = run_mission(base, loop)
     assert len(log.rounds) >= 2

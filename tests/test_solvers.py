@@ -210,8 +210,8 @@ def test_bad_problems(make: object, message: str) -> None:
 
 def test_thread_counts_can_change_within_a_process() -> None:
     """HiGHS keeps one scheduler per process: solves with 2 threads, then 1, then a temporal LP,
-    then 1 again all run (a run with another count than the scheduler's used to fail with
-    status "Not Set", which a test collected after a temporal LP showed)."""
+    then 1 again all run to their optimum (none with another count than the scheduler's ends
+    with status "Not Set")."""
     from recon_opt.solver.temporal_lp import schedule
 
     p = OrienteeringProblem.from_node_prizes([[0, 2, 2], [2, 0, 3], [2, 3, 0]], [0, 4, 5], budget=4)

@@ -170,8 +170,8 @@ def test_two_workers_run_every_task_once_and_resume(
 
 
 def test_an_interrupt_does_not_wait_for_long_tasks(tmp_path: Path) -> None:
-    """Ctrl-C while both workers are inside long missions (40 × 40, minutes each; the 20 × 20
-    ones this test flew first now end within its 3 s on a fast machine): the study exits 130
+    """Ctrl-C while both workers are inside long missions (40 × 40, minutes each, where 20 × 20
+    ones end within its 3 s on a fast machine): the study exits 130
     within a few seconds (the local workers are terminated, not waited for), with no row."""
     long = "[grid]\nseed = [0, 1]\nn = [40]\nflat = [0.45]\ncorr = [1.0]\nbarrier_check = [false]\n"
     s = spec(tmp_path, long)
@@ -185,7 +185,7 @@ def test_an_interrupt_does_not_wait_for_long_tasks(tmp_path: Path) -> None:
     sent = time.perf_counter()
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
-    assert time.perf_counter() - sent < 3  # waiting for the workers' tasks took about 5 s
+    assert time.perf_counter() - sent < 3  # waiting for the workers' tasks would take about 5 s
     assert ResultStore(out).rows() == []
 
 
@@ -404,8 +404,8 @@ def test_a_reference_no_mission_flew_is_refused(reference: str, message: str) ->
 
 
 def test_the_report_says_which_code_made_the_rows() -> None:
-    """Versions ranked by rows; rows from before the store recorded the code (no value, or a
-    missing one read back as NaN) are "unrecorded"."""
+    """Versions ranked by rows; rows without the code that made them (no value, or a missing
+    one read back as NaN) are "unrecorded"."""
     from recon_opt.studies.report import code_summary
 
     rows = [{"code": "0.1.0+ga"}] * 2 + [{"code": "0.1.0+gb"}, {}, {"code": float("nan")}]

@@ -1,11 +1,11 @@
-"""Phase 3: confirming a candidate corridor by flying it, in one of three orders (issue 16).
+"""Phase 3: confirming a candidate corridor by flying it, in one of three orders.
 
 An attempt fails at the first corridor cell observed complex, so the order decides how far
 a failing attempt flies; a confirmed corridor is flown whole in every order.
 
 - ``nearer-end``: fly to the corridor's end nearer the vehicle and along it.
-- ``expected`` (the default since issue 16's study): fly along it from the end whose attempt
-  is shorter in expectation: the approach, then each leg weighted by the chance that the
+- ``expected`` (the default): fly along it from the end whose attempt is shorter in
+  expectation: the approach, then each leg weighted by the chance that the
   attempt is still running when the leg begins, the product of the flat chances
   (:func:`~recon_opt.world.flat_chance.flat_chance`, taken as independent) of the corridor's unknown
   cells observed before it.  A corridor whose doubtful cells lie at its far end is flown from

@@ -119,7 +119,7 @@ class MissionConfig:
     iterations
         Perturbations of the search per round at most; default
         :data:`DEFAULT_ROUND_ITERATIONS` (None: only the clock bounds the
-        search, and missions no longer repeat exactly).  Rounds that end
+        search, and missions do not repeat exactly).  Rounds that end
         before their time bound repeat exactly, and so does the mission.
     endurance_m
         Distance the vehicle can travel; default 100 km.
@@ -127,7 +127,7 @@ class MissionConfig:
         λ and β of the rewards; defaults 100 and 1.
     confidence
         Known-flat fraction of a candidate corridor's cells needed to enter
-        phase 3; default 0.25 (0.75 before issue 16's study).
+        phase 3; default 0.25 (chosen by the README's shorter-missions study).
     seed
         Seed of the planners' random choices; default 0.
     threads
@@ -146,9 +146,9 @@ class MissionConfig:
     barrier_first
         With the barrier check, weigh the barrier before the candidate corridor's
         confidence: a likelier barrier is checked even when the candidate is confident
-        enough for phase 3; default True (issue 16's study).  False: phase 3 first, the
-        barrier weighed only against a candidate short of ``confidence`` (the loop before
-        the study).  No effect without the check.
+        enough for phase 3; default True (the same study's choice).  False: phase 3 first, the
+        barrier weighed only against a candidate short of ``confidence``.  No effect without
+        the check.
     objective
         What the rounds' plans maximise: ``"coverage"`` (default: each hypothesis disproved
         counts once), ``"mf"`` (the paper's decaying rewards, Figure 8) or ``"expected"``
@@ -159,19 +159,19 @@ class MissionConfig:
         A receding horizon: each round's plan (by ``auto``, ``mip`` or ``heuristic``) is at
         most this long in metres (a round whose best plan is worth less than its distance
         still flies to the best reward per metre), and the next round is planned where it
-        ends (issue 16); default None (no horizon: the plan runs until a waypoint is found
+        ends; default None (no horizon: the plan runs until a waypoint is found
         flat or it ends).
     replan
         After a plan is abandoned at a waypoint found flat, the next round's plan is flown
         ``"always"`` (default), or only when it is ``"better"``: worth more than the rest of the
         abandoned plan (its waypoints still of interest, in order, valued on the new round's
-        problem) by more than ``gap_tolerance`` of its value; else the rest is flown on (issue
-        16: replan only when what was learnt changes the best plan).
+        problem) by more than ``gap_tolerance`` of its value; else the rest is flown on (replan
+        only when what was learnt changes the best plan).
     phase3_order
         The order in which phase 3 flies a candidate corridor, one of
-        :data:`~recon_opt.mission.confirmation.PHASE3_ORDERS`: ``"expected"`` (default since issue
-        16's study: the end whose attempt is shorter in expectation), ``"nearer-end"`` (the
-        default before it) or ``"least-certain"`` (its unknown cells first, least likely flat
+        :data:`~recon_opt.mission.confirmation.PHASE3_ORDERS`: ``"expected"`` (default: the
+        end whose attempt is shorter in expectation), ``"nearer-end"`` (the end nearer the
+        vehicle) or ``"least-certain"`` (its unknown cells first, least likely flat
         first); see :mod:`recon_opt.mission.confirmation`.
     """
 

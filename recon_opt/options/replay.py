@@ -41,9 +41,9 @@ __all__ = [
 ]
 
 PREDATED_SETTINGS: dict[str, Any] = {"barrier_first": False, "phase3_order": "nearer-end"}
-"""Settings whose default changed after logs without them were written: such a log is flown
-again with the value that its code used (the barrier weighed first and phase 3's ``expected``
-order became the defaults with issue 16's study)."""
+"""The settings a log written before they existed does not record, each with the value its
+mission flew: such a log is flown again with these (the barrier weighed after the candidate's
+confidence, phase 3 from the nearer end), not with the settings' defaults."""
 
 
 @dataclass(frozen=True)

@@ -72,7 +72,7 @@ def _configure(
     # past the deadline on recon rounds of 5000 arcs): on large models, where our own search
     # supplies the incumbents, sub-MIP heuristics are off and pseudo-costs are trusted at
     # once; small models keep both (HiGHS's defaults: they find and prove optima there) and
-    # are presolved (it drops the arcs fixed against the incumbent: Tsiligirides proofs took
+    # are presolved (it drops the arcs fixed against the incumbent: Tsiligirides proofs take
     # 15 % less time; large models keep it off, as the LP re-solves do)
     for heuristic in ("rins", "rens", "root_reduced_cost"):
         h.setOptionValue(f"mip_heuristic_run_{heuristic}", small and sub_mips)

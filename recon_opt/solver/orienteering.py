@@ -264,8 +264,8 @@ def solve(
 def _load_kernels(problem: OrienteeringProblem) -> None:
     """Load the compiled arithmetic of an order-dependent objective before the clock starts:
     the first compiled kernel of a process takes numba most of a second to load (once), a
-    cost of starting the process, not of the solve (a 1 s solve on the mf metric had spent
-    it all there and returned the empty plan)."""
+    cost of starting the process, not of the solve (inside it, a 1 s solve on the mf metric
+    would spend all its second there and return the empty plan)."""
     if problem.objective is Objective.MF:
         from recon_opt.solver.mf_kernel import load_kernels
     elif problem.objective is Objective.EXPECTED:

@@ -123,12 +123,12 @@ def relocate(rs: TeamRoutes, team: Team) -> bool:
 
 
 TEAM_MOVES: tuple[Callable[[TeamRoutes, Team], bool], ...] = (relocate,)
-"""The moves between routes, after each vehicle's own moves.  (An exchange of two nodes
-between routes was tried and left out: on eight TOP instances of sets 1, 4, 5 and 7 at
-10 s it cost a fifth of the perturbations and gained nothing: mean shortfall 2.2 %
-against 2.0 % without it.  An exchange of the tails of two routes that end alike, in
-session 13, neither: at 1000 perturbations 19 against 18 of 27 set 1 and 3 instances at
-the best-known value, 4 against 5 of 10 of sets 4, 5 and 7.)"""
+"""The moves between routes, after each vehicle's own moves.  (No exchange of two nodes
+between routes: on eight TOP instances of sets 1, 4, 5 and 7 at 10 s it costs a fifth of
+the perturbations and gains nothing, mean shortfall 2.2 % against 2.0 % without it.  No
+exchange of the tails of two routes that end alike either: at 1000 perturbations it brings
+19 against 18 of 27 set 1 and 3 instances to the best-known value, 4 against 5 of 10 of
+sets 4, 5 and 7.)"""
 
 
 def insert_best(rs: TeamRoutes, team: Team, ratio: bool) -> bool:
@@ -185,8 +185,8 @@ class TeamNeighbourhood:
         least), put a random node that no route visits into each of them at a random place
         (within its budget), then make the best insertion of any vehicle while one adds
         value.  (One or two routes only: mean shortfall 2.6 % against 2.2 % on the eight
-        instances above.  Without the random node the repair mostly rebuilt the routes it
-        had cut: on the 27 instances of sets 1 and 3 where ``auto`` at 10 s ended short, the
+        instances above.  Without the random node the repair mostly rebuilds the routes it
+        has cut: on the 27 instances of sets 1 and 3 where ``auto`` at 10 s ended short, the
         heuristic at 1000 perturbations reached the best-known value on 12 without it and
         18 with it, on 10 of sets 4, 5 and 7 on 1 and 5.)"""
         out = state.copy()
