@@ -16,6 +16,7 @@ from collections.abc import Sequence
 from recon_opt import __version__
 from recon_opt.cli import export, mission, solve, study, survey
 from recon_opt.cli.shared import INTERRUPTED_EXIT
+from recon_opt.formats.extras import MissingExtraError
 from recon_opt.models import ReconInputError
 
 __all__ = ["INTERRUPTED_EXIT", "parser", "run"]
@@ -50,7 +51,8 @@ def run(
 
     Returns the exit status: 0 ok, 1 a solve without a path, an invalid plan, a replay
     that differs or an output that could not be written (one line on standard error), 2 bad
-    input (one line on standard error), 130 interrupted, 141 a closed pipe.
+    input or a feature whose extra is not installed (one line on standard error), 130
+    interrupted, 141 a closed pipe.
     """
     try:
         args = parser().parse_args(argv)
@@ -65,7 +67,7 @@ def run(
         status = int(args.func(args))
         sys.stdout.flush()  # a full disk behind standard output is an error of this command
         return status
-    except ReconInputError as exc:
+    except (ReconInputError, MissingExtraError) as exc:
         print(f"recon-opt: error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:

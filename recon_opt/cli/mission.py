@@ -43,11 +43,14 @@ def add_parser(sub: Any) -> None:
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
+    from recon_opt.formats.extras import require
     from recon_opt.formats.outputs import check_directory, check_distinct, check_file
     from recon_opt.report.figures import FRAME_FILES
 
     if args.json and args.log is not None and str(args.log) == "-":
         raise ReconInputError("--log - and --json both write to standard output: choose one")
+    if args.frames is not None:
+        require("figures")
     check_file(args.log, args.force, "--log")
     check_file(args.save_map, args.force, "--save-map")
     figure_arg(args)

@@ -62,6 +62,9 @@ def run(args: argparse.Namespace) -> int:
             f"--workers {args.workers}: a local cluster runs at most one worker per core "
             f"({cores} here); --scheduler ADDRESS runs on a bigger cluster"
         )
+    from recon_opt.formats.extras import require
+
+    require("studies")
     from recon_opt.formats.outputs import check_directory, write_text_atomically
     from recon_opt.studies.runner import ProgressLine, run_study
     from recon_opt.studies.spec import read_spec
@@ -94,6 +97,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace) -> int:
+    from recon_opt.formats.extras import require
+
+    require("studies", "figures")  # the results are Parquet, the report draws figures
     from recon_opt.formats.outputs import check_file, is_own_file
     from recon_opt.studies.fleet_report import fleet_rows, fleet_table, write_fleet_figure
     from recon_opt.studies.paired import paired_table
