@@ -40,8 +40,8 @@ def entry() -> None:
 
     SIGINT and SIGTERM are ignored outside :func:`main`, whose handlers come back to that when
     it returns: a signal that comes after the command has finished, while the interpreter
-    flushes the output and shuts down, no longer kills the program by the signal (status −2)
-    but lets it exit with the command's status.
+    flushes the output and shuts down, does not kill the program by the signal (status −2);
+    the program exits with the command's status.
     """
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, signal.SIG_IGN)

@@ -1,8 +1,8 @@
 """Which code ran: the package version and, from a git checkout, its commit.
 
-A study's store spans sessions in which the code changes while the package version does not;
-each row records the code that produced it, so that a report can say when a store mixes
-code.
+A study's store may be filled over days in which the code changes while the package version
+does not; each row records the code that produced it, so that a report can say when a store
+mixes code.
 """
 
 from __future__ import annotations
