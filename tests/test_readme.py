@@ -72,3 +72,10 @@ def test_readme_python_example() -> None:
         test = parser.get_doctest(ex, {}, f"README[{i}]", str(README), 0)
         runner.run(test)
     assert runner.failures == 0
+
+
+def test_ci_runs_the_readme_test_command() -> None:
+    """CI runs the README's second command as it is written there."""
+    _, tests = _quickstart_commands()
+    ci = (README.parent / ".ci" / "run").read_text(encoding="utf-8")
+    assert ci.rstrip().splitlines()[-1] == tests.strip()
