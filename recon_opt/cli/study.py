@@ -37,6 +37,11 @@ def add_parser(sub: Any) -> None:
         "--scheduler",
         help="run on an existing cluster at this address (tcp://HOST:PORT) instead",
     )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="run into a folder that holds another study's rows or spec.toml",
+    )
     p.add_argument("--markdown", action="store_true", help="with 'report': the tables in Markdown")
     p.add_argument(
         "--against",
@@ -67,15 +72,21 @@ def run(args: argparse.Namespace) -> int:
     require("studies")
     from recon_opt.formats.outputs import check_directory, write_text_atomically
     from recon_opt.studies.runner import ProgressLine, run_study
-    from recon_opt.studies.spec import read_spec
+    from recon_opt.studies.spec import SpecCheckStoppedError, read_spec
     from recon_opt.studies.store import ResultStore
 
     spec = Path(args.target)
-    tasks = read_spec(spec)
+    try:
+        tasks = read_spec(spec, args.stop)
+    except SpecCheckStoppedError:
+        print("interrupted while the spec was checked: nothing was run", file=sys.stderr)
+        return INTERRUPTED_EXIT
     check_directory(args.out, True, (), "--out")
     store = ResultStore(args.out)
-    write_text_atomically(args.out / "spec.toml", spec.read_text(encoding="utf-8"))
     done = store.done_keys()
+    _check_folder(args.out, spec, {t.key for t in tasks}, done, args.force)
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_text_atomically(args.out / "spec.toml", spec.read_text(encoding="utf-8"))
     todo = sum(t.key not in done for t in tasks)
     workers = max(1, min(args.workers, todo))  # no worker without a task to run
     where = args.scheduler or f"a local cluster of {workers} workers"
@@ -94,6 +105,27 @@ def run(args: argparse.Namespace) -> int:
         print("interrupted: what finished is kept; the same command resumes", file=sys.stderr)
         return INTERRUPTED_EXIT
     return 0
+
+
+def _check_folder(out: Path, spec: Path, keys: set[str], done: set[str], force: bool) -> None:
+    """Refuse, unless ``force``, a study folder that is another study's: rows of tasks the
+    spec does not have, or a ``spec.toml`` that is not this spec beside no rows (a file of the
+    user's, or a study that has not run yet).  A folder whose rows are all tasks of the spec
+    is this study's, to resume (the spec may have grown)."""
+    if force:
+        return
+    others = len(done - keys)
+    if others:
+        raise ReconInputError(
+            f"--out {str(out)!r} holds {others} rows of tasks that {spec.name} does not have: "
+            "another study's; choose another --out, or pass --force to add these rows to it"
+        )
+    kept = out / "spec.toml"
+    if not done and kept.is_file() and kept.read_bytes() != spec.read_bytes():
+        raise ReconInputError(
+            f"--out {str(out)!r} has a spec.toml that is not {spec.name}; choose another --out, "
+            "or pass --force to replace it"
+        )
 
 
 def _report(args: argparse.Namespace) -> int:

@@ -9,6 +9,7 @@ left within a few seconds; what finished stays.
 
 from __future__ import annotations
 
+import signal
 import sys
 import threading
 import time
@@ -16,6 +17,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from recon_opt.models import ReconInputError
 from recon_opt.studies.spec import Task
 from recon_opt.studies.store import ResultStore
 from recon_opt.studies.tasks import run_task
@@ -77,7 +79,14 @@ def _client(workers: int, scheduler: str | None) -> Any:
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
-        return Client(scheduler, timeout="10s")
+        try:
+            return Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as exc:
+            reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise ReconInputError(
+                f"cannot reach the scheduler at {scheduler!r}: {reason}"
+            ) from None
+    _workers_ignore_sigint()
     cluster = LocalCluster(
         n_workers=workers,
         threads_per_worker=1,
@@ -87,6 +96,27 @@ def _client(workers: int, scheduler: str | None) -> Any:
         env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"},
     )
     return Client(cluster)
+
+
+def _workers_ignore_sigint() -> None:
+    """Local workers are forked from a fork server started with SIGINT ignored, so that they
+    ignore it too: Ctrl-C in a terminal (or ``timeout -s INT``) signals the whole process
+    group, and a worker that took it would die with a traceback mid-task instead of being
+    stopped by the runner.  The window in which this process ignores SIGINT is the fork
+    server's start alone, a few milliseconds; a fork server already running is kept."""
+    import multiprocessing.forkserver
+
+    import dask
+
+    dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"})
+    if threading.current_thread() is not threading.main_thread():
+        multiprocessing.forkserver.ensure_running()
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        multiprocessing.forkserver.ensure_running()
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def run_study(

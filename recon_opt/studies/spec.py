@@ -28,6 +28,7 @@ import hashlib
 import itertools
 import json
 import re
+import threading
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,7 +38,7 @@ from recon_opt import __version__
 from recon_opt.models import ReconInputError
 from recon_opt.studies.argv import OUTPUT_OPTIONS, check_argv, mission_options
 
-__all__ = ["Task", "read_spec", "tasks_of"]
+__all__ = ["SpecCheckStoppedError", "Task", "read_spec", "tasks_of"]
 
 
 _SURVEY_OPTIONS = ("seed", "n", "flat", "corr", "side", "lam", "beta")
@@ -99,8 +100,13 @@ def _values(table: dict[str, Any], key: str) -> list[Any]:
     return value if isinstance(value, list) else [value]
 
 
-def read_spec(path: str | Path) -> list[Task]:
-    """Every task of the spec at ``path``, checked (see the module docstring)."""
+class SpecCheckStoppedError(Exception):
+    """The stop flag was set while the spec's tasks were being checked."""
+
+
+def read_spec(path: str | Path, stop: threading.Event | None = None) -> list[Task]:
+    """Every task of the spec at ``path``, checked (see the module docstring); a set ``stop``
+    ends the check between two tasks with :class:`SpecCheckStoppedError`."""
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -111,11 +117,18 @@ def read_spec(path: str | Path) -> list[Task]:
         raise ReconInputError(f"study spec {str(p)!r} cannot be read: {exc}") from None
     except tomllib.TOMLDecodeError as exc:
         raise ReconInputError(f"{p.name}: not valid TOML: {exc}") from None
-    return tasks_of(doc, text, p.parent, p.name)
+    return tasks_of(doc, text, p.parent, p.name, stop)
 
 
-def tasks_of(doc: dict[str, Any], text: str, base: Path, name: str = "spec") -> list[Task]:
-    """The tasks of a parsed spec (``text`` for line numbers, ``base`` for globs)."""
+def tasks_of(
+    doc: dict[str, Any],
+    text: str,
+    base: Path,
+    name: str = "spec",
+    stop: threading.Event | None = None,
+) -> list[Task]:
+    """The tasks of a parsed spec (``text`` for line numbers, ``base`` for globs), checked
+    until ``stop`` is set."""
     unknown = sorted(set(doc) - {"grid", "solve", "rounds"})
     if unknown:
         raise ReconInputError(
@@ -133,7 +146,7 @@ def tasks_of(doc: dict[str, Any], text: str, base: Path, name: str = "spec") -> 
         for k, table in enumerate(tables if isinstance(tables, list) else [tables]):
             if not isinstance(table, dict):
                 raise ReconInputError(f"{name}: [{section}] must be a table of options")
-            tasks += make(table, _Where(text, section, k, name, base))
+            tasks += make(table, _Where(text, section, k, name, base, stop))
     keys = [t.key for t in tasks]
     if len(set(keys)) != len(keys):
         raise ReconInputError(f"{name}: two tables give the same task; each task once")
@@ -149,6 +162,7 @@ class _Where:
     occurrence: int
     name: str
     base: Path
+    stop: threading.Event | None = None
 
     def line(self, key: str) -> int:
         return _line_of(self.text, self.section, key, self.occurrence)
@@ -157,8 +171,11 @@ class _Where:
         return ReconInputError(f"{self.name} line {self.line(key)}: [{self.section}] {message}")
 
 
-def _check(argv: list[str]) -> None:
-    """Parse and settle ``argv`` as the command line would, without running it."""
+def _check(argv: list[str], where: _Where) -> None:
+    """Parse and settle ``argv`` as the command line would, without running it (unless the
+    stop flag is set)."""
+    if where.stop is not None and where.stop.is_set():
+        raise SpecCheckStoppedError
     check_argv(argv)
 
 
@@ -181,10 +198,10 @@ def _grid(
         beside = [(k, v) for k, v in firsts if k != key]
         for value in _values(table, key):
             try:
-                _check(argv_of([(key, value)]))
+                _check(argv_of([(key, value)]), where)
             except ReconInputError as exc:
                 try:
-                    _check(argv_of([*beside, (key, value)]))
+                    _check(argv_of([*beside, (key, value)]), where)
                 except ReconInputError:
                     raise where.error(key, f"{key} = {value!r}: {exc}") from None
     combos = [
@@ -193,7 +210,7 @@ def _grid(
     ]
     for combo in combos:
         try:
-            _check(argv_of(combo))
+            _check(argv_of(combo), where)
         except ReconInputError as exc:
             shown = ", ".join(f"{k} = {v!r}" for k, v in combo)
             raise where.error(keys[0], f"{shown}: {exc}") from None

@@ -29,13 +29,25 @@ def _flat(row: dict[str, Any]) -> dict[str, Any]:
     return {k: json.dumps(v) if isinstance(v, list | dict | tuple) else v for k, v in row.items()}
 
 
+def _read(path: Path) -> pa.Table:
+    """One parquet file of the store; one that cannot be read is named in the error."""
+    try:
+        return pq.read_table(path)
+    except (pa.ArrowException, OSError) as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ReconInputError(
+            f"{str(path)!r} is not a readable parquet file ({reason}); move it out of the "
+            "study folder to go on without its rows"
+        ) from None
+
+
 class ResultStore:
     """The results of one study folder.
 
     Parameters
     ----------
     directory
-        The study's folder (created if missing).
+        The study's folder (created with the first row).
     """
 
     def __init__(self, directory: str | Path):
@@ -43,7 +55,6 @@ class ResultStore:
         if self.directory.exists() and not self.directory.is_dir():
             raise ReconInputError(f"--out {str(self.directory)!r} exists and is not a directory")
         self.parts = self.directory / "parts"
-        self.parts.mkdir(parents=True, exist_ok=True)
 
     @property
     def path(self) -> Path:
@@ -53,13 +64,13 @@ class ResultStore:
     def add(self, row: dict[str, Any]) -> None:
         """Write one finished task's row as a part of its own."""
         table = pa.Table.from_pylist([_flat(row)])
+        self.parts.mkdir(parents=True, exist_ok=True)
         with replacing(self.parts / f"{row['key']}.parquet") as tmp:
             pq.write_table(table, tmp)
 
     def _tables(self) -> list[pa.Table]:
-        tables = [pq.read_table(self.path)] if self.path.exists() else []
-        tables += [pq.read_table(p) for p in sorted(self.parts.glob("*.parquet"))]
-        return tables
+        files = [self.path] if self.path.exists() else []
+        return [_read(p) for p in [*files, *sorted(self.parts.glob("*.parquet"))]]
 
     def compact(self) -> int:
         """Merge the parts into ``results.parquet`` (a task's latest row wins) and remove them;
