@@ -43,7 +43,8 @@ class StudyOutcome:
 class ProgressLine:
     """A one-line progress bar on standard error: count, rate and the time left."""
 
-    def __init__(self, total: int, stream: Any = sys.stderr):
+    def __init__(self, total: int, stream: Any = None):
+        stream = sys.stderr if stream is None else stream
         self.total, self.stream, self.began, self.done = total, stream, time.perf_counter(), 0
         self.tty = bool(getattr(stream, "isatty", lambda: False)())
         self.last = 0.0
