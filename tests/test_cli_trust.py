@@ -144,7 +144,7 @@ def test_barrier_check_is_the_default(capsys: pytest.CaptureFixture[str]) -> Non
 def test_summary_is_truthful(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """An endurance outcome has no ratio to the oracle; a baseline's wall time is not 0.0 s;
     the time spent on figures is printed."""
-    assert main(["mission", "--endurance", "5000", "--planner", "greedy"]) == 0
+    assert main(["mission", "--endurance", "9000", "--planner", "greedy"]) == 0
     out = capsys.readouterr().out
     assert "outcome     endurance" in out
     assert "× the oracle" not in out

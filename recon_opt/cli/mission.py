@@ -80,16 +80,23 @@ def _round_line(record: Any) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from recon_opt import __version__
     from recon_opt.formats.documents import log_to_dict, write_document
     from recon_opt.mission.baselines import run_baseline
     from recon_opt.mission.summaries import fleet_summary, mission_summary
     from recon_opt.models.fleet import FleetLog
     from recon_opt.options.mission import spec_of
-    from recon_opt.options.replay import differences, fly, spec_to_dict
+    from recon_opt.options.replay import differences, fly, spec_to_dict, written_by
 
     began = time.perf_counter()
     _check_outputs(args)
     spec = spec_of(args)
+    if args.replay is not None and (version := written_by(args.recorded)) != __version__:
+        print(
+            f"note: {args.replay} was written by recon-opt {version or 'of an unknown version'}; "
+            f"this is {__version__}, whose flight may differ",
+            file=sys.stderr,
+        )
     # with ``--log -`` standard output holds the log alone: the summary goes to standard error
     text_out = sys.stderr if args.log is not None and str(args.log) == "-" else sys.stdout
 

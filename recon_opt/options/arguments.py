@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 __all__ = [
+    "GENERATOR_DEFAULTS",
     "fleet_args",
     "iterations_arg",
     "objective_arg",
@@ -56,15 +57,25 @@ def time_limit_arg(p: argparse.ArgumentParser, what: str) -> None:
     )
 
 
+GENERATOR_DEFAULTS = {"n": 20, "flat": 0.5, "corr": 2.0}
+"""The seabed generator's options and their defaults (a map file sets all three)."""
+
+
 def seabed_args(p: argparse.ArgumentParser) -> None:
     from recon_opt.models import DEFAULT_SIDE_M
 
+    n, flat, corr = GENERATOR_DEFAULTS.values()
     g = p.add_argument_group("seabed")
     g.add_argument("--seed", type=int, default=0, help="random seed of the seabed (default 0)")
-    g.add_argument("--n", type=int, default=20, help="cells along each side (default 20)")
-    g.add_argument("--flat", type=float, default=0.5, help="flat fraction in [0, 1] (default 0.5)")
+    g.add_argument("--n", type=int, default=n, help=f"cells along each side (default {n})")
     g.add_argument(
-        "--corr", type=float, default=2.0, help="correlation length in cells, >= 0 (default 2)"
+        "--flat", type=float, default=flat, help=f"flat fraction in [0, 1] (default {flat:g})"
+    )
+    g.add_argument(
+        "--corr",
+        type=float,
+        default=corr,
+        help=f"correlation length in cells, >= 0 (default {corr:g})",
     )
     g.add_argument(
         "--map",

@@ -9,7 +9,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from recon_opt.models import ReconInputError
+from recon_opt.models import ReconInputError, Seabed
 from recon_opt.options.arguments import (
     fleet_args,
     objective_arg,
@@ -273,6 +273,8 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
     if args.baseline is not None:
         baseline, endurance = args.baseline, args.endurance
         return MissionSpec(seabed, baseline=baseline, endurance_m=endurance, source=source)
+    if fleet is None:
+        _check_endurance(args.endurance, seabed)
     config = MissionConfig(
         planner=args.planner or "auto",
         time_limit=args.time_limit,
@@ -292,3 +294,16 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         phase3_order=args.phase3_order,
     )
     return MissionSpec(seabed, config, source=source, fleet=fleet)
+
+
+def _check_endurance(endurance_m: float, seabed: Seabed) -> None:
+    """Refuse an endurance too short for the phase-1 lawnmower, which a planner's mission
+    flies before it plans (a baseline flies as far as it can instead)."""
+    from recon_opt.world.survey import lawnmower_route, route_length_m
+
+    lawnmower = route_length_m(lawnmower_route(seabed.n), seabed.cell_m)
+    if endurance_m < lawnmower:
+        raise ReconInputError(
+            f"endurance {endurance_m:g} m is shorter than the phase-1 lawnmower "
+            f"({lawnmower:,.0f} m on this seabed), which a mission flies before it plans"
+        )

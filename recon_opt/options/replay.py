@@ -38,6 +38,7 @@ __all__ = [
     "fly",
     "spec_from_dict",
     "spec_to_dict",
+    "written_by",
 ]
 
 PREDATED_SETTINGS: dict[str, Any] = {"barrier_first": False, "phase3_order": "nearer-end"}
@@ -132,6 +133,15 @@ def _fleet_from_dict(doc: object) -> FleetConfig:
         return FleetConfig(vehicles, **settings)
     except TypeError as exc:
         raise ReconInputError(f"field 'replay.fleet': {exc}") from None
+
+
+def written_by(doc: object) -> str | None:
+    """The package version that wrote a mission log's (or a ``replay`` object's) mission, if
+    it says."""
+    if isinstance(doc, dict) and isinstance(doc.get("replay"), dict):
+        doc = doc["replay"]
+    version = doc.get("recon_opt_version") if isinstance(doc, dict) else None
+    return version if isinstance(version, str) else None
 
 
 def spec_from_dict(doc: object) -> MissionSpec:

@@ -6,7 +6,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from recon_opt.models import Seabed
+from recon_opt.models import ReconInputError, Seabed
+from recon_opt.options.arguments import GENERATOR_DEFAULTS
 
 __all__ = ["make_seabed", "seabed_source"]
 
@@ -31,6 +32,11 @@ def make_seabed(args: argparse.Namespace) -> Seabed:
     from recon_opt.world.seabed import random_seabed
 
     if args.map is not None:
+        given = [k for k, d in GENERATOR_DEFAULTS.items() if getattr(args, k) != d]
+        if given:
+            raise ReconInputError(
+                f"--{given[0]} cannot be given with --map: the map sets the seabed"
+            )
         return read_seabed(args.map, args.side)
     if isinstance(args.n, int) and args.n >= 3 and 0 <= args.flat <= 1:
         from recon_opt.world.sizes import check_hypotheses_fit, check_waypoints_fit
