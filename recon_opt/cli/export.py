@@ -50,7 +50,13 @@ def add_export_parser(sub: Any) -> None:
         default="coverage",
         help="recon (the paper's Figure 8), coverage (exact metric; default), coverage-numeric",
     )
-    export.add_argument("--method", choices=tuple(METHODS), default="auto")
+    export.add_argument(
+        "--method",
+        choices=tuple(METHODS),
+        default="auto",
+        help="how the round's plan is found: auto (heuristic, then the MIP warm-started by it; "
+        "default), mip, heuristic",
+    )
     time_limit_arg(export, "seconds")
     iterations_arg(export)
     objective_arg(export)

@@ -99,7 +99,8 @@ def run(args: argparse.Namespace) -> int:
     )
     print(
         f"finished    {outcome.finished} tasks ({outcome.failed} with an error) in "
-        f"{outcome.wall_s:.1f} s; {len(store.rows())} rows in {store.path}"
+        f"{outcome.wall_s:.1f} s; "
+        + (f"{len(store.rows())} rows in {store.path}" if store.path.exists() else "no rows yet")
     )
     if outcome.interrupted:
         print("interrupted: what finished is kept; the same command resumes", file=sys.stderr)

@@ -80,8 +80,11 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
     ratio = ""
     if oracle is not None and oracle.distance_m > 0 and log.outcome in _DECIDED:
         ratio = f", {log.distance_m / oracle.distance_m:.2f} × the oracle's"
+    until = (
+        "to the decision" if log.outcome in _DECIDED else f"until it ended ({log.outcome.value})"
+    )
     lines.append(
-        f"makespan    {log.makespan_s / 60:.1f} min to the decision; "
+        f"makespan    {log.makespan_s / 60:.1f} min {until}; "
         f"distance {log.distance_m / 1000:.2f} km over the fleet{ratio}"
     )
     if first.corridor:

@@ -117,6 +117,16 @@ def solve_as_asked(
     from recon_opt.solver.orienteering import solve
     from recon_opt.solver.stop import Stop, StopFlag
 
+    if (
+        args.objective == "expected"
+        and isinstance(problem, OrienteeringProblem)
+        and problem.abandon_chance is None
+    ):
+        raise ReconInputError(
+            "--objective expected values a path as it will be flown, cut short where a node "
+            "ends it (a recon waypoint found flat): a benchmark file gives no such chances; "
+            "use --objective coverage or mf"
+        )
     settings = {k: getattr(args, k) for k in ("threads", "order_rows") if hasattr(args, k)}
     return solve(
         problem,

@@ -66,7 +66,7 @@ def _refuse_beyond(needed: float, what: str, hint: str = _LARGEST_ROUNDS) -> Non
     limit = available_bytes()
     if needed > limit:
         raise ReconInputError(
-            f"{what} needs about {needed / 1e9:.1f} GB of memory, more than the "
+            f"{what} needs about {needed / 1e9:,.1f} GB of memory, more than the "
             f"{limit / 1e9:.1f} GB available; {hint}"
         )
 
@@ -75,10 +75,12 @@ def check_hypotheses_fit(per_gap: Sequence[float], n: int) -> None:
     """Refuse a round on an ``n × n`` grid with ``per_gap`` hypotheses in each gap between
     survey columns, if their intersection arrays would not fit."""
     pairs = sum(float(m) ** 2 for m in per_gap)
-    counts = ", ".join(f"{m:,.0f}" for m in per_gap)
+    if len(set(per_gap)) == 1:
+        counts = f"about {per_gap[0]:,.0f} hypotheses in each of its {len(per_gap)} gaps"
+    else:
+        counts = ", ".join(f"{m:,.0f}" for m in per_gap) + " hypotheses in its gaps"
     _refuse_beyond(
-        _BASE_BYTES + BYTES_PER_HYPOTHESIS_PAIR * pairs,
-        f"a {n} x {n} round with {counts} hypotheses per gap",
+        _BASE_BYTES + BYTES_PER_HYPOTHESIS_PAIR * pairs, f"a {n} x {n} round with {counts}"
     )
 
 
