@@ -13,6 +13,7 @@ GEO, EXPLICIT with LOWER_DIAG_ROW or UPPER_ROW).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -95,7 +96,22 @@ def _points(
         xy.append((x, y))
         score.append(sc)
     pts = np.array(xy)
-    return np.sqrt(((pts[:, None, :] - pts[None, :, :]) ** 2).sum(axis=2)), score
+    with np.errstate(over="ignore", invalid="ignore"):
+        dist = np.sqrt(((pts[:, None, :] - pts[None, :, :]) ** 2).sum(axis=2))
+    return _finite(dist, pts, lambda k: f"{name} line {first_line + k}"), score
+
+
+def _finite(
+    dist: NDArray[np.float64], coords: NDArray[np.float64], where: Callable[[int], str]
+) -> NDArray[np.float64]:
+    """``dist``, if every distance is finite; otherwise an error naming (``where(k)``) the
+    point of largest coordinates among those whose distances overflow."""
+    bad = ~np.isfinite(dist).all(axis=1)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[np.abs(coords[bad]).max(axis=1).argmax()])
+        shown = ", ".join(f"{v:g}" for v in coords[k])
+        raise ReconInputError(f"{where(k)}: coordinates {shown} are too large for a distance")
+    return dist
 
 
 def read_top(path: str | Path) -> OrienteeringProblem:
@@ -241,7 +257,10 @@ def read_oplib(path: str | Path) -> OrienteeringProblem:
         for (i, j), v in zip(idx, values, strict=False):
             dist[i, j] = dist[j, i] = v
     else:
-        dist = tsplib_distances(kind, table("NODE_COORD_SECTION", 2))
+        coords = table("NODE_COORD_SECTION", 2)
+        with np.errstate(over="ignore", invalid="ignore"):
+            dist = tsplib_distances(kind, coords)
+        dist = _finite(dist, coords, lambda k: f"{name}: NODE_COORD_SECTION row {k + 1}")
     scores = table("NODE_SCORE_SECTION", 1)[:, 0]
     return OrienteeringProblem.from_node_prizes(
         dist, scores, 0, budget=budget, end=EndRule.CLOSED, name=header.get("NAME", Path(path).stem)
