@@ -3,7 +3,8 @@
 ``orienteering`` (the front door, :func:`~recon_opt.solver.orienteering.solve`) · ``params``
 (tunables) · ``stop`` (stopping criteria) · ``interrupt`` (signals as a stop flag) ·
 ``objectives`` (what a plan is worth: coverage, mf, expected) · ``mf_kernel`` and
-``expected_kernel`` (the compiled values of the mf and expected objectives) · ``shortest``
+``expected_kernel`` (the compiled values of the mf and expected objectives) ·
+``swap_kernel`` (their shared swap scan) · ``shortest``
 (shortest paths) · ``highs`` (HiGHS instances, the status map) · ``arcs`` (candidate arcs,
 reach) · ``model`` (columns and rows) · ``cuts`` (connectivity rows) · ``order_rows``
 (distance and flow rows) · ``separation`` and ``mincut`` (violated rows, minimum cuts) ·

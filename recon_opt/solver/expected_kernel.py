@@ -19,7 +19,8 @@ the node that covers each first, then prefix sums of ``L`` and suffix sums of th
 over the route, in one compiled pass (numba) over the candidates.  Values and gains are given
 to :class:`~recon_opt.solver.route.Routes` *before* its ``α · length`` term, as the mf
 metric's are (plus ``α`` times the true length, or the length an insertion adds), so that the
-moves, which take that term off, value each move by its exact change of ``E``.
+moves, which take that term off, value each move by its exact change of ``E``.  The swap scan
+is shared with the mf metric (:mod:`~recon_opt.solver.swap_kernel`).
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from recon_opt.models import EndRule, OrienteeringProblem
+from recon_opt.solver.swap_kernel import best_insertion, removal_saving, without
 
 __all__ = ["Discount", "load_kernels"]
 
@@ -88,15 +90,11 @@ def _removal_losses(
 ) -> NDArray[np.float64]:
     """``E`` of the route less ``E`` of the route without the node at each position
     ``first … stop − 1`` (others 0), both before the routes' length term."""
-    m = seq.size
     _, terms, s, legs = _route_terms(seq, indptr, sets, values, keep, d, alpha)
     whole = _value(terms, s, legs, alpha)
-    losses = np.zeros(m)
-    rest = np.empty(max(m - 1, 0), dtype=np.int64)
+    losses = np.zeros(seq.size)
     for pos in range(first, stop):
-        rest[:pos] = seq[:pos]
-        rest[pos:] = seq[pos + 1 :]
-        _, t2, s2, l2 = _route_terms(rest, indptr, sets, values, keep, d, alpha)
+        _, t2, s2, l2 = _route_terms(without(seq, pos), indptr, sets, values, keep, d, alpha)
         losses[pos] = whole - _value(t2, s2, l2, alpha)
     return losses
 
@@ -183,41 +181,25 @@ def _best_swap(
     the position in (in the route without it) and the node in, if it gains more than
     ``min_gain``; else ``min_gain`` and −1s."""
     m = seq.size
-    last = m if open_end else m - 1
     _, terms, s, legs = _route_terms(seq, indptr, sets, values, keep, d, alpha)
     whole = _value(terms, s, legs, alpha)
-    best, out_at, in_at, node = min_gain, -1, -1, -1
+    best = (min_gain, -1, -1, -1)
     cands = np.empty(outside.size + 1, dtype=np.int64)
     cands[: outside.size] = outside
-    rest = np.empty(m - 1, dtype=np.int64)
-    for pos in range(1, last):
-        v = seq[pos]
-        rest[:pos] = seq[:pos]
-        rest[pos:] = seq[pos + 1 :]
+    every = np.ones(cands.size, dtype=np.bool_)
+    rows = m - 1 if open_end else m - 2
+    for pos in range(1, m if open_end else m - 1):
+        rest = without(seq, pos)
         # the rest's terms once: for its value (the loss) and for the insertions into it
         owner2, t2, s2, l2 = _route_terms(rest, indptr, sets, values, keep, d, alpha)
         loss = whole - _value(t2, s2, l2, alpha)
-        if pos == m - 1:
-            saving = d[seq[pos - 1], v]
-        else:
-            saving = d[seq[pos - 1], v] + d[v, seq[pos + 1]] - d[seq[pos - 1], seq[pos + 1]]
-        cands[outside.size] = v
+        cands[outside.size] = seq[pos]
         gains = _gains_on(rest, owner2, t2, s2, l2, cands, indptr, sets, values, keep, d, alpha)
-        rows = m - 1 if open_end else m - 2
-        for r in range(rows):
-            p = r + 1
-            for j in range(cands.size):
-                w = cands[j]
-                if p < m - 1:
-                    cost = d[rest[p - 1], w] + d[w, rest[p]] - d[rest[p - 1], rest[p]]
-                else:
-                    cost = d[rest[m - 2], w]
-                if length - saving + cost > budget:
-                    continue
-                delta = gains[r, j] - loss - alpha * (cost - saving)
-                if delta > best:
-                    best, out_at, in_at, node = delta, pos, p, w
-    return best, out_at, in_at, node
+        saving = removal_saving(seq, pos, d)
+        best = best_insertion(
+            rest, gains, cands, every, rows, pos, loss, saving, length, budget, d, alpha, best
+        )
+    return best
 
 
 def load_kernels() -> None:

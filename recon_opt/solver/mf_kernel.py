@@ -6,11 +6,11 @@ gives it ``r_v Π_{j<p} f[n_j, v]`` and multiplies the contribution of every lat
 by ``f[v, n_k]``: the gain is ``r_v P[p, v] + Σ_{k≥p} c_k (f[v, n_k] − 1)``, prefix products
 and suffix sums over the route, for every position and candidate.
 
-The kernels are compiled (numba) and do the arithmetic of the array expressions they replaced
-in the same order — products and the suffix sums from the first and the last node on, totals
-by NumPy's pairwise summation (:func:`_total`) — so that a search on the mf metric takes the
-same steps as before, bit for bit, only faster (the swaps had called the gains once per
-position from Python, about 0.2 s a call on rounds of 140 waypoints).
+The kernels are compiled (numba) and do their arithmetic in the order NumPy's array
+expressions for the same values take — products and the suffix sums from the first and the
+last node on, totals by NumPy's pairwise summation (:func:`_total`) — so that a search on the
+mf metric takes the steps of the generic loop of the moves, bit for bit, only faster.  The
+swap scan is shared with the expected objective (:mod:`~recon_opt.solver.swap_kernel`).
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from recon_opt.models import EndRule, OrienteeringProblem
 from recon_opt.solver.objectives import decay_factors
+from recon_opt.solver.swap_kernel import best_insertion, removal_saving, without
 
 __all__ = ["Decay", "load_kernels"]
 
@@ -145,15 +146,6 @@ def _reward(
 
 
 @njit(cache=True)
-def _without(nodes: NDArray[np.int64], pos: int) -> NDArray[np.int64]:
-    """``nodes`` without the one at ``pos``."""
-    rest = np.empty(nodes.size - 1, dtype=np.int64)
-    rest[:pos] = nodes[:pos]
-    rest[pos:] = nodes[pos + 1 :]
-    return rest
-
-
-@njit(cache=True)
 def _removal_losses(
     nodes: NDArray[np.int64],
     first: int,
@@ -166,7 +158,7 @@ def _removal_losses(
     losses = np.zeros(nodes.size)
     whole = _reward(nodes, closed, rewards, factors)
     for pos in range(first, stop):
-        losses[pos] = whole - _reward(_without(nodes, pos), closed, rewards, factors)
+        losses[pos] = whole - _reward(without(nodes, pos), closed, rewards, factors)
     return losses
 
 
@@ -191,15 +183,11 @@ def _best_swap(
     n = nodes.size
     last = n if open_end else n - 1
     losses = _removal_losses(nodes, 1, last, closed, rewards, factors)
-    best, out_at, in_at, node = min_gain, -1, -1, -1
+    best = (min_gain, -1, -1, -1)
     for pos in range(1, last):
-        v = nodes[pos]
         loss = losses[pos]
-        if pos == n - 1:
-            saving = d[nodes[pos - 1], v]
-        else:
-            saving = d[nodes[pos - 1], v] + d[v, nodes[pos + 1]] - d[nodes[pos - 1], nodes[pos + 1]]
-        rest = _without(nodes, pos)
+        saving = removal_saving(nodes, pos, d)
+        rest = without(nodes, pos)
         visits = _visits(rest, closed)
         gains = _gains(visits, _contributions(visits, rewards, factors), outside, rewards, factors)
         rows = rest.size - 1 + int(open_end)
@@ -208,23 +196,22 @@ def _best_swap(
         for j in range(outside.size):
             for r in range(rows):
                 useful[j] = useful[j] or gains[r + 1, j] > floor
-        # rows first, then candidates: the order in which the loop's argmax meets them
-        for r in range(rows):
-            for j in range(outside.size):
-                if not useful[j]:
-                    continue
-                w = outside[j]
-                if r < rest.size - 1:
-                    a, b = rest[r], rest[r + 1]
-                    cost = d[a, w] + d[w, b] - d[a, b]
-                else:
-                    cost = d[rest[rest.size - 1], w]
-                if not length - saving + cost <= budget:
-                    continue
-                delta = gains[r + 1, j] - loss - alpha * (cost - saving)
-                if delta > best:
-                    best, out_at, in_at, node = delta, pos, r + 1, w
-    return best, out_at, in_at, node
+        best = best_insertion(
+            rest,
+            gains[1:],
+            outside,
+            useful,
+            rows,
+            pos,
+            loss,
+            saving,
+            length,
+            budget,
+            d,
+            alpha,
+            best,
+        )
+    return best
 
 
 def load_kernels() -> None:
