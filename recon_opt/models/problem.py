@@ -74,6 +74,29 @@ class Vehicle:
     name: str = ""
 
 
+def _abandon_chance(
+    chance: ArrayLike | None, n: int, objective: Objective, end: EndRule
+) -> NDArray[np.float64] | None:
+    """A problem's ``abandon_chance``, checked (``n`` chances in [0, 1]) and read-only, or
+    None; the expected objective needs it, on an open path."""
+    checked = None
+    if chance is not None:
+        checked = np.array(chance, dtype=np.float64).reshape(-1)
+        if checked.size != n:
+            raise ReconInputError(f"abandon_chance has {checked.size} entries for {n} nodes")
+        bad = np.flatnonzero(~((checked >= 0) & (checked <= 1)))
+        if bad.size:
+            i = int(bad[0])
+            raise ReconInputError(f"abandon_chance[{i}] = {checked[i]} is not a chance in [0, 1]")
+        checked.setflags(write=False)
+    if objective is Objective.EXPECTED:
+        if checked is None:
+            raise ReconInputError("the expected objective needs abandon_chance per node")
+        if end is EndRule.CLOSED:
+            raise ReconInputError("the expected objective is for open paths, not closed tours")
+    return checked
+
+
 @dataclass(frozen=True, slots=True)
 class OrienteeringProblem:
     """A prize-collecting path problem with coverage prizes.
@@ -185,33 +208,14 @@ class OrienteeringProblem:
         if not self.labels:
             object.__setattr__(self, "labels", tuple(str(i) for i in range(n)))
         object.__setattr__(self, "objective", check_choice(Objective, self.objective, "objective"))
-        self._check_abandon_chance(n)
+        chance = _abandon_chance(self.abandon_chance, n, self.objective, self.end)
+        object.__setattr__(self, "abandon_chance", chance)
         self._check_team()
         step = 0
         whole = bool(np.all((values == np.round(values)) & (values < 2**53)))
         if self.alpha == 0 and whole and self.objective is Objective.COVERAGE:
             step = math.gcd(*(int(v) for v in values))
         object.__setattr__(self, "objective_step", float(step))
-
-    def _check_abandon_chance(self, n: int) -> None:
-        chance = self.abandon_chance
-        if chance is not None:
-            chance = np.array(chance, dtype=np.float64).reshape(-1)
-            if chance.size != n:
-                raise ReconInputError(f"abandon_chance has {chance.size} entries for {n} nodes")
-            bad = np.flatnonzero(~((chance >= 0) & (chance <= 1)))
-            if bad.size:
-                i = int(bad[0])
-                raise ReconInputError(
-                    f"abandon_chance[{i}] = {chance[i]} is not a chance in [0, 1]"
-                )
-            chance.setflags(write=False)
-            object.__setattr__(self, "abandon_chance", chance)
-        if self.objective is Objective.EXPECTED:
-            if chance is None:
-                raise ReconInputError("the expected objective needs abandon_chance per node")
-            if self.end is EndRule.CLOSED:
-                raise ReconInputError("the expected objective is for open paths, not closed tours")
 
     def _check_team(self) -> None:
         vehicles = tuple(self.vehicles)

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -452,13 +452,61 @@ def check_texts(
         ) from None
 
 
+_Grounded = tuple[str, dict[str, str], Action, list[_Timed], list[_Timed]]
+"""A step of the plan grounded: its label, binding, action, conditions and effects."""
+_Happening = tuple[float, int, str]
+"""A happening: its time, the index of its step (a timed literal's ``−1 − k``), and ``start``,
+``end`` or ``til``."""
+_Atoms = set[tuple[str, ...]]
+_Touch = tuple[_Atoms, _Atoms, _Atoms]
+"""What a happening reads, writes and updates additively."""
+
+
 def _simulate(dom: Domain, prob: Problem, steps: list[Step], epsilon: float) -> CheckResult:
     """The plan's happenings simulated with VAL's rules (the module docstring)."""
+    grounded = _ground_steps(dom, prob, steps)
+    if isinstance(grounded, CheckResult):
+        return grounded
+    haps = _happenings(steps, prob)
+
+    def name(i: int) -> str:
+        if i >= 0:
+            return grounded[i][0]
+        _, fact, positive = prob.tils[-1 - i]
+        shown = f"({' '.join(fact)})"
+        return f"the timed literal {shown if positive else f'(not {shown})'}"
+
+    clash = _interference(haps, _touches(grounded, prob), epsilon, name)
+    if clash is not None:
+        return clash
     state = State(set(prob.facts), dict(prob.fluents))
-    # happenings: (time, order, step index, "start" | "end")
-    haps = []
+    active: set[int] = set()
+    for t, i, when in haps:
+        if when == "til":
+            _, fact, positive = prob.tils[-1 - i]
+            (state.facts.add if positive else state.facts.discard)(fact)
+            broken = _broken(grounded, active, state)
+            if broken is not None:
+                return CheckResult(False, None, broken[1], t, broken[0])
+            continue
+        try:
+            _happen(grounded[i], steps[i].duration, when, state, epsilon)
+            if when == "start":
+                active.add(i)
+            else:
+                active.discard(i)
+            broken = _broken(grounded, active, state)
+            if broken is not None:
+                raise _FailError(broken[1])
+        except _FailError as exc:
+            return CheckResult(False, None, str(exc), t, grounded[i][0])
+    return _final(prob, state)
+
+
+def _ground_steps(dom: Domain, prob: Problem, steps: list[Step]) -> list[_Grounded] | CheckResult:
+    """Each step of the plan grounded, or the verdict on the first that cannot be."""
     grounded = []
-    for i, st in enumerate(steps):
+    for st in steps:
         act = dom.actions.get(st.name)
         label = f"({st.name} {' '.join(st.args)})".replace(" )", ")")
         if act is None:
@@ -485,54 +533,75 @@ def _simulate(dom: Domain, prob: Problem, steps: list[Step], epsilon: float) -> 
         except _FailError as exc:
             return CheckResult(False, None, str(exc), st.time, label)
         grounded.append((label, b, act, conds, effects))
+    return grounded
+
+
+def _happenings(steps: list[Step], prob: Problem) -> list[_Happening]:
+    """Every step's start and end and every timed literal, in the order they happen: by
+    time, and at one time the timed literals, then the ends, then the starts."""
+    haps: list[_Happening] = []
+    for i, st in enumerate(steps):
         haps.append((_instant(st.time), i, "start"))
         haps.append((_instant(st.time + st.duration), i, "end"))
     for k, (time, _, _) in enumerate(prob.tils):
         haps.append((_instant(time), -1 - k, "til"))
     order = {"til": -1, "end": 0, "start": 1}
     haps.sort(key=lambda h: (h[0], order[h[2]], h[1]))
+    return haps
 
-    def name(i: int) -> str:
-        if i >= 0:
-            return grounded[i][0]
-        _, fact, positive = prob.tils[-1 - i]
-        shown = f"({' '.join(fact)})"
-        return f"the timed literal {shown if positive else f'(not {shown})'}"
 
-    touch: dict[
-        tuple[int, str], tuple[set[tuple[str, ...]], set[tuple[str, ...]], set[tuple[str, ...]]]
-    ] = {}
+def _touches(grounded: list[_Grounded], prob: Problem) -> dict[tuple[int, str], _Touch]:
+    """What each happening reads, writes and updates additively, by step and ``when``."""
+    touch: dict[tuple[int, str], _Touch] = {}
     for i, (_, b, act, conds, effects) in enumerate(grounded):
         for when in ("start", "end"):
-            reads: set[tuple[str, ...]] = set()
-            writes: set[tuple[str, ...]] = set()
-            additive: set[tuple[str, ...]] = set()
-            # as VAL's ownership: a happening reads its own conditions (and a start its
-            # duration); over all conditions hold on the open interval, checked in the states
-            for c in conds:
-                if c.when == when:
-                    _reads(c.node, c.binding, reads)
-            if when == "start" and len(act.duration) == 3:
-                _reads(act.duration[2], b, reads)
-            for e in effects:
-                if e.when != when:
-                    continue
-                for g, gb in e.guards:
-                    _reads(g, gb, reads)
-                op = _t(e.node[0])
-                if op in ("increase", "decrease"):
-                    additive.add(_ground(e.node[1], e.binding))
-                    _reads(e.node[2], e.binding, reads)
-                elif op in ("assign", "scale-up", "scale-down"):
-                    writes.add(_ground(e.node[1], e.binding))
-                    _reads(e.node[2], e.binding, reads)
-                elif op == "not":
-                    writes.add(_ground(e.node[1], e.binding))
-                else:
-                    writes.add(_ground(e.node, e.binding))
-            touch[(i, when)] = (reads, writes, additive)
+            touch[(i, when)] = _touch(when, b, act, conds, effects)
     for k, (_, fact, _) in enumerate(prob.tils):
         touch[(-1 - k, "til")] = (set(), {fact}, set())
+    return touch
+
+
+def _touch(
+    when: str, b: dict[str, str], act: Action, conds: list[_Timed], effects: list[_Timed]
+) -> _Touch:
+    """What the ``when`` happening of a grounded step reads, writes and updates additively."""
+    reads: _Atoms = set()
+    writes: _Atoms = set()
+    additive: _Atoms = set()
+    # as VAL's ownership: a happening reads its own conditions (and a start its
+    # duration); over all conditions hold on the open interval, checked in the states
+    for c in conds:
+        if c.when == when:
+            _reads(c.node, c.binding, reads)
+    if when == "start" and len(act.duration) == 3:
+        _reads(act.duration[2], b, reads)
+    for e in effects:
+        if e.when != when:
+            continue
+        for g, gb in e.guards:
+            _reads(g, gb, reads)
+        op = _t(e.node[0])
+        if op in ("increase", "decrease"):
+            additive.add(_ground(e.node[1], e.binding))
+            _reads(e.node[2], e.binding, reads)
+        elif op in ("assign", "scale-up", "scale-down"):
+            writes.add(_ground(e.node[1], e.binding))
+            _reads(e.node[2], e.binding, reads)
+        elif op == "not":
+            writes.add(_ground(e.node[1], e.binding))
+        else:
+            writes.add(_ground(e.node, e.binding))
+    return reads, writes, additive
+
+
+def _interference(
+    haps: list[_Happening],
+    touch: dict[tuple[int, str], _Touch],
+    epsilon: float,
+    name: Callable[[int], str],
+) -> CheckResult | None:
+    """The verdict on the first two happenings of different steps that interfere less than
+    ``epsilon / 10`` apart, or None."""
     gap = epsilon / 10
     for x in range(len(haps)):
         for y in range(x + 1, len(haps)):
@@ -553,70 +622,66 @@ def _simulate(dom: Domain, prob: Problem, steps: list[Step], epsilon: float) -> 
                     tx,
                     name(ix),
                 )
-    active: set[int] = set()
-    for t, i, when in haps:
-        if when == "til":
-            _, fact, positive = prob.tils[-1 - i]
-            (state.facts.add if positive else state.facts.discard)(fact)
-            broken = _broken(grounded, active, state)
-            if broken is not None:
-                return CheckResult(False, None, broken[1], t, broken[0])
+    return None
+
+
+def _happen(step: _Grounded, duration: float, when: str, state: State, epsilon: float) -> None:
+    """The ``when`` happening of a grounded step of ``duration``: its conditions checked
+    in ``state`` (and at a start its duration), then its effects applied to it."""
+    _, b, act, conds, effects = step
+    for c in conds:
+        if c.when == when and not _holds(c.node, c.binding, state):
+            raise _FailError(f"at {when} condition {_show(c.node, c.binding)} is false")
+        if c.when == "all" and not _holds(c.node, c.binding, state):
+            raise _FailError(f"over all condition {_show(c.node, c.binding)} is false")
+    if when == "start":
+        if _t(act.duration[0]) != "=" or _t(act.duration[1]) != "?duration":
+            raise _FailError("only (= ?duration EXPR) durations are supported")
+        want = _value(act.duration[2], b, state, None)
+        if not abs(want - duration) < epsilon:  # VAL: |d - want| < -t
+            raise _FailError(
+                f"duration {duration} differs from {want} by "
+                f"{abs(want - duration):.6g}, not less than the tolerance {epsilon:g}"
+            )
+    _apply(effects, when, state, duration)
+
+
+def _apply(effects: list[_Timed], when: str, state: State, duration: float) -> None:
+    """The ``when`` effects whose guards hold, all read in the state before them: deletes,
+    then adds, assignments, then additive updates summed."""
+    adds, dels = set(), set()
+    updates: dict[tuple[str, ...], float] = {}
+    assigns: dict[tuple[str, ...], float] = {}
+    for e in effects:
+        if e.when != when or not all(_holds(g, gb, state) for g, gb in e.guards):
             continue
-        label, b, act, conds, effects = grounded[i]
-        st = steps[i]
-        try:
-            for c in conds:
-                if c.when == when and not _holds(c.node, c.binding, state):
-                    raise _FailError(f"at {when} condition {_show(c.node, c.binding)} is false")
-                if c.when == "all" and not _holds(c.node, c.binding, state):
-                    raise _FailError(f"over all condition {_show(c.node, c.binding)} is false")
-            if when == "start":
-                if _t(act.duration[0]) != "=" or _t(act.duration[1]) != "?duration":
-                    raise _FailError("only (= ?duration EXPR) durations are supported")
-                want = _value(act.duration[2], b, state, None)
-                if not abs(want - st.duration) < epsilon:  # VAL: |d - want| < -t
-                    raise _FailError(
-                        f"duration {st.duration} differs from {want} by "
-                        f"{abs(want - st.duration):.6g}, not less than the tolerance {epsilon:g}"
-                    )
-            adds, dels = set(), set()
-            updates: dict[tuple[str, ...], float] = {}
-            assigns: dict[tuple[str, ...], float] = {}
-            for e in effects:
-                if e.when != when or not all(_holds(g, gb, state) for g, gb in e.guards):
-                    continue
-                op = _t(e.node[0])
-                if op in ("increase", "decrease"):
-                    key = _ground(e.node[1], e.binding)
-                    if key not in state.fluents:
-                        raise _FailError(f"({' '.join(key)}) is undefined")
-                    delta = _value(e.node[2], e.binding, state, st.duration)
-                    updates[key] = updates.get(key, 0.0) + (delta if op == "increase" else -delta)
-                elif op == "assign":
-                    key = _ground(e.node[1], e.binding)
-                    if key in assigns:
-                        raise _FailError(f"({' '.join(key)}) is assigned twice at once")
-                    assigns[key] = _value(e.node[2], e.binding, state, st.duration)
-                elif op == "not":
-                    dels.add(_ground(e.node[1], e.binding))
-                else:
-                    adds.add(_ground(e.node, e.binding))
-            if set(updates) & set(assigns):
-                raise _FailError("a fluent is both assigned and increased at once")
-            state.facts -= dels
-            state.facts |= adds
-            state.fluents.update(assigns)
-            for key, delta in updates.items():
-                state.fluents[key] += delta
-            if when == "start":
-                active.add(i)
-            else:
-                active.discard(i)
-            broken = _broken(grounded, active, state)
-            if broken is not None:
-                raise _FailError(broken[1])
-        except _FailError as exc:
-            return CheckResult(False, None, str(exc), t, label)
+        op = _t(e.node[0])
+        if op in ("increase", "decrease"):
+            key = _ground(e.node[1], e.binding)
+            if key not in state.fluents:
+                raise _FailError(f"({' '.join(key)}) is undefined")
+            delta = _value(e.node[2], e.binding, state, duration)
+            updates[key] = updates.get(key, 0.0) + (delta if op == "increase" else -delta)
+        elif op == "assign":
+            key = _ground(e.node[1], e.binding)
+            if key in assigns:
+                raise _FailError(f"({' '.join(key)}) is assigned twice at once")
+            assigns[key] = _value(e.node[2], e.binding, state, duration)
+        elif op == "not":
+            dels.add(_ground(e.node[1], e.binding))
+        else:
+            adds.add(_ground(e.node, e.binding))
+    if set(updates) & set(assigns):
+        raise _FailError("a fluent is both assigned and increased at once")
+    state.facts -= dels
+    state.facts |= adds
+    state.fluents.update(assigns)
+    for key, delta in updates.items():
+        state.fluents[key] += delta
+
+
+def _final(prob: Problem, state: State) -> CheckResult:
+    """The verdict at the end of the plan: the goal reached, and the metric."""
     try:
         if prob.goal and not _holds(prob.goal, {}, state):
             return CheckResult(False, None, "the goal is not reached", None, "")
@@ -628,7 +693,7 @@ def _simulate(dom: Domain, prob: Problem, steps: list[Step], epsilon: float) -> 
     return CheckResult(True, metric)
 
 
-def _broken(grounded: list[Any], active: set[int], state: State) -> tuple[str, str] | None:
+def _broken(grounded: list[_Grounded], active: set[int], state: State) -> tuple[str, str] | None:
     """The first running action whose over-all condition is false, and which condition."""
     for j in sorted(active):
         for c in grounded[j][3]:

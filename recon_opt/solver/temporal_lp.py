@@ -91,26 +91,69 @@ def schedule(
         raise ReconInputError(f"epsilon must be a positive number, got {epsilon!r}")
     if objective not in ("earliest", "makespan"):
         raise ReconInputError(f"objective must be 'earliest' or 'makespan', got {objective!r}")
-    index: dict[tuple[str, int], int] = {}
-    for v, durs in legs.items():
-        for k, d in enumerate(durs):
-            if not (math.isfinite(d) and d >= 0):
-                raise ReconInputError(f"leg {v}[{k}]: duration must be finite and >= 0, got {d}")
-            index[(v, k)] = len(index)
-    makespan_col = len(index)
-    n_vars = makespan_col + 1
-    dur = {(v, k): float(d) for v, durs in legs.items() for k, d in enumerate(durs)}
+    cols = _Columns(legs)
+    rows = [
+        *_leg_rows(legs, cols, epsilon, release),
+        *_window_rows(windows, cols),
+        *_rendezvous_rows(rendezvous, cols),
+        *_separation_rows(separations, cols),
+    ]
+    costs = _costs(objective, cols.makespan)
+    ok, x = _solve(cols.makespan + 1, rows, costs)
+    if not ok:
+        conflicts = _irreducible(cols.makespan + 1, rows, costs)
+        return Schedule(
+            SolveStatus.INFEASIBLE, conflicts=conflicts, runtime=time.perf_counter() - t0
+        )
+    starts = {
+        v: tuple(round(float(x[cols.index[(v, k)]]), 9) + 0.0 for k in range(len(durs)))
+        for v, durs in legs.items()
+    }
+    durations = {v: tuple(float(d) for d in durs) for v, durs in legs.items()}
+    ends = [starts[v][-1] + durations[v][-1] for v in legs if legs[v]]
+    return Schedule(
+        SolveStatus.OPTIMAL,
+        starts,
+        durations,
+        max(ends, default=0.0),
+        runtime=time.perf_counter() - t0,
+    )
 
-    def col(v: str, k: int, what: str) -> int:
-        if (v, k) not in index:
+
+class _Columns:
+    """The LP's columns: one start time per leg, in the order of ``legs``, then the makespan."""
+
+    def __init__(self, legs: Mapping[str, Sequence[float]]):
+        self.index: dict[tuple[str, int], int] = {}
+        for v, durs in legs.items():
+            for k, d in enumerate(durs):
+                if not (math.isfinite(d) and d >= 0):
+                    raise ReconInputError(
+                        f"leg {v}[{k}]: duration must be finite and >= 0, got {d}"
+                    )
+                self.index[(v, k)] = len(self.index)
+        self.makespan = len(self.index)
+        """The makespan's column, after every leg's."""
+        self.dur = {(v, k): float(d) for v, durs in legs.items() for k, d in enumerate(durs)}
+
+    def col(self, v: str, k: int, what: str) -> int:
+        """The column of leg ``k`` of vehicle ``v``, which constraint ``what`` names."""
+        if (v, k) not in self.index:
             raise ReconInputError(f"{what}: vehicle {v!r} has no leg {k}")
-        return index[(v, k)]
+        return self.index[(v, k)]
 
-    def at(v: str, k: int, hap: Happening, what: str) -> tuple[int, float]:
+    def at(self, v: str, k: int, hap: Happening, what: str) -> tuple[int, float]:
         """Column and offset of a happening's time."""
-        return col(v, k, what), (dur[(v, k)] if hap is Happening.END else 0.0)
+        return self.col(v, k, what), (self.dur[(v, k)] if hap is Happening.END else 0.0)
 
+
+def _leg_rows(
+    legs: Mapping[str, Sequence[float]], cols: _Columns, epsilon: float, release: float
+) -> list[_Row]:
+    """Per vehicle: its first leg after the release, each leg ``epsilon`` after the end of
+    the one before, and the makespan after the end of its last."""
     inf = highspy.kHighsInf
+    index, dur = cols.index, cols.dur
     rows: list[_Row] = []
     for v, durs in legs.items():
         if durs:
@@ -129,24 +172,40 @@ def schedule(
             rows.append(
                 _Row(
                     f"makespan ≥ end of {v}",
-                    {makespan_col: 1.0, index[(v, last)]: -1.0},
+                    {cols.makespan: 1.0, index[(v, last)]: -1.0},
                     dur[(v, last)],
                     inf,
                 )
             )
+    return rows
+
+
+def _within(earliest: float | None, latest: float | None, offset: float) -> tuple[float, float]:
+    """The bounds on a start time whose happening, ``offset`` after it, is in a window."""
+    inf = highspy.kHighsInf
+    lo = -inf if earliest is None else earliest - offset
+    hi = inf if latest is None else latest - offset
+    return lo, hi
+
+
+def _window_rows(windows: Sequence[Window], cols: _Columns) -> list[_Row]:
+    """A row per window on a single happening."""
+    rows = []
     for w in windows:
-        c, off = at(w.vehicle, w.leg, w.happening, w.name)
-        lo = -inf if w.earliest is None else w.earliest - off
-        hi = inf if w.latest is None else w.latest - off
-        rows.append(_Row(w.name, {c: 1.0}, lo, hi))
+        c, off = cols.at(w.vehicle, w.leg, w.happening, w.name)
+        rows.append(_Row(w.name, {c: 1.0}, *_within(w.earliest, w.latest, off)))
+    return rows
+
+
+def _rendezvous_rows(rendezvous: Sequence[Rendezvous], cols: _Columns) -> list[_Row]:
+    """Per rendezvous: each of its happenings in the common window, and at most
+    ``max_apart`` between them when given."""
+    rows = []
     for r in rendezvous:
-        (ca, oa), (cb, ob) = at(*r.a, r.name), at(*r.b, r.name)
-        lo_a = -inf if r.earliest is None else r.earliest - oa
-        hi_a = inf if r.latest is None else r.latest - oa
-        lo_b = -inf if r.earliest is None else r.earliest - ob
-        hi_b = inf if r.latest is None else r.latest - ob
-        rows.append(_Row(f"{r.name}: {r.a[0]} in window", {ca: 1.0}, lo_a, hi_a))
-        rows.append(_Row(f"{r.name}: {r.b[0]} in window", {cb: 1.0}, lo_b, hi_b))
+        (ca, oa), (cb, ob) = cols.at(*r.a, r.name), cols.at(*r.b, r.name)
+        for (vehicle, _, _), c, off in ((r.a, ca, oa), (r.b, cb, ob)):
+            bounds = _within(r.earliest, r.latest, off)
+            rows.append(_Row(f"{r.name}: {vehicle} in window", {c: 1.0}, *bounds))
         if r.max_apart is not None:
             rows.append(
                 _Row(
@@ -156,35 +215,30 @@ def schedule(
                     ob - oa + r.max_apart,
                 )
             )
+    return rows
+
+
+def _separation_rows(separations: Sequence[Separation], cols: _Columns) -> list[_Row]:
+    """A row per separation: its second happening at least its gap after its first."""
+    inf = highspy.kHighsInf
+    rows = []
     for sep in separations:
-        (ca, oa), (cb, ob) = at(*sep.before, sep.name), at(*sep.after, sep.name)
+        (ca, oa), (cb, ob) = cols.at(*sep.before, sep.name), cols.at(*sep.after, sep.name)
         rows.append(_Row(sep.name, {cb: 1.0, ca: -1.0}, sep.gap + oa - ob, inf))
-    costs = np.zeros(n_vars)
+    return rows
+
+
+def _costs(objective: str, makespan: int) -> np.ndarray:
+    """The LP's costs: every start time (the makespan a tie-break) for the earliest schedule,
+    the makespan (the start times a tie-break) for the least makespan."""
+    costs = np.zeros(makespan + 1)
     if objective == "earliest":
-        costs[:makespan_col] = 1.0
-        costs[makespan_col] = 1e-9
+        costs[:makespan] = 1.0
+        costs[makespan] = 1e-9
     else:
-        costs[makespan_col] = 1.0
-        costs[:makespan_col] = 1e-6
-    ok, x = _solve(n_vars, rows, costs)
-    if not ok:
-        conflicts = _irreducible(n_vars, rows, costs)
-        return Schedule(
-            SolveStatus.INFEASIBLE, conflicts=conflicts, runtime=time.perf_counter() - t0
-        )
-    starts = {
-        v: tuple(round(float(x[index[(v, k)]]), 9) + 0.0 for k in range(len(durs)))
-        for v, durs in legs.items()
-    }
-    durations = {v: tuple(float(d) for d in durs) for v, durs in legs.items()}
-    ends = [starts[v][-1] + durations[v][-1] for v in legs if legs[v]]
-    return Schedule(
-        SolveStatus.OPTIMAL,
-        starts,
-        durations,
-        max(ends, default=0.0),
-        runtime=time.perf_counter() - t0,
-    )
+        costs[makespan] = 1.0
+        costs[:makespan] = 1e-6
+    return costs
 
 
 def _irreducible(n_vars: int, rows: list[_Row], costs: np.ndarray) -> tuple[str, ...]:
