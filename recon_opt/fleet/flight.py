@@ -35,7 +35,6 @@ the single-vehicle mission).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import threading
 import time
@@ -45,34 +44,25 @@ from typing import Any
 
 import numpy as np
 
+from recon_opt.fleet.lawnmower import first_place, fleet_shares, whole_lawnmower
 from recon_opt.fleet.log import audit_fleet, fleet_log
-from recon_opt.fleet.rendezvous import next_window, rendezvous_place, rendezvous_problem
+from recon_opt.fleet.planning import team_round
+from recon_opt.fleet.rendezvous import next_window, rendezvous_place
+from recon_opt.fleet.tasks import Task, check_in_order, fleet_tasks, task_alone
 from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, DecidedError, FleetVehicle, pool
 from recon_opt.mission.audit import AuditError
-from recon_opt.mission.confirmation import END_ORDERS, end_first, traverse
-from recon_opt.mission.loop import (
-    MissionConfig,
-    SingleFlight,
-    column_to_survey,
-    flat_cause,
-    round_step,
-)
+from recon_opt.mission.confirmation import END_ORDERS, traverse
+from recon_opt.mission.loop import MissionConfig, SingleFlight, flat_cause
 from recon_opt.mission.vehicle import EnduranceSpentError, StoppedError
 from recon_opt.models import (
-    AnchorLayers,
     Cell,
-    CellState,
-    Corridor,
-    Knowledge,
     Outcome,
     Phase,
     ReconInputError,
     ReconInstance,
     Replan,
     RoundRecord,
-    RoundStatus,
     Seabed,
-    SolveStatus,
 )
 from recon_opt.models.fleet import (
     DEFAULT_ENDURANCE_M,
@@ -82,11 +72,9 @@ from recon_opt.models.fleet import (
     Surfacing,
     default_period,
 )
-from recon_opt.solver.orienteering import solve
-from recon_opt.solver.stop import Stop, StopFlag
-from recon_opt.world.corridors import candidate_corridor, no_passage_proven
-from recon_opt.world.hypotheses import build_instance, generate_hypotheses
-from recon_opt.world.survey import cells_along, lawnmower_shares, route_length_m
+from recon_opt.world.corridors import no_passage_proven
+from recon_opt.world.hypotheses import build_instance
+from recon_opt.world.survey import route_length_m
 
 __all__ = ["FleetConfig", "audit_fleet", "run_fleet_mission"]
 
@@ -175,54 +163,6 @@ class FleetConfig:
         return cls(assets, **settings)
 
 
-@dataclass(frozen=True, slots=True)
-class _Task:
-    """A committed route for one vehicle instead of its part of the team round."""
-
-    vehicle: FleetVehicle
-    kind: str
-    route: tuple[Cell, ...]
-    end: Cell | None = None
-    corridor: Corridor | None = None
-    barrier: tuple[Cell, ...] = ()
-    whole: bool = True
-    """False: only the beginning of it, as far as the time allows."""
-
-
-def _nearest_first(start: Cell, cells: Sequence[Cell]) -> list[Cell]:
-    """``cells`` in the order the barrier check flies them when every one is complex."""
-    left, here, order = set(cells), start, []
-    while left:
-        here = min(left, key=lambda c: (math.dist(c, here), c))
-        left.discard(here)
-        order.append(here)
-    return order
-
-
-def _check_in_order(v: FleetVehicle, task: _Task) -> RoundRecord:
-    """Fly the task's route through the barrier's cells, skipping those known, until one is
-    known flat (every one complex is the longest this can be: what the window was chosen
-    for; a route cut short ends at a cell on the way); the record has status
-    :attr:`RoundStatus.BARRIER`."""
-    flown: list[Cell] = [v.pos]
-    barrier = set(task.barrier)
-    for cell in task.route:
-        if any(v.knowledge.at(c) is CellState.FLAT for c in barrier):
-            break
-        if cell not in barrier or v.knowledge.at(cell) is CellState.UNKNOWN:
-            v.fly(cell, Phase.PLAN)
-            flown.append(cell)
-    note = f"{v.asset.name}: barrier check of {len(task.barrier)} cells, {len(flown) - 1} flown to"
-    return RoundRecord(
-        v.round, 0, 0, RoundStatus.BARRIER, math.nan, None, None, 0.0, tuple(flown), note
-    )
-
-
-def _reach(here: Cell, part: Sequence[Cell]) -> float:
-    """How far ``here`` is from the nearer end of ``part``."""
-    return min(math.dist(here, part[0]), math.dist(here, part[-1]))
-
-
 class _Solo(SingleFlight):
     """A vehicle of a fleet that never surfaces: the single-vehicle mission on what it alone
     observes, its rounds and replans kept on its clock."""
@@ -257,8 +197,7 @@ class FleetFlight:
             on_round,
             stop,
         )
-        shares = lawnmower_shares(n, [a.speed_mps for a in fleet.assets])
-        self.shares = tuple(s[::-1] if k % 2 else s for k, s in enumerate(shares))
+        self.shares = fleet_shares(n, [a.speed_mps for a in fleet.assets])
         for a in fleet.assets:
             if a.start is not None and not (a.start[0] < n and a.start[1] < n):
                 raise ReconInputError(
@@ -300,8 +239,7 @@ class FleetFlight:
     def _lawnmower(self) -> tuple[Cell, tuple[float, float]]:
         """Every vehicle flies its piece, then plans alone to the first rendezvous: the cell
         nearest the pieces' ends, when the last vehicle can be there (the windows' origin)."""
-        ends = np.array([s[-1] for s in self.shares], dtype=np.float64).mean(axis=0)
-        place = (round(ends[0]), round(ends[1]))
+        place = first_place(self.shares)
         self.origin = max(
             v.seconds_to(place, s) for v, s in zip(self.vehicles, self.shares, strict=True)
         )
@@ -321,7 +259,7 @@ class FleetFlight:
         own, its lawnmower piece first; the first decision ends the fleet."""
 
         def solo(v: FleetVehicle, k: int) -> None:
-            flight = _Solo(self, v, self._whole_lawnmower(k))
+            flight = _Solo(self, v, whole_lawnmower(self.shares, k))
             outcome, corridor = flight.fly()
             v.attempts = flight.attempts
             if outcome is Outcome.INTERRUPTED:
@@ -333,23 +271,6 @@ class FleetFlight:
             self._each(v, solo, v, k)
         self._settle()
         return Outcome.ENDURANCE if self.decision is None else self.decision.outcome
-
-    def _whole_lawnmower(self, k: int) -> list[Cell]:
-        """Vehicle ``k``'s lawnmower: its piece, then the pieces before it and those after it,
-        the nearer part first, each from its nearer end."""
-        pieces = [s[::-1] if j % 2 else s for j, s in enumerate(self.shares)]
-        parts = [
-            [c for j, p in enumerate(pieces[:k]) for c in p[bool(j) :]],
-            [c for j, p in enumerate(pieces[k + 1 :]) for c in p[bool(j) :]],
-        ]
-        route = list(self.shares[k])
-        for part in sorted((p for p in parts if p), key=lambda p: _reach(route[-1], p)):
-            route.extend(
-                part
-                if math.dist(route[-1], part[0]) <= math.dist(route[-1], part[-1])
-                else part[::-1]
-            )
-        return route
 
     def _window(
         self, place: Cell, routes: Sequence[Sequence[Cell]], lead: float
@@ -410,7 +331,7 @@ class FleetFlight:
         first = self.vehicles[0]
         knowledge, layers = first.knowledge, first.layers
         instance = build_instance(knowledge, layers, here, cfg.lam, cfg.beta)
-        tasks = self._tasks(knowledge, layers, instance, here)
+        tasks = fleet_tasks(cfg, self.vehicles, knowledge, layers, instance, here)
         ends = [t.end for t in tasks if t.end is not None]
         place = ends[0] if ends else rendezvous_place(instance)
         routes = {id(t.vehicle): t.route for t in tasks}
@@ -450,62 +371,16 @@ class FleetFlight:
         self._settle()
         return here, window
 
-    def _tasks(
-        self, knowledge: Knowledge, layers: AnchorLayers, instance: ReconInstance, here: Cell
-    ) -> list[_Task]:
-        """Phase 3 or a barrier check for the fastest vehicle, if due; with no waypoint left,
-        one more column for each vehicle while columns are left."""
-        fastest = max(self.vehicles, key=lambda v: v.asset.speed_mps)
-        due = self._due(fastest, knowledge, layers, here)
-        if due is not None:
-            return [due]
-        if instance.n_waypoints > 0:
-            return []
-        tasks = []
-        for v in sorted(self.vehicles, key=lambda v: -v.asset.speed_mps):
-            col = column_to_survey(layers)
-            if col is None:
-                break
-            layers = layers.with_survey_column(col)
-            tasks.append(self._survey(v, col, here))
-        if not tasks:
-            raise AuditError("every column is surveyed, yet neither a corridor nor no passage")
-        return tasks
-
-    def _due(
-        self, v: FleetVehicle, knowledge: Knowledge, layers: AnchorLayers, here: Cell
-    ) -> _Task | None:
-        """For ``v`` at ``here``, as the single vehicle decides at each round: a confident
-        candidate corridor to traverse (its far end the task's end), else a barrier likelier
-        than the candidate to check (with the barrier check on), else None; with
-        ``barrier_first`` the barrier is weighed first."""
-        cfg = self.cfg
-        hyps = generate_hypotheses(knowledge, layers, cfg.beta)
-        cand = candidate_corridor(knowledge, layers, hyps)
-        step = round_step(cfg, knowledge, cand)
-        if step.barrier:
-            cells = tuple(_nearest_first(here, step.barrier))
-            return _Task(v, "barrier", cells, barrier=step.barrier)
-        if step.corridor is not None:
-            verts = tuple(end_first(step.corridor, knowledge, here, cfg.phase3_order))
-            return _Task(v, "confirm", verts, end=verts[-1], corridor=step.corridor)
-        return None
-
-    def _survey(self, v: FleetVehicle, col: int, here: Cell) -> _Task:
-        """Column ``col`` for ``v``, from its end nearer ``here``."""
-        ends = sorted([(0, col), (self.seabed.n - 1, col)], key=lambda c: math.dist(c, here))
-        return _Task(v, "survey", tuple(ends))
-
-    def _fly_task(self, task: _Task, place: Cell, window: tuple[float, float]) -> None:
+    def _fly_task(self, task: Task, place: Cell, window: tuple[float, float]) -> None:
         """Fly a task, then search alone on the way to ``place``."""
         if self._flown(task):
             self._search(task.vehicle, None, place, window, f"{task.kind} done")
 
-    def _flown(self, task: _Task) -> bool:
+    def _flown(self, task: Task) -> bool:
         """Fly ``task``; False if it confirmed the corridor (the mission is decided)."""
         v = task.vehicle
         if task.kind == "barrier":
-            self._record(_check_in_order(v, task), (v,))
+            self._record(check_in_order(v, task), (v,))
         elif task.kind == "confirm" and task.whole:
             assert task.corridor is not None
             v.attempts += 1
@@ -542,7 +417,7 @@ class FleetFlight:
                 v.layers = v.layers.with_anchor(cell)
                 v.replans.append((v.clock, Replan(v.round, flat_cause(cell, seen_before), cell)))
                 why = f"after {list(cell)}"
-            task = self._task_alone(v, place, window[1])
+            task = task_alone(self.cfg, v, place, window[1])
             if task is not None:
                 if not self._flown(task):
                     return
@@ -550,53 +425,6 @@ class FleetFlight:
                 continue
             plan = self._replan(v, place, window[1], why)
         v.fly(place, Phase.PLAN)
-
-    def _task_alone(self, v: FleetVehicle, place: Cell, deadline: float) -> _Task | None:
-        """A confident corridor, a likelier barrier, or with no waypoint left a column to
-        survey, for ``v`` on its own knowledge, if its route and the way on to ``place`` fit
-        before ``deadline``; else once between rendezvous the part of it that fits."""
-        task = self._due(v, v.knowledge, v.layers, v.pos)
-        if task is None:
-            cfg = self.cfg
-            instance = build_instance(v.assumed(), v.layers, v.pos, cfg.lam, cfg.beta)
-            col = column_to_survey(v.layers) if instance.n_waypoints == 0 else None
-            if col is None:
-                return None
-            task = self._survey(v, col, v.pos)
-        if self._fits(v, task.route, place, deadline):
-            return task
-        if v.scouted:
-            return None
-        # not the whole of it: as far along as the time allows, once between rendezvous
-        v.scouted = True
-        part = self._part(v, task.route, place, deadline)
-        return dataclasses.replace(task, route=part, whole=False) if part else None
-
-    @staticmethod
-    def _fits(v: FleetVehicle, route: Sequence[Cell], place: Cell, deadline: float) -> bool:
-        """Whether ``v`` can fly ``route`` and on to ``place`` before ``deadline`` and within
-        its endurance."""
-        seconds = v.seconds_to(place, route)
-        fits = v.clock + seconds <= deadline - 2 * ARRIVAL_MARGIN_S
-        return fits and seconds * v.asset.speed_mps <= v.endurance_m - v.distance
-
-    def _part(
-        self, v: FleetVehicle, route: Sequence[Cell], place: Cell, deadline: float
-    ) -> tuple[Cell, ...]:
-        """The longest beginning of ``route`` (its turning points, then a cell on the next
-        leg) that ``v`` can fly and still reach ``place`` before ``deadline``."""
-        best: tuple[Cell, ...] = ()
-        done: list[Cell] = []
-        here = v.pos
-        for vertex in route:
-            for cell in cells_along([here, vertex])[1:]:
-                trial = (*done, cell)
-                if not self._fits(v, trial, place, deadline):
-                    return best
-                best = trial
-            done.append(vertex)
-            here = vertex
-        return best
 
     # ------------------------------------------------------------------ planning
     def _replan(self, v: FleetVehicle, place: Cell, deadline: float, why: str) -> list[Cell]:
@@ -625,39 +453,10 @@ class FleetFlight:
         self.round += 1
         for v in vehicles:
             v.round = self.round
-        cfg = self.cfg
-        names = [v.asset.name for v in vehicles]
-        problem, cells = rendezvous_problem(instance, place, budgets, names)
-        began = time.perf_counter()
-        result = solve(
-            problem,
-            method=cfg.planner,
-            stop=Stop(StopFlag(self.stop)),
-            time_limit=cfg.time_limit,
-            iterations=cfg.iterations,
-            gap_tolerance=cfg.gap_tolerance,
-            seed=cfg.seed + self.round,
-            threads=cfg.threads,
+        plans, record = team_round(
+            instance, place, vehicles, budgets, self.cfg, self.round, self.stop, note
         )
-        elapsed = time.perf_counter() - began
-        paths = result.paths if result.status is not SolveStatus.INFEASIBLE else ()
-        if len(paths) != len(vehicles):
-            paths = tuple((0,) for _ in vehicles)
-        bound = result.bound if math.isfinite(result.bound) else None
-        gap = result.gap if math.isfinite(result.gap) else None
-        status = RoundStatus.of(result.status)
-        shared = (self.round, instance.n_waypoints, len(instance.hypotheses), status)
-        plans = []
-        for k, (v, path) in enumerate(zip(vehicles, paths, strict=True)):
-            route = tuple(cells[i] for i in path)
-            time_s = elapsed if k == 0 else 0.0
-            record = RoundRecord(
-                *shared, result.objective, bound, gap, time_s, route, note + ", ".join(names)
-            )
-            v.records.append((v.clock, record))
-            if k == 0:
-                self._record(record, ())
-            plans.append([c for c in route[1:] if c != place])
+        self._record(record, ())
         return plans
 
     def _record(self, record: RoundRecord, vehicles: Sequence[FleetVehicle]) -> None:

@@ -50,6 +50,7 @@ from recon_opt.models import (
     RoundRecord,
     RoundStatus,
     Seabed,
+    SolveResult,
     waypoint_id,
 )
 from recon_opt.models.checks import check_positive, check_seed
@@ -119,7 +120,7 @@ class MissionConfig:
     iterations
         Perturbations of the search per round at most; default
         :data:`DEFAULT_ROUND_ITERATIONS` (None: only the clock bounds the
-        search, and missions no longer repeat exactly).  Rounds that end
+        search, and missions do not repeat exactly).  Rounds that end
         before their time bound repeat exactly, and so does the mission.
     endurance_m
         Distance the vehicle can travel; default 100 km.
@@ -127,7 +128,7 @@ class MissionConfig:
         λ and β of the rewards; defaults 100 and 1.
     confidence
         Known-flat fraction of a candidate corridor's cells needed to enter
-        phase 3; default 0.25 (0.75 before issue 16's study).
+        phase 3; default 0.25.
     seed
         Seed of the planners' random choices; default 0.
     threads
@@ -146,9 +147,8 @@ class MissionConfig:
     barrier_first
         With the barrier check, weigh the barrier before the candidate corridor's
         confidence: a likelier barrier is checked even when the candidate is confident
-        enough for phase 3; default True (issue 16's study).  False: phase 3 first, the
-        barrier weighed only against a candidate short of ``confidence`` (the loop before
-        the study).  No effect without the check.
+        enough for phase 3; default True.  False: phase 3 first, the barrier weighed only
+        against a candidate short of ``confidence``.  No effect without the check.
     objective
         What the rounds' plans maximise: ``"coverage"`` (default: each hypothesis disproved
         counts once), ``"mf"`` (the paper's decaying rewards, Figure 8) or ``"expected"``
@@ -159,20 +159,20 @@ class MissionConfig:
         A receding horizon: each round's plan (by ``auto``, ``mip`` or ``heuristic``) is at
         most this long in metres (a round whose best plan is worth less than its distance
         still flies to the best reward per metre), and the next round is planned where it
-        ends (issue 16); default None (no horizon: the plan runs until a waypoint is found
+        ends; default None (no horizon: the plan runs until a waypoint is found
         flat or it ends).
     replan
         After a plan is abandoned at a waypoint found flat, the next round's plan is flown
         ``"always"`` (default), or only when it is ``"better"``: worth more than the rest of the
         abandoned plan (its waypoints still of interest, in order, valued on the new round's
-        problem) by more than ``gap_tolerance`` of its value; else the rest is flown on (issue
-        16: replan only when what was learnt changes the best plan).
+        problem) by more than ``gap_tolerance`` of its value; else the rest is flown on (a
+        replan only when what was learnt changes the best plan).
     phase3_order
         The order in which phase 3 flies a candidate corridor, one of
-        :data:`~recon_opt.mission.confirmation.PHASE3_ORDERS`: ``"expected"`` (default since issue
-        16's study: the end whose attempt is shorter in expectation), ``"nearer-end"`` (the
-        default before it) or ``"least-certain"`` (its unknown cells first, least likely flat
-        first); see :mod:`recon_opt.mission.confirmation`.
+        :data:`~recon_opt.mission.confirmation.PHASE3_ORDERS`: ``"expected"`` (default: the
+        end whose attempt is shorter in expectation), ``"nearer-end"`` or ``"least-certain"``
+        (its unknown cells first, least likely flat first); see
+        :mod:`recon_opt.mission.confirmation`.
     """
 
     planner: str = "auto"
@@ -312,6 +312,32 @@ def _rest_kept(
     return (path, value) if value >= new_value - tolerance * abs(new_value) else None
 
 
+def solve_round(
+    problem: ReconInstance | OrienteeringProblem,
+    config: MissionConfig,
+    round_no: int,
+    stop: threading.Event,
+) -> SolveResult:
+    """Round ``round_no``'s problem solved as ``config`` says (planner, time limit, iterations,
+    gap, threads, objective), seeded by the round, stopping once ``stop`` is set."""
+    return solve(
+        problem,
+        method=config.planner,
+        stop=Stop(StopFlag(stop)),
+        time_limit=config.time_limit,
+        iterations=config.iterations,
+        gap_tolerance=config.gap_tolerance,
+        seed=config.seed + round_no,
+        threads=config.threads,
+        objective=config.objective,
+    )
+
+
+def finite_or_none(value: float) -> float | None:
+    """``value`` if it is finite, else None (a round's bound or gap that is not known)."""
+    return value if math.isfinite(value) else None
+
+
 def _plan(
     instance: ReconInstance,
     config: MissionConfig,
@@ -334,21 +360,10 @@ def _plan(
             chance = flat_chance(knowledge)
             at = [chance[w.cell] for w in instance.nodes]
             problem = OrienteeringProblem.from_recon(instance, "expected", at)
-        result = solve(
-            problem,
-            method=config.planner,
-            stop=Stop(StopFlag(stop)),
-            time_limit=config.time_limit,
-            iterations=config.iterations,
-            gap_tolerance=config.gap_tolerance,
-            seed=config.seed + round_no,
-            threads=config.threads,
-            objective=config.objective,
-        )
+        result = solve_round(problem, config, round_no, stop)
         path = list(result.path)
         status, objective = RoundStatus.of(result.status), result.objective
-        bound = result.bound if math.isfinite(result.bound) else None
-        gap = result.gap if math.isfinite(result.gap) else None
+        bound, gap = finite_or_none(result.bound), finite_or_none(result.gap)
         if len(path) < 2:
             # nothing is worth its distance: take the best reward per metre, so the round learns
             path = [0, _greedy_target(instance)]
