@@ -35,18 +35,26 @@ from recon_opt.solver.swap_kernel import best_insertion, removal_saving, without
 __all__ = ["Discount", "load_kernels"]
 
 
+_Data = tuple[
+    NDArray[np.int64],
+    NDArray[np.int64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    float,
+]
+"""What the kernels read of a problem (:attr:`Discount.data`): the covers as index pointers
+and sets, the set values, each node's chance of going on, the distances and ``α``."""
+_Terms = tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
+"""A route's terms (:func:`_route_terms`): per set the position of the node that covers it
+first, per node ``R_k − α d_k``, the chances ``s_0 … s_m`` and the legs ``d_0 … d_{m−1}``."""
+
+
 @njit(cache=True)
-def _route_terms(
-    seq: NDArray[np.int64],
-    indptr: NDArray[np.int64],
-    sets: NDArray[np.int64],
-    values: NDArray[np.float64],
-    keep: NDArray[np.float64],
-    d: NDArray[np.float64],
-    alpha: float,
-) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+def _route_terms(seq: NDArray[np.int64], data: _Data) -> _Terms:
     """For the route ``seq``: per set the position of the node that covers it first (−1:
     none); per node ``R_k − α d_k``; the chances ``s_0 … s_m``; the legs ``d_0 … d_{m−1}``."""
+    indptr, sets, values, keep, d, alpha = data
     m = seq.size
     owner = np.full(values.size, -1, dtype=np.int64)
     terms = np.zeros(m)
@@ -66,10 +74,9 @@ def _route_terms(
 
 
 @njit(cache=True)
-def _value(
-    terms: NDArray[np.float64], s: NDArray[np.float64], legs: NDArray[np.float64], alpha: float
-) -> float:
+def _value(route: _Terms, alpha: float) -> float:
     """``E`` from a route's terms, before the routes' length term (plus ``α`` × its length)."""
+    _, terms, s, legs = route
     value = 0.0
     for k in range(terms.size):
         value += s[k] * terms[k] + alpha * legs[k]
@@ -78,60 +85,32 @@ def _value(
 
 @njit(cache=True)
 def _removal_losses(
-    seq: NDArray[np.int64],
-    first: int,
-    stop: int,
-    indptr: NDArray[np.int64],
-    sets: NDArray[np.int64],
-    values: NDArray[np.float64],
-    keep: NDArray[np.float64],
-    d: NDArray[np.float64],
-    alpha: float,
+    seq: NDArray[np.int64], first: int, stop: int, data: _Data
 ) -> NDArray[np.float64]:
     """``E`` of the route less ``E`` of the route without the node at each position
     ``first … stop − 1`` (others 0), both before the routes' length term."""
-    _, terms, s, legs = _route_terms(seq, indptr, sets, values, keep, d, alpha)
-    whole = _value(terms, s, legs, alpha)
+    alpha = data[5]
+    whole = _value(_route_terms(seq, data), alpha)
     losses = np.zeros(seq.size)
     for pos in range(first, stop):
-        _, t2, s2, l2 = _route_terms(without(seq, pos), indptr, sets, values, keep, d, alpha)
-        losses[pos] = whole - _value(t2, s2, l2, alpha)
+        losses[pos] = whole - _value(_route_terms(without(seq, pos), data), alpha)
     return losses
 
 
 @njit(cache=True)
-def _gains(
-    seq: NDArray[np.int64],
-    cands: NDArray[np.int64],
-    indptr: NDArray[np.int64],
-    sets: NDArray[np.int64],
-    values: NDArray[np.float64],
-    keep: NDArray[np.float64],
-    d: NDArray[np.float64],
-    alpha: float,
-) -> NDArray[np.float64]:
+def _gains(seq: NDArray[np.int64], cands: NDArray[np.int64], data: _Data) -> NDArray[np.float64]:
     """ΔE of each candidate (columns) before each index p = 1 … m (rows; p = m: after the
     last node), as the module docstring derives it, plus ``α`` times the length it adds."""
-    owner, terms, s, legs = _route_terms(seq, indptr, sets, values, keep, d, alpha)
-    return _gains_on(seq, owner, terms, s, legs, cands, indptr, sets, values, keep, d, alpha)
+    return _gains_on(seq, _route_terms(seq, data), cands, data)
 
 
 @njit(cache=True)
 def _gains_on(
-    seq: NDArray[np.int64],
-    owner: NDArray[np.int64],
-    terms: NDArray[np.float64],
-    s: NDArray[np.float64],
-    legs: NDArray[np.float64],
-    cands: NDArray[np.int64],
-    indptr: NDArray[np.int64],
-    sets: NDArray[np.int64],
-    values: NDArray[np.float64],
-    keep: NDArray[np.float64],
-    d: NDArray[np.float64],
-    alpha: float,
+    seq: NDArray[np.int64], route: _Terms, cands: NDArray[np.int64], data: _Data
 ) -> NDArray[np.float64]:
     """:func:`_gains` given the route's terms (:func:`_route_terms`)."""
+    owner, terms, s, legs = route
+    indptr, sets, values, keep, d, alpha = data
     m = seq.size
     gains = np.empty((m, cands.size))
     lost = np.zeros(m)
@@ -169,20 +148,15 @@ def _best_swap(
     length: float,
     budget: float,
     min_gain: float,
-    indptr: NDArray[np.int64],
-    sets: NDArray[np.int64],
-    values: NDArray[np.float64],
-    keep: NDArray[np.float64],
-    d: NDArray[np.float64],
-    alpha: float,
+    data: _Data,
 ) -> tuple[float, int, int, int]:
     """The best swap of :func:`~recon_opt.solver.moves.best_swap` (a node out, a node from
     ``outside`` or the same one in anywhere, within ``budget``): its gain, the position out,
     the position in (in the route without it) and the node in, if it gains more than
     ``min_gain``; else ``min_gain`` and −1s."""
+    d, alpha = data[4], data[5]
     m = seq.size
-    _, terms, s, legs = _route_terms(seq, indptr, sets, values, keep, d, alpha)
-    whole = _value(terms, s, legs, alpha)
+    whole = _value(_route_terms(seq, data), alpha)
     best = (min_gain, -1, -1, -1)
     cands = np.empty(outside.size + 1, dtype=np.int64)
     cands[: outside.size] = outside
@@ -191,10 +165,10 @@ def _best_swap(
     for pos in range(1, m if open_end else m - 1):
         rest = without(seq, pos)
         # the rest's terms once: for its value (the loss) and for the insertions into it
-        owner2, t2, s2, l2 = _route_terms(rest, indptr, sets, values, keep, d, alpha)
-        loss = whole - _value(t2, s2, l2, alpha)
+        terms = _route_terms(rest, data)
+        loss = whole - _value(terms, alpha)
         cands[outside.size] = seq[pos]
-        gains = _gains_on(rest, owner2, t2, s2, l2, cands, indptr, sets, values, keep, d, alpha)
+        gains = _gains_on(rest, terms, cands, data)
         saving = removal_saving(seq, pos, d)
         best = best_insertion(
             rest, gains, cands, every, rows, pos, loss, saving, length, budget, d, alpha, best
@@ -205,7 +179,7 @@ def _best_swap(
 def load_kernels() -> None:
     """Call every kernel once on a tiny route, so that numba has loaded (or compiled) them."""
     seq, cands = np.array([0, 1], dtype=np.int64), np.array([2], dtype=np.int64)
-    data = (
+    data: _Data = (
         np.array([0, 1, 2, 3], dtype=np.int64),
         np.array([0, 1, 2], dtype=np.int64),
         np.ones(3),
@@ -213,9 +187,9 @@ def load_kernels() -> None:
         np.ones((3, 3)),
         1.0,
     )
-    _removal_losses(seq, 1, 2, *data)
-    _gains(seq, cands, *data)
-    _best_swap(seq, cands, True, 1.0, 10.0, 1e-9, *data)
+    _removal_losses(seq, 1, 2, data)
+    _gains(seq, cands, data)
+    _best_swap(seq, cands, True, 1.0, 10.0, 1e-9, data)
 
 
 class Discount:
@@ -226,7 +200,7 @@ class Discount:
         covers = [sorted(set(c)) for c in problem.covers]
         self.open_end = problem.end is EndRule.FREE
         self.alpha = float(problem.alpha)
-        self.data = (
+        self.data: _Data = (
             np.cumsum([0, *(len(c) for c in covers)]).astype(np.int64),
             np.array([k for c in covers for k in c], dtype=np.int64),
             np.ascontiguousarray(problem.set_values, dtype=np.float64),
@@ -241,14 +215,13 @@ class Discount:
         """The route's expected value before the routes' length term: plus ``α`` times its
         true length (the routes take that off again)."""
         seq = np.array(nodes, dtype=np.int64)
-        _, terms, running, legs = _route_terms(seq, *self.data)
-        return float(_value(terms, running, legs, self.alpha))
+        return float(_value(_route_terms(seq, self.data), self.alpha))
 
     def removal_losses(self, nodes: list[int], positions: range) -> NDArray[np.float64]:
         """The expected value lost, before the routes' length term, by taking out the node at
         each of ``positions`` (others 0), in one compiled pass."""
         seq = np.array(nodes, dtype=np.int64)
-        return _removal_losses(seq, positions.start, positions.stop, *self.data)
+        return _removal_losses(seq, positions.start, positions.stop, self.data)
 
     def insertion_gains(self, nodes: list[int], cands: NDArray[np.int64]) -> NDArray[np.float64]:
         """The change of the expected value from putting each candidate (columns) before each
@@ -256,7 +229,7 @@ class Discount:
         :meth:`~recon_opt.solver.route.Routes.insertion_costs` lays them out), before the
         routes' length term (plus ``α`` times the length the insertion adds)."""
         seq = np.array(nodes, dtype=np.int64)
-        gains = _gains(seq, np.ascontiguousarray(cands, dtype=np.int64), *self.data)
+        gains = _gains(seq, np.ascontiguousarray(cands, dtype=np.int64), self.data)
         return gains if self.open_end else gains[:-1]
 
     def best_swap(
@@ -274,6 +247,6 @@ class Discount:
         seq = np.array(nodes, dtype=np.int64)
         cands = np.ascontiguousarray(outside, dtype=np.int64)
         _, out_at, in_at, node = _best_swap(
-            seq, cands, self.open_end, length, budget, min_gain, *self.data
+            seq, cands, self.open_end, length, budget, min_gain, self.data
         )
         return None if out_at < 0 else (out_at, in_at, node)
