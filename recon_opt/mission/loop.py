@@ -50,6 +50,7 @@ from recon_opt.models import (
     RoundRecord,
     RoundStatus,
     Seabed,
+    SolveResult,
     waypoint_id,
 )
 from recon_opt.models.checks import check_positive, check_seed
@@ -312,6 +313,32 @@ def _rest_kept(
     return (path, value) if value >= new_value - tolerance * abs(new_value) else None
 
 
+def solve_round(
+    problem: ReconInstance | OrienteeringProblem,
+    config: MissionConfig,
+    round_no: int,
+    stop: threading.Event,
+) -> SolveResult:
+    """Round ``round_no``'s problem solved as ``config`` says (planner, time limit, iterations,
+    gap, threads, objective), seeded by the round, stopping once ``stop`` is set."""
+    return solve(
+        problem,
+        method=config.planner,
+        stop=Stop(StopFlag(stop)),
+        time_limit=config.time_limit,
+        iterations=config.iterations,
+        gap_tolerance=config.gap_tolerance,
+        seed=config.seed + round_no,
+        threads=config.threads,
+        objective=config.objective,
+    )
+
+
+def finite_or_none(value: float) -> float | None:
+    """``value`` if it is finite, else None (a round's bound or gap that is not known)."""
+    return value if math.isfinite(value) else None
+
+
 def _plan(
     instance: ReconInstance,
     config: MissionConfig,
@@ -334,21 +361,10 @@ def _plan(
             chance = flat_chance(knowledge)
             at = [chance[w.cell] for w in instance.nodes]
             problem = OrienteeringProblem.from_recon(instance, "expected", at)
-        result = solve(
-            problem,
-            method=config.planner,
-            stop=Stop(StopFlag(stop)),
-            time_limit=config.time_limit,
-            iterations=config.iterations,
-            gap_tolerance=config.gap_tolerance,
-            seed=config.seed + round_no,
-            threads=config.threads,
-            objective=config.objective,
-        )
+        result = solve_round(problem, config, round_no, stop)
         path = list(result.path)
         status, objective = RoundStatus.of(result.status), result.objective
-        bound = result.bound if math.isfinite(result.bound) else None
-        gap = result.gap if math.isfinite(result.gap) else None
+        bound, gap = finite_or_none(result.bound), finite_or_none(result.gap)
         if len(path) < 2:
             # nothing is worth its distance: take the best reward per metre, so the round learns
             path = [0, _greedy_target(instance)]
