@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import itertools
 import sys
 import time
+from collections.abc import Callable
 from typing import Any
 
 from recon_opt.cli.shared import INTERRUPTED_EXIT, dumps, figure_arg, save_map, use_agg
-from recon_opt.models import ReconInputError
+from recon_opt.models import ReconInputError, RoundRecord
 
 __all__ = ["FLEET_JSON_KEYS", "JSON_KEYS", "add_parser"]
 
@@ -65,15 +67,28 @@ def _check_outputs(args: argparse.Namespace) -> None:
     check_directory(args.frames, args.force, FRAME_FILES, "--frames")
 
 
-def _round_line(record: Any) -> str:
+def _progress(fleet: bool) -> Callable[[RoundRecord], None]:
+    """Progress lines on standard error, one a round: a mission's by its round number, a
+    fleet's by the order in which its vehicles' rounds happen on the fleet's clock (each
+    vehicle numbers its own rounds, so their numbers interleave)."""
+    count = itertools.count(1)
+
+    def show(record: RoundRecord) -> None:
+        label = f"step {next(count):3d}" if fleet else f"round {record.round:3d}"
+        print(_round_line(record, label), file=sys.stderr)
+
+    return show
+
+
+def _round_line(record: RoundRecord, label: str) -> str:
     """One progress line of a mission round."""
     from recon_opt.models import RoundStatus
 
     if record.status is RoundStatus.BARRIER:
-        return f"round {record.round:3d}: {record.note}"
+        return f"{label}: {record.note}"
     gap = "" if record.gap is None else f", gap {record.gap:.1%}"
     return (
-        f"round {record.round:3d}: {record.waypoints:4d} waypoints, {record.hypotheses:4d} "
+        f"{label}: {record.waypoints:4d} waypoints, {record.hypotheses:4d} "
         f"hypotheses → {len(record.plan) - 1} legs planned ({record.status.value}{gap}, "
         f"{record.planning_time_s:.2f} s)" + (f" {record.note}" if record.note else "")
     )
@@ -104,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
         if not args.json:
             print(text, file=text_out)
 
-    progress = None if args.json else (lambda r: print(_round_line(r), file=sys.stderr))
+    progress = None if args.json else _progress(spec.fleet is not None)
     log = fly(spec, on_round=progress, stop=args.stop)
     oracle = run_baseline(spec.seabed, "oracle", spec.endurance_m)
     doc = log_to_dict(log, spec_to_dict(spec))
