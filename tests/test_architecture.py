@@ -11,8 +11,9 @@ from pathlib import Path
 import pytest
 
 import recon_opt
+from tests.paths import ROOT
 
-PACKAGE = Path(__file__).resolve().parents[1] / "recon_opt"
+PACKAGE = ROOT / "recon_opt"
 MODULES = sorted(PACKAGE.rglob("*.py"))
 
 LAYERS: tuple[frozenset[str], ...] = (

@@ -29,13 +29,15 @@ from recon_opt.options.replay import MissionSpec, spec_from_dict, spec_to_dict
 from recon_opt.pddl.check import check_texts
 from recon_opt.pddl.export import domain_text, plan_text, problem_text
 from recon_opt.world.seabed import random_seabed
+from tests import paths
 
-DATA = Path(__file__).resolve().parent / "data" / "orienteering"
+DATA = paths.DATA / "orienteering"
 FUZZ = settings(
     max_examples=60,
     deadline=3000,
     suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
 )
+
 NASTY = ["nan", "NaN", "inf", "-inf", "1e400", "-1", "0", "99999999999999999999", "x", "", "[]"]
 
 

@@ -9,7 +9,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+from tests.paths import ROOT
+
+README = ROOT / "README.md"
 
 
 def _quickstart_commands() -> list[str]:

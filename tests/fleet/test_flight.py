@@ -1,32 +1,23 @@
-"""Fleet missions: the shared lawnmower, rendezvous rounds, lost exchanges, plan failures that
-keep their rendezvous, the timeline, the audit, fleet files and the command line."""
+"""Fleet missions: hand-made and random seabeds, the timeline, lost exchanges, plan failures that
+keep their rendezvous, vehicles that never surface, the audit, bad fleets and endurance."""
 
 from __future__ import annotations
 
 import dataclasses
-import itertools
-import json
 import math
 import threading
-from pathlib import Path
 
 import numpy as np
 import pytest
-from test_mission import HAND_MAPS
 
-from recon_opt.cli import main
-from recon_opt.fleet.file import fleet_from_toml
 from recon_opt.fleet.flight import FleetConfig, audit_fleet, run_fleet_mission
-from recon_opt.fleet.rendezvous import next_window, rendezvous_problem
-from recon_opt.mission.loop import AuditError, MissionConfig, run_phase1
-from recon_opt.models import EndRule, Outcome, ReconInputError, Seabed
+from recon_opt.mission.loop import AuditError, MissionConfig
+from recon_opt.models import Outcome, ReconInputError, Seabed
 from recon_opt.models.fleet import Asset, FleetLog
-from recon_opt.report.fleet_figures import FRAME_STEPS, fleet_at
-from recon_opt.solver.objectives import check_plan
-from recon_opt.solver.orienteering import solve
 from recon_opt.world.corridors import flat_corridor_exists
 from recon_opt.world.seabed import random_seabed, seabed_from_ascii
 from recon_opt.world.survey import cells_along, lawnmower_route, lawnmower_shares, route_length_m
+from tests.mission.test_loop import HAND_MAPS
 
 QUICK = MissionConfig(time_limit=0.5)
 
@@ -34,29 +25,6 @@ QUICK = MissionConfig(time_limit=0.5)
 def _right(log: FleetLog, seabed: Seabed) -> bool:
     want = Outcome.CORRIDOR if flat_corridor_exists(seabed) else Outcome.NO_PASSAGE
     return log.outcome is want
-
-
-# ------------------------------------------------------------------ the lawnmower
-@pytest.mark.parametrize(("n", "weights"), [(5, [1, 1]), (12, [1, 1, 1]), (20, [2, 1]), (20, [1])])
-def test_lawnmower_shares_observe_the_lawnmower(n: int, weights: list[float]) -> None:
-    """The pieces join end to end, observe what the lawnmower observes, and their lengths
-    follow the weights to within a cell."""
-    shares = lawnmower_shares(n, weights)
-    assert len(shares) == len(weights)
-    assert shares[0][0] == (0, 0)
-    assert shares[-1][-1] == (n - 1, n - 1)
-    for a, b in itertools.pairwise(shares):
-        assert a[-1] == b[0]
-    cells = {c for s in shares for c in cells_along(s)}
-    assert cells == set(cells_along(lawnmower_route(n)))
-    total = route_length_m(lawnmower_route(n), 1.0)
-    for s, w in zip(shares, weights, strict=True):
-        assert abs(route_length_m(s, 1.0) - total * w / sum(weights)) <= 1.0
-
-
-def test_too_many_vehicles_for_the_lawnmower() -> None:
-    with pytest.raises(ReconInputError, match="cannot be shared by 20 vehicles"):
-        lawnmower_shares(3, [1.0] * 20)
 
 
 # ------------------------------------------------------------------ bad input
@@ -99,74 +67,6 @@ def test_too_many_vehicles_for_the_lawnmower() -> None:
 def test_bad_fleets(make, message: str) -> None:  # type: ignore[no-untyped-def]
     with pytest.raises(ReconInputError, match=message):
         make()
-
-
-def test_a_fleet_file() -> None:
-    text = """
-        [[vehicle]]
-        name = "remus-1"
-        start = [0, 0]
-
-        [[vehicle]]
-        name = "remus-2"
-        speed = 2.0
-        endurance = 50000
-    """
-    a, b = fleet_from_toml(text)
-    assert (a.name, a.speed_mps, a.start) == ("remus-1", 1.5, (0, 0))
-    assert (b.name, b.speed_mps, b.endurance_m, b.start) == ("remus-2", 2.0, 50000.0, None)
-
-
-@pytest.mark.parametrize(
-    ("text", "message"),
-    [
-        ("[[vehicle]\nname = 'a'", "not valid TOML"),
-        ("speed = 2", "unknown table or key 'speed'"),
-        ("", "at least one \\[\\[vehicle\\]\\]"),
-        ("[[vehicle]]\nspeed = 2.0", "vehicle 1: field 'name' is missing"),
-        ("[[vehicle]]\nname = 'a'\n[[vehicle]]\nname = 'b'\nsped = 1", "vehicle 2: unknown field"),
-        ("[[vehicle]]\nname = 'a'\nspeed = 'fast'", "vehicle 'a': speed must be a positive"),
-        ("[[vehicle]]\nname = 'a'\nstart = [1]", "vehicle 1: field 'start' must be"),
-        ("[[vehicle]]\nname = 'a'\nstart = [1, 2.5]", "vehicle 'a': start must be a cell"),
-    ],
-)
-def test_bad_fleet_files(text: str, message: str) -> None:
-    with pytest.raises(ReconInputError, match=message):
-        fleet_from_toml(text)
-
-
-# ------------------------------------------------------------- rendezvous rounds
-def test_a_rendezvous_round_ends_at_the_rendezvous_within_every_budget() -> None:
-    """Two vehicles from the start to a cell that is no waypoint (appended, covering
-    nothing): the optimum is a feasible team plan ending there; one budget and the start
-    as the end: a closed tour."""
-    inst = run_phase1(random_seabed(n=12, seed=4)).instance
-    end = (0, 0)
-    assert end not in [w.cell for w in inst.nodes]
-    problem, cells = rendezvous_problem(inst, end, [3500.0, 3000.0])
-    assert problem.n_nodes == inst.n_waypoints + 2
-    assert cells[-1] == end
-    assert all(v.end is EndRule.FIXED and v.end_node == len(cells) - 1 for v in problem.vehicles)
-    r = solve(problem, method="auto", time_limit=5)
-    check_plan(problem, r.paths)
-    assert all(cells[p[-1]] == end for p in r.paths)
-    closed, _ = rendezvous_problem(inst, inst.start.cell, [800.0])
-    assert closed.end is EndRule.CLOSED
-    assert closed.n_vehicles == 1
-
-
-@pytest.mark.parametrize(
-    ("now", "needs", "lead", "window"),
-    [
-        (0.0, [100.0], 0.0, (0.0, 300.0)),
-        (1700.0, [100.0], 0.0, (1800.0, 2100.0)),
-        (1700.0, [450.0], 0.0, (3600.0, 3900.0)),
-        (1700.0, [100.0], 900.0, (3600.0, 3900.0)),
-        (100.0, [500.0, 4000.0], 0.0, (5400.0, 5700.0)),
-    ],
-)
-def test_next_window(now: float, needs: list[float], lead: float, window: tuple) -> None:  # type: ignore[type-arg]
-    assert next_window(now, needs, 1800.0, 300.0, lead) == window
 
 
 # --------------------------------------------------------------- fleet missions
@@ -306,87 +206,6 @@ def test_the_audit_catches_a_missed_rendezvous() -> None:
     late = dataclasses.replace(log.surfacings[0], time_s=log.surfacings[0].window[1] + 5)
     with pytest.raises(AuditError, match="outside its window"):
         audit_fleet(dataclasses.replace(log, surfacings=(late, *log.surfacings[1:])), sb)
-
-
-# -------------------------------------------------------------- the command line
-def test_mission_vehicles_json_figure_and_replay(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    """``--vehicles 2 --json`` prints the fleet's keys; its log flies again the same."""
-    log, fig = tmp_path / "fleet.json", tmp_path / "fleet.png"
-    argv = ["mission", "--n", "12", "--flat", "0.55", "--seed", "1", "--vehicles", "2"]
-    argv += ["--time-limit", "0.5"]
-    assert main([*argv, "--json", "--log", str(log), "--figure", str(fig)]) == 0
-    doc = json.loads(capsys.readouterr().out)
-    for key in ("outcome", "distance_m", "makespan_s", "vehicles", "rendezvous", "rounds"):
-        assert key in doc
-    assert [v["name"] for v in doc["vehicles"]] == ["auv1", "auv2"]
-    assert set(doc["vehicles"][0]) == {"name", "distance_m", "legs", "replans"}
-    assert doc["distance_m"] == pytest.approx(sum(v["distance_m"] for v in doc["vehicles"]))
-    assert set(doc["rendezvous"][0]) >= {"time_s", "place", "who", "exchanged"}
-    assert fig.read_bytes().startswith(b"\x89PNG")
-    assert main(["mission", "--replay", str(log), "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)["replay_matches"] is True
-
-
-def test_fleet_frames(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """``--frames`` with a fleet: a PNG per step of its clock and per rendezvous, a GIF; each
-    frame shows the fleet as it was then (legs finished, rendezvous held)."""
-    argv = ["mission", "--n", "12", "--flat", "0.55", "--seed", "1", "--vehicles", "2"]
-    frames = tmp_path / "frames"
-    assert main([*argv, "--time-limit", "0.5", "--frames", str(frames), "--json"]) == 0
-    doc = json.loads(capsys.readouterr().out)
-    steps = sorted(frames.glob("step_*.png"))
-    assert FRAME_STEPS <= len(steps) <= FRAME_STEPS + len(doc["rendezvous"])
-    assert (frames / "mission.gif").read_bytes().startswith(b"GIF")
-    log = run_fleet_mission(
-        random_seabed(n=12, flat_fraction=0.55, seed=1), FleetConfig.identical(2), QUICK
-    )
-    # a leg under way at the decision is kept whole (FleetVehicle.cut_at): it may end later
-    ends = [
-        start + leg.length_m / a.speed_mps
-        for v, a, starts in zip(log.vehicles, log.assets, log.leg_starts, strict=True)
-        for leg, start in zip(v.legs, starts, strict=True)
-    ]
-    assert fleet_at(log, max(ends)).distance_m == pytest.approx(log.distance_m)
-    half = fleet_at(log, log.makespan_s / 2)
-    assert 0 < half.distance_m < log.distance_m
-    assert all(s.time_s <= log.makespan_s / 2 for s in half.surfacings)
-
-
-def test_mission_fleet_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    fleet = tmp_path / "fleet.toml"
-    fleet.write_text('[[vehicle]]\nname = "fast"\nspeed = 2.0\n[[vehicle]]\nname = "slow"\n')
-    argv = ["mission", "--n", "10", "--fleet", str(fleet), "--time-limit", "0.5"]
-    assert main(argv) == 0
-    text = capsys.readouterr().out
-    assert "2 vehicles: fast, slow" in text
-    assert "makespan" in text
-
-
-@pytest.mark.parametrize(
-    ("extra", "message"),
-    [
-        (["--vehicles", "0"], "--vehicles must be at least 1"),
-        (["--vehicles", "2", "--fleet", "f.toml"], "exclude each other"),
-        (["--comms-loss", "0.3"], "--comms-loss needs a fleet"),
-        (["--rendezvous-every", "600"], "--rendezvous-every needs a fleet"),
-        (["--never-surface"], "--never-surface needs a fleet"),
-        (["--vehicles", "2", "--never-surface", "--comms-loss", "0.3"], "no rendezvous: --comms"),
-        (["--vehicles", "2", "--never-surface", "--window", "60"], "no rendezvous: --window"),
-        (["--vehicles", "2", "--comms-loss", "2"], "comms loss must be a chance"),
-        (["--vehicles", "2", "--window", "0"], "window must be"),
-        (["--vehicles", "2", "--baseline", "oracle"], "--baseline flies one vehicle"),
-        (["--vehicles", "2", "--planner", "greedy"], "planned as a team"),
-        (["--vehicles", "2", "--objective", "mf"], "coverage objective"),
-        (["--fleet", "missing.toml"], "fleet file 'missing.toml' does not exist"),
-    ],
-)
-def test_bad_fleet_options(
-    extra: list[str], message: str, capsys: pytest.CaptureFixture[str]
-) -> None:
-    assert main(["mission", "--n", "8", *extra]) == 2
-    assert message in capsys.readouterr().err
 
 
 def test_endurance_ends_a_fleet_mission() -> None:

@@ -11,8 +11,9 @@ import pytest
 from recon_opt.formats.benchmarks import read_op, read_oplib, tsplib_distances
 from recon_opt.models import EndRule, ReconInputError, SolveStatus
 from recon_opt.solver.orienteering import solve
+from tests.paths import DATA, ROOT
 
-BENCH = Path(__file__).resolve().parent / "data" / "orienteering"
+BENCH = DATA / "orienteering"
 
 
 def optima() -> list[tuple[str, float]]:
@@ -130,7 +131,7 @@ def test_malformed_files(tmp_path: Path, name: str, text: str, message: str) -> 
         (read_oplib if name.endswith(".oplib") else read_op)(_write(tmp_path, name, text))
 
 
-EA4OP = Path(__file__).resolve().parents[1] / "experiments" / "data" / "oplib_ea4op.csv"
+EA4OP = ROOT / "experiments" / "data" / "oplib_ea4op.csv"
 
 
 def ea4op() -> dict[str, dict[str, str]]:

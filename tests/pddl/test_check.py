@@ -1,4 +1,5 @@
-"""PDDL export and the own checker: metrics agree with our objectives; bad plans are caught."""
+"""The own PDDL checker: bad plans caught, syntax errors with line and column, epsilon, timing
+judged as VAL judges it, the planner goal's finish."""
 
 from __future__ import annotations
 
@@ -12,9 +13,7 @@ from recon_opt.mission.loop import run_phase1
 from recon_opt.models import ReconInputError
 from recon_opt.pddl.check import PddlSyntaxError, check_files, check_texts
 from recon_opt.pddl.export import (
-    DOMAINS,
     domain_text,
-    expected_metric,
     plan_text,
     problem_text,
     write_export,
@@ -27,25 +26,6 @@ def _instance(seed: int):  # type: ignore[no-untyped-def]
     rng = np.random.default_rng(seed)
     n = int(rng.integers(7, 11))
     return run_phase1(random_seabed(n, float(rng.uniform(0.4, 0.7)), 1.5, seed)).instance
-
-
-@pytest.mark.parametrize("block", range(5))
-def test_exports_check_valid_with_our_metric(block: int) -> None:
-    """120 random rounds and solver plans, three domains each: valid, and the metric is the
-    coverage value, λ·(total weight) minus it, or the mf value, to 1e-6 relative."""
-    for seed in range(block * 24, block * 24 + 24):
-        inst = _instance(seed)
-        if inst.n_waypoints == 0:
-            continue
-        path = list(solve(inst, method="heuristic", time_limit=0.05, seed=seed).path)
-        for kind in DOMAINS:
-            plan, _ = plan_text(inst, path, planner_goal=seed % 2 == 0)
-            res = check_texts(
-                domain_text(kind, seed % 2 == 0), problem_text(inst, kind, seed % 2 == 0), plan
-            )
-            assert res.valid, (seed, kind, res.summary())
-            want = expected_metric(inst, path, kind)
-            assert res.metric == pytest.approx(want, rel=1e-6, abs=1e-6), (seed, kind)
 
 
 @pytest.fixture
@@ -235,17 +215,3 @@ def test_a_sum_of_written_times_that_misses_by_a_bit_is_the_same_time() -> None:
     assert 860.383 + 372.678 != 1233.061
     assert _instant(860.383 + 372.678) == _instant(1233.061)
     assert _instant(1233.061) < _instant(1233.061 + 1e-6)
-
-
-@pytest.mark.parametrize(
-    ("kind", "needs"),
-    [
-        ("recon", ":equality"),
-        ("coverage-numeric", ":conditional-effects"),
-        ("coverage", ":equality"),
-    ],
-)
-def test_domains_declare_what_they_use(kind: str, needs: str) -> None:
-    """Each domain declares the requirements it uses (= needs :equality, forall effects
-    :conditional-effects)."""
-    assert needs in domain_text(kind).split(":types")[0]

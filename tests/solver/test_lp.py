@@ -9,8 +9,6 @@ import time
 
 import numpy as np
 import pytest
-from brute import brute_force
-from catalogue import random_problem
 
 from recon_opt.mission.loop import run_phase1
 from recon_opt.models import OrienteeringProblem
@@ -18,6 +16,8 @@ from recon_opt.solver.fixing import restrict_for_mip
 from recon_opt.solver.lp import CutAndPrice
 from recon_opt.solver.model import ArcModel
 from recon_opt.world.seabed import random_seabed
+from tests.brute import brute_force
+from tests.catalogue import random_problem
 
 
 def never() -> bool:

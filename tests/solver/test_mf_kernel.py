@@ -8,7 +8,6 @@ import dataclasses
 
 import numpy as np
 import pytest
-from catalogue import random_problem
 
 from recon_opt.mission.loop import run_phase1
 from recon_opt.models import EndRule, Objective, OrienteeringProblem
@@ -16,6 +15,7 @@ from recon_opt.solver import moves
 from recon_opt.solver.objectives import decay_factors
 from recon_opt.solver.route import Routes
 from recon_opt.world.seabed import random_seabed
+from tests.catalogue import random_problem
 
 
 def _contributions(problem: OrienteeringProblem, visits: list[int]) -> np.ndarray:

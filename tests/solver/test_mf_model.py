@@ -10,8 +10,6 @@ import math
 import highspy
 import numpy as np
 import pytest
-from brute import brute_force, mf_reward
-from catalogue import random_problem
 
 from recon_opt.mission.loop import run_phase1
 from recon_opt.models import EndRule, Objective, OrienteeringProblem, ReconInputError, SolveStatus
@@ -19,6 +17,8 @@ from recon_opt.solver.mf_model import MfModel
 from recon_opt.solver.objectives import check_path, mf_value, path_value
 from recon_opt.solver.orienteering import solve
 from recon_opt.world.seabed import random_seabed
+from tests.brute import brute_force, mf_reward
+from tests.catalogue import random_problem
 
 SEEDS = [s for s in range(216) if s % 9 in (0, 4, 8)]
 """72 catalogue problems, a third each with a free end, a fixed end and a closed tour."""

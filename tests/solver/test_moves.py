@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from brute import brute_force
-from catalogue import random_problem
 
 from recon_opt.models import OrienteeringProblem
 from recon_opt.solver.construction import construct_from_visits, construct_greedy
@@ -22,6 +20,8 @@ from recon_opt.solver.objectives import check_path, path_value
 from recon_opt.solver.route import Route, Routes
 from recon_opt.solver.search import IteratedLocalSearch, RouteNeighbourhood
 from recon_opt.solver.stop import Progress
+from tests.brute import brute_force
+from tests.catalogue import random_problem
 
 
 def assert_invariants(routes: Routes, route: Route) -> None:

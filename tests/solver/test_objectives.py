@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import pytest
-from conftest import knowledge_from_text
 
 from recon_opt.models import AnchorLayers, EndRule, OrienteeringProblem
 from recon_opt.solver.objectives import PlanError, check_path, mf_value, path_value
 from recon_opt.world.hypotheses import build_instance
+from tests.conftest import knowledge_from_text
 
 D = [[0, 1, 2, 3], [1, 0, 1, 2], [2, 1, 0, 1], [3, 2, 1, 0]]
 

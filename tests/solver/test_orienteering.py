@@ -7,14 +7,14 @@ import time
 
 import numpy as np
 import pytest
-from brute import brute_force
-from catalogue import random_problem
 
 from recon_opt.mission.loop import run_phase1
 from recon_opt.models import EndRule, OrienteeringProblem, ReconInputError, SolveStatus
 from recon_opt.solver.objectives import check_path, mf_value, path_value
 from recon_opt.solver.orienteering import solve
 from recon_opt.world.seabed import random_seabed
+from tests.brute import brute_force
+from tests.catalogue import random_problem
 
 SEEDS = range(216)
 

@@ -7,11 +7,11 @@ import itertools
 
 import numpy as np
 import pytest
-from catalogue import random_problem
 
 from recon_opt.solver.model import ArcModel
 from recon_opt.solver.separation import cycle_cuts, fractional_cuts, widest_paths
 from recon_opt.solver.solutions import path_from
+from tests.catalogue import random_problem
 
 TOL = 1e-6
 
@@ -77,9 +77,8 @@ def test_fractional_cuts_against_brute_force(seed: int) -> None:
 def test_no_cut_on_a_mix_of_paths(seed: int) -> None:
     """A convex combination of two feasible paths' points violates no connectivity row:
     separation returns no cut."""
-    from brute import brute_force
-
     from recon_opt.solver.solutions import columns_of
+    from tests.brute import brute_force
 
     problem = random_problem(seed)
     _, best = brute_force(problem)

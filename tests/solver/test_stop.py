@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import threading
 import time
-from pathlib import Path
 
 import pytest
 
@@ -24,8 +23,9 @@ from recon_opt.solver.stop import (
     StopFlag,
 )
 from recon_opt.world.seabed import random_seabed
+from tests import paths
 
-DATA = Path(__file__).resolve().parent / "data" / "orienteering"
+DATA = paths.DATA / "orienteering"
 TSILIGIRIDES = DATA / "tsiligirides" / "set1" / "tsiligirides_problem_1_budget_50.txt"
 OPTIMUM = 190.0  # tsiligirides_optima.tsv
 

@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from brute import brute_force_team
 
 from recon_opt.cli import main
 from recon_opt.formats.benchmarks import read_top
@@ -23,8 +22,10 @@ from recon_opt.solver.objectives import PlanError, check_plan, plan_length, plan
 from recon_opt.solver.orienteering import solve
 from recon_opt.solver.team_model import TeamModel
 from recon_opt.solver.team_moves import TeamNeighbourhood, TeamRoutes, construct_team
+from tests import paths
+from tests.brute import brute_force_team
 
-DATA = Path(__file__).parent / "data" / "team_orienteering"
+DATA = paths.DATA / "team_orienteering"
 
 
 def _points(rng: np.random.Generator, n: int) -> np.ndarray:

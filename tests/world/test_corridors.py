@@ -6,7 +6,6 @@ from collections import deque
 
 import numpy as np
 import pytest
-from conftest import knowledge_from_text
 
 from recon_opt.models import AnchorLayers, Knowledge
 from recon_opt.world.corridors import (
@@ -17,6 +16,7 @@ from recon_opt.world.corridors import (
 )
 from recon_opt.world.hypotheses import generate_hypotheses
 from recon_opt.world.seabed import random_seabed, seabed_from_ascii
+from tests.conftest import knowledge_from_text
 
 
 def bfs_connects(ok: np.ndarray) -> bool:

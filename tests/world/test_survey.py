@@ -1,13 +1,21 @@
-"""Phase 1: the coarse lawnmower of SPEC §2."""
+"""Phase 1: the coarse lawnmower of SPEC §2, and its shares among a fleet's vehicles."""
 
 from __future__ import annotations
+
+import itertools
 
 import numpy as np
 import pytest
 
-from recon_opt.models import Knowledge
+from recon_opt.models import Knowledge, ReconInputError
 from recon_opt.world.seabed import random_seabed
-from recon_opt.world.survey import cells_along, lawnmower_route, observe_route, route_length_m
+from recon_opt.world.survey import (
+    cells_along,
+    lawnmower_route,
+    lawnmower_shares,
+    observe_route,
+    route_length_m,
+)
 
 
 @pytest.mark.parametrize("n", [3, 4, 5, 8, 13, 20, 31])
@@ -41,3 +49,25 @@ def test_cells_along_keeps_travel_order() -> None:
         (1, 3),
         (2, 3),
     )
+
+
+@pytest.mark.parametrize(("n", "weights"), [(5, [1, 1]), (12, [1, 1, 1]), (20, [2, 1]), (20, [1])])
+def test_lawnmower_shares_observe_the_lawnmower(n: int, weights: list[float]) -> None:
+    """The pieces join end to end, observe what the lawnmower observes, and their lengths
+    follow the weights to within a cell."""
+    shares = lawnmower_shares(n, weights)
+    assert len(shares) == len(weights)
+    assert shares[0][0] == (0, 0)
+    assert shares[-1][-1] == (n - 1, n - 1)
+    for a, b in itertools.pairwise(shares):
+        assert a[-1] == b[0]
+    cells = {c for s in shares for c in cells_along(s)}
+    assert cells == set(cells_along(lawnmower_route(n)))
+    total = route_length_m(lawnmower_route(n), 1.0)
+    for s, w in zip(shares, weights, strict=True):
+        assert abs(route_length_m(s, 1.0) - total * w / sum(weights)) <= 1.0
+
+
+def test_too_many_vehicles_for_the_lawnmower() -> None:
+    with pytest.raises(ReconInputError, match="cannot be shared by 20 vehicles"):
+        lawnmower_shares(3, [1.0] * 20)

@@ -1,0 +1,72 @@
+"""``recon-opt mission``: the JSON contract, the baselines, the barrier check."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from recon_opt.cli import main
+
+
+def test_mission_json_contract(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`mission --json` prints the named keys; the log, figure and frames are written."""
+    log, fig, frames = tmp_path / "m.json", tmp_path / "m.png", tmp_path / "frames"
+    argv = [
+        "mission",
+        "--n",
+        "10",
+        "--seed",
+        "3",
+        "--planner",
+        "greedy",
+        "--json",
+        "--log",
+        str(log),
+        "--figure",
+        str(fig),
+        "--frames",
+        str(frames),
+    ]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    for key in (
+        "outcome",
+        "distance_m",
+        "rounds",
+        "replans",
+        "corridor",
+        "planning_time_s",
+        "observed_fraction",
+    ):
+        assert key in doc
+    from recon_opt.world.corridors import flat_corridor_exists
+    from recon_opt.world.seabed import random_seabed
+
+    truth = flat_corridor_exists(random_seabed(10, 0.5, 2.0, 3))
+    assert doc["outcome"] == ("corridor" if truth else "no_passage")
+    assert (doc["corridor"] != []) is truth
+    assert json.loads(log.read_text())["schema"] == "recon_opt.mission"
+    assert fig.read_bytes().startswith(b"\x89PNG")
+    assert (frames / "mission.gif").exists()
+
+
+@pytest.mark.parametrize("baseline", ["full", "seebyte", "oracle"])
+def test_mission_baselines(baseline: str, capsys: pytest.CaptureFixture[str]) -> None:
+    """`mission --baseline` flies the baseline and prints its summary."""
+    assert main(["mission", "--n", "10", "--seed", "1", "--baseline", baseline]) == 0
+    assert f"({baseline})" in capsys.readouterr().out
+
+
+def test_mission_barrier_check(capsys: pytest.CaptureFixture[str]) -> None:
+    """`mission --barrier-check` shows its barrier rounds and names the method in the JSON."""
+    argv = ["mission", "--seed", "0", "--planner", "greedy", "--barrier-check"]
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert "barrier check of" in captured.err
+    assert "no passage (greedy+barrier)" in captured.out
+    assert main([*argv, "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["method"] == "greedy+barrier"
+    assert doc["outcome"] == "no_passage"

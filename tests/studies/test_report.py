@@ -1,0 +1,69 @@
+"""A study's report: the missions table, the code that made the rows, the solver table."""
+
+from __future__ import annotations
+
+
+def test_the_mission_table_names_what_each_planner_was_told() -> None:
+    """Rows that differ only in a planning option (the horizon, the confidence) are separate
+    lines of the missions table, each named by its method and that option; a row that set
+    none is named by its method alone."""
+    from recon_opt.studies.report import mission_table
+
+    base = {
+        "kind": "mission",
+        "error": None,
+        "corridor_exists": True,
+        "outcome": "corridor",
+        "distance_m": 9000.0,
+        "oracle_distance_m": 8000.0,
+        "full_distance_m": 30000.0,
+        "rounds": 3,
+        "replans": 1,
+        "planning_median_s": 0.1,
+        "seed": 0,
+        "flat": 0.55,
+    }
+    rows = [
+        {**base, "method": "auto+barrier", "horizon": None, "confidence": float("nan")},
+        {**base, "method": "auto+barrier+expected", "horizon": 2000.0, "confidence": None},
+        {**base, "method": "auto+barrier", "horizon": None, "confidence": 0.9},
+    ]
+    body = mission_table(rows).splitlines()[2:]
+    named = sorted(line.split("  ")[1].strip() for line in body)
+    assert named == [
+        "auto+barrier",
+        "auto+barrier confidence=0.9",
+        "auto+barrier+expected horizon=2000",
+    ]
+
+
+def test_the_report_says_which_code_made_the_rows() -> None:
+    """Versions ranked by rows; rows from before the store recorded the code (no value, or a
+    missing one read back as NaN) are "unrecorded"."""
+    from recon_opt.studies.report import code_summary
+
+    rows = [{"code": "0.1.0+ga"}] * 2 + [{"code": "0.1.0+gb"}, {}, {"code": float("nan")}]
+    assert code_summary(rows) == "0.1.0+ga (2 rows), unrecorded (2 rows), 0.1.0+gb (1 row)"
+
+
+def test_the_solver_table_keeps_mf_runs_apart() -> None:
+    """A round solved on the mf metric is its own line of the solver table, and its value is
+    compared only with other mf runs of that round (a coverage value is not its best known)."""
+    from recon_opt.studies.report import solver_table
+
+    base = {"kind": "round", "error": None, "set": "recon", "seed": 0, "n": 20, "flat": 0.5}
+    base |= {"corr": 2.0, "lam": None, "method": "auto", "time_limit": 10.0, "status": "OPTIMAL"}
+    base |= {"runtime": 0.5, "time_to_first": 0.01}
+    rows = [
+        {**base, "objective_kind": "coverage", "objective": 9000.0, "bound": 9000.0},
+        {**base, "objective_kind": "mf", "objective": 4000.0, "bound": 4000.0},
+    ]
+    head, _, *body = [
+        [c.strip() for c in line.strip("|").split("|")]
+        for line in solver_table(rows, markdown=True).splitlines()
+    ]
+    at_best = head.index("at best known")
+    assert sorted((cells[0], cells[at_best]) for cells in body) == [
+        ("recon", "100 %"),
+        ("recon (mf)", "100 %"),
+    ]

@@ -1,0 +1,70 @@
+"""A study's tasks: a fleet's row carries its makespan and rendezvous."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from recon_opt.models.fleet import DEFAULT_SPEED_MPS
+from recon_opt.studies.spec import read_spec
+from recon_opt.studies.tasks import run_task
+from tests.paths import DATA
+
+TSILIGIRIDES = DATA / "orienteering" / "tsiligirides"
+
+TINY = f"""
+[[grid]]
+seed = [0, 1, 2, 3]
+n = [8]
+planner = ["greedy"]
+
+[[grid]]
+seed = [0]
+n = [8]
+baseline = ["full"]
+
+[solve]
+files = {{tsil = "{TSILIGIRIDES}/set2/*_budget_[12]5.txt"}}
+method = ["heuristic"]
+iterations = [20]
+time_limit = [30]
+"""
+
+
+def spec(tmp_path: Path, text: str = TINY, name: str = "s.toml") -> Path:
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def test_fleet_rows_carry_the_makespan_and_the_rendezvous(tmp_path: Path) -> None:
+    """An option that needs another (``comms_loss`` needs ``vehicles``) is checked beside it;
+    a fleet's row has its makespan, size, rendezvous and lost exchanges, and one vehicle's
+    makespan is its distance at the default speed."""
+    text = """
+[[grid]]
+seed = [1]
+n = [12]
+flat = [0.55]
+vehicles = [1]
+time_limit = [0.5]
+
+[[grid]]
+seed = [1]
+n = [12]
+flat = [0.55]
+vehicles = [2]
+comms_loss = [0.0, 1.0]
+rendezvous_every = [900]
+window = [120]
+time_limit = [0.5]
+"""
+    one, two, lost = (run_task(t) for t in read_spec(spec(tmp_path, text)))
+    assert [r["error"] for r in (one, two, lost)] == [None, None, None]
+    assert (one["fleet_size"], one["rendezvous"]) == (1, 0)
+    assert one["makespan_s"] == pytest.approx(one["distance_m"] / DEFAULT_SPEED_MPS)
+    assert (two["fleet_size"], two["exchanges_lost"]) == (2, 0)
+    assert two["rendezvous"] >= 1
+    assert two["makespan_s"] < two["distance_m"] / DEFAULT_SPEED_MPS
+    assert lost["exchanges_lost"] == lost["rendezvous"] >= 1
