@@ -9,6 +9,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from tests.paths import ROOT
 
 README = ROOT / "README.md"
@@ -28,6 +30,7 @@ def test_quickstart_has_two_commands() -> None:
     assert "pytest" in tests
 
 
+@pytest.mark.slow
 def test_quickstart_main_job_runs(tmp_path: Path) -> None:
     """The main job of the first command runs, prints a summary and writes its figure."""
     install, _ = _quickstart_commands()

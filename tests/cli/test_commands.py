@@ -99,6 +99,7 @@ def test_bad_input_exit_2_without_traceback(
     assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
 
 
+@pytest.mark.slow
 def test_module_entry_point_exit_status() -> None:
     """`python -m recon_opt` reports bad input with exit status 2 and no traceback."""
     proc = subprocess.run(
@@ -112,6 +113,7 @@ def test_module_entry_point_exit_status() -> None:
     assert "Traceback" not in proc.stderr
 
 
+@pytest.mark.slow
 def test_closed_pipe_ends_quietly() -> None:
     """Output piped into a reader that stops early (``| head``): no traceback."""
     proc = subprocess.Popen(

@@ -2,9 +2,8 @@
 
 Fifty SIGINTs at seeded random times (0.5–4 s after the start) across ``solve``, ``export``
 and ``mission``, two processes at a time.  A command that finished first exits 0; one that
-was stopped exits 130
-within a few seconds, prints what it has (strict JSON with ``--json``) and leaves every output
-either whole or absent, and no temporary file behind.
+was stopped exits 130 within :data:`STOP_WITHIN_S`, prints what it has (strict JSON with
+``--json``) and leaves every output either whole or absent, and no temporary file behind.
 """
 
 from __future__ import annotations
@@ -23,9 +22,15 @@ import pytest
 from recon_opt.cli import main
 
 RUNS = 50
-STOP_WITHIN_S = 3.0
-"""Seconds from the signal to the exit, with two such processes sharing two cores (a solve
-stops within about a second, a mission within two)."""
+STOP_WITHIN_S = 10.0
+"""Seconds from the signal to the exit.  On an idle machine, with two such processes on two
+cores, a solve stops within about a second and a mission within two; when the machine is busy
+(the other core taken as well) each process gets a fraction of a core and the same stop takes
+several times longer in wall clock, hence the margin.  It still tells a command that stops
+from one that runs on: the solves and the export are given a 60 s time limit, and a mission
+flies for longer than this."""
+
+LIMIT = ["--time-limit", "60"]
 
 
 @pytest.fixture(scope="module")
@@ -37,9 +42,9 @@ def round_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def commands(round_file: Path, work: Path) -> list[list[str]]:
     return [
-        ["solve", str(round_file), "--json"],
-        ["solve", str(round_file), "--method", "mip"],
-        ["export", str(round_file), "--out", str(work / "pddl")],
+        ["solve", str(round_file), "--json", *LIMIT],
+        ["solve", str(round_file), "--method", "mip", *LIMIT],
+        ["export", str(round_file), "--out", str(work / "pddl"), *LIMIT],
         [
             "mission",
             "--seed",
@@ -142,6 +147,7 @@ cli.entry()
 """A program whose command finishes, and is then sent SIGINT and SIGTERM."""
 
 
+@pytest.mark.slow
 def test_a_signal_after_the_command_has_finished_is_ignored() -> None:
     """The program exits with its command's status when a SIGINT or SIGTERM comes after the
     command has finished (while output is flushed), not by the signal."""

@@ -16,9 +16,10 @@ from recon_opt.models import Outcome, RoundStatus
 from recon_opt.options.replay import MissionSpec, spec_from_dict, spec_to_dict
 from recon_opt.world.corridors import flat_corridor_exists
 from recon_opt.world.seabed import random_seabed
+from tests.marks import fast_first
 
 
-@pytest.mark.parametrize("seed", range(30))
+@pytest.mark.parametrize("seed", fast_first(range(30), 2))
 @pytest.mark.parametrize("planner", ["greedy", "heuristic", "auto"])
 def test_missions_with_barrier_check_are_right(planner: str, seed: int) -> None:
     """90 seeded missions with the barrier check: each ends, passes its audit and is right."""
@@ -99,8 +100,8 @@ def test_barrier_first_replays(tmp_path) -> None:  # type: ignore[no-untyped-def
     ("setting", "then"), [("barrier_first", False), ("phase3_order", "nearer-end")]
 )
 def test_a_log_from_before_a_setting_replays_as_its_code_flew(setting: str, then: object) -> None:
-    """Logs written before ``barrier_first`` existed flew phase 3 first, and those written
-    before ``phase3_order`` from the nearer end: their replay does too."""
+    """A log without ``barrier_first`` replays with phase 3 first, and one without
+    ``phase3_order`` from the nearer end: as the code that wrote it flew."""
     sb = random_seabed(10, 0.4, 1.5, 0)
     doc = spec_to_dict(MissionSpec(sb, MissionConfig(planner="greedy", confidence=0.0)))
     assert doc["config"][setting] == getattr(MissionConfig(), setting) != then

@@ -1,4 +1,4 @@
-"""Phase 3's orders (issue 16): the nearer end, the end shorter in expectation, the least
+"""Phase 3's orders: the nearer end, the end shorter in expectation, the least
 certain cells first; each fails at the first complex corridor cell and flies a confirmed
 corridor whole."""
 

@@ -16,6 +16,7 @@ from recon_opt.models import AnchorLayers, Knowledge, MissionLog, Outcome, Recon
 from recon_opt.world.corridors import flat_corridor_exists
 from recon_opt.world.hypotheses import build_instance, generate_hypotheses
 from recon_opt.world.seabed import random_seabed, seabed_from_ascii
+from tests.marks import fast_first, fast_where
 
 
 def expected(seabed_flat: bool) -> Outcome:
@@ -33,7 +34,7 @@ SEEDS = {"greedy": range(120), "heuristic": range(30), "auto": range(30), "mip":
 PLANNER_SEEDS = [(planner, seed) for planner in sorted(SEEDS) for seed in SEEDS[planner]]
 
 
-@pytest.mark.parametrize(("planner", "seed"), PLANNER_SEEDS)
+@pytest.mark.parametrize(("planner", "seed"), fast_where(PLANNER_SEEDS, lambda _, seed: seed < 3))
 def test_missions_are_audited_and_right(planner: str, seed: int) -> None:
     """Seeded missions on small seabeds (210 in all, with the 180 baseline missions below 390):
     each ends, passes its audit and reports what the truth says."""
@@ -43,7 +44,7 @@ def test_missions_are_audited_and_right(planner: str, seed: int) -> None:
     audit(log, sb)
 
 
-@pytest.mark.parametrize("seed", range(60))
+@pytest.mark.parametrize("seed", fast_first(range(60), 3))
 @pytest.mark.parametrize("kind", ["full", "seebyte", "oracle"])
 def test_baselines_are_right(kind: str, seed: int) -> None:
     """60 seeded baseline missions each: the outcome agrees with the truth."""
@@ -180,7 +181,7 @@ def test_planted_flat_waypoint_triggers_one_replan() -> None:
     naming it, and the next round's instance joins the new anchor to its layers.  Seed 9 is
     the first whose greedy mission has two rounds and a complex first waypoint."""
     base = random_seabed(12, 0.5, 1.5, 9)
-    # the loop before issue 16's default, which plans rounds on this seabed
+    # confidence 0.75 and phase 3 not after the barrier: settings that plan rounds here
     loop = MissionConfig(planner="greedy", confidence=0.75, barrier_first=False)
     log = run_mission(base, loop)
     assert len(log.rounds) >= 2

@@ -1,4 +1,4 @@
-"""The replanning rule (issue 16): after a waypoint is found flat, the next plan is flown only
+"""The replanning rule: after a waypoint is found flat, the next plan is flown only
 when it is better than the rest of the abandoned plan; else the rest is flown on."""
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ def test_better_flies_on_the_rest_of_the_plan_it_keeps(seed: int) -> None:
     previous plan's waypoints after the one found flat, in order (those still of interest),
     worth at least the new plan's value less the round's gap; the mission decides rightly."""
     sb = random_seabed(n=20, flat_fraction=0.5, correlation=2.0, seed=seed)
-    # the loop before issue 16's default, which plans many rounds on these seabeds
+    # confidence 0.75 and phase 3 not after the barrier: settings that plan many rounds here
     cfg = MissionConfig(replan="better", confidence=0.75, barrier_first=False)
     log = run_mission(sb, cfg)
     assert log.outcome.value == ("corridor" if flat_corridor_exists(sb) else "no_passage")

@@ -38,6 +38,7 @@ def exports(tmp_path_factory: pytest.TempPathFactory) -> dict[str, dict[str, Pat
     return out
 
 
+@pytest.mark.slow
 def test_kairos_agrees(exports: dict[str, dict[str, Path]]) -> None:
     """kairos says valid, with the metric our checker computes, for every domain."""
     beside = Path(sys.executable).with_name("kairos")
@@ -68,6 +69,7 @@ def test_kairos_agrees(exports: dict[str, dict[str, Path]]) -> None:
         assert metric == pytest.approx(ours.metric, rel=1e-4, abs=0.01), name
 
 
+@pytest.mark.slow
 def test_unified_planning_agrees(exports: dict[str, dict[str, Path]]) -> None:
     """unified-planning's time-triggered validator says valid (recon and numeric domains)."""
     pytest.importorskip("unified_planning", reason="unified-planning is not installed here")

@@ -16,6 +16,7 @@ from recon_opt.solver.objectives import coverage_value, expected_value, path_len
 from recon_opt.solver.orienteering import solve
 from recon_opt.solver.route import Routes
 from recon_opt.world.seabed import random_seabed
+from tests.marks import fast_first
 
 
 def _problem(
@@ -58,7 +59,7 @@ def _by_outcomes(p: OrienteeringProblem, path: list[int]) -> float:
     return total
 
 
-@pytest.mark.parametrize("seed", range(20))
+@pytest.mark.parametrize("seed", fast_first(range(20), 5))
 def test_the_value_is_the_sum_over_where_the_plan_is_abandoned(seed: int) -> None:
     p = _problem(seed)
     rng = np.random.default_rng(seed)
@@ -69,7 +70,7 @@ def test_the_value_is_the_sum_over_where_the_plan_is_abandoned(seed: int) -> Non
 
 
 @pytest.mark.parametrize("fixed", [False, True])
-@pytest.mark.parametrize("seed", range(15))
+@pytest.mark.parametrize("seed", fast_first(range(15), 4))
 def test_insertions_and_removals_are_the_exact_differences(seed: int, fixed: bool) -> None:
     """Every insertion and removal the search weighs changes the value by what its gain or
     loss says."""
@@ -188,7 +189,7 @@ def test_a_receding_horizon_bounds_every_plan() -> None:
     from recon_opt.world.survey import route_length_m
 
     sb = random_seabed(n=12, flat_fraction=0.55, seed=1)
-    # the loop before issue 16's default, which plans rounds on this seabed
+    # confidence 0.75 and phase 3 not after the barrier: settings that plan rounds here
     cfg = MissionConfig(horizon_m=500.0, time_limit=1.0, confidence=0.75, barrier_first=False)
     log = run_mission(sb, cfg)
     planned = [r for r in log.rounds if r.status.value != "BARRIER" and not r.note]

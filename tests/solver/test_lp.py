@@ -18,6 +18,7 @@ from recon_opt.solver.model import ArcModel
 from recon_opt.world.seabed import random_seabed
 from tests.brute import brute_force
 from tests.catalogue import random_problem
+from tests.marks import fast_first
 
 
 def never() -> bool:
@@ -43,7 +44,7 @@ def full_lp_value(problem: OrienteeringProblem) -> float:
         model.close()
 
 
-@pytest.mark.parametrize("seed", range(0, 216, 9))
+@pytest.mark.parametrize("seed", fast_first(range(0, 216, 9), 6))
 def test_pricing_bound_not_below_full_lp(seed: int) -> None:
     """On a model with a few arcs only, LP value + positive reduced costs ≥ the full LP."""
     problem = random_problem(seed)
@@ -93,7 +94,7 @@ def test_a_first_solve_by_interior_point_ends_at_the_same_bound() -> None:
     assert bounds[1] == pytest.approx(bounds[0], rel=1e-7)
 
 
-@pytest.mark.parametrize("seed", range(1, 216, 9))
+@pytest.mark.parametrize("seed", fast_first(range(1, 216, 9), 6))
 def test_loop_bound_and_fixing_keep_the_optimum(seed: int) -> None:
     """After the whole loop the bound is at least the brute-force optimum, and fixing arcs
     against a path worth less than the optimum leaves every arc of an optimal path free."""

@@ -16,6 +16,7 @@ from recon_opt.solver.objectives import decay_factors
 from recon_opt.solver.route import Routes
 from recon_opt.world.seabed import random_seabed
 from tests.catalogue import random_problem
+from tests.marks import fast_first
 
 
 def _contributions(problem: OrienteeringProblem, visits: list[int]) -> np.ndarray:
@@ -62,9 +63,13 @@ def _cases() -> list[tuple[OrienteeringProblem, int]]:
 
 
 CASES = _cases()
+CASE_PARAMS = fast_first(CASES, 10)
+CASE_IDS = [f"case{i}" for i in range(len(CASES))]
 
 
-@pytest.mark.parametrize(("problem", "size"), CASES, ids=[f"case{i}" for i in range(len(CASES))])
+@pytest.mark.parametrize(
+    ("problem", "size"), fast_first(CASES, 10), ids=[f"case{i}" for i in range(len(CASES))]
+)
 def test_the_arithmetic_is_the_array_expressions_bit_for_bit(
     problem: OrienteeringProblem, size: int
 ) -> None:
@@ -91,7 +96,9 @@ def test_the_arithmetic_is_the_array_expressions_bit_for_bit(
             )
 
 
-@pytest.mark.parametrize(("problem", "size"), CASES, ids=[f"case{i}" for i in range(len(CASES))])
+@pytest.mark.parametrize(
+    ("problem", "size"), fast_first(CASES, 10), ids=[f"case{i}" for i in range(len(CASES))]
+)
 def test_the_compiled_swap_is_the_generic_loop(problem: OrienteeringProblem, size: int) -> None:
     """The same move from both, or none from both, on random routes within the budget."""
     routes = Routes(problem)

@@ -19,6 +19,7 @@ from recon_opt.solver.orienteering import solve
 from recon_opt.world.seabed import random_seabed
 from tests.brute import brute_force, mf_reward
 from tests.catalogue import random_problem
+from tests.marks import fast_first
 
 SEEDS = [s for s in range(216) if s % 9 in (0, 4, 8)]
 """72 catalogue problems, a third each with a free end, a fixed end and a closed tour."""
@@ -29,7 +30,7 @@ def mf_problem(seed: int) -> OrienteeringProblem:
     return dataclasses.replace(random_problem(seed), objective=Objective.MF)
 
 
-@pytest.mark.parametrize("seed", SEEDS)
+@pytest.mark.parametrize("seed", fast_first(SEEDS, 12))
 def test_mf_value_matches_an_independent_evaluation(seed: int) -> None:
     """The package's mf value of random orders equals the set-by-set evaluation."""
     p = mf_problem(seed)
@@ -45,7 +46,7 @@ def test_mf_value_matches_an_independent_evaluation(seed: int) -> None:
 
 
 @pytest.mark.parametrize("method", ["heuristic", "auto"])
-@pytest.mark.parametrize("seed", SEEDS)
+@pytest.mark.parametrize("seed", fast_first(SEEDS, 6))
 def test_mf_solves_against_brute_force(seed: int, method: str) -> None:
     """Every order of every path: the solve's path is feasible and valued exactly, never above
     the optimum, and its bound is never below it; OPTIMAL only at the optimum."""

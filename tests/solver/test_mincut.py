@@ -8,6 +8,7 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import maximum_flow
 
 from recon_opt.solver.mincut import ResidualGraph
+from tests.marks import fast_first
 
 SCALE = 10**6
 
@@ -22,7 +23,7 @@ def scipy_max_flow(n: int, tails, heads, caps, source: int, targets: list[int]) 
     return float(maximum_flow(graph, source, sink).flow_value) / SCALE
 
 
-@pytest.mark.parametrize("seed", range(150))
+@pytest.mark.parametrize("seed", fast_first(range(150), 20))
 def test_min_cut_matches_max_flow(seed: int) -> None:
     """A cut is returned exactly when the maximum flow is below the need; it separates the
     source from the targets and its capacity equals the maximum flow."""

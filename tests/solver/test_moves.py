@@ -22,6 +22,7 @@ from recon_opt.solver.search import IteratedLocalSearch, RouteNeighbourhood
 from recon_opt.solver.stop import Progress
 from tests.brute import brute_force
 from tests.catalogue import random_problem
+from tests.marks import fast_first
 
 
 def assert_invariants(routes: Routes, route: Route) -> None:
@@ -54,7 +55,7 @@ VALUE_MOVES = [best_insert, best_drop, best_swap]
 LENGTH_MOVES = [two_opt, or_opt]
 
 
-@pytest.mark.parametrize("seed", range(0, 216, 4))
+@pytest.mark.parametrize("seed", fast_first(range(0, 216, 4), 10))
 def test_every_move_keeps_the_invariants(seed: int) -> None:
     """Each move, applied to random routes, keeps the invariants; insert, drop and swap raise
     the value when they act, 2-opt and or-opt keep the nodes and shorten the route."""
@@ -82,7 +83,7 @@ def test_every_move_keeps_the_invariants(seed: int) -> None:
             assert_invariants(routes, route)
 
 
-@pytest.mark.parametrize("seed", range(2, 216, 6))
+@pytest.mark.parametrize("seed", fast_first(range(2, 216, 6), 6))
 def test_constructions_and_search_stay_feasible(seed: int) -> None:
     """Greedy and LP-guided construction, the descent and the perturbations give feasible
     routes, never better than the brute-force optimum."""

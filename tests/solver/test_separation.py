@@ -12,6 +12,7 @@ from recon_opt.solver.model import ArcModel
 from recon_opt.solver.separation import cycle_cuts, fractional_cuts, widest_paths
 from recon_opt.solver.solutions import path_from
 from tests.catalogue import random_problem
+from tests.marks import fast_first
 
 TOL = 1e-6
 
@@ -52,7 +53,7 @@ def violation_of(model: ArcModel, col: np.ndarray, inside: np.ndarray, target: i
     return float(col[target] - enter)
 
 
-@pytest.mark.parametrize("seed", range(60))
+@pytest.mark.parametrize("seed", fast_first(range(60), 10))
 def test_fractional_cuts_against_brute_force(seed: int) -> None:
     """On a random fractional point every cut returned is violated and leaves the start out;
     a row violated by more than 1e-5 (found by brute force over every node set) means that
@@ -73,7 +74,7 @@ def test_fractional_cuts_against_brute_force(seed: int) -> None:
         model.close()
 
 
-@pytest.mark.parametrize("seed", range(0, 60, 3))
+@pytest.mark.parametrize("seed", fast_first(range(0, 60, 3), 5))
 def test_no_cut_on_a_mix_of_paths(seed: int) -> None:
     """A convex combination of two feasible paths' points violates no connectivity row:
     separation returns no cut."""

@@ -98,7 +98,9 @@ def test_status_table(recon_round) -> None:  # type: ignore[no-untyped-def]
     flag.event.set()
     stopped = solve(recon_round, method="auto", stop=Stop(flag))
     assert stopped.status is SolveStatus.INTERRUPTED
-    assert stopped.runtime < 1.0
+    # a flag set before the start stops every loop at its first check: no LP round, no
+    # perturbation (counted in work, not seconds, so a busy machine does not change it)
+    assert (stopped.stats["lp_rounds"], stopped.stats["perturbations"]) == (0, 0)
 
 
 @pytest.mark.parametrize("method", list(METHODS))
@@ -114,17 +116,30 @@ def test_iterations_repeat_exactly(method: str, recon_round) -> None:  # type: i
 
 @pytest.mark.parametrize("at", [0.05, 0.3, 0.8, 1.5])
 def test_stop_flag_from_another_thread_keeps_a_valid_bound(at: float) -> None:
-    """A flag set from another thread at ``at`` s stops the solve within a second, with the
-    best checked path and a bound that is a bound (at least the optimum) or none."""
+    """A flag set from another thread at ``at`` s stops the solve within a second of work,
+    with the best checked path and a bound that is a bound (at least the optimum) or none.
+
+    "A second of work" is CPU seconds of this process from the flag to the return: on a busy
+    machine the solve gets a fraction of a core and the checks after the flag take longer in
+    wall clock, but not more work.  The wall-clock guard (``at`` + 20 s, far below the 60 s
+    limit) stands for a solve that stopped working and waited instead of returning."""
     flag = StopFlag()
-    timer = threading.Timer(at, flag.event.set)
+    set_at: list[float] = []
+
+    def set_flag() -> None:
+        set_at.append(time.process_time())
+        flag.event.set()
+
+    timer = threading.Timer(at, set_flag)
     began = time.perf_counter()
     timer.start()
     try:
         r = solve(read_op(TSILIGIRIDES), method="auto", stop=Stop(flag), time_limit=60)
     finally:
         timer.cancel()
-    assert time.perf_counter() - began < at + 1.0
+    assert time.perf_counter() - began < at + 20
+    if set_at:
+        assert time.process_time() - set_at[0] < 1.0
     assert r.status in (SolveStatus.INTERRUPTED, SolveStatus.OPTIMAL)
     assert r.objective <= OPTIMUM + 1e-9
     assert r.bound >= OPTIMUM - 1e-9

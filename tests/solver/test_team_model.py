@@ -24,6 +24,7 @@ from recon_opt.solver.team_model import TeamModel
 from recon_opt.solver.team_moves import TeamNeighbourhood, TeamRoutes, construct_team
 from tests import paths
 from tests.brute import brute_force_team
+from tests.marks import fast_first
 
 DATA = paths.DATA / "team_orienteering"
 
@@ -78,7 +79,7 @@ CASES = [
 ]
 
 
-@pytest.mark.parametrize(("seed", "k", "kind"), CASES)
+@pytest.mark.parametrize(("seed", "k", "kind"), fast_first(CASES, 5))
 def test_team_optimum_against_brute_force(seed: int, k: int, kind: str) -> None:
     problem = random_team(seed, k, kind)
     best, plan = brute_force_team(problem)
@@ -95,7 +96,7 @@ def test_team_optimum_against_brute_force(seed: int, k: int, kind: str) -> None:
     assert r.length == pytest.approx(plan_length(problem, [list(p) for p in r.paths]))
 
 
-@pytest.mark.parametrize(("seed", "k", "kind"), CASES[::3])
+@pytest.mark.parametrize(("seed", "k", "kind"), fast_first(CASES[::3], 4))
 def test_team_heuristic_plans_are_plans_and_bounds_are_bounds(seed: int, k: int, kind: str) -> None:
     problem = random_team(seed, k, kind)
     best, _ = brute_force_team(problem)
@@ -105,7 +106,7 @@ def test_team_heuristic_plans_are_plans_and_bounds_are_bounds(seed: int, k: int,
     assert r.bound >= best - 1e-6
 
 
-@pytest.mark.parametrize(("seed", "k", "kind"), CASES)
+@pytest.mark.parametrize(("seed", "k", "kind"), fast_first(CASES, 5))
 def test_team_perturbations_keep_plans(seed: int, k: int, kind: str) -> None:
     """A perturbation (stretches removed, a random node put in, repair) and its descent
     leave a plan: no node but the starts and ends on two routes, every budget kept."""

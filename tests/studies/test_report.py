@@ -38,8 +38,8 @@ def test_the_mission_table_names_what_each_planner_was_told() -> None:
 
 
 def test_the_report_says_which_code_made_the_rows() -> None:
-    """Versions ranked by rows; rows from before the store recorded the code (no value, or a
-    missing one read back as NaN) are "unrecorded"."""
+    """Versions ranked by rows; rows without a recorded code (no value, or a missing one
+    read back as NaN) are "unrecorded"."""
     from recon_opt.studies.report import code_summary
 
     rows = [{"code": "0.1.0+ga"}] * 2 + [{"code": "0.1.0+gb"}, {}, {"code": float("nan")}]

@@ -48,6 +48,7 @@ def spec(tmp_path: Path, text: str = TINY, name: str = "s.toml") -> Path:
     return p
 
 
+@pytest.mark.slow
 def test_two_workers_run_every_task_once_and_resume(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -78,10 +79,34 @@ def test_two_workers_run_every_task_once_and_resume(
     assert "against: no mission of the study flew 'astar'" in capsys.readouterr().err
 
 
+STOPS_WITHIN_S = 20.0
+"""Seconds from Ctrl-C to the exit of a study whose workers are inside long tasks.  Idle, it
+stops within about two seconds (its workers are terminated, and the client and the cluster
+close); on a busy machine, with the other core taken, each of those steps gets a fraction of a
+core, so the margin is ten times that — and still far below the minutes the tasks would take
+if the study waited for them."""
+
+
+def _inside_their_missions(pid: int, workers: int) -> bool:
+    """Whether ``workers`` processes below ``pid`` have loaded HiGHS: a study's worker loads it
+    only once it runs a mission (psutil comes with dask.distributed)."""
+    import psutil
+
+    inside = 0
+    for child in psutil.Process(pid).children(recursive=True):
+        try:
+            inside += any("highspy" in m.path for m in child.memory_maps())
+        except (psutil.NoSuchProcess, psutil.AccessDenied):
+            continue
+    return inside >= workers
+
+
+@pytest.mark.slow
 def test_an_interrupt_does_not_wait_for_long_tasks(tmp_path: Path) -> None:
-    """Ctrl-C while both workers are inside long missions (40 × 40, minutes each; the 20 × 20
-    ones this test flew first now end within its 3 s on a fast machine): the study exits 130
-    within a few seconds (the local workers are terminated, not waited for), with no row."""
+    """Ctrl-C once both workers are inside long missions (40 × 40, minutes each): the study
+    exits 130 within :data:`STOPS_WITHIN_S` (the local workers are terminated, not waited
+    for), with no row.  The signal waits for the workers to be inside their missions, not for
+    a fixed time, so a machine slow to start the cluster still tests the same moment."""
     long = "[grid]\nseed = [0, 1]\nn = [40]\nflat = [0.45]\ncorr = [1.0]\nbarrier_check = [false]\n"
     s = spec(tmp_path, long)
     out = tmp_path / "out"
@@ -89,12 +114,17 @@ def test_an_interrupt_does_not_wait_for_long_tasks(tmp_path: Path) -> None:
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     assert proc.stdout is not None
     assert "to run on a local cluster" in proc.stdout.readline()
-    time.sleep(3)  # the workers are inside their missions
+    deadline = time.perf_counter() + 120
+    while not _inside_their_missions(proc.pid, 2):
+        assert time.perf_counter() < deadline, "the workers did not start their missions"
+        assert proc.poll() is None, proc.communicate()[1]
+        time.sleep(0.2)
     proc.send_signal(signal.SIGINT)
     sent = time.perf_counter()
-    _, err = proc.communicate(timeout=60)
+    _, err = proc.communicate(timeout=120)
+    took = time.perf_counter() - sent
     assert proc.returncode == 130, err
-    assert time.perf_counter() - sent < 3  # waiting for the workers' tasks took about 5 s
+    assert took < STOPS_WITHIN_S, f"{took:.1f} s to stop"
     assert ResultStore(out).rows() == []
 
 
@@ -103,6 +133,7 @@ def _deterministic(rows: list[dict[str, object]]) -> dict[str, tuple[object, ...
     return {str(r["key"]): tuple(r.get(f) for f in fields) for r in rows}
 
 
+@pytest.mark.slow
 def test_interrupt_then_resume_gives_every_task_once(tmp_path: Path) -> None:
     """Ctrl-C after the first rows: exit 130 within a few seconds, what finished is kept; the
     same command again finishes the rest; the results equal a 1-worker run's."""
@@ -111,8 +142,8 @@ def test_interrupt_then_resume_gives_every_task_once(tmp_path: Path) -> None:
     out = tmp_path / "out"
     argv = [sys.executable, "-m", "recon_opt", "study", str(s), "--out", str(out), "--workers", "2"]
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 120
-    while time.time() < deadline and not list((out / "parts").glob("*.parquet")):
+    deadline = time.perf_counter() + 120
+    while time.perf_counter() < deadline and not list((out / "parts").glob("*.parquet")):
         time.sleep(0.1)
     proc.send_signal(signal.SIGINT)
     sent = time.perf_counter()
@@ -129,6 +160,7 @@ def test_interrupt_then_resume_gives_every_task_once(tmp_path: Path) -> None:
     assert _deterministic(rows) == _deterministic(ResultStore(single).rows())
 
 
+@pytest.mark.slow
 def test_a_raising_task_is_a_row_with_its_error(tmp_path: Path) -> None:
     """A task whose map file is gone when it runs: its row says why; the others run."""
     chart = tmp_path / "chart.txt"
@@ -142,6 +174,7 @@ def test_a_raising_task_is_a_row_with_its_error(tmp_path: Path) -> None:
     assert all("does not exist" in str(r["error"]) for r in rows)
 
 
+@pytest.mark.slow
 def test_a_killed_worker_has_its_task_retried(tmp_path: Path) -> None:
     """A worker process killed while it runs a task: Dask retries the task elsewhere, and every
     task ends with a row and no error."""
@@ -159,8 +192,8 @@ def test_a_killed_worker_has_its_task_retried(tmp_path: Path) -> None:
             )
         )
         runner.start()
-        deadline = time.time() + 60
-        while time.time() < deadline and not client.processing().get(
+        deadline = time.perf_counter() + 60
+        while time.perf_counter() < deadline and not client.processing().get(
             next(iter(client.scheduler_info()["workers"]), ""), ()
         ):
             time.sleep(0.05)

@@ -11,6 +11,7 @@ from recon_opt.models import Corridor, Knowledge
 from recon_opt.world.barrier import barrier_is_likelier, minimum_barrier
 from recon_opt.world.corridors import connects_sides, no_passage_proven
 from recon_opt.world.seabed import random_seabed, seabed_from_ascii
+from tests.marks import fast_first
 
 
 def _random_knowledge(seed: int) -> Knowledge:
@@ -36,7 +37,7 @@ def _brute_force_size(kn: Knowledge) -> int | None:
     return None
 
 
-@pytest.mark.parametrize("seed", range(150))
+@pytest.mark.parametrize("seed", fast_first(range(150), 15))
 def test_minimum_barrier_equals_brute_force(seed: int) -> None:
     """Its size is the brute-force minimum; its cells are unknown and, made complex, block."""
     kn = _random_knowledge(seed)
