@@ -66,6 +66,7 @@ def _untimed(text: str) -> list[str]:
     return [re.sub(r"[0-9.]+ s\b", "<t> s", line).rstrip() for line in text.strip().splitlines()]
 
 
+@pytest.mark.slow
 def test_readme_python_example() -> None:
     """The README's Python session gives the output it shows."""
     text = README.read_text(encoding="utf-8")

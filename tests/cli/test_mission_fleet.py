@@ -38,6 +38,7 @@ def test_mission_vehicles_json_figure_and_replay(
     assert json.loads(capsys.readouterr().out)["replay_matches"] is True
 
 
+@pytest.mark.slow
 def test_fleet_frames(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """``--frames`` with a fleet: a PNG per step of its clock and per rendezvous, a GIF; each
     frame shows the fleet as it was then (legs finished, rendezvous held)."""

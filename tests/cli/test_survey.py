@@ -10,6 +10,7 @@ import pytest
 from recon_opt.cli import main
 
 
+@pytest.mark.slow
 def test_survey_prints_and_writes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """`survey` prints the instance size and writes the instance and the figure."""
     out, fig = tmp_path / "inst.json", tmp_path / "survey.png"

@@ -36,6 +36,7 @@ def test_frames_never_overwrite_a_users_files(
     assert (frames / "mission.gif").read_bytes().startswith(b"GIF8")
 
 
+@pytest.mark.slow
 def test_figure_without_suffix_is_a_png_and_named(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

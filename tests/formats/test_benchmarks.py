@@ -11,6 +11,7 @@ import pytest
 from recon_opt.formats.benchmarks import read_op, read_oplib, tsplib_distances
 from recon_opt.models import EndRule, ReconInputError, SolveStatus
 from recon_opt.solver.orienteering import solve
+from tests.marks import fast_first
 from tests.paths import DATA, ROOT
 
 BENCH = DATA / "orienteering"
@@ -45,7 +46,7 @@ def test_tsiligirides_optimum_reproduced(index: int) -> None:
 
 
 @pytest.mark.parametrize("order_rows", ["distance", "flow"])
-@pytest.mark.parametrize("index", [3, 10, 26])
+@pytest.mark.parametrize("index", fast_first([3, 10, 26], 1))
 def test_tsiligirides_optimum_with_each_order_rows(index: int, order_rows: str) -> None:
     """The MIP (which runs on these: the LP leaves a gap) proves the optimum with either
     rows that order its paths."""

@@ -162,6 +162,7 @@ def test_bad_options(argv: list[str], message: str, capsys: pytest.CaptureFixtur
     assert message in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_a_fleet_flies_the_expected_order() -> None:
     """A fleet takes phase 3's ``expected`` order: audited, the right outcome on each seabed,
     and some of them flown otherwise than from the nearer end."""

@@ -13,6 +13,7 @@ from recon_opt.mission.loop import MissionConfig, run_mission
 from recon_opt.models import ReconInputError
 from recon_opt.world.corridors import flat_corridor_exists
 from recon_opt.world.seabed import random_seabed
+from tests.marks import fast_first
 
 KEPT = "flew on the rest of the last plan"
 
@@ -21,7 +22,7 @@ def test_always_is_the_default() -> None:
     assert MissionConfig().replan == "always"
 
 
-@pytest.mark.parametrize("seed", [1, 5])
+@pytest.mark.parametrize("seed", fast_first([1, 5], 1))
 def test_better_flies_on_the_rest_of_the_plan_it_keeps(seed: int) -> None:
     """Under ``better`` some rounds fly on the rest of the abandoned plan: their plan is the
     previous plan's waypoints after the one found flat, in order (those still of interest),

@@ -17,6 +17,7 @@ from recon_opt.pddl.export import (
 )
 from recon_opt.solver.orienteering import solve
 from recon_opt.world.seabed import random_seabed
+from tests.marks import fast_first
 
 
 def _instance(seed: int):  # type: ignore[no-untyped-def]
@@ -25,7 +26,7 @@ def _instance(seed: int):  # type: ignore[no-untyped-def]
     return run_phase1(random_seabed(n, float(rng.uniform(0.4, 0.7)), 1.5, seed)).instance
 
 
-@pytest.mark.parametrize("block", range(5))
+@pytest.mark.parametrize("block", fast_first(range(5), 1))
 def test_exports_check_valid_with_our_metric(block: int) -> None:
     """120 random rounds and solver plans, three domains each: valid, and the metric is the
     coverage value, λ·(total weight) minus it, or the mf value, to 1e-6 relative."""

@@ -107,6 +107,7 @@ def _brute_force(p: OrienteeringProblem, value) -> tuple[float, list[int]]:  # t
     return best
 
 
+@pytest.mark.slow
 def test_the_search_against_brute_force_over_every_order() -> None:
     """On 24 rounds of 7 nodes the plans of ``heuristic`` and of ``auto`` (which stops after
     25 perturbations without a better plan) are worth what their exact value says, never more

@@ -99,6 +99,7 @@ def _keeps_every_row(model: MfModel, path: list[int]) -> float:
     return float(np.dot(lp.col_cost_, x)) + lp.offset_
 
 
+@pytest.mark.slow
 def test_product_rows_keep_every_exact_point() -> None:
     """With the product rows of some paths added, every path's exact point keeps every row
     and bound of the model, and the model values it at its exact mf value: the rows cut off
@@ -163,6 +164,7 @@ def test_a_far_chain_is_found_under_mf(method: str) -> None:
     assert r.objective == pytest.approx(best, abs=1e-6)
 
 
+@pytest.mark.slow
 def test_a_round_where_mf_and_coverage_optima_differ() -> None:
     """On small recon rounds the mf objective is optimised for itself: its value is at least
     that of the coverage optimum's path under mf, and some round tells the two apart."""
@@ -187,6 +189,7 @@ def test_bad_objective() -> None:
         solve(random_problem(0), objective="reward")
 
 
+@pytest.mark.slow
 def test_command_line_objective(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
     """`solve --objective mf` optimises the mf value and says so; `export --objective mf`
     exports the plan it found; a mission's method names the objective."""

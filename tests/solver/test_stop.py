@@ -80,6 +80,7 @@ def recon_round():  # type: ignore[no-untyped-def]
     return run_phase1(random_seabed(20, 0.5, 2.0, 0)).instance
 
 
+@pytest.mark.slow
 def test_status_table(recon_round) -> None:  # type: ignore[no-untyped-def]
     """OPTIMAL only with a proof; FEASIBLE when iterations or patience ended it; TIME_LIMIT
     when the clock did; INTERRUPTED when a flag did."""
@@ -103,6 +104,7 @@ def test_status_table(recon_round) -> None:  # type: ignore[no-untyped-def]
     assert (stopped.stats["lp_rounds"], stopped.stats["perturbations"]) == (0, 0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", list(METHODS))
 def test_iterations_repeat_exactly(method: str, recon_round) -> None:  # type: ignore[no-untyped-def]
     """With a seed and iterations, the same path twice, for every method."""

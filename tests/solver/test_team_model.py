@@ -251,11 +251,12 @@ def test_unused_vehicles_stay_put() -> None:
     assert math.isclose(r.length, reach + 3 * d[0, 3])
 
 
+@pytest.mark.slow
 def test_ctrl_c_stops_a_team_solve(tmp_path: Path) -> None:
     """SIGINT two seconds into a 30-second team solve of 80 points: exit 130 within the
     interrupt tests' time, status INTERRUPTED with one checked path per vehicle and a bound
     that is a bound (or null)."""
-    from test_interrupts import STOP_WITHIN_S, interrupt_once
+    from tests.cli.test_interrupts import STOP_WITHIN_S, interrupt_once
 
     rng = np.random.default_rng(11)
     xy = rng.uniform(0, 100, (80, 2))

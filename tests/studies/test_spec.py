@@ -80,9 +80,9 @@ def test_a_spec_spans_its_grids(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("spec", "n_tasks"),
     [
-        ("mission_study", 2970),
+        pytest.param("mission_study", 2970, marks=pytest.mark.slow),
         ("fleet_study", 1890),
-        ("shorter_missions", 6840),
+        pytest.param("shorter_missions", 6840, marks=pytest.mark.slow),
         ("mf_missions", 540),
     ],
 )

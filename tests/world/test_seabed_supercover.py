@@ -45,6 +45,7 @@ def brute_supercover(a: tuple[int, int], b: tuple[int, int]) -> set[tuple[int, i
     }
 
 
+@pytest.mark.slow
 def test_matches_independent_test_on_random_segments(rng: np.random.Generator) -> None:
     """On 3000 random segments the supercover equals the cells an exact square test finds."""
     for _ in range(3000):
