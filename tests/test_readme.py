@@ -9,7 +9,11 @@ import subprocess
 import sys
 from pathlib import Path
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+import pytest
+
+from tests.paths import ROOT
+
+README = ROOT / "README.md"
 
 
 def _quickstart_commands() -> list[str]:
@@ -26,6 +30,7 @@ def test_quickstart_has_two_commands() -> None:
     assert "pytest" in tests
 
 
+@pytest.mark.slow
 def test_quickstart_main_job_runs(tmp_path: Path) -> None:
     """The main job of the first command runs, prints a summary and writes its figure."""
     install, _ = _quickstart_commands()
@@ -61,6 +66,7 @@ def _untimed(text: str) -> list[str]:
     return [re.sub(r"[0-9.]+ s\b", "<t> s", line).rstrip() for line in text.strip().splitlines()]
 
 
+@pytest.mark.slow
 def test_readme_python_example() -> None:
     """The README's Python session gives the output it shows."""
     text = README.read_text(encoding="utf-8")
