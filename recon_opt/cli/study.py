@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 import sys
 from pathlib import Path
@@ -94,6 +95,9 @@ def run(args: argparse.Namespace) -> int:
         f"study       {len(tasks)} tasks, {len(tasks) - todo} already in {args.out}; "
         f"{todo} to run on {where}"
     )
+    # the cluster's connections report their closing in log lines with tracebacks, some after
+    # the cluster has closed: the command prints its own account instead
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)
     outcome = run_study(
         tasks, store, workers, args.scheduler, args.stop, progress=ProgressLine(todo)
     )

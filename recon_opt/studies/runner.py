@@ -9,6 +9,7 @@ left within a few seconds; what finished stays.
 
 from __future__ import annotations
 
+import contextlib
 import signal
 import sys
 import threading
@@ -193,14 +194,18 @@ def _row_of(future: Any, todo: list[Task]) -> dict[str, Any]:
 def _close(client: Any, local: bool, interrupted: bool) -> None:
     """Close the client, and a local cluster.  After an interrupt the local workers are still
     inside their tasks (HiGHS does not return to Python to hear of a cancel), so they are
-    terminated rather than waited for: a study stops within about two seconds."""
+    killed rather than waited for (a worker shutting down prints the connections it loses):
+    a study stops within about two seconds.  A close that times out once the workers are gone
+    is not an error of the study."""
     cluster = client.cluster if local else None
     if cluster is not None and interrupted:
         for nanny in list(cluster.workers.values()):
             process = getattr(getattr(nanny, "process", None), "process", None)
             if process is not None and process.is_alive():
                 nanny.close_gracefully(reason="study interrupted")  # do not restart it
-                process.terminate()
-    client.close(timeout=5)
+                process.kill()
+    with contextlib.suppress(TimeoutError, OSError):
+        client.close(timeout=5)
     if cluster is not None:
-        cluster.close(timeout=5)
+        with contextlib.suppress(TimeoutError, OSError):
+            cluster.close(timeout=5)
