@@ -13,6 +13,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import warnings
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -268,3 +269,85 @@ def test_what_the_machine_cannot_hold_is_refused_before_work(
     assert len(err) == 1
     assert message in err[0]
     assert not (here / "o").exists()
+
+
+def _replay_of_another_version(here: Path) -> str:
+    assert main(["mission", "--seed", "1", "--log", "r.json"]) == 0
+    doc = json.loads((here / "r.json").read_text())
+    doc["replay"]["recon_opt_version"] = "9.9.9"
+    (here / "r.json").write_text(json.dumps(doc))
+    return str(here / "r.json")
+
+
+def _map(here: Path) -> str:
+    assert main(["mission", "--seed", "1", "--save-map", "m.txt", "--baseline", "full"]) == 0
+    return str(here / "m.txt")
+
+
+def _overflowing_op(here: Path) -> str:
+    (here / "big.txt").write_text("100 1\n0 0 0\n1 1 0\n1e308 4 5\n2 2 3\n")
+    return str(here / "big.txt")
+
+
+REFUSED = [
+    (["mission", "--map", _map, "--n", "30"], "--n cannot be given with --map"),
+    (["mission", "--map", _map, "--flat", "0.7"], "--flat cannot be given with --map"),
+    (["mission", "--endurance", "100"], "endurance 100 m is shorter than the phase-1 lawnmower"),
+    (["solve", _overflowing_op], "big.txt line 4: coordinates 1e+308, 4 are too large"),
+    (["solve", str(_benchmark()), "--objective", "expected"], "use --objective coverage or mf"),
+    (["survey", "--n", "10000"], "about 25,000,000 hypotheses in each of its 2 gaps"),
+]
+
+
+@pytest.mark.parametrize(("argv", "message"), REFUSED)
+def test_inputs_that_would_be_ignored_or_misread_are_refused(
+    here: Path, capsys: pytest.CaptureFixture[str], argv: list[object], message: str
+) -> None:
+    """Options a command would ignore, an endurance that cannot fly phase 1, coordinates that
+    overflow, an objective a file cannot support, a grid too large: one line saying which and
+    why, exit 2, no warning printed."""
+    words = [a(here) if callable(a) else a for a in argv]
+    capsys.readouterr()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert main([str(w) for w in words]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert message in err[0]
+
+
+def test_a_replay_of_another_version_says_so(
+    here: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A log written by another version replays, with a note that its flight may differ."""
+    log = _replay_of_another_version(here)
+    capsys.readouterr()
+    assert main(["mission", "--replay", log]) == 0
+    out, err = capsys.readouterr()
+    assert f"note: {log} was written by recon-opt 9.9.9; this is" in err
+    assert "replay      the same outcome, distance and corridor" in out
+
+
+def test_export_method_has_its_help(capsys: pytest.CaptureFixture[str]) -> None:
+    """Every option of ``export`` has a help text."""
+    with pytest.raises(SystemExit):
+        main(["export", "--help"])
+    help_text = " ".join(capsys.readouterr().out.split())
+    assert "--method {auto,mip,heuristic} how the round's plan is found" in help_text
+
+
+def test_a_fleet_says_how_it_ended_and_numbers_its_steps(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """A fleet that runs out of endurance reports its makespan until then, not "to the
+    decision"; its progress lines are numbered 1, 2, 3, … in the order they happen."""
+    argv = ["mission", "--vehicles", "2", "--seed", "11", "--flat", "0.55", "--endurance", "6000"]
+    assert main(argv) == 0
+    out, err = capsys.readouterr()
+    assert "to the decision" not in out
+    assert "until it ended (endurance)" in out
+    steps = [
+        int(line.split(":")[0].split()[1]) for line in err.splitlines() if line.startswith("step")
+    ]
+    assert steps == list(range(1, len(steps) + 1))
+    assert steps

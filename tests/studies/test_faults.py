@@ -57,7 +57,7 @@ def test_a_signal_at_thirty_random_moments(tmp_path: Path) -> None:
         workers = _family(proc.pid)
         sent = time.perf_counter()
         proc.send_signal(rng.choice([signal.SIGINT, signal.SIGTERM]))
-        _, err = proc.communicate(timeout=60)
+        printed, err = proc.communicate(timeout=60)
         took = time.perf_counter() - sent
         assert proc.returncode in (0, 130), err
         assert "Traceback" not in err, err
@@ -66,6 +66,8 @@ def test_a_signal_at_thirty_random_moments(tmp_path: Path) -> None:
         assert not alive, f"run {k}: {alive} left behind"
         if out.exists():
             assert all(r["error"] is None for r in ResultStore(out).rows())
+        if "finished" in printed and not (out / "results.parquet").exists():
+            assert "no rows yet" in printed, printed
     assert main(["study", str(spec), "--out", str(tmp_path / "out0"), "--workers", "2"]) == 0
     assert len(ResultStore(tmp_path / "out0").rows()) == 6
 
