@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import errno
 import os
 import sys
 import threading
@@ -75,10 +76,30 @@ def run(
         _stdout_to_devnull()
         return 141  # 128 + SIGPIPE, what a shell reports for such a pipe
     except OSError as exc:  # a full disk, a read-only file system, an output gone away
+        if exc.errno not in _OUTPUT_FAULTS:
+            raise
         if exc.filename is None:  # standard output's: what is still buffered goes nowhere
             _stdout_to_devnull()
         print(f"recon-opt: error: {_unwritable(exc)}", file=sys.stderr)
         return 1
+
+
+_OUTPUT_FAULTS = frozenset(
+    {
+        errno.ENOSPC,
+        errno.EDQUOT,
+        errno.EFBIG,
+        errno.EROFS,
+        errno.EIO,
+        errno.EACCES,
+        errno.EPERM,
+        errno.ENOENT,
+        errno.ENOTDIR,
+        errno.EISDIR,
+    }
+)
+"""What the environment does to an output written after its checks (a disk that fills, a
+folder removed or made read-only meanwhile): one line, not a traceback."""
 
 
 def _unwritable(exc: OSError) -> str:
