@@ -194,7 +194,7 @@ def test_a_signal_before_the_command_starts_says_so() -> None:
 @pytest.mark.slow
 def test_a_survey_stopped_by_a_signal_writes_nothing(tmp_path: Path) -> None:
     """SIGINT during a long survey: exit 130, neither the instance nor the figure written."""
-    argv = ["survey", "--n", "60", "--figure", "s.png", "--out", "s.json"]
+    argv = ["survey", "--n", "100", "--figure", "s.png", "--out", "s.json"]  # ~4 s here
     proc = subprocess.Popen(
         [sys.executable, "-m", "recon_opt", *argv],
         cwd=tmp_path,
@@ -203,7 +203,7 @@ def test_a_survey_stopped_by_a_signal_writes_nothing(tmp_path: Path) -> None:
         text=True,
     )
     try:
-        proc.communicate(timeout=2.5)
+        proc.communicate(timeout=1.5)
     except subprocess.TimeoutExpired:
         proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
@@ -330,8 +330,7 @@ def test_a_replay_of_another_version_says_so(
 
 def test_export_method_has_its_help(capsys: pytest.CaptureFixture[str]) -> None:
     """Every option of ``export`` has a help text."""
-    with pytest.raises(SystemExit):
-        main(["export", "--help"])
+    assert main(["export", "--help"]) == 0
     help_text = " ".join(capsys.readouterr().out.split())
     assert "--method {auto,mip,heuristic} how the round's plan is found" in help_text
 
