@@ -17,7 +17,10 @@ from collections.abc import Sequence
 
 from recon_opt.solver.interrupt import signals_set
 
-__all__ = ["entry", "main"]
+__all__ = ["EARLY_STOP_NOTE", "entry", "main"]
+
+EARLY_STOP_NOTE = b"recon-opt: interrupted before the command started: nothing was done\n"
+"""What the program says when a signal ends it before its command started its work."""
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -29,7 +32,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     2
     """
     stop, working = threading.Event(), threading.Event()
-    with signals_set(stop, working=working):
+    with signals_set(stop, working=working, early_note=EARLY_STOP_NOTE):
         from recon_opt.cli.commands import run
 
         return run(argv, stop, working)

@@ -57,8 +57,9 @@ def run(
     """
     try:
         args = parser().parse_args(argv)
-    except SystemExit as exc:  # argparse has printed its message
-        return int(exc.code or 0)
+    except SystemExit as exc:  # argparse has printed its message (help, version, a complaint)
+        code = int(exc.code or 0)
+        return code if _stdout_flushes() else 1
     if stop.is_set():
         return INTERRUPTED_EXIT
     args.stop = stop
@@ -67,7 +68,6 @@ def run(
     try:
         status = int(args.func(args))
         sys.stdout.flush()  # a full disk behind standard output is an error of this command
-        return status
     except (ReconInputError, MissingExtraError) as exc:
         print(f"recon-opt: error: {exc}", file=sys.stderr)
         return 2
@@ -78,10 +78,21 @@ def run(
     except OSError as exc:  # a full disk, a read-only file system, an output gone away
         if exc.errno not in _OUTPUT_FAULTS:
             raise
-        if exc.filename is None:  # standard output's: what is still buffered goes nowhere
+        if exc.filename is None:  # outputs' errors name their file: this is standard output's
             _stdout_to_devnull()
-        print(f"recon-opt: error: {_unwritable(exc)}", file=sys.stderr)
+            print(
+                f"recon-opt: error: cannot write standard output: {_reason(exc)} (what it "
+                "holds is incomplete)",
+                file=sys.stderr,
+            )
+        else:
+            print(
+                f"recon-opt: error: cannot write {str(exc.filename)!r}: {_reason(exc)} (no "
+                "output is left half-written)",
+                file=sys.stderr,
+            )
         return 1
+    return status
 
 
 _OUTPUT_FAULTS = frozenset(
@@ -102,12 +113,19 @@ _OUTPUT_FAULTS = frozenset(
 folder removed or made read-only meanwhile): one line, not a traceback."""
 
 
-def _unwritable(exc: OSError) -> str:
-    """What could not be written, and why, in one line (inputs are read by readers that say
-    what is wrong with them, so an OSError that reaches here is an output's)."""
-    reason = exc.strerror or str(exc) or type(exc).__name__
-    what = repr(str(exc.filename)) if exc.filename is not None else "the output"
-    return f"cannot write {what}: {reason} (no output is left half-written)"
+def _reason(exc: OSError) -> str:
+    return exc.strerror or str(exc) or type(exc).__name__
+
+
+def _stdout_flushes() -> bool:
+    """Whether what is buffered for standard output can be written; if not, standard output
+    goes nowhere from here on, so that the interpreter's last flush cannot fail again."""
+    try:
+        sys.stdout.flush()
+    except OSError:
+        _stdout_to_devnull()
+        return False
+    return True
 
 
 def _stdout_to_devnull() -> None:

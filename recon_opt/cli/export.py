@@ -12,6 +12,7 @@ from recon_opt.models import ReconInputError
 from recon_opt.options.arguments import (
     fleet_args,
     iterations_arg,
+    method_arg,
     objective_arg,
     seabed_args,
     time_limit_arg,
@@ -25,7 +26,6 @@ __all__ = ["add_check_parser", "add_export_parser"]
 def add_export_parser(sub: Any) -> None:
     from recon_opt.models.fleet import DEFAULT_RENDEZVOUS_EVERY_S, DEFAULT_WINDOW_S
     from recon_opt.pddl.export import DOMAINS
-    from recon_opt.solver.orienteering import METHODS
     from recon_opt.solver.temporal_lp import DEFAULT_EPSILON
 
     export = sub.add_parser(
@@ -50,13 +50,7 @@ def add_export_parser(sub: Any) -> None:
         default="coverage",
         help="recon (the paper's Figure 8), coverage (exact metric; default), coverage-numeric",
     )
-    export.add_argument(
-        "--method",
-        choices=tuple(METHODS),
-        default="auto",
-        help="how the round's plan is found: auto (heuristic, then the MIP warm-started by it; "
-        "default), mip, heuristic",
-    )
+    method_arg(export, "the round's plan")
     time_limit_arg(export, "seconds")
     iterations_arg(export)
     objective_arg(export)

@@ -53,7 +53,7 @@ def _check_outputs(args: argparse.Namespace) -> None:
         raise ReconInputError("--log - and --json both write to standard output: choose one")
     if args.frames is not None:
         require("figures")
-    check_file(args.log, args.force, "--log")
+    check_file(args.log, args.force, "--log", stdout=True)
     check_file(args.save_map, args.force, "--save-map")
     figure_arg(args)
     check_distinct(
@@ -62,7 +62,8 @@ def _check_outputs(args: argparse.Namespace) -> None:
             "--save-map": args.save_map,
             "--figure": args.figure,
             "--frames": args.frames,
-        }
+        },
+        stdout="--log",
     )
     check_directory(args.frames, args.force, FRAME_FILES, "--frames")
 

@@ -86,8 +86,16 @@ def run(args: argparse.Namespace) -> int:
     store = ResultStore(args.out)
     done = store.done_keys()
     _check_folder(args.out, spec, {t.key for t in tasks}, done, args.force)
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_text_atomically(args.out / "spec.toml", spec.read_text(encoding="utf-8"))
+    text = spec.read_text(encoding="utf-8")
+    kept: list[bool] = []
+
+    def keep_spec(row: dict[str, object]) -> None:
+        """The folder takes the spec with its first row (not before: a study that never ran
+        leaves no spec.toml to be taken for another's)."""
+        if not kept:
+            write_text_atomically(args.out / "spec.toml", text)
+            kept.append(True)
+
     todo = sum(t.key not in done for t in tasks)
     workers = max(1, min(args.workers, todo))  # no worker without a task to run
     where = args.scheduler or f"a local cluster of {workers} workers"
@@ -96,10 +104,12 @@ def run(args: argparse.Namespace) -> int:
         f"{todo} to run on {where}"
     )
     # the cluster's connections report their closing in log lines with tracebacks, some after
-    # the cluster has closed: the command prints its own account instead
-    logging.getLogger("distributed").setLevel(logging.CRITICAL)
+    # the cluster has closed: the command prints its own account instead (the workers' and
+    # nannies' warnings, a worker restarted or killed, still show)
+    for name in ("distributed.batched", "distributed.comm", "distributed.core"):
+        logging.getLogger(name).setLevel(logging.CRITICAL)
     outcome = run_study(
-        tasks, store, workers, args.scheduler, args.stop, progress=ProgressLine(todo)
+        tasks, store, workers, args.scheduler, args.stop, keep_spec, ProgressLine(todo)
     )
     print(
         f"finished    {outcome.finished} tasks ({outcome.failed} with an error) in "
@@ -115,9 +125,10 @@ def run(args: argparse.Namespace) -> int:
 def _check_folder(out: Path, spec: Path, keys: set[str], done: set[str], force: bool) -> None:
     """Refuse, unless ``force``, a study folder that is another study's: rows of tasks the
     spec does not have, or a ``spec.toml`` that is not this spec beside no rows (a file of the
-    user's, or a study that has not run yet).  A folder whose rows are all tasks of the spec
-    is this study's, to resume (the spec may have grown)."""
-    if force:
+    user's).  A folder whose ``spec.toml`` is this spec, or whose rows are all tasks of the
+    spec, is this study's, to resume (the spec may have grown, the package's version moved)."""
+    kept = out / "spec.toml"
+    if force or (kept.is_file() and kept.read_bytes() == spec.read_bytes()):
         return
     others = len(done - keys)
     if others:
@@ -125,8 +136,7 @@ def _check_folder(out: Path, spec: Path, keys: set[str], done: set[str], force: 
             f"--out {str(out)!r} holds {others} rows of tasks that {spec.name} does not have: "
             "another study's; choose another --out, or pass --force to add these rows to it"
         )
-    kept = out / "spec.toml"
-    if not done and kept.is_file() and kept.read_bytes() != spec.read_bytes():
+    if not done and kept.is_file():
         raise ReconInputError(
             f"--out {str(out)!r} has a spec.toml that is not {spec.name}; choose another --out, "
             "or pass --force to replace it"

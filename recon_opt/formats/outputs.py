@@ -100,14 +100,20 @@ def _probe(directory: Path, what: str) -> None:
 
 
 def check_file(
-    path: Path | None, force: bool, what: str = "output", own: Callable[[Path], bool] | None = None
+    path: Path | None,
+    force: bool,
+    what: str = "output",
+    own: Callable[[Path], bool] | None = None,
+    stdout: bool = False,
 ) -> None:
     """Refuse, before any work, an output file that cannot be written or would replace a file
-    the user wrote (unless ``force``; files ``own(path)`` accepts may be refreshed)."""
-    if path is None or str(path) == "-":
+    the user wrote (unless ``force``; files ``own(path)`` accepts may be refreshed).  With
+    ``stdout``, ``-`` means standard output; otherwise it is a file of that name."""
+    if path is None or (stdout and str(path) == "-"):
         return
     if path.is_dir():
         raise ReconInputError(f"{what} {str(path)!r} is a directory, not a file")
+    _refuse_special(path, what)
     parent = path.parent
     if not parent.exists():
         raise ReconInputError(f"{what} {str(path)!r}: directory {str(parent)!r} does not exist")
@@ -116,6 +122,22 @@ def check_file(
     _probe(parent, f"{what} {str(path)!r}")
     if path.exists() and not force and not (own is not None and own(path)):
         raise ReconInputError(f"{what} {str(path)!r} exists; pass --force to overwrite it")
+
+
+def _refuse_special(path: Path, what: str) -> None:
+    """Refuse a target that exists and is not a regular file: a device such as ``/dev/full``,
+    a pipe, or a link (``/dev/stdout`` is one): an output replaces its target by a rename,
+    which would put a file where the device or the link was."""
+    if path.is_symlink():
+        raise ReconInputError(
+            f"{what} {str(path)!r} is a link: give the file it points to (standard output: '-' "
+            "where a command takes it)"
+        )
+    if path.exists() and not path.is_file():
+        raise ReconInputError(
+            f"{what} {str(path)!r} is not a regular file: outputs are written to files "
+            "(standard output: '-' where a command takes it)"
+        )
 
 
 def check_directory(path: Path | None, force: bool, replaces: tuple[str, ...], what: str) -> None:
@@ -142,9 +164,10 @@ def check_directory(path: Path | None, force: bool, replaces: tuple[str, ...], w
                     )
 
 
-def check_distinct(outputs: dict[str, Path | None]) -> None:
+def check_distinct(outputs: dict[str, Path | None], stdout: str | None = None) -> None:
     """Refuse, before any work, two outputs (option name → path, None when not asked for)
-    that name one path: the second would replace the first.
+    that name one path: the second would replace the first.  ``-`` of the option ``stdout``
+    is standard output, not a path.
 
     Examples
     --------
@@ -156,7 +179,7 @@ def check_distinct(outputs: dict[str, Path | None]) -> None:
     """
     seen: dict[Path, str] = {}
     for option, path in outputs.items():
-        if path is None or str(path) == "-":
+        if path is None or (option == stdout and str(path) == "-"):
             continue
         key = path.resolve()
         if key in seen:
@@ -182,25 +205,50 @@ def replacing(path: str | Path) -> Iterator[Path]:
     'whole'
     """
     target = Path(path)
-    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    _refuse_special(target, "output")
+    with _naming(target):
+        fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     os.close(fd)
     tmp = Path(name)
     try:
-        try:
+        with _naming(target):
             yield tmp
-            os.chmod(tmp, _created_mode())
+            os.chmod(tmp, _mode_for(target))
             os.replace(tmp, target)
-        except OSError as exc:  # name the file the user asked for, not the temporary one
-            raise OSError(exc.errno, exc.strerror, str(target)) from exc
     finally:
         tmp.unlink(missing_ok=True)
 
 
-def _created_mode() -> int:
-    """The mode a new file gets from the umask (the temporary files are created private)."""
-    umask = os.umask(0)
+@contextlib.contextmanager
+def _naming(target: Path) -> Iterator[None]:
+    """An OSError of the block (a full disk, say) names ``target``, the path the user asked
+    for, not a temporary one; an exception without an errno passes as it is."""
+    try:
+        yield
+    except OSError as exc:
+        if exc.errno is None:
+            raise
+        raise OSError(exc.errno, exc.strerror, str(target)) from exc
+
+
+def _read_umask() -> int:
+    umask = os.umask(0o022)
     os.umask(umask)
-    return 0o666 & ~umask
+    return umask
+
+
+_UMASK = _read_umask()
+"""The process's umask, read once on import, before any thread could create a file while it is
+changed to be read."""
+
+
+def _mode_for(target: Path) -> int:
+    """The mode an output gets: a replaced file's own, or a new file's under the umask (the
+    temporary files are created private)."""
+    try:
+        return target.stat().st_mode & 0o777
+    except OSError:
+        return 0o666 & ~_UMASK
 
 
 def write_text_atomically(path: str | Path, text: str) -> Path:
@@ -213,19 +261,24 @@ def write_text_atomically(path: str | Path, text: str) -> Path:
 @contextlib.contextmanager
 def staging_directory(directory: str | Path) -> Iterator[Path]:
     """A temporary directory inside ``directory`` to write a set of files to; when the block
-    ends without an exception they are moved into ``directory`` (each by a rename), and the
-    temporary directory is removed either way."""
+    ends without an exception they are moved into ``directory`` (each by a rename, once no
+    target is a directory), and the temporary directory is removed either way."""
     out = Path(directory)
-    out.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=".recon-opt-", dir=out))
+    with _naming(out):
+        out.mkdir(parents=True, exist_ok=True)
+        stage = Path(tempfile.mkdtemp(prefix=".recon-opt-", dir=out))
     try:
-        try:
+        with _naming(out):
             yield stage
-        except OSError as exc:
-            raise OSError(exc.errno, exc.strerror, str(out)) from exc
-        for f in sorted(stage.iterdir()):
-            os.chmod(f, _created_mode())
-            os.replace(f, out / f.name)
+        staged = sorted(stage.iterdir())
+        for f in staged:
+            if (out / f.name).is_dir() and not (out / f.name).is_symlink():
+                raise ReconInputError(f"{str(out / f.name)!r} is a directory, not a file")
+            _refuse_special(out / f.name, "output")
+        for f in staged:
+            with _naming(out / f.name):
+                os.chmod(f, _mode_for(out / f.name))
+                os.replace(f, out / f.name)
     finally:
         shutil.rmtree(stage, ignore_errors=True)
 

@@ -15,10 +15,12 @@ __all__ = [
     "GENERATOR_DEFAULTS",
     "fleet_args",
     "iterations_arg",
+    "method_arg",
     "objective_arg",
     "reward_args",
     "save_map_arg",
     "seabed_args",
+    "threads_arg",
     "time_limit_arg",
 ]
 
@@ -141,3 +143,21 @@ def save_map_arg(p: argparse.ArgumentParser) -> None:
         type=Path,
         help="write the seabed as an ASCII map ('.' flat, '#' complex) that --map reads back",
     )
+
+
+def method_arg(p: argparse.ArgumentParser, what: str) -> None:
+    """``--method auto|mip|heuristic``; ``what`` says what it finds ("the round's plan")."""
+    from recon_opt.solver.orienteering import METHODS
+
+    p.add_argument(
+        "--method",
+        choices=tuple(METHODS),
+        default="auto",
+        help=f"how {what} is found: auto (heuristic, then the MIP warm-started by it; "
+        "default), mip, heuristic",
+    )
+
+
+def threads_arg(p: argparse.ArgumentParser) -> None:
+    """``--threads K``: HiGHS threads."""
+    p.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")

@@ -16,9 +16,11 @@ from recon_opt.options.arguments import (
     reward_args,
     save_map_arg,
     seabed_args,
+    threads_arg,
     time_limit_arg,
 )
 from recon_opt.options.seabed import make_seabed, seabed_source
+from recon_opt.options.solve import check_threads
 
 if TYPE_CHECKING:
     from recon_opt.fleet.flight import FleetConfig
@@ -76,7 +78,7 @@ def add_mission_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--planner-seed", type=int, help="seed of the planner's search (default: --seed)"
     )
-    p.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")
+    threads_arg(p)
     _fleet_options(p)
     _outputs(p)
     p.set_defaults(flight_defaults={o: p.get_default(o) for o in FLIGHT_OPTIONS})
@@ -273,6 +275,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
     if args.baseline is not None:
         baseline, endurance = args.baseline, args.endurance
         return MissionSpec(seabed, baseline=baseline, endurance_m=endurance, source=source)
+    check_threads(args.threads)
     if fleet is None:
         _check_endurance(args.endurance, seabed)
     config = MissionConfig(

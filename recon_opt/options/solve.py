@@ -4,17 +4,31 @@ seed, objective and HiGHS settings, and the solve itself stopped by the stop fla
 from __future__ import annotations
 
 import argparse
+import os
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from recon_opt.models import Incumbent, OrienteeringProblem, ReconInputError, ReconInstance
-from recon_opt.options.arguments import iterations_arg, objective_arg, time_limit_arg
+from recon_opt.options.arguments import (
+    iterations_arg,
+    method_arg,
+    objective_arg,
+    threads_arg,
+    time_limit_arg,
+)
 
 if TYPE_CHECKING:
     from recon_opt.models import SolveResult
 
-__all__ = ["READERS", "add_solve_options", "problem_format", "problem_of", "solve_as_asked"]
+__all__ = [
+    "READERS",
+    "add_solve_options",
+    "check_threads",
+    "problem_format",
+    "problem_of",
+    "solve_as_asked",
+]
 
 
 def _read_recon(path: Path) -> ReconInstance:
@@ -54,7 +68,6 @@ _SUFFIXES = {".json": "recon", ".txt": "op", ".oplib": "oplib"}
 
 def add_solve_options(solve: argparse.ArgumentParser) -> None:
     """The options of ``recon-opt solve``: the file, its format, the method and its limits."""
-    from recon_opt.solver.orienteering import METHODS
     from recon_opt.solver.params import OrderRows, SolveParams
 
     solve.add_argument("file", type=Path, help="the instance file")
@@ -64,17 +77,12 @@ def add_solve_options(solve: argparse.ArgumentParser) -> None:
         help="file format (default: from the suffix: .json recon, .txt op, .oplib oplib; "
         "top: a team orienteering file)",
     )
-    solve.add_argument(
-        "--method",
-        choices=tuple(METHODS),
-        default="auto",
-        help="auto (heuristic, then the MIP warm-started by it; default), mip, heuristic",
-    )
+    method_arg(solve, "the path")
     time_limit_arg(solve, "wall-clock seconds")
     iterations_arg(solve)
     objective_arg(solve)
     solve.add_argument("--seed", type=int, default=0, help="seed of the heuristic (default 0)")
-    solve.add_argument("--threads", type=int, default=1, help="HiGHS threads (default 1)")
+    threads_arg(solve)
     gap = SolveParams().flow_rows_gap
     solve.add_argument(
         "--order-rows",
@@ -84,6 +92,16 @@ def add_solve_options(solve: argparse.ArgumentParser) -> None:
         f"large problems with a gap above {100 * gap:g} %%, distance rows otherwise)",
     )
     solve.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def check_threads(threads: int) -> None:
+    """Refuse, before any work, more HiGHS threads than this process may run on (its CPU
+    affinity): they would only take turns on the cores."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    if isinstance(threads, int) and threads > (cores or 1):
+        raise ReconInputError(
+            f"--threads {threads}: at most the {cores} cores this process may run on"
+        )
 
 
 def problem_format(path: Path, given: str | None) -> str:
@@ -101,6 +119,7 @@ def problem_format(path: Path, given: str | None) -> str:
 
 def problem_of(args: argparse.Namespace) -> OrienteeringProblem | ReconInstance:
     """The problem in ``args.file``, read by its format."""
+    check_threads(args.threads)
     fmt = problem_format(args.file, args.format)
     if not args.file.exists():
         raise ReconInputError(f"file {str(args.file)!r} does not exist")

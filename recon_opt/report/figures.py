@@ -7,6 +7,7 @@ Every drawing function takes ``ax=None`` (a new figure) and returns the axes.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -457,6 +458,8 @@ def mission_frames(
 
 FRAME_FILES = ("round_*.png", "step_*.png", "mission.gif")
 """The files a mission's or a fleet's frames are written as."""
+_FRAME_NAME = re.compile(r"(round|step)_\d{3,}\.png")
+"""The name of one frame: the files an earlier mission's frames left."""
 
 
 def write_frames(
@@ -485,10 +488,9 @@ def write_frames(
     except _FramesStoppedError:
         return None
     written = {p.name for p in frames}
-    for pattern in FRAME_FILES:
-        for stale in sorted(Path(directory).glob(pattern)):
-            if stale.name not in written and is_own_file(stale):
-                stale.unlink()
+    for stale in sorted(Path(directory).glob("*.png")):
+        if _FRAME_NAME.fullmatch(stale.name) and stale.name not in written and is_own_file(stale):
+            stale.unlink()
     return [Path(directory) / p.name for p in frames]
 
 

@@ -10,6 +10,7 @@ for SIGINT and SIGTERM) keeps it, and passes its own flag to the solve.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import threading
@@ -17,10 +18,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from types import FrameType
 
-__all__ = ["EARLY_STOP_NOTE", "sigint_sets", "signals_set"]
-
-EARLY_STOP_NOTE = b"recon-opt: interrupted before the command started: nothing was done\n"
-"""What a program says when a signal ends it before its work started."""
+__all__ = ["sigint_sets", "signals_set"]
 
 
 @contextmanager
@@ -42,22 +40,24 @@ def signals_set(
     event: threading.Event,
     signals: tuple[signal.Signals, ...] = (signal.SIGINT, signal.SIGTERM),
     working: threading.Event | None = None,
+    early_note: bytes = b"",
 ) -> Iterator[None]:
     """Within the block, each of ``signals`` sets ``event``; the previous handlers come back
     afterwards.  Outside the main thread (where handlers cannot be set) nothing changes.
 
     With ``working``, a signal that comes before ``working`` is set (while a program is still
     importing and reading its arguments, with nothing started or written) ends the process at
-    once with status 130 instead, saying so in one line on standard error (``os._exit``: an
-    exception raised there could surface inside an extension module's import as an
-    ImportError)."""
+    once with status 130 instead, after writing ``early_note`` to standard error if it can
+    (``os._exit``: an exception raised there could surface inside an extension module's import
+    as an ImportError)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
 
     def handler(signum: int, frame: FrameType | None) -> None:
         if working is not None and not working.is_set():
-            os.write(2, EARLY_STOP_NOTE)
+            with contextlib.suppress(OSError):  # a closed or broken standard error
+                os.write(2, early_note)
             os._exit(130)
         event.set()
 

@@ -16,7 +16,6 @@ recon_opt.models.errors.ReconInputError: threads must be a whole number >= 1, go
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass, fields
 from enum import Enum
 
@@ -45,8 +44,7 @@ class SolveParams:
     Parameters
     ----------
     threads
-        Threads HiGHS may use, at most the machine's cores; default 1 (the studies'
-        setting).
+        Threads HiGHS may use; default 1 (the studies' setting).
     order_rows
         Budget problems: the rows that order the MIP's paths; default
         :attr:`OrderRows.AUTO`.
@@ -204,8 +202,3 @@ class SolveParams:
                 raise ReconInputError(
                     f"{f.name.replace('_', ' ')} must be a finite number >= 0, got {value!r}"
                 )
-        cores = os.cpu_count() or 1
-        if self.threads > cores:
-            raise ReconInputError(
-                f"threads must be at most the {cores} cores of this machine, got {self.threads}"
-            )

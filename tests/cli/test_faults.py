@@ -140,8 +140,8 @@ def test_standard_output_on_a_full_device(tmp_path: Path, argv: list[str]) -> No
     assert proc.returncode == 1, proc.stderr
     assert "Traceback" not in proc.stderr
     assert proc.stderr.strip().splitlines()[-1] == (
-        "recon-opt: error: cannot write the output: No space left on device "
-        "(no output is left half-written)"
+        "recon-opt: error: cannot write standard output: No space left on device "
+        "(what it holds is incomplete)"
     )
 
 
@@ -175,8 +175,10 @@ def test_a_signal_before_the_command_starts_says_so() -> None:
     once with 130 and one line saying nothing was done."""
     code = (
         "import threading, time\n"
+        "from recon_opt.cli import EARLY_STOP_NOTE\n"
         "from recon_opt.solver.interrupt import signals_set\n"
-        "with signals_set(threading.Event(), working=threading.Event()):\n"
+        "with signals_set(threading.Event(), working=threading.Event(), "
+        "early_note=EARLY_STOP_NOTE):\n"
         "    print('ready', flush=True)\n"
         "    time.sleep(60)\n"
     )
@@ -243,8 +245,8 @@ def _huge_oplib_file(path: Path, points: int) -> Path:
 
 LIMITS = [
     (["study", "SPEC", "--out", "o", "--workers", "100000"], "at most one worker per core"),
-    (["solve", "FILE", "--threads", "100000"], "threads must be at most the"),
-    (["mission", "--threads", "100000"], "threads must be at most the"),
+    (["solve", "FILE", "--threads", "100000"], "cores this process may run on"),
+    (["mission", "--threads", "100000"], "cores this process may run on"),
     (["solve", "HUGE"], "huge.txt of 600,002 points needs about"),
     (["solve", "HUGE_OPLIB", "--format", "oplib"], "huge.oplib of 1,000,000 points needs about"),
 ]
@@ -350,3 +352,23 @@ def test_a_fleet_says_how_it_ended_and_numbers_its_steps(
     ]
     assert steps == list(range(1, len(steps) + 1))
     assert steps
+
+
+@pytest.mark.parametrize("option", ["--log", "--save-map", "--figure"])
+def test_an_output_that_is_a_device_or_a_link_is_refused(
+    here: Path, capsys: pytest.CaptureFixture[str], option: str
+) -> None:
+    """An output is written by a rename over its target, which would put a file where a
+    device, a pipe or a link was: a pipe and a link (even with ``--force``) are refused
+    before any work, and stay as they were."""
+    (here / "real.txt").write_text("mine")
+    (here / "link.png").symlink_to(here / "real.txt")
+    os.mkfifo(here / "pipe.png")
+    for target in (here / "pipe.png", here / "link.png"):
+        assert main(["mission", "--seed", "1", option, str(target), "--force"]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1
+        assert "is not a regular file" in err[0] or "is a link" in err[0]
+    assert (here / "pipe.png").is_fifo()
+    assert (here / "link.png").is_symlink()
+    assert (here / "real.txt").read_text() == "mine"
