@@ -6,10 +6,8 @@ from __future__ import annotations
 import itertools
 from pathlib import Path
 
-import numpy as np
 import pytest
 
-from recon_opt.mission.loop import run_phase1
 from recon_opt.models import ReconInputError
 from recon_opt.pddl.check import PddlSyntaxError, check_files, check_texts
 from recon_opt.pddl.export import (
@@ -19,19 +17,13 @@ from recon_opt.pddl.export import (
     write_export,
 )
 from recon_opt.solver.orienteering import solve
-from recon_opt.world.seabed import random_seabed
-
-
-def _instance(seed: int):  # type: ignore[no-untyped-def]
-    rng = np.random.default_rng(seed)
-    n = int(rng.integers(7, 11))
-    return run_phase1(random_seabed(n, float(rng.uniform(0.4, 0.7)), 1.5, seed)).instance
+from tests.pddl.rounds import round_instance
 
 
 @pytest.fixture
 def world():  # type: ignore[no-untyped-def]
     """A coverage-domain round with a plan of at least three legs."""
-    inst = _instance(3)
+    inst = round_instance(3)
     path = list(solve(inst, method="heuristic", time_limit=0.1).path)
     assert len(path) >= 4
     return inst, path, domain_text("coverage"), problem_text(inst, "coverage")
@@ -126,7 +118,7 @@ def test_syntax_errors_give_line_and_column(text: str, where: str) -> None:
 
 def test_files_and_epsilon(tmp_path: Path) -> None:
     """Files are written once (no silent overwrite), read back and checked; bad epsilon refused."""
-    inst = _instance(5)
+    inst = round_instance(5)
     path = list(solve(inst, method="heuristic", time_limit=0.05).path)
     out = write_export(tmp_path / "x", inst, path)
     assert check_files(out["domain"], out["problem"], out["plan"]).valid
@@ -141,7 +133,7 @@ def test_files_and_epsilon(tmp_path: Path) -> None:
 def test_epsilon_gap_rule() -> None:
     """As VAL -t 0.01: gaps of 0.01 and 0.002 between dependent happenings are valid,
     0.001 (= t/10) and 0 are not."""
-    inst = _instance(8)
+    inst = round_instance(8)
     path = list(solve(inst, method="heuristic", time_limit=0.05).path)[:3]
     assert len(path) == 3
     dom, prob = domain_text("coverage"), problem_text(inst, "coverage")
@@ -177,7 +169,7 @@ def _timed(inst, path: list[int], gap: float, written) -> str:  # type: ignore[n
 def test_judged_as_val_judges(what: str, gap: float, written, valid: bool) -> None:  # type: ignore[no-untyped-def]
     """At -t 0.001, as VAL: a duration within the tolerance of the written one is accepted
     (|d - want| < t), and dependent happenings must be more than t/10 apart."""
-    inst = _instance(8)
+    inst = round_instance(8)
     path = list(solve(inst, method="heuristic", iterations=20).path)[:4]
     assert len(path) == 4
     dom, prob = domain_text("coverage"), problem_text(inst, "coverage")
@@ -189,7 +181,7 @@ def test_finish_ends_the_mission() -> None:
     """With the planner goal, no leg may start after finish (nor run while it starts): a
     finish at 0 beside the legs, as POPF-TIF put it, is rejected; after the last leg, or at
     its very end, it is valid."""
-    inst = _instance(8)
+    inst = round_instance(8)
     path = list(solve(inst, method="heuristic", iterations=20).path)[:3]
     dom, prob = domain_text("coverage", True), problem_text(inst, "coverage", True)
     legs = _timed(inst, path, 0.001, lambda d: d)

@@ -3,10 +3,8 @@ what it uses."""
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
-from recon_opt.mission.loop import run_phase1
 from recon_opt.pddl.check import check_texts
 from recon_opt.pddl.export import (
     DOMAINS,
@@ -16,14 +14,8 @@ from recon_opt.pddl.export import (
     problem_text,
 )
 from recon_opt.solver.orienteering import solve
-from recon_opt.world.seabed import random_seabed
 from tests.marks import fast_first
-
-
-def _instance(seed: int):  # type: ignore[no-untyped-def]
-    rng = np.random.default_rng(seed)
-    n = int(rng.integers(7, 11))
-    return run_phase1(random_seabed(n, float(rng.uniform(0.4, 0.7)), 1.5, seed)).instance
+from tests.pddl.rounds import round_instance
 
 
 @pytest.mark.parametrize("block", fast_first(range(5), 1))
@@ -31,7 +23,7 @@ def test_exports_check_valid_with_our_metric(block: int) -> None:
     """120 random rounds and solver plans, three domains each: valid, and the metric is the
     coverage value, λ·(total weight) minus it, or the mf value, to 1e-6 relative."""
     for seed in range(block * 24, block * 24 + 24):
-        inst = _instance(seed)
+        inst = round_instance(seed)
         if inst.n_waypoints == 0:
             continue
         path = list(solve(inst, method="heuristic", time_limit=0.05, seed=seed).path)

@@ -17,18 +17,13 @@ import pytest
 
 from recon_opt.cli import main
 from recon_opt.studies.store import ResultStore
+from tests.studies.specs import spec as write_spec
 
 MISSIONS = "[grid]\nseed = [0, 1, 2, 3, 4, 5]\nn = [20]\nplanner = ['greedy']\n"
 """Six short missions: the cluster's start, the run and the compaction each take a second or
 two, so random moments fall in all of them."""
 STOP_WITHIN_S = 4.0
 """A study ends within 2 s of a signal on a quiet machine; the margin is for a busy one."""
-
-
-def _spec(tmp_path: Path, text: str = MISSIONS, name: str = "s.toml") -> Path:
-    p = tmp_path / name
-    p.write_text(text)
-    return p
 
 
 def _study(spec: Path, out: Path, *extra: str) -> subprocess.Popen[str]:
@@ -48,7 +43,7 @@ def test_a_signal_at_thirty_random_moments(tmp_path: Path) -> None:
     """SIGINT or SIGTERM at 30 random moments of a study: each run exits 130 (or 0 if it had
     finished) within seconds, with no traceback, every row in the store a finished task, and
     no worker process left; the same command then completes the study."""
-    spec = _spec(tmp_path)
+    spec = write_spec(tmp_path, MISSIONS)
     rng = random.Random(7)
     for k in range(30):
         out = tmp_path / f"out{k}"
@@ -78,7 +73,7 @@ def test_a_signal_during_the_spec_check_stops_it(tmp_path: Path) -> None:
     once, with 130 and nothing written."""
     big = "[grid]\nseed = [" + ", ".join(map(str, range(1800))) + "]\nn = [20]\n"
     big += "confidence = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95]\n"
-    proc = _study(_spec(tmp_path, big), tmp_path / "out")
+    proc = _study(write_spec(tmp_path, big), tmp_path / "out")
     time.sleep(2.5)
     sent = time.perf_counter()
     proc.send_signal(signal.SIGINT)
@@ -136,7 +131,7 @@ def test_bad_study_folders_are_one_line(
 ) -> None:
     """Before anything runs: exit 2, one line naming the file or the folder, and what was
     there left as it was."""
-    spec = _spec(tmp_path)
+    spec = write_spec(tmp_path, MISSIONS)
     out = make(tmp_path)  # type: ignore[operator]
     before = sorted((p.name, p.read_bytes()) for p in out.rglob("*") if p.is_file())
     argv = (
@@ -153,7 +148,7 @@ def test_bad_study_folders_are_one_line(
 
 def test_another_study_folder_is_taken_with_force(tmp_path: Path) -> None:
     """``--force`` adds a study's rows to a folder that holds another's."""
-    spec = _spec(tmp_path, "[grid]\nseed = [0]\nn = [8]\nplanner = ['greedy']\n")
+    spec = write_spec(tmp_path, "[grid]\nseed = [0]\nn = [8]\nplanner = ['greedy']\n")
     out = _folder_of_another_study(tmp_path)
     assert main(["study", str(spec), "--out", str(out), "--workers", "1", "--force"]) == 0
     assert len(ResultStore(out).rows()) == 2
@@ -167,7 +162,7 @@ def test_an_unreachable_scheduler_is_one_line(
     client's 10 s of trying."""
     argv = [
         "study",
-        str(_spec(tmp_path)),
+        str(write_spec(tmp_path, MISSIONS)),
         "--out",
         str(tmp_path / "o"),
         "--scheduler",

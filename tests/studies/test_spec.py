@@ -8,34 +8,8 @@ import pytest
 
 from recon_opt.models import ReconInputError
 from recon_opt.studies.spec import read_spec
-from tests.paths import DATA, ROOT
-
-TSILIGIRIDES = DATA / "orienteering" / "tsiligirides"
-
-TINY = f"""
-[[grid]]
-seed = [0, 1, 2, 3]
-n = [8]
-planner = ["greedy"]
-
-[[grid]]
-seed = [0]
-n = [8]
-baseline = ["full"]
-
-[solve]
-files = {{tsil = "{TSILIGIRIDES}/set2/*_budget_[12]5.txt"}}
-method = ["heuristic"]
-iterations = [20]
-time_limit = [30]
-"""
-
-
-def spec(tmp_path: Path, text: str = TINY, name: str = "s.toml") -> Path:
-    p = tmp_path / name
-    p.write_text(text)
-    return p
-
+from tests.paths import ROOT
+from tests.studies.specs import spec
 
 BAD = [
     ("[grid]\nseed = [0]\ncolour = ['red']\n", "s.toml line 3: [grid] has no option 'colour'"),

@@ -9,33 +9,7 @@ import pytest
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS
 from recon_opt.studies.spec import read_spec
 from recon_opt.studies.tasks import run_task
-from tests.paths import DATA
-
-TSILIGIRIDES = DATA / "orienteering" / "tsiligirides"
-
-TINY = f"""
-[[grid]]
-seed = [0, 1, 2, 3]
-n = [8]
-planner = ["greedy"]
-
-[[grid]]
-seed = [0]
-n = [8]
-baseline = ["full"]
-
-[solve]
-files = {{tsil = "{TSILIGIRIDES}/set2/*_budget_[12]5.txt"}}
-method = ["heuristic"]
-iterations = [20]
-time_limit = [30]
-"""
-
-
-def spec(tmp_path: Path, text: str = TINY, name: str = "s.toml") -> Path:
-    p = tmp_path / name
-    p.write_text(text)
-    return p
+from tests.studies.specs import spec
 
 
 def test_fleet_rows_carry_the_makespan_and_the_rendezvous(tmp_path: Path) -> None:
