@@ -85,16 +85,17 @@ def run(args: argparse.Namespace) -> int:
     check_directory(args.out, True, (), "--out")
     store = ResultStore(args.out)
     done = store.done_keys()
-    _check_folder(args.out, spec, {t.key for t in tasks}, done, args.force)
     text = spec.read_text(encoding="utf-8")
-    kept: list[bool] = []
+    _check_folder(args.out, spec.name, text, {t.key for t in tasks}, done, args.force)
+    kept = False
 
     def keep_spec(row: dict[str, object]) -> None:
         """The folder takes the spec with its first row (not before: a study that never ran
         leaves no spec.toml to be taken for another's)."""
+        nonlocal kept
         if not kept:
             write_text_atomically(args.out / "spec.toml", text)
-            kept.append(True)
+            kept = True
 
     todo = sum(t.key not in done for t in tasks)
     workers = max(1, min(args.workers, todo))  # no worker without a task to run
@@ -122,23 +123,26 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _check_folder(out: Path, spec: Path, keys: set[str], done: set[str], force: bool) -> None:
+def _check_folder(
+    out: Path, name: str, text: str, keys: set[str], done: set[str], force: bool
+) -> None:
     """Refuse, unless ``force``, a study folder that is another study's: rows of tasks the
     spec does not have, or a ``spec.toml`` that is not this spec beside no rows (a file of the
     user's).  A folder whose ``spec.toml`` is this spec, or whose rows are all tasks of the
-    spec, is this study's, to resume (the spec may have grown, the package's version moved)."""
+    spec, is this study's, to resume (the spec may have grown, the package's version moved).
+    ``name`` and ``text`` are the spec's file name and text."""
     kept = out / "spec.toml"
-    if force or (kept.is_file() and kept.read_bytes() == spec.read_bytes()):
+    if force or (kept.is_file() and kept.read_text(encoding="utf-8") == text):
         return
     others = len(done - keys)
     if others:
         raise ReconInputError(
-            f"--out {str(out)!r} holds {others} rows of tasks that {spec.name} does not have: "
+            f"--out {str(out)!r} holds {others} rows of tasks that {name} does not have: "
             "another study's; choose another --out, or pass --force to add these rows to it"
         )
     if not done and kept.is_file():
         raise ReconInputError(
-            f"--out {str(out)!r} has a spec.toml that is not {spec.name}; choose another --out, "
+            f"--out {str(out)!r} has a spec.toml that is not {name}; choose another --out, "
             "or pass --force to replace it"
         )
 
