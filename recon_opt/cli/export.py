@@ -8,13 +8,15 @@ from pathlib import Path
 from typing import Any
 
 from recon_opt.cli.shared import INTERRUPTED_EXIT, dumps
-from recon_opt.models import ReconInputError
+from recon_opt.models import DEFAULT_SONAR_RANGE_M, ReconInputError
 from recon_opt.options.arguments import (
     fleet_args,
     iterations_arg,
     method_arg,
     objective_arg,
     seabed_args,
+    sonar_arg,
+    sonar_range_of,
     time_limit_arg,
 )
 from recon_opt.options.seabed import make_seabed
@@ -43,6 +45,7 @@ def add_export_parser(sub: Any) -> None:
         "the lawnmower on the seabed the seabed options describe",
     )
     seabed_args(export)
+    sonar_arg(export)
     export.add_argument("--out", type=Path, required=True, help="directory for the three files")
     export.add_argument(
         "--domain",
@@ -126,9 +129,16 @@ def run_export(args: argparse.Namespace) -> int:
     check_directory(args.out, args.force, ("domain.pddl", "problem.pddl", "plan.pddl"), "--out")
     _check_fleet_args(args)
     if args.instance is not None:
+        if args.sonar_range != DEFAULT_SONAR_RANGE_M:
+            raise ReconInputError(
+                "--sonar-range shapes the round the seabed options make: an instance file's "
+                "waypoints already say what they cover"
+            )
         instance = read_instance(args.instance)
     else:
-        instance = run_phase1(make_seabed(args)).instance
+        seabed = make_seabed(args)
+        sonar = sonar_range_of(args, seabed.side_m)
+        instance = run_phase1(seabed, sonar_range_m=sonar).instance
     if args.vehicles > 1:
         return _export_fleet(args, instance)
     path = _path(args, instance)

@@ -25,6 +25,7 @@ JSON_KEYS = (
     "corridor_length_m",
     "method",
     "wall_time_s",
+    "sonar_range_m",
 )
 """The keys of ``mission --json`` (a public contract), from the log's document."""
 FLEET_JSON_KEYS = ("makespan_s", "vehicles", "rendezvous")

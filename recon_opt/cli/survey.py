@@ -6,6 +6,7 @@ import argparse
 from typing import Any
 
 from recon_opt.cli.shared import INTERRUPTED_EXIT, figure_arg, save_map, use_agg
+from recon_opt.options.arguments import sonar_range_of
 from recon_opt.options.seabed import make_seabed
 
 __all__ = ["add_parser"]
@@ -34,7 +35,8 @@ def run(args: argparse.Namespace) -> int:
     figure_arg(args)
     check_distinct({"--out": args.out, "--save-map": args.save_map, "--figure": args.figure})
     seabed = make_seabed(args)
-    result = run_phase1(seabed, lam=args.lam, beta=args.beta)
+    sonar = sonar_range_of(args, seabed.side_m)
+    result = run_phase1(seabed, lam=args.lam, beta=args.beta, sonar_range_m=sonar)
     if args.stop.is_set():  # a signal during the survey: nothing is printed or written
         return INTERRUPTED_EXIT
     print(result.summary())

@@ -7,6 +7,7 @@
     speed = 1.5          # m/s (default 1.5)
     endurance = 60000    # metres (default 100 km)
     start = [0, 0]       # launch cell [row, col] (default: the start of its lawnmower piece)
+    sonar_range = 50     # metres each side of its track its sonar observes (default 50)
 
     [[vehicle]]
     name = "remus-2"
@@ -20,12 +21,12 @@ from pathlib import Path
 from typing import Any
 
 from recon_opt.formats.documents import read_text
-from recon_opt.models import ReconInputError
+from recon_opt.models import DEFAULT_SONAR_RANGE_M, ReconInputError
 from recon_opt.models.fleet import DEFAULT_ENDURANCE_M, DEFAULT_SPEED_MPS, Asset
 
 __all__ = ["fleet_from_toml", "read_fleet"]
 
-_KEYS = {"name", "speed", "endurance", "start"}
+_KEYS = {"name", "speed", "endurance", "start", "sonar_range"}
 
 
 def read_fleet(path: str | Path) -> tuple[Asset, ...]:
@@ -43,7 +44,7 @@ def fleet_from_toml(text: str) -> tuple[Asset, ...]:
     Examples
     --------
     >>> fleet_from_toml('[[vehicle]]\\nname = "a"\\nspeed = 2.0\\nstart = [0, 3]')
-    (Asset(name='a', speed_mps=2.0, endurance_m=100000.0, start=(0, 3)),)
+    (Asset(name='a', speed_mps=2.0, endurance_m=100000.0, start=(0, 3), sonar_range_m=50.0),)
     """
     try:
         doc = tomllib.loads(text)
@@ -76,4 +77,5 @@ def _asset(table: dict[str, Any], k: int) -> Asset:
         speed_mps=table.get("speed", DEFAULT_SPEED_MPS),
         endurance_m=table.get("endurance", DEFAULT_ENDURANCE_M),
         start=start,
+        sonar_range_m=table.get("sonar_range", DEFAULT_SONAR_RANGE_M),
     )

@@ -55,6 +55,7 @@ from recon_opt.mission.confirmation import END_ORDERS, traverse
 from recon_opt.mission.loop import MissionConfig, SingleFlight, flat_cause
 from recon_opt.mission.vehicle import EnduranceSpentError, StoppedError
 from recon_opt.models import (
+    DEFAULT_SONAR_RANGE_M,
     Cell,
     Outcome,
     Phase,
@@ -63,6 +64,7 @@ from recon_opt.models import (
     Replan,
     RoundRecord,
     Seabed,
+    check_sonar_range,
 )
 from recon_opt.models.fleet import (
     DEFAULT_ENDURANCE_M,
@@ -153,13 +155,22 @@ class FleetConfig:
         return float(self.window_s)
 
     @classmethod
-    def identical(cls, k: int, endurance_m: float | None = None, **settings: Any) -> FleetConfig:
-        """``k`` identical vehicles ``auv1`` … ``auvk`` (default speed and endurance), with
-        the other fields as ``settings``."""
+    def identical(
+        cls,
+        k: int,
+        endurance_m: float | None = None,
+        sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
+        **settings: Any,
+    ) -> FleetConfig:
+        """``k`` identical vehicles ``auv1`` … ``auvk`` (default speed; the endurance and sonar
+        range given, or the defaults), with the other fields as ``settings``."""
         if isinstance(k, bool) or not isinstance(k, int) or k < 1:
             raise ReconInputError(f"vehicles must be a whole number >= 1, got {k!r}")
         endurance = DEFAULT_ENDURANCE_M if endurance_m is None else endurance_m
-        assets = tuple(Asset(f"auv{i + 1}", endurance_m=endurance) for i in range(k))
+        assets = tuple(
+            Asset(f"auv{i + 1}", endurance_m=endurance, sonar_range_m=sonar_range_m)
+            for i in range(k)
+        )
         return cls(assets, **settings)
 
 
@@ -203,10 +214,14 @@ class FleetFlight:
                 raise ReconInputError(
                     f"vehicle {a.name!r}: start {list(a.start)} is outside the {n}x{n} grid"
                 )
+            check_sonar_range(a.sonar_range_m, seabed.side_m, f"vehicle {a.name!r}: sonar range")
         self.vehicles = [
             FleetVehicle(seabed, a, a.start or share[0], stop)
             for a, share in zip(fleet.assets, self.shares, strict=True)
         ]
+        self.narrowest = min((v.swath for v in self.vehicles), key=lambda w: w.range_m)
+        """The narrowest sonar of the fleet: a team round's waypoint covers what any vehicle
+        visiting it would observe."""
         self.comms = np.random.default_rng([cfg.seed, 13])
         self.surfacings: list[Surfacing] = []
         self.rounds: list[tuple[float, RoundRecord]] = []
@@ -330,7 +345,7 @@ class FleetFlight:
             v.round = self.round
         first = self.vehicles[0]
         knowledge, layers = first.knowledge, first.layers
-        instance = build_instance(knowledge, layers, here, cfg.lam, cfg.beta)
+        instance = build_instance(knowledge, layers, here, cfg.lam, cfg.beta, swath=self.narrowest)
         tasks = fleet_tasks(cfg, self.vehicles, knowledge, layers, instance, here)
         ends = [t.end for t in tasks if t.end is not None]
         place = ends[0] if ends else rendezvous_place(instance)
@@ -431,7 +446,7 @@ class FleetFlight:
         """``v`` alone, on its own knowledge: waypoints from where it is to ``place`` by
         ``deadline``."""
         cfg = self.cfg
-        instance = build_instance(v.assumed(), v.layers, v.pos, cfg.lam, cfg.beta)
+        instance = build_instance(v.assumed(), v.layers, v.pos, cfg.lam, cfg.beta, swath=v.swath)
         return self._plan(instance, place, [v], deadline, f"{why}: ")[0]
 
     def _plan(

@@ -107,7 +107,16 @@ def fleet_log(
     corridor = decision.corridor if decision is not None else None
     method = cfg.planner + ("+barrier" if cfg.barrier_check else "")
     alone = tuple(
-        MissionLog(method, seabed.n, seabed.side_m, tuple(v.legs), (), (), outcome)
+        MissionLog(
+            method,
+            seabed.n,
+            seabed.side_m,
+            tuple(v.legs),
+            (),
+            (),
+            outcome,
+            sonar_range_m=v.swath.range_m,
+        )
         for v in vehicles
     )
     pooled = observed_by(alone, seabed)
@@ -128,6 +137,7 @@ def fleet_log(
             phase3_attempts=v.attempts,
             known_corridor=shortest.vertices if shortest else (),
             known_corridor_length_m=shortest.length_m if shortest else 0.0,
+            sonar_range_m=v.swath.range_m,
         )
         for v, log in zip(vehicles, alone, strict=True)
     )

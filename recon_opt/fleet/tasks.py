@@ -94,7 +94,7 @@ def due_task(
         cells = tuple(_nearest_first(here, step.barrier))
         return Task(v, "barrier", cells, barrier=step.barrier)
     if step.corridor is not None:
-        verts = tuple(end_first(step.corridor, knowledge, here, cfg.phase3_order))
+        verts = tuple(end_first(step.corridor, knowledge, here, cfg.phase3_order, v.swath))
         return Task(v, "confirm", verts, end=verts[-1], corridor=step.corridor)
     return None
 
@@ -105,7 +105,7 @@ def task_alone(cfg: MissionConfig, v: FleetVehicle, place: Cell, deadline: float
     before ``deadline``; else once between rendezvous the part of it that fits."""
     task = due_task(cfg, v, v.knowledge, v.layers, v.pos)
     if task is None:
-        instance = build_instance(v.assumed(), v.layers, v.pos, cfg.lam, cfg.beta)
+        instance = build_instance(v.assumed(), v.layers, v.pos, cfg.lam, cfg.beta, swath=v.swath)
         col = column_to_survey(v.layers) if instance.n_waypoints == 0 else None
         if col is None:
             return None

@@ -53,7 +53,7 @@ class FleetVehicle(AUV):
     seabed
         The ground truth.
     asset
-        Its name, speed, endurance.
+        Its name, speed, endurance and sonar range.
     start
         Its launch cell.
     stop
@@ -61,7 +61,7 @@ class FleetVehicle(AUV):
     """
 
     def __init__(self, seabed: Seabed, asset: Asset, start: Cell, stop: threading.Event):
-        super().__init__(seabed, asset.endurance_m, start, stop)
+        super().__init__(seabed, asset.endurance_m, start, stop, asset.sonar_range_m)
         self.asset = asset
         self.launch = start
         self.clock = 0.0

@@ -258,8 +258,11 @@ def read_oplib(path: str | Path) -> OrienteeringProblem:
             dist[i, j] = dist[j, i] = v
     else:
         coords = table("NODE_COORD_SECTION", 2)
-        with np.errstate(over="ignore", invalid="ignore"):
-            dist = tsplib_distances(kind, coords)
+        try:
+            with np.errstate(over="ignore", invalid="ignore"):
+                dist = tsplib_distances(kind, coords)
+        except ReconInputError as exc:
+            raise ReconInputError(f"{name}: {exc}") from None
         dist = _finite(dist, coords, lambda k: f"{name}: NODE_COORD_SECTION row {k + 1}")
     scores = table("NODE_SCORE_SECTION", 1)[:, 0]
     return OrienteeringProblem.from_node_prizes(

@@ -9,28 +9,63 @@ import numpy as np
 
 from recon_opt.mission.audit import audit
 from recon_opt.mission.vehicle import AUV, EnduranceSpentError
-from recon_opt.models import Cell, MissionLog, Outcome, Phase, ReconInputError, Seabed
+from recon_opt.models import (
+    DEFAULT_SONAR_RANGE_M,
+    Cell,
+    MissionLog,
+    Outcome,
+    Phase,
+    ReconInputError,
+    Seabed,
+)
+from recon_opt.models.fleet import DEFAULT_ENDURANCE_M
 from recon_opt.world.corridors import corners, known_corridor, shortest_corridor
 from recon_opt.world.survey import cells_along, lawnmower_route
+from recon_opt.world.swath import Swath
 
-__all__ = ["BASELINES", "boustrophedon_route", "run_baseline", "seebyte_lanes"]
+__all__ = ["BASELINES", "boustrophedon_route", "coverage_rows", "run_baseline", "seebyte_lanes"]
 
 BASELINES = ("full", "seebyte", "oracle")
 
 
-def boustrophedon_route(n: int) -> list[Cell]:
-    """Every row in turn, alternating direction: full coverage with a 100 m swath."""
+def coverage_rows(swath: Swath) -> list[int]:
+    """The rows full coverage flies: the swath's centre lines side by side (the first half a
+    swath from the north edge, each a swath below the last) as far as the area goes, each on
+    the row nearest to it, and any row they leave unobserved.
+
+    With 100 m cells and the 50 m sonar, every row.
+
+    Examples
+    --------
+    >>> coverage_rows(Swath(20, 100.0))[:4], len(coverage_rows(Swath(20, 100.0)))
+    ([0, 1, 2, 3], 20)
+    >>> coverage_rows(Swath(50, 40.0))[:6], len(coverage_rows(Swath(50, 40.0)))
+    ([1, 3, 6, 8, 11, 13], 20)
+    """
+    n, side = swath.n, swath.n * swath.cell_m
+    lines = (swath.range_m + swath.width_m * k for k in range(math.ceil(side / swath.width_m)))
+    rows = sorted({min(n - 1, math.floor(y / swath.cell_m)) for y in lines})
+    seen = {r for row in rows for r, _ in swath.leg((row, 0), (row, n - 1))}
+    return sorted({*rows, *(r for r in range(n) if r not in seen)})
+
+
+def boustrophedon_route(swath: Swath) -> list[Cell]:
+    """Full coverage: the rows of :func:`coverage_rows` in turn, alternating direction."""
     route: list[Cell] = []
-    for r in range(n):
-        row = [(r, 0), (r, n - 1)]
-        route.extend(row if r % 2 == 0 else row[::-1])
+    last = swath.n - 1
+    for k, r in enumerate(coverage_rows(swath)):
+        row = [(r, 0), (r, last)]
+        route.extend(row if k % 2 == 0 else row[::-1])
     return route
 
 
-def seebyte_lanes(n: int) -> list[list[Cell]]:
-    """Diagonal lanes of the SeeByte scheme, in flying order: d1, d2, then both shifted by 3."""
+def seebyte_lanes(swath: Swath) -> list[list[Cell]]:
+    """Diagonal lanes of the SeeByte scheme, in flying order: d1, d2, then both shifted by
+    the width of what a diagonal observes (three cells with 100 m cells)."""
+    n = swath.n
+    step = 1 + 2 * max(abs(c - r) for r, c in swath.leg((0, 0), (n - 1, n - 1)))
     lanes: list[list[Cell]] = []
-    for k in sorted(range(-(n - 1), n, 3), key=lambda k: (abs(k), -k)):
+    for k in sorted(range(-(n - 1), n, step), key=lambda k: (abs(k), -k)):
         # parallel to d1 (top-left to bottom-right): cells with c − r = k
         r0 = max(0, -k)
         r1 = min(n - 1, n - 1 - k)
@@ -43,14 +78,46 @@ def seebyte_lanes(n: int) -> list[list[Cell]]:
     return lanes
 
 
-def run_baseline(seabed: Seabed, kind: str, endurance_m: float = 100_000.0) -> MissionLog:
-    """A baseline mission: ``full`` (boustrophedon), ``seebyte`` (diagonal / side / diagonal)
-    or ``oracle`` (knows the seabed), each followed by the shortest flat corridor.
+def _survey(v: AUV, kind: str) -> None:
+    """What the baseline ``kind`` flies before its corridor: every row a swath apart (full),
+    SeeByte's lanes then any cell left unseen (seebyte), or the lawnmower (oracle)."""
+    if kind == "full":
+        route = boustrophedon_route(v.swath)
+        v.fly(route[0], Phase.COVERAGE)
+        v.fly_route(route[1:], Phase.COVERAGE)
+    elif kind == "seebyte":
+        for lane in seebyte_lanes(v.swath):
+            if not v.knowledge.unknown_mask.any():
+                break
+            cover = set(cells_along(lane, v.swath))
+            if not any(v.knowledge.unknown_mask[c] for c in cover):
+                continue
+            if math.dist(v.pos, lane[1]) < math.dist(v.pos, lane[0]):
+                lane = lane[::-1]
+            v.fly_route(lane, Phase.COVERAGE)
+        # cells the lanes' ends left unseen, nearest first
+        while v.knowledge.unknown_mask.any():
+            left = [(int(r), int(c)) for r, c in np.argwhere(v.knowledge.unknown_mask)]
+            v.fly(min(left, key=lambda c: math.dist(c, v.pos)), Phase.COVERAGE)
+    else:
+        v.fly_route(list(lawnmower_route(v.seabed.n))[1:], Phase.SURVEY)
 
-    Full coverage flies every row.  SeeByte's scheme (paper §1, Figure 2) is
+
+def run_baseline(
+    seabed: Seabed,
+    kind: str,
+    endurance_m: float = DEFAULT_ENDURANCE_M,
+    sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
+) -> MissionLog:
+    """A baseline mission: ``full`` (boustrophedon), ``seebyte`` (diagonal / side / diagonal)
+    or ``oracle`` (knows the seabed), each followed by the shortest flat corridor, with a
+    sonar of ``sonar_range_m`` metres each side.
+
+    Full coverage flies rows a swath apart (:func:`coverage_rows`; every row with 100 m
+    cells).  SeeByte's scheme (paper §1, Figure 2) is
     read as: fly diagonal d1, a leg to the next lane along the side, diagonal
-    d2, and so on with lanes shifted by three cells (a diagonal's supercover
-    is three cells wide), skipping lanes with nothing new; cells the lanes
+    d2, and so on with lanes shifted by the width of what a diagonal observes (its
+    supercover is three cells wide), skipping lanes with nothing new; cells the lanes
     left unseen are then visited nearest first, until every cell is
     classified.  Both then fly from where they are to the nearer end of
     the shortest flat corridor (fewest cells, 4-connected) and along it.  The
@@ -63,28 +130,11 @@ def run_baseline(seabed: Seabed, kind: str, endurance_m: float = 100_000.0) -> M
         raise ReconInputError(f"baseline must be one of {', '.join(BASELINES)}, got {kind!r}")
     t0 = time.perf_counter()
     n = seabed.n
-    v = AUV(seabed, endurance_m)
+    v = AUV(seabed, endurance_m, sonar_range_m=sonar_range_m)
     outcome = Outcome.ENDURANCE
     corridor = shortest_corridor(seabed.flat, seabed.cell_m)
     try:
-        if kind == "full":
-            v.fly_route(boustrophedon_route(n)[1:], Phase.COVERAGE)
-        elif kind == "seebyte":
-            for lane in seebyte_lanes(n):
-                if not v.knowledge.unknown_mask.any():
-                    break
-                cover = set(cells_along(lane))
-                if not any(v.knowledge.unknown_mask[c] for c in cover):
-                    continue
-                if math.dist(v.pos, lane[1]) < math.dist(v.pos, lane[0]):
-                    lane = lane[::-1]
-                v.fly_route(lane, Phase.COVERAGE)
-            # cells the lanes' ends left unseen, nearest first
-            while v.knowledge.unknown_mask.any():
-                left = [(int(r), int(c)) for r, c in np.argwhere(v.knowledge.unknown_mask)]
-                v.fly(min(left, key=lambda c: math.dist(c, v.pos)), Phase.COVERAGE)
-        else:
-            v.fly_route(list(lawnmower_route(n))[1:], Phase.SURVEY)
+        _survey(v, kind)
         if corridor is None:
             outcome = Outcome.NO_PASSAGE
         else:
@@ -110,6 +160,7 @@ def run_baseline(seabed: Seabed, kind: str, endurance_m: float = 100_000.0) -> M
         observed_fraction=v.knowledge.observed_fraction,
         known_corridor=known.vertices if known else (),
         known_corridor_length_m=known.length_m if known else 0.0,
+        sonar_range_m=v.swath.range_m,
         wall_time_s=time.perf_counter() - t0,
     )
     if kind != "oracle":

@@ -28,6 +28,7 @@ from recon_opt.mission.vehicle import AUV
 from recon_opt.models import Cell, CellState, Corridor, Knowledge, Phase, ReconInputError
 from recon_opt.world.flat_chance import flat_chance
 from recon_opt.world.survey import cells_along
+from recon_opt.world.swath import Swath
 
 __all__ = [
     "END_ORDERS",
@@ -52,18 +53,23 @@ def nearer_end_first(corridor: Corridor, pos: Cell) -> list[Cell]:
 
 
 def expected_attempt_m(
-    route: Sequence[Cell], corridor: Corridor, knowledge: Knowledge, chance: NDArray[np.float64]
+    route: Sequence[Cell],
+    corridor: Corridor,
+    knowledge: Knowledge,
+    chance: NDArray[np.float64],
+    swath: Swath | None = None,
 ) -> float:
     """The expected distance in metres of an attempt flying ``route`` (from the vehicle's
     position, its first cell) that stops after the first leg observing a complex corridor cell,
-    each unknown corridor cell flat with its ``chance``, independently."""
+    each unknown corridor cell flat with its ``chance``, independently; a leg observes what
+    ``swath`` says (default: the cells it touches)."""
     on_corridor = set(corridor.cells)
     unknown = knowledge.unknown_mask
     seen: set[Cell] = set()
     running, expected = 1.0, 0.0
     for a, b in itertools.pairwise(route):
         expected += running * math.dist(a, b) * knowledge.cell_m
-        for c in cells_along([a, b]):
+        for c in cells_along([a, b], swath):
             if c in on_corridor and unknown[c] and c not in seen:
                 seen.add(c)
                 running *= float(chance[c])
@@ -71,13 +77,19 @@ def expected_attempt_m(
 
 
 def expected_end_first(
-    corridor: Corridor, knowledge: Knowledge, pos: Cell, chance: NDArray[np.float64]
+    corridor: Corridor,
+    knowledge: Knowledge,
+    pos: Cell,
+    chance: NDArray[np.float64],
+    swath: Swath | None = None,
 ) -> list[Cell]:
     """The corridor's vertices from the end whose attempt is shorter in expectation
     (:func:`expected_attempt_m`); a tie goes to the nearer end."""
     first = nearer_end_first(corridor, pos)
     other = first[::-1]
-    costs = [expected_attempt_m([pos, *v], corridor, knowledge, chance) for v in (first, other)]
+    costs = [
+        expected_attempt_m([pos, *v], corridor, knowledge, chance, swath) for v in (first, other)
+    ]
     return other if costs[1] < costs[0] else first
 
 
@@ -85,13 +97,15 @@ END_ORDERS = ("nearer-end", "expected")
 """The orders that fly a corridor along from one of its ends (all but ``least-certain``)."""
 
 
-def end_first(corridor: Corridor, knowledge: Knowledge, pos: Cell, order: str) -> list[Cell]:
+def end_first(
+    corridor: Corridor, knowledge: Knowledge, pos: Cell, order: str, swath: Swath | None = None
+) -> list[Cell]:
     """The corridor's vertices in the order ``order`` (one of :data:`END_ORDERS`) flies them
-    from ``pos`` knowing ``knowledge``."""
+    from ``pos`` knowing ``knowledge``, with a sonar observing what ``swath`` says."""
     if order == "nearer-end":
         return nearer_end_first(corridor, pos)
     if order == "expected":
-        return expected_end_first(corridor, knowledge, pos, flat_chance(knowledge))
+        return expected_end_first(corridor, knowledge, pos, flat_chance(knowledge), swath)
     orders = ", ".join(END_ORDERS)
     raise ReconInputError(f"an order from one end must be one of {orders}, got {order!r}")
 
@@ -106,7 +120,7 @@ def traverse(vehicle: AUV, corridor: Corridor, order: str) -> bool:
         return any(complex_cells[c] for c in cells)
 
     if order in END_ORDERS:
-        verts = end_first(corridor, vehicle.knowledge, vehicle.pos, order)
+        verts = end_first(corridor, vehicle.knowledge, vehicle.pos, order, vehicle.swath)
     elif order == "least-certain":
         chance = flat_chance(vehicle.knowledge)
         while doubtful := [c for c in cells if vehicle.knowledge.at(c) is CellState.UNKNOWN]:

@@ -35,6 +35,7 @@ from recon_opt.mission.confirmation import PHASE3_ORDERS, traverse
 from recon_opt.mission.summaries import final_knowledge, mission_summary
 from recon_opt.mission.vehicle import AUV, EnduranceSpentError, StoppedError
 from recon_opt.models import (
+    DEFAULT_SONAR_RANGE_M,
     AnchorLayers,
     Cell,
     CellState,
@@ -74,6 +75,7 @@ from recon_opt.world.hypotheses import (
     generate_hypotheses,
 )
 from recon_opt.world.survey import lawnmower_route, observe_route, route_length_m
+from recon_opt.world.swath import Swath
 
 __all__ = [
     "BASELINES",
@@ -174,6 +176,10 @@ class MissionConfig:
         end whose attempt is shorter in expectation), ``"nearer-end"`` (the end nearer the
         vehicle) or ``"least-certain"`` (its unknown cells first, least likely flat
         first); see :mod:`recon_opt.mission.confirmation`.
+    sonar_range_m
+        Metres each side of the track the vehicle's sonar observes (:mod:`recon_opt.world.swath`);
+        default :data:`~recon_opt.models.DEFAULT_SONAR_RANGE_M` (50: with 100 m cells a leg
+        observes the cells it touches).
     """
 
     planner: str = "auto"
@@ -192,6 +198,7 @@ class MissionConfig:
     horizon_m: float | None = None
     replan: str = "always"
     phase3_order: str = "expected"
+    sonar_range_m: float = DEFAULT_SONAR_RANGE_M
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -224,6 +231,7 @@ class MissionConfig:
             raise ReconInputError(
                 f"phase3_order must be one of {', '.join(PHASE3_ORDERS)}, got {self.phase3_order!r}"
             )
+        check_positive(self.sonar_range_m, "sonar range")
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
@@ -470,9 +478,13 @@ class Phase1Result:
 
 
 def run_phase1(
-    seabed: Seabed, lam: float = DEFAULT_LAMBDA, beta: float = DEFAULT_BETA
+    seabed: Seabed,
+    lam: float = DEFAULT_LAMBDA,
+    beta: float = DEFAULT_BETA,
+    sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
 ) -> Phase1Result:
-    """Fly the lawnmower over ``seabed`` and formulate the first planning round.
+    """Fly the lawnmower over ``seabed`` with a sonar of ``sonar_range_m`` metres each side and
+    formulate the first planning round.
 
     Examples
     --------
@@ -483,10 +495,11 @@ def run_phase1(
     """
     n = seabed.n
     route = lawnmower_route(n)
-    knowledge = observe_route(Knowledge.unknown(n, seabed.side_m), seabed, route)
+    swath = Swath.of(seabed, sonar_range_m)
+    knowledge = observe_route(Knowledge.unknown(n, seabed.side_m), seabed, route, swath)
     layers = AnchorLayers.initial(n)
     hypotheses = generate_hypotheses(knowledge, layers, beta)
-    instance = build_instance(knowledge, layers, route[-1], lam, beta)
+    instance = build_instance(knowledge, layers, route[-1], lam, beta, swath=swath)
     return Phase1Result(
         seabed=seabed,
         route=route,
@@ -552,6 +565,7 @@ def run_mission(
         phase3_attempts=flight.attempts,
         known_corridor=known.vertices if known else (),
         known_corridor_length_m=known.length_m if known else 0.0,
+        sonar_range_m=v.swath.range_m,
         wall_time_s=time.perf_counter() - t0,
     )
     audit(log, seabed)
@@ -584,7 +598,9 @@ class SingleFlight:
         lawnmower: Sequence[Cell] | None = None,
     ):
         self.seabed, self.cfg, self.on_round, self.stop = seabed, cfg, on_round, stop
-        self.vehicle = vehicle or AUV(seabed, cfg.endurance_m, stop=stop)
+        self.vehicle = vehicle or AUV(
+            seabed, cfg.endurance_m, stop=stop, sonar_range_m=cfg.sonar_range_m
+        )
         self.lawnmower = tuple(lawnmower_route(seabed.n)[1:] if lawnmower is None else lawnmower)
         self.layers = AnchorLayers.initial(seabed.n)
         self.rounds: list[RoundRecord] = []
@@ -632,7 +648,7 @@ class SingleFlight:
         flat; with no waypoint left, survey one more column."""
         v, cfg = self.vehicle, self.cfg
         instance = build_instance(
-            v.knowledge, self.layers, v.pos, cfg.lam, cfg.beta, cfg.horizon_m, hyps
+            v.knowledge, self.layers, v.pos, cfg.lam, cfg.beta, cfg.horizon_m, hyps, v.swath
         )
         if instance.n_waypoints == 0:
             col = column_to_survey(self.layers)

@@ -8,21 +8,25 @@ from collections.abc import Sequence
 from recon_opt.formats.tables import table
 from recon_opt.models import Cell, Knowledge, MissionLog, Outcome, Seabed
 from recon_opt.models.fleet import FleetLog
+from recon_opt.world.swath import Swath
 
 __all__ = ["final_knowledge", "fleet_summary", "mission_summary", "observed_by"]
 
 
 def final_knowledge(log: MissionLog, seabed: Seabed) -> Knowledge:
-    """What the vehicle knew at the end of ``log``: the start and every cell its legs observed."""
+    """What the vehicle knew at the end of ``log``: what was in view of its start and every
+    cell its legs observed."""
     return observed_by([log], seabed)
 
 
 def observed_by(logs: Sequence[MissionLog], seabed: Seabed) -> Knowledge:
-    """What the vehicles of ``logs`` observed together: their starts and every cell their legs
-    observed (a log without legs counts cell (0, 0), the single vehicle's launch)."""
+    """What the vehicles of ``logs`` observed together: what was in view of their starts and
+    every cell their legs observed (a log without legs counts cell (0, 0), the single
+    vehicle's launch)."""
     cells: list[Cell] = []
     for log in logs:
-        cells.append(log.legs[0].start if log.legs else (0, 0))
+        start = log.legs[0].start if log.legs else (0, 0)
+        cells.extend(Swath.of(seabed, log.sonar_range_m).view(start))
         cells.extend(c for leg in log.legs for c in leg.observed)
     return Knowledge.unknown(seabed.n, seabed.side_m).observe(cells, seabed)
 
@@ -57,8 +61,8 @@ def mission_summary(log: MissionLog, oracle: MissionLog | None = None) -> str:
             f"(median {median:.2f} s, max {times[-1]:.2f} s per round)"
         )
     lines.append(
-        f"observed    {log.observed_fraction:.1%} of the area; "
-        f"wall time {_seconds(log.wall_time_s)}"
+        f"observed    {log.observed_fraction:.1%} of the area, sonar {log.sonar_range_m:g} m "
+        f"each side; wall time {_seconds(log.wall_time_s)}"
     )
     lines.append("")
     lines.append(
@@ -103,10 +107,17 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
         f"wall time {_seconds(log.wall_time_s)}"
     )
     rows = [
-        [a.name, f"{a.speed_mps:g}", round(v.distance_m / 1000, 2), len(v.legs), len(v.replans)]
+        [
+            a.name,
+            f"{a.speed_mps:g}",
+            f"{a.sonar_range_m:g}",
+            round(v.distance_m / 1000, 2),
+            len(v.legs),
+            len(v.replans),
+        ]
         for a, v in zip(log.assets, log.vehicles, strict=True)
     ]
-    lines += ["", table(["vehicle", "m/s", "km", "legs", "replans"], rows)]
+    lines += ["", table(["vehicle", "m/s", "sonar m", "km", "legs", "replans"], rows)]
     if log.surfacings:
         meets = [
             [f"{s.time_s / 60:.1f}", list(s.place), "yes" if s.exchanged else "lost"]

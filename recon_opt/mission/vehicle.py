@@ -1,7 +1,8 @@
 """The simulated AUV: where it is, what it knows, where it has been, and how far it may go.
 
-A vehicle flies straight legs between cell centres and observes every cell a leg touches
-(the leg's supercover); it refuses a leg past its endurance, and any leg once the stop flag
+A vehicle flies straight legs between cell centres and observes what its sonar's swath
+covers (:mod:`recon_opt.world.swath`: the cells a leg touches, and those whose centres are
+within the sonar's range of it); it refuses a leg past its endurance, and any leg once the stop flag
 is set.
 """
 
@@ -10,8 +11,9 @@ from __future__ import annotations
 import threading
 from collections.abc import Sequence
 
-from recon_opt.models import Cell, CellState, Knowledge, Leg, Phase, Seabed
+from recon_opt.models import DEFAULT_SONAR_RANGE_M, Cell, CellState, Knowledge, Leg, Phase, Seabed
 from recon_opt.world.survey import cells_along, route_length_m
+from recon_opt.world.swath import Swath
 
 __all__ = ["AUV", "EnduranceSpentError", "StoppedError"]
 
@@ -25,7 +27,22 @@ class StoppedError(Exception):
 
 
 class AUV:
-    """The simulated AUV: where it is, what it knows, where it has been."""
+    """The simulated AUV: where it is, what it knows, where it has been.
+
+    Parameters
+    ----------
+    seabed
+        The ground truth.
+    endurance_m
+        Distance it can travel.
+    start
+        Its launch cell (observed with what is in view of it); default (0, 0).
+    stop
+        The stop flag; default a new one.
+    sonar_range_m
+        Metres each side of its track its sonar observes; default
+        :data:`~recon_opt.models.DEFAULT_SONAR_RANGE_M`.
+    """
 
     def __init__(
         self,
@@ -33,11 +50,13 @@ class AUV:
         endurance_m: float,
         start: Cell = (0, 0),
         stop: threading.Event | None = None,
+        sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
     ):
         self.seabed = seabed
         self.stop = stop or threading.Event()
+        self.swath = Swath.of(seabed, sonar_range_m)
         self.knowledge = Knowledge.unknown(seabed.n, seabed.side_m)
-        self.knowledge = self.knowledge.observe([start], seabed)
+        self.knowledge = self.knowledge.observe(cells_along([start], self.swath), seabed)
         self.pos = start
         self.endurance_m = endurance_m
         self.legs: list[Leg] = []
@@ -45,7 +64,7 @@ class AUV:
         self.round = 0
 
     def fly(self, target: Cell, phase: Phase) -> None:
-        """Fly straight to ``target``, observing every cell the leg touches."""
+        """Fly straight to ``target``, observing what the swath covers."""
         if self.stop.is_set():
             raise StoppedError
         if target == self.pos:
@@ -53,7 +72,7 @@ class AUV:
         length = route_length_m([self.pos, target], self.seabed.cell_m)
         if self.distance + length > self.endurance_m + 1e-9:
             raise EnduranceSpentError
-        cells = cells_along([self.pos, target])
+        cells = cells_along([self.pos, target], self.swath)
         unknown = self.knowledge.unknown_mask
         new = tuple(c for c in cells if unknown[c])
         self.knowledge = self.knowledge.observe(new, self.seabed)

@@ -9,6 +9,7 @@ from recon_opt.models.corridor import Corridor
 from recon_opt.models.errors import ReconInputError
 from recon_opt.models.grid import Cell
 from recon_opt.models.mission_log import MissionLog, Outcome, RoundRecord
+from recon_opt.models.sonar import DEFAULT_SONAR_RANGE_M
 
 __all__ = [
     "DEFAULT_ENDURANCE_M",
@@ -61,12 +62,17 @@ class Asset:
         Distance it can travel; default :data:`DEFAULT_ENDURANCE_M`.
     start
         Its launch cell, or None (default): the start of its share of the lawnmower.
+    sonar_range_m
+        Metres each side of its track its sonar observes; default
+        :data:`~recon_opt.models.sonar.DEFAULT_SONAR_RANGE_M` (checked against the area
+        when it flies).
     """
 
     name: str
     speed_mps: float = DEFAULT_SPEED_MPS
     endurance_m: float = DEFAULT_ENDURANCE_M
     start: Cell | None = None
+    sonar_range_m: float = DEFAULT_SONAR_RANGE_M
 
     def __post_init__(self) -> None:
         if not (isinstance(self.name, str) and self.name.strip()):
@@ -74,6 +80,8 @@ class Asset:
         who = f"vehicle {self.name!r}"
         object.__setattr__(self, "speed_mps", _positive(self.speed_mps, f"{who}: speed"))
         object.__setattr__(self, "endurance_m", _positive(self.endurance_m, f"{who}: endurance"))
+        sonar = _positive(self.sonar_range_m, f"{who}: sonar range")
+        object.__setattr__(self, "sonar_range_m", sonar)
         s = self.start
         if s is not None and not (
             isinstance(s, tuple)

@@ -7,6 +7,7 @@ from enum import Enum
 
 from recon_opt.models.grid import Cell
 from recon_opt.models.result import SolveStatus
+from recon_opt.models.sonar import DEFAULT_SONAR_RANGE_M
 
 __all__ = ["Leg", "MissionLog", "Outcome", "Phase", "Replan", "RoundRecord", "RoundStatus"]
 
@@ -125,6 +126,8 @@ class MissionLog:
         often shorter than the one confirmed; else empty.
     known_corridor_length_m
         Its length.
+    sonar_range_m
+        Metres each side of the track the vehicle's sonar observed.
     """
 
     method: str
@@ -141,6 +144,7 @@ class MissionLog:
     phase3_attempts: int = 0
     known_corridor: tuple[Cell, ...] = ()
     known_corridor_length_m: float = 0.0
+    sonar_range_m: float = DEFAULT_SONAR_RANGE_M
     wall_time_s: float = field(default=0.0, compare=False)
 
     @property

@@ -20,6 +20,8 @@ __all__ = [
     "reward_args",
     "save_map_arg",
     "seabed_args",
+    "sonar_arg",
+    "sonar_range_of",
     "threads_arg",
     "time_limit_arg",
 ]
@@ -90,6 +92,30 @@ def seabed_args(p: argparse.ArgumentParser) -> None:
         default=DEFAULT_SIDE_M,
         help=f"side of the area in metres (default {DEFAULT_SIDE_M:g})",
     )
+
+
+def sonar_arg(p: argparse.ArgumentParser, per_vehicle: bool = False) -> None:
+    """``--sonar-range M``: metres each side of the track the sonar observes; ``per_vehicle``
+    says that a fleet file gives it per vehicle instead."""
+    from recon_opt.models import DEFAULT_SONAR_RANGE_M
+
+    where = " (a fleet file gives it per vehicle)" if per_vehicle else ""
+    p.add_argument(
+        "--sonar-range",
+        type=float,
+        default=DEFAULT_SONAR_RANGE_M,
+        metavar="M",
+        help="metres each side of the track the sonar observes: a leg observes the cells it "
+        f"touches and those whose centres are within M of it{where} "
+        f"(default {DEFAULT_SONAR_RANGE_M:g}, a 100 m swath)",
+    )
+
+
+def sonar_range_of(args: argparse.Namespace, side_m: float) -> float:
+    """``--sonar-range``, checked against the side of the area it flies over."""
+    from recon_opt.models import check_sonar_range
+
+    return check_sonar_range(args.sonar_range, side_m, "--sonar-range")
 
 
 def fleet_args(

@@ -9,13 +9,15 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from recon_opt.models import ReconInputError, Seabed
+from recon_opt.models import ReconInputError, Seabed, check_sonar_range
 from recon_opt.options.arguments import (
     fleet_args,
     objective_arg,
     reward_args,
     save_map_arg,
     seabed_args,
+    sonar_arg,
+    sonar_range_of,
     threads_arg,
     time_limit_arg,
 )
@@ -40,6 +42,7 @@ FLIGHT_OPTIONS = (
     "time_limit",
     "iterations",
     "endurance",
+    "sonar_range",
     "gap",
     "confidence",
     "horizon",
@@ -85,7 +88,8 @@ def add_mission_options(p: argparse.ArgumentParser) -> None:
 
 
 def _planner_limits(p: argparse.ArgumentParser) -> None:
-    """A round's time limit and iterations, the endurance, the gap at which a plan is taken."""
+    """A round's time limit and iterations, the endurance, the sonar's range, the gap at which
+    a plan is taken."""
     from recon_opt.mission import loop as m
     from recon_opt.models.fleet import DEFAULT_ENDURANCE_M
 
@@ -103,6 +107,7 @@ def _planner_limits(p: argparse.ArgumentParser) -> None:
         default=DEFAULT_ENDURANCE_M,
         help=f"endurance in metres (default {DEFAULT_ENDURANCE_M:g})",
     )
+    sonar_arg(p, per_vehicle=True)
     p.add_argument(
         "--gap",
         type=float,
@@ -223,8 +228,9 @@ def _given(args: argparse.Namespace, options: tuple[tuple[str, str, Any], ...]) 
     return [flag for flag, name, default in options if getattr(args, name) != default]
 
 
-def fleet_of(args: argparse.Namespace) -> FleetConfig | None:
-    """The fleet the arguments ask for, or None for one vehicle."""
+def fleet_of(args: argparse.Namespace, sonar_range_m: float) -> FleetConfig | None:
+    """The fleet the arguments ask for, or None for one vehicle; ``sonar_range_m`` is every
+    vehicle's of ``--vehicles``."""
     from recon_opt.fleet.file import read_fleet
     from recon_opt.fleet.flight import FleetConfig
 
@@ -247,10 +253,12 @@ def fleet_of(args: argparse.Namespace) -> FleetConfig | None:
         "surfacing": not args.never_surface,
     }
     if args.fleet is not None:
-        if args.endurance != args.flight_defaults["endurance"]:
-            raise ReconInputError("--endurance is per vehicle in the fleet file, not on --fleet")
+        for option in ("endurance", "sonar_range"):
+            if getattr(args, option) != args.flight_defaults[option]:
+                flag = "--" + option.replace("_", "-")
+                raise ReconInputError(f"{flag} is per vehicle in the fleet file, not on --fleet")
         return FleetConfig(read_fleet(args.fleet), **settings)
-    return FleetConfig.identical(args.vehicles, args.endurance, **settings)
+    return FleetConfig.identical(args.vehicles, args.endurance, sonar_range_m, **settings)
 
 
 def spec_of(args: argparse.Namespace) -> MissionSpec:
@@ -270,11 +278,19 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         raise ReconInputError("--planner and --baseline exclude each other: baselines do not plan")
     if args.endurance <= 0:
         raise ReconInputError(f"endurance must be a positive distance, got {args.endurance}")
-    fleet = fleet_of(args)
     seabed, source = make_seabed(args), seabed_source(args)
+    sonar = sonar_range_of(args, seabed.side_m)
+    fleet = fleet_of(args, sonar)
+    if fleet is not None:
+        for a in fleet.assets:
+            check_sonar_range(a.sonar_range_m, seabed.side_m, f"vehicle {a.name!r}: sonar range")
+        # the baselines a fleet is compared with fly its narrowest sonar
+        sonar = min(a.sonar_range_m for a in fleet.assets)
     if args.baseline is not None:
         baseline, endurance = args.baseline, args.endurance
-        return MissionSpec(seabed, baseline=baseline, endurance_m=endurance, source=source)
+        return MissionSpec(
+            seabed, baseline=baseline, endurance_m=endurance, source=source, sonar_range_m=sonar
+        )
     check_threads(args.threads)
     if fleet is None:
         _check_endurance(args.endurance, seabed)
@@ -295,8 +311,9 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         horizon_m=args.horizon,
         replan=args.replan,
         phase3_order=args.phase3_order,
+        sonar_range_m=sonar,
     )
-    return MissionSpec(seabed, config, source=source, fleet=fleet)
+    return MissionSpec(seabed, config, source=source, fleet=fleet, sonar_range_m=sonar)
 
 
 def _check_endurance(endurance_m: float, seabed: Seabed) -> None:

@@ -28,7 +28,14 @@ from recon_opt.formats.documents import (
 )
 from recon_opt.mission.baselines import BASELINES, run_baseline
 from recon_opt.mission.loop import MissionConfig, run_mission
-from recon_opt.models import MissionLog, ReconInputError, RoundRecord, Seabed
+from recon_opt.models import (
+    DEFAULT_SONAR_RANGE_M,
+    MissionLog,
+    ReconInputError,
+    RoundRecord,
+    Seabed,
+    check_sonar_range,
+)
 from recon_opt.models.fleet import DEFAULT_ENDURANCE_M, Asset, FleetLog
 
 __all__ = [
@@ -65,6 +72,10 @@ class MissionSpec:
         Where the seabed came from (generator arguments or a map file), for people.
     fleet
         A fleet mission's vehicles and rendezvous (None: one vehicle).
+    sonar_range_m
+        Metres each side of the track the sonar observes: a baseline's, and the one the
+        baselines a mission is compared with fly; a planner mission's config says the same,
+        and a fleet's vehicles each say their own.
     """
 
     seabed: Seabed
@@ -73,6 +84,7 @@ class MissionSpec:
     endurance_m: float = DEFAULT_ENDURANCE_M
     source: dict[str, Any] = field(default_factory=dict)
     fleet: FleetConfig | None = None
+    sonar_range_m: float = DEFAULT_SONAR_RANGE_M
 
     def __post_init__(self) -> None:
         if (self.config is None) == (self.baseline is None):
@@ -82,6 +94,12 @@ class MissionSpec:
         if self.baseline is not None and self.baseline not in BASELINES:
             names = ", ".join(BASELINES)
             raise ReconInputError(f"baseline must be one of {names}, got {self.baseline!r}")
+        check_sonar_range(self.sonar_range_m, self.seabed.side_m)
+        if self.config is not None and self.config.sonar_range_m != self.sonar_range_m:
+            raise ReconInputError(
+                f"the mission's sonar range {self.sonar_range_m:g} m differs from its "
+                f"config's {self.config.sonar_range_m:g} m"
+            )
 
 
 def fly(
@@ -91,7 +109,7 @@ def fly(
 ) -> MissionLog | FleetLog:
     """Fly the mission ``spec`` describes."""
     if spec.baseline is not None:
-        return run_baseline(spec.seabed, spec.baseline, spec.endurance_m)
+        return run_baseline(spec.seabed, spec.baseline, spec.endurance_m, spec.sonar_range_m)
     if spec.fleet is not None:
         return run_fleet_mission(spec.seabed, spec.fleet, spec.config, on_round, stop)
     return run_mission(spec.seabed, spec.config, on_round=on_round, stop=stop)
@@ -107,6 +125,7 @@ def spec_to_dict(spec: MissionSpec) -> Document:
         "config": dataclasses.asdict(spec.config) if spec.config is not None else None,
         "baseline": spec.baseline,
         "endurance_m": spec.endurance_m,
+        "sonar_range_m": spec.sonar_range_m,
         "fleet": _fleet_to_dict(spec.fleet) if spec.fleet is not None else None,
     }
 
@@ -169,13 +188,18 @@ def spec_from_dict(doc: object) -> MissionSpec:
         raise ReconInputError(f"field 'replay.endurance_m' must be > 0, got {endurance!r}")
     source = d.get("seabed_source", {})
     fleet = d.get("fleet")
+    seabed = seabed_from_dict(d.get("seabed"))
+    sonar = check_sonar_range(
+        d.get("sonar_range_m", DEFAULT_SONAR_RANGE_M), seabed.side_m, "field 'replay.sonar_range_m'"
+    )
     return MissionSpec(
-        seabed_from_dict(d.get("seabed")),
+        seabed,
         cfg,
         d.get("baseline"),
         float(endurance),
         source if isinstance(source, dict) else {},
         _fleet_from_dict(fleet) if fleet is not None else None,
+        sonar,
     )
 
 

@@ -5,15 +5,16 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from recon_opt.options.arguments import reward_args, save_map_arg, seabed_args
+from recon_opt.options.arguments import reward_args, save_map_arg, seabed_args, sonar_arg
 
 __all__ = ["add_survey_options"]
 
 
 def add_survey_options(survey: argparse.ArgumentParser) -> None:
-    """The seabed, the hypotheses' rewards, ``--out``, ``--figure``, ``--save-map``,
-    ``--force``."""
+    """The seabed, the sonar's range, the hypotheses' rewards, ``--out``, ``--figure``,
+    ``--save-map``, ``--force``."""
     seabed_args(survey)
+    sonar_arg(survey)
     reward_args(survey)
     survey.add_argument("--out", type=Path, help="write the instance as JSON to this file")
     survey.add_argument(

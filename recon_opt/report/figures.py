@@ -347,6 +347,33 @@ def draw_trajectory(log: MissionLog, ax: Axes | None = None, upto: int | None = 
     return ax
 
 
+SWATH = "#1f5fbf"
+_SWATH_PIXELS = 400
+"""Pixels along each side of the raster the swath is drawn from."""
+
+
+def draw_swath(log: MissionLog, ax: Axes | None = None) -> Axes:
+    """The ground the sonar swept: every point within the sonar's range of a leg flown,
+    shaded, with its edge."""
+    ax = _axes(ax)
+    side, reach = log.side_m, log.sonar_range_m
+    px = (np.arange(_SWATH_PIXELS) + 0.5) * side / _SWATH_PIXELS
+    gx, gy = np.meshgrid(px, px)
+    nearest = np.full(gx.shape, np.inf)
+    for leg in log.legs:
+        (x0, x1), (y0, y1) = cell_xy([leg.start, leg.end], log.n, side)
+        dx, dy = x1 - x0, y1 - y0
+        t = np.clip(((gx - x0) * dx + (gy - y0) * dy) / max(dx * dx + dy * dy, 1e-12), 0, 1)
+        np.minimum(nearest, np.hypot(gx - x0 - t * dx, gy - y0 - t * dy), out=nearest)
+    swept = (nearest <= reach).astype(float)
+    if swept.any():
+        ax.contourf(gx, gy, swept, levels=[0.5, 1.5], colors=[SWATH], alpha=0.13, zorder=2)
+        ax.contour(gx, gy, swept, levels=[0.5], colors=[SWATH], linewidths=0.6, zorder=2)
+        # an empty patch carries the legend's entry (contour sets have none)
+        ax.fill([], [], color=SWATH, alpha=0.3, label=f"sonar swath (±{reach:g} m)")
+    return ax
+
+
 def draw_plans(log: MissionLog, ax: Axes | None = None, rounds: int | None = None) -> Axes:
     """Each round's plan as a thin dotted line (the last ``rounds`` rounds if given)."""
     ax = _axes(ax)
@@ -402,9 +429,10 @@ def mission_figure(log: MissionLog, seabed: Seabed, knowledge: Knowledge) -> Any
         draw_barrier(barrier_cells(knowledge), n, side, left)
     left.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=3, frameon=False)
     draw_knowledge(knowledge, right, title=f"Observed ({log.observed_fraction:.0%}) and plans")
+    draw_swath(log, right)
     draw_plans(log, right)
     draw_trajectory(log, right)
-    right.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=3, frameon=False)
+    right.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=4, frameon=False)
     fig.suptitle(
         f"{log.method}: {log.outcome.value.replace('_', ' ')} "
         f"after {log.distance_m / 1000:.1f} km, "

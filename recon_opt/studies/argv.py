@@ -103,9 +103,10 @@ def check_argv(argv: list[str]) -> None:
         survey, solve = split_round(argv)
         args = parse(survey)
         from recon_opt.models.checks import check_positive
+        from recon_opt.options.arguments import sonar_range_of
         from recon_opt.options.seabed import make_seabed
 
-        make_seabed(args)
+        sonar_range_of(args, make_seabed(args).side_m)
         check_positive(args.lam, "lam (λ)")
         round_settings(solve)
         return

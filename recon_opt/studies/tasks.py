@@ -14,12 +14,15 @@ import socket
 import statistics
 import time
 import traceback
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS
 from recon_opt.studies.argv import parse, round_settings, split_round
 from recon_opt.studies.provenance import code_version
 from recon_opt.studies.spec import Task
+
+if TYPE_CHECKING:
+    from recon_opt.options.replay import MissionSpec
 
 __all__ = ["run_task"]
 
@@ -40,7 +43,6 @@ SOLVE_FIELDS = ("status", "objective", "bound", "gap", "runtime", "time_to_first
 
 def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
     from recon_opt.formats.documents import log_to_dict
-    from recon_opt.mission.baselines import run_baseline
     from recon_opt.options.mission import spec_of
     from recon_opt.options.replay import fly
     from recon_opt.world.corridors import flat_corridor_exists
@@ -58,10 +60,17 @@ def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
         "rendezvous": len(meetings),
         "exchanges_lost": sum(not m["exchanged"] for m in meetings),
         "corridor_exists": flat_corridor_exists(spec.seabed),
-        "oracle_distance_m": run_baseline(spec.seabed, "oracle", spec.endurance_m).distance_m,
-        "full_distance_m": run_baseline(spec.seabed, "full", spec.endurance_m).distance_m,
+        "oracle_distance_m": _baseline_m(spec, "oracle"),
+        "full_distance_m": _baseline_m(spec, "full"),
         "planning_median_s": statistics.median(times) if times else 0.0,
     }
+
+
+def _baseline_m(spec: MissionSpec, kind: str) -> float:
+    """The distance the baseline ``kind`` flies on the seabed of ``spec`` with its sonar."""
+    from recon_opt.mission.baselines import run_baseline
+
+    return run_baseline(spec.seabed, kind, spec.endurance_m, spec.sonar_range_m).distance_m
 
 
 def _solve_row(problem: Any, args: argparse.Namespace) -> dict[str, Any]:
@@ -83,11 +92,14 @@ def _run(task: Task) -> dict[str, Any]:
         return _mission_row(parse(argv))
     if task.kind == "round":
         from recon_opt.mission.loop import run_phase1
+        from recon_opt.options.arguments import sonar_range_of
         from recon_opt.options.seabed import make_seabed
 
         survey, solve = split_round(argv)
         args = parse(survey)
-        instance = run_phase1(make_seabed(args), lam=args.lam, beta=args.beta).instance
+        seabed = make_seabed(args)
+        sonar = sonar_range_of(args, seabed.side_m)
+        instance = run_phase1(seabed, args.lam, args.beta, sonar).instance
         return _solve_row(instance, round_settings(solve))
     from recon_opt.options.solve import problem_of
 

@@ -23,6 +23,7 @@ from recon_opt.models import (
 from recon_opt.models.checks import check_positive
 from recon_opt.world.seabed import supercover
 from recon_opt.world.sizes import check_hypotheses_fit, check_waypoints_fit
+from recon_opt.world.swath import Swath
 
 __all__ = [
     "DEFAULT_BETA",
@@ -194,6 +195,32 @@ def waypoints_of_interest(hypotheses: HypothesisSet, knowledge: Knowledge) -> tu
     return tuple(zip((cells // n).tolist(), (cells % n).tolist(), strict=True))
 
 
+def _seers(cells: list[Cell], knowledge: Knowledge, swath: Swath | None) -> dict[Cell, list[int]]:
+    """Per unknown cell, the waypoints (indices into ``cells``) in whose view it lies."""
+    if swath is None:
+        return {c: [i] for i, c in enumerate(cells)}
+    unknown = knowledge.unknown_mask
+    seers: dict[Cell, list[int]] = defaultdict(list)
+    for i, w in enumerate(cells):
+        for c in swath.view(w):
+            if unknown[c]:
+                seers[c].append(i)
+    return seers
+
+
+def _coverage(
+    hset: HypothesisSet, cells: list[Cell], seers: dict[Cell, list[int]]
+) -> tuple[list[list[int]], dict[int, int]]:
+    """Per waypoint, the open hypotheses it covers, numbered from 0 in the order first
+    covered; and those numbers by the hypotheses' ids."""
+    covers: list[list[int]] = [[] for _ in cells]
+    used: dict[int, int] = {}
+    for h in hset.open:
+        for i in dict.fromkeys(i for c in h.cells for i in seers.get(c, ())):
+            covers[i].append(used.setdefault(h.id, len(used)))
+    return covers, used
+
+
 def build_instance(
     knowledge: Knowledge,
     layers: AnchorLayers,
@@ -202,6 +229,7 @@ def build_instance(
     beta: float = DEFAULT_BETA,
     budget: float | None = None,
     hypotheses: HypothesisSet | None = None,
+    swath: Swath | None = None,
 ) -> ReconInstance:
     """The recon orienteering instance of a round, from what is known and where the vehicle is.
 
@@ -222,6 +250,10 @@ def build_instance(
     hypotheses
         The round's hypotheses if already generated (``generate_hypotheses(knowledge,
         layers, beta)``); default: generated here.
+    swath
+        What the vehicle's sonar observes: a waypoint covers every open hypothesis with an
+        unknown cell in view of it (:meth:`Swath.view`); default None, the waypoint's own cell
+        (the same as the paper's sonar over 100 m cells).
 
     Returns
     -------
@@ -246,14 +278,7 @@ def build_instance(
     check_waypoints_fit(int(knowledge.unknown_mask.sum()))
     hset = generate_hypotheses(knowledge, layers, beta) if hypotheses is None else hypotheses
     cells = [c for c in waypoints_of_interest(hset, knowledge) if c != start]
-    where = {c: i for i, c in enumerate(cells)}
-    covers: list[list[int]] = [[] for _ in cells]
-    used: dict[int, int] = {}
-    for h in hset.open:
-        for c in h.cells:
-            i = where.get(c)
-            if i is not None:
-                covers[i].append(used.setdefault(h.id, len(used)))
+    covers, used = _coverage(hset, cells, _seers(cells, knowledge, swath))
     kept = sorted(used, key=used.__getitem__)
     hyps = tuple(
         Hypothesis(used[k], h.a, h.b, h.cells, h.status, h.weight)

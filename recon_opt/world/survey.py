@@ -1,4 +1,5 @@
-"""Phase 1, the coarse lawnmower (SPEC §2), and observation along any path."""
+"""Phase 1, the coarse lawnmower (SPEC §2), and observation along any path
+(:mod:`recon_opt.world.swath` says what a leg observes)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from collections.abc import Sequence
 
 from recon_opt.models import Cell, Knowledge, ReconInputError, Seabed
 from recon_opt.world.seabed import supercover
+from recon_opt.world.swath import Swath
 
 __all__ = [
     "cells_along",
@@ -76,32 +78,41 @@ def _turning_points(cells: Sequence[Cell]) -> tuple[Cell, ...]:
     return tuple(keep)
 
 
-def cells_along(route: Sequence[Cell]) -> tuple[Cell, ...]:
-    """Cells observed along a route of cell centres, in the order first touched.
+def cells_along(route: Sequence[Cell], swath: Swath | None = None) -> tuple[Cell, ...]:
+    """Cells observed along a route of cell centres, in the order first seen.
 
-    A single-cell route observes that cell.
+    Each leg observes what ``swath`` says (:meth:`Swath.leg`); without one, the cells its
+    track touches (its supercover), nearest to the leg's start first.  A single-cell route
+    observes that cell (and, with a swath, what is in view of it).
     """
     if not route:
         return ()
-    seen: dict[Cell, None] = {route[0]: None}
+    first = swath.view(route[0]) if swath is not None else (route[0],)
+    seen: dict[Cell, None] = dict.fromkeys(first)
     for a, b in itertools.pairwise(route):
         if a == b:
             continue
-        # order the leg's cells by distance from its start
-        ax, ay = a[1], a[0]
-        leg = sorted(supercover(a, b), key=lambda c: (c[1] - ax) ** 2 + (c[0] - ay) ** 2)
-        for cell in leg:
+        for cell in swath.leg(a, b) if swath is not None else _track(a, b):
             seen.setdefault(cell, None)
     return tuple(seen)
 
 
-def observe_route(knowledge: Knowledge, seabed: Seabed, route: Sequence[Cell]) -> Knowledge:
-    """Knowledge after travelling ``route``: every touched cell takes its true state."""
+def _track(a: Cell, b: Cell) -> list[Cell]:
+    """The supercover of ``a``–``b``, nearest to ``a`` first."""
+    ax, ay = a[1], a[0]
+    return sorted(supercover(a, b), key=lambda c: (c[1] - ax) ** 2 + (c[0] - ay) ** 2)
+
+
+def observe_route(
+    knowledge: Knowledge, seabed: Seabed, route: Sequence[Cell], swath: Swath | None = None
+) -> Knowledge:
+    """Knowledge after travelling ``route``: every cell observed (:func:`cells_along`) takes
+    its true state."""
     n = knowledge.n
     for cell in route:
         if not (0 <= cell[0] < n and 0 <= cell[1] < n):
             raise ReconInputError(f"route cell {cell} is outside the {n}x{n} grid")
-    return knowledge.observe(cells_along(route), seabed)
+    return knowledge.observe(cells_along(route, swath), seabed)
 
 
 def route_length_m(route: Sequence[Cell], cell_m: float) -> float:

@@ -70,3 +70,26 @@ def test_mission_barrier_check(capsys: pytest.CaptureFixture[str]) -> None:
     doc = json.loads(capsys.readouterr().out)
     assert doc["method"] == "greedy+barrier"
     assert doc["outcome"] == "no_passage"
+
+
+def test_a_fine_grid_mission_reports_its_sonar_and_replays(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A 50 × 50 grid of 40 m cells: the sonar's range is in the JSON, the log and the
+    summary, and the log flies the same mission again."""
+    log = tmp_path / "m.json"
+    argv = ["mission", "--n", "50", "--seed", "2", "--baseline", "full", "--sonar-range", "60"]
+    assert main([*argv, "--json", "--log", str(log)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["sonar_range_m"] == 60.0
+    recorded = json.loads(log.read_text())
+    assert recorded["sonar_range_m"] == 60.0
+    assert recorded["replay"]["sonar_range_m"] == 60.0
+    assert main(["mission", "--replay", str(log), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["replay_matches"] is True
+    planned = ["mission", "--n", "12", "--side", "480", "--planner", "greedy"]
+    assert main([*planned, "--sonar-range", "70", "--log", str(tmp_path / "p.json")]) == 0
+    assert "sonar 70 m each side" in capsys.readouterr().out
+    replay = json.loads((tmp_path / "p.json").read_text())["replay"]
+    assert replay["config"]["sonar_range_m"] == 70.0
+    assert main(["mission", "--replay", str(tmp_path / "p.json")]) == 0

@@ -122,7 +122,7 @@ def _write(tmp_path: Path, name: str, text: str) -> Path:
             "DIMENSION : 2\nCOST_LIMIT : 5\nEDGE_WEIGHT_TYPE : XRAY\n"
             "NODE_COORD_SECTION\n1 0 0\n2 1 1\n"
             "NODE_SCORE_SECTION\n1 0\n2 1\n",
-            "not supported",
+            "i.oplib: EDGE_WEIGHT_TYPE 'XRAY' is not supported",
         ),
     ],
 )

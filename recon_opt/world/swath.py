@@ -1,0 +1,118 @@
+"""What the sonar observes: the one rule for every leg a vehicle flies and every point it visits.
+
+A leg observes the cells its track touches (its supercover) and every cell of the grid whose
+centre lies within the sonar's range of the track (the segment between the two cell
+centres); a point observes its own cell and every cell whose centre lies within the range of
+its centre.  Where the range is at most half a cell (the paper's 50 m sonar over 100 m cells)
+the second set adds nothing: a cell whose centre is within half a cell of the track has the
+track inside the disc inscribed in its square, so the track meets the square.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+from recon_opt.models import DEFAULT_SONAR_RANGE_M, Cell, Knowledge, Seabed, check_sonar_range
+from recon_opt.world.seabed import supercover
+
+__all__ = ["Swath"]
+
+_HALF_CELL = 0.5
+_TOLERANCE = 1e-9
+"""Relative slack of the range test: a centre at the range exactly (50 m cells and a 50 m
+range) is within it despite rounding."""
+
+
+@dataclass(frozen=True, slots=True)
+class Swath:
+    """The cells a sonar of ``range_m`` metres each side observes on an ``n × n`` grid of
+    cells of side ``cell_m``.
+
+    Parameters
+    ----------
+    n
+        Cells per side of the grid.
+    cell_m
+        A cell's side in metres.
+    range_m
+        Metres each side of the track; default :data:`~recon_opt.models.DEFAULT_SONAR_RANGE_M`.
+
+    Examples
+    --------
+    >>> Swath(20, 100.0).leg((0, 0), (0, 2))
+    ((0, 0), (0, 1), (0, 2))
+    >>> Swath(50, 40.0).view((5, 3))
+    ((5, 3), (4, 3), (5, 2), (5, 4), (6, 3))
+    """
+
+    n: int
+    cell_m: float
+    range_m: float = DEFAULT_SONAR_RANGE_M
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "range_m", check_sonar_range(self.range_m, self.n * self.cell_m))
+
+    @classmethod
+    def of(cls, grid: Seabed | Knowledge, range_m: float = DEFAULT_SONAR_RANGE_M) -> Swath:
+        """The swath of a sonar of ``range_m`` over ``grid``'s cells."""
+        return cls(grid.n, grid.cell_m, range_m)
+
+    @property
+    def reach(self) -> float:
+        """The range in cells."""
+        return self.range_m / self.cell_m
+
+    @property
+    def width_m(self) -> float:
+        """The swath's width in metres: the range each side."""
+        return 2 * self.range_m
+
+    def leg(self, a: Cell, b: Cell) -> tuple[Cell, ...]:
+        """The cells a leg from ``a`` to ``b`` observes, nearest to ``a`` first (a leg of one
+        cell: :meth:`view`)."""
+        return _leg_cells(a, b, self.n, self.reach)
+
+    def view(self, cell: Cell) -> tuple[Cell, ...]:
+        """The cells observed from the centre of ``cell``: itself first."""
+        return _leg_cells(cell, cell, self.n, self.reach)
+
+
+@lru_cache(maxsize=1 << 16)
+def _leg_cells(a: Cell, b: Cell, n: int, reach: float) -> tuple[Cell, ...]:
+    """The supercover of ``a``–``b``, then the grid's other cells whose centres lie within
+    ``reach`` cells of the segment, sorted stably by the squared distance of their centres
+    from ``a``."""
+    track = list(supercover(a, b)) if a != b else [a]
+    if reach > _HALF_CELL:
+        on_track = set(track)
+        track.extend(c for c in _band(a, b, n, reach) if c not in on_track)
+    ar, ac = a
+    return tuple(sorted(track, key=lambda c: (c[0] - ar) ** 2 + (c[1] - ac) ** 2))
+
+
+def _band(a: Cell, b: Cell, n: int, reach: float) -> list[Cell]:
+    """The cells of the grid whose centres lie within ``reach`` cells of the segment ``a``–``b``
+    (centres at integer coordinates), in row-major order."""
+    (ar, ac), (br, bc) = a, b
+    dr, dc = br - ar, bc - ac
+    length2 = dr * dr + dc * dc
+    wide = math.floor(reach)
+    limit = reach * reach * (1 + _TOLERANCE)
+    rows = range(max(0, min(ar, br) - wide), min(n - 1, max(ar, br) + wide) + 1)
+    cols = range(max(0, min(ac, bc) - wide), min(n - 1, max(ac, bc) + wide) + 1)
+    out: list[Cell] = []
+    for r in rows:
+        for c in cols:
+            pr, pc = r - ar, c - ac
+            along = pr * dr + pc * dc  # the projection on the track, times its length
+            if length2 == 0 or along <= 0:
+                d2 = float(pr * pr + pc * pc)
+            elif along >= length2:
+                d2 = float((r - br) ** 2 + (c - bc) ** 2)
+            else:
+                d2 = (pr * pr + pc * pc) - along * along / length2
+            if d2 <= limit:
+                out.append((r, c))
+    return out
