@@ -45,6 +45,14 @@ def test_no_passage_figure_draws_the_barrier() -> None:
     assert barrier_cells(knowledge)
 
 
+def test_the_mission_figure_shades_the_swath() -> None:
+    """The swath swept is shaded and named with the sonar's range."""
+    sb = random_seabed(16, 0.55, 1.5, 3, side_m=640.0)
+    log = run_mission(sb, MissionConfig(planner="greedy", sonar_range_m=60.0))
+    fig = mission_figure(log, sb, final_knowledge(log, sb))
+    assert "sonar swath (±60 m)" in labels(fig)
+
+
 def test_barrier_cells_wall_off_the_west() -> None:
     """On a map with a complex column, the barrier is that column where it borders the west."""
     kn = Knowledge.unknown(4).observe(
