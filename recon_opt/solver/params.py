@@ -15,6 +15,7 @@ recon_opt.models.errors.ReconInputError: threads must be a whole number >= 1, go
 
 from __future__ import annotations
 
+import importlib.util
 import math
 from dataclasses import dataclass, fields
 from enum import Enum
@@ -22,7 +23,29 @@ from enum import Enum
 from recon_opt.models import ReconInputError
 from recon_opt.models.checks import check_choice
 
-__all__ = ["OrderRows", "SolveParams"]
+__all__ = ["SCIP_MISSING", "Backend", "OrderRows", "SolveParams", "scip_installed"]
+
+SCIP_MISSING = "the scip backend needs pyscipopt: pip install 'recon-opt[scip]'"
+"""The one line that says how to get SCIP."""
+
+
+class Backend(Enum):
+    """The engine of the exact methods' MIP (the LP cut loop and the search are the
+    package's own, on HiGHS, either way)."""
+
+    HIGHS = "highs"
+    """HiGHS's branch-and-cut, connectivity rows added between solves."""
+    SCIP = "scip"
+    """SCIP's branch-and-cut with the connectivity rows separated at every node
+    (:mod:`~recon_opt.solver.scip_mip`); needs the ``scip`` extra."""
+
+
+def scip_installed() -> bool:
+    """Whether PySCIPOpt can be imported (found on the path; nothing is imported)."""
+    try:
+        return importlib.util.find_spec("pyscipopt") is not None
+    except ImportError:
+        return False
 
 
 class OrderRows(Enum):
@@ -44,7 +67,10 @@ class SolveParams:
     Parameters
     ----------
     threads
-        Threads HiGHS may use; default 1 (the studies' setting).
+        Threads HiGHS (and SCIP's LP solver) may use; default 1 (the studies' setting).
+    backend
+        The engine of the MIP of ``auto`` and ``mip`` (:class:`Backend`); default
+        :attr:`Backend.HIGHS`. :attr:`Backend.SCIP` needs PySCIPOpt (the ``scip`` extra).
     order_rows
         Budget problems: the rows that order the MIP's paths; default
         :attr:`OrderRows.AUTO`.
@@ -156,6 +182,7 @@ class SolveParams:
     """
 
     threads: int = 1
+    backend: Backend = Backend.HIGHS
     order_rows: OrderRows = OrderRows.AUTO
     max_mip_arcs: int = 5000
     neighbours: int = 6
@@ -189,6 +216,9 @@ class SolveParams:
         object.__setattr__(
             self, "order_rows", check_choice(OrderRows, self.order_rows, "order rows")
         )
+        object.__setattr__(self, "backend", check_choice(Backend, self.backend, "backend"))
+        if self.backend is Backend.SCIP and not scip_installed():
+            raise ReconInputError(SCIP_MISSING)
         for f in fields(self):
             value = getattr(self, f.name)
             if f.type == "int":

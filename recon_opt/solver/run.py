@@ -140,6 +140,8 @@ class Run:
     ended_by: Criterion | None = None
     """The criterion that held when the stages ended (None: they ended on their own)."""
     stats: dict[str, Any] = field(default_factory=dict)
+    seed: int = 0
+    """The solve's seed (the search's generator; SCIP's random seed shift)."""
 
     @classmethod
     def start(
@@ -170,7 +172,8 @@ class Run:
             search = IteratedLocalSearch(space1, rng, progress, incumbents.offer, slack, restart)
         stats: dict[str, Any] = {"nodes": problem.n_nodes, "sets": problem.n_sets}
         stats["phase_end_s"], stats["stages"] = {}, []
-        return cls(problem, params, stop, progress, incumbents, routes, search, team, stats=stats)
+        parts = (problem, params, stop, progress, incumbents, routes, search, team)
+        return cls(*parts, stats=stats, seed=seed)
 
     @property
     def deadline(self) -> float:
@@ -212,7 +215,7 @@ class Run:
         return self.ended_by.status if self.ended_by is not None else SolveStatus.FEASIBLE
 
     def close(self) -> None:
-        """Release HiGHS."""
+        """Release HiGHS (SCIP's copies are released by the stage that made them)."""
         if self.model is not None:
             self.model.close()
         if self.mf_model is not None:

@@ -24,7 +24,7 @@ from recon_opt.solver.highs import InterruptibleHighs
 from recon_opt.solver.lp import CutAndPrice
 from recon_opt.solver.mip import MipOutcome, MipStatus, solve_mip
 from recon_opt.solver.model import ArcModel
-from recon_opt.solver.params import OrderRows
+from recon_opt.solver.params import Backend, OrderRows
 from recon_opt.solver.run import Run
 from recon_opt.solver.team_moves import construct_team
 
@@ -194,9 +194,34 @@ def _flow_rows(run: Run, stop_at: float) -> bool:
     )
 
 
+def _scip_once(run: Run, model: ArcModel) -> MipOutcome | None:
+    """One MIP over the model as restricted on SCIP (which stops inside its root LP, so it
+    needs no margin), or None if the solve is stopped already."""
+    from recon_opt.solver.scip_mip import solve_scip_mip
+
+    if run.stopped():
+        return None
+    inc = run.incumbents
+    outcome, stats = solve_scip_mip(
+        model,
+        run.deadline,
+        run.stopped,
+        inc.offer,
+        (inc.best(), inc.value),
+        run.stop.gap_tolerance,
+        _flow_rows(run, run.deadline),
+        run.seed,
+        run.params.threads,
+    )
+    run.stats.update(stats)
+    return outcome
+
+
 def _mip_once(run: Run, model: ArcModel, fixed: int, sub_mips: bool) -> MipOutcome | None:
     """One MIP over the model as restricted, or None if its root LP would not end in time."""
     p = run.params
+    if p.backend is Backend.SCIP:
+        return _scip_once(run, model)
     small = model.n_arcs <= p.small_problem_arcs
     stop_at = run.deadline - (0.0 if small else _mip_margin(run))
     flow = _flow_rows(run, stop_at)
