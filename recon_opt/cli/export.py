@@ -10,6 +10,7 @@ from typing import Any
 from recon_opt.cli.shared import INTERRUPTED_EXIT, dumps
 from recon_opt.models import ReconInputError
 from recon_opt.options.arguments import (
+    backend_arg,
     fleet_args,
     iterations_arg,
     method_arg,
@@ -51,6 +52,7 @@ def add_export_parser(sub: Any) -> None:
         help="recon (the paper's Figure 8), coverage (exact metric; default), coverage-numeric",
     )
     method_arg(export, "the round's plan")
+    backend_arg(export)
     time_limit_arg(export, "seconds")
     iterations_arg(export)
     objective_arg(export)

@@ -13,6 +13,7 @@ from typing import Any
 
 __all__ = [
     "GENERATOR_DEFAULTS",
+    "backend_arg",
     "fleet_args",
     "iterations_arg",
     "method_arg",
@@ -155,6 +156,19 @@ def method_arg(p: argparse.ArgumentParser, what: str) -> None:
         default="auto",
         help=f"how {what} is found: auto (heuristic, then the MIP warm-started by it; "
         "default), mip, heuristic",
+    )
+
+
+def backend_arg(p: argparse.ArgumentParser) -> None:
+    """``--backend highs|scip``: the engine of the exact methods' MIP."""
+    from recon_opt.solver.params import Backend
+
+    p.add_argument(
+        "--backend",
+        choices=[b.value for b in Backend],
+        default=Backend.HIGHS.value,
+        help="the engine of the MIP of auto and mip: highs (default) or scip (branch-and-cut "
+        "with the connectivity cuts at every node; needs pip install 'recon-opt[scip]')",
     )
 
 

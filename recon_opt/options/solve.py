@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 
 from recon_opt.models import Incumbent, OrienteeringProblem, ReconInputError, ReconInstance
 from recon_opt.options.arguments import (
+    backend_arg,
     iterations_arg,
     method_arg,
     objective_arg,
@@ -24,6 +25,7 @@ if TYPE_CHECKING:
 __all__ = [
     "READERS",
     "add_solve_options",
+    "check_backend",
     "check_threads",
     "problem_format",
     "problem_of",
@@ -78,6 +80,7 @@ def add_solve_options(solve: argparse.ArgumentParser) -> None:
         "top: a team orienteering file)",
     )
     method_arg(solve, "the path")
+    backend_arg(solve)
     time_limit_arg(solve, "wall-clock seconds")
     iterations_arg(solve)
     objective_arg(solve)
@@ -117,9 +120,17 @@ def problem_format(path: Path, given: str | None) -> str:
     return _SUFFIXES[suffix]
 
 
+def check_backend(backend: str) -> None:
+    """Refuse, before any work, a backend that is not installed."""
+    from recon_opt.solver.params import SolveParams
+
+    SolveParams(backend=backend)  # type: ignore[arg-type]
+
+
 def problem_of(args: argparse.Namespace) -> OrienteeringProblem | ReconInstance:
     """The problem in ``args.file``, read by its format."""
     check_threads(args.threads)
+    check_backend(args.backend)
     fmt = problem_format(args.file, args.format)
     if not args.file.exists():
         raise ReconInputError(f"file {str(args.file)!r} does not exist")
@@ -132,7 +143,8 @@ def solve_as_asked(
     on_best: Callable[[Incumbent], None] | None = None,
 ) -> SolveResult:
     """``problem`` solved with the solve options of ``args`` (those a command has: method,
-    time limit, iterations, seed, objective, threads, order rows), stopped by its stop flag."""
+    time limit, iterations, seed, objective, threads, order rows, backend), stopped by its stop
+    flag."""
     from recon_opt.solver.orienteering import solve
     from recon_opt.solver.stop import Stop, StopFlag
 
@@ -146,7 +158,8 @@ def solve_as_asked(
             "ends it (a recon waypoint found flat): a benchmark file gives no such chances; "
             "use --objective coverage or mf"
         )
-    settings = {k: getattr(args, k) for k in ("threads", "order_rows") if hasattr(args, k)}
+    names = ("threads", "order_rows", "backend")
+    settings = {k: getattr(args, k) for k in names if hasattr(args, k)}
     return solve(
         problem,
         method=args.method,

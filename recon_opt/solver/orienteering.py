@@ -42,7 +42,7 @@ from recon_opt.models import (
 from recon_opt.models.checks import check_seed
 from recon_opt.solver.interrupt import sigint_sets
 from recon_opt.solver.objectives import PlanError, check_plan, mf_value, plan_length, plan_value
-from recon_opt.solver.params import SolveParams
+from recon_opt.solver.params import Backend, SolveParams
 from recon_opt.solver.run import Run
 from recon_opt.solver.stages import (
     auto_stalled,
@@ -247,7 +247,7 @@ def solve(
     check_seed(seed)
     instance = problem if isinstance(problem, ReconInstance) else None
     prob = _problem_of(problem, objective)
-    recipe = _recipe(prob, method)
+    recipe = _recipe(prob, method, params.backend)
     _load_kernels(prob)
     criteria = _criteria(stop, time_limit, iterations, gap_tolerance)
     flag = next(c for c in criteria.criteria if isinstance(c, StopFlag))
@@ -275,8 +275,14 @@ def _load_kernels(problem: OrienteeringProblem) -> None:
     load_kernels()
 
 
-def _recipe(problem: OrienteeringProblem, method: str) -> Callable[[Run], None]:
-    """The stages ``method`` runs on ``problem``."""
+def _recipe(problem: OrienteeringProblem, method: str, backend: Backend) -> Callable[[Run], None]:
+    """The stages ``method`` runs on ``problem``; a backend whose MIP the recipe does not run
+    is refused (the mf objective's MIP is on HiGHS only)."""
+    if backend is Backend.SCIP and problem.objective is Objective.MF and method != "heuristic":
+        raise ReconInputError(
+            f"the mf objective's MIP runs on HiGHS only: use backend highs, or method "
+            f"heuristic (no MIP), not {method} with backend scip"
+        )
     recipes = METHODS
     if problem.n_vehicles > 1:
         recipes = TEAM_METHODS

@@ -29,7 +29,24 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.sparse import csc_matrix
 
-__all__ = ["ScipModel"]
+from recon_opt.solver.mip import MipOutcome, MipStatus
+
+__all__ = ["SCIP_STATUS", "ScipModel"]
+
+SCIP_STATUS: dict[str, MipStatus] = {
+    "optimal": MipStatus.OPTIMAL,
+    "gaplimit": MipStatus.OPTIMAL,
+    "infeasible": MipStatus.NO_BETTER,
+    "timelimit": MipStatus.STOPPED,
+    "userinterrupt": MipStatus.STOPPED,
+    "nodelimit": MipStatus.STOPPED,
+    "totalnodelimit": MipStatus.STOPPED,
+    "stallnodelimit": MipStatus.STOPPED,
+    "memlimit": MipStatus.STOPPED,
+}
+"""SCIP's statuses as the MIP stages read them; any other is :attr:`MipStatus.ERROR`.
+``infeasible`` means that no point reaches the objective limit (the incumbent's value):
+nothing in the model beats the incumbent."""
 
 _POLL_S = 0.05
 """How often the watchdog asks whether to stop."""
@@ -224,9 +241,27 @@ class ScipModel:
         bound = float(self.scip.getDualbound())
         return bound if math.isfinite(bound) and abs(bound) < 1e19 else math.inf
 
-    def set_objective_limit(self, value: float) -> None:
-        """Accept only solutions worth at least ``value``."""
-        self.scip.setObjlimit(value)
+    def aim(self, incumbent: float, step: float, rel_gap: float) -> None:
+        """Stop at the relative gap ``rel_gap`` or an absolute gap of one objective ``step``
+        (values are multiples of it when it is positive), and accept only points worth at
+        least the ``incumbent``'s value (a step more when there is a step)."""
+        self.scip.setParam("limits/gap", max(1e-7, rel_gap))
+        self.scip.setParam("limits/absgap", max(1e-6, (1 - 1e-6) * step))
+        if math.isfinite(incumbent):
+            ahead = (1 - 1e-6) * step if step else 0.0
+            self.scip.setObjlimit(incumbent + ahead - 1e-6 * max(1.0, abs(incumbent)))
+
+    def outcome(self, status: str) -> MipOutcome:
+        """The outcome of a run that ended with ``status``: its dual bound only if SCIP ran
+        and ended without an error."""
+        if not self.ran:
+            return MipOutcome(MipStatus.STOPPED, math.inf, 0)
+        kind = SCIP_STATUS.get(status, MipStatus.ERROR)
+        if self.error or kind is MipStatus.ERROR:
+            return MipOutcome(
+                MipStatus.ERROR, math.inf, 1, self.error or f"SCIP ended with status {status}"
+            )
+        return MipOutcome(kind, self.dual_bound, 1)
 
     def close(self) -> None:
         """Release SCIP."""
@@ -234,8 +269,17 @@ class ScipModel:
 
 
 def _set_parameters(scip: Any, seed: int, threads: int) -> None:
-    """Seed, threads, wall clock, no Ctrl-C handler of its own."""
+    """Seed, threads, wall clock, no Ctrl-C handler of its own; a shorter root.
+
+    SCIP's defaults spent most of the root node in its aggregation (c-MIR) separator and in
+    separation rounds that no longer moved the bound (TOP ``p1.3.k``, 341 arcs: 4.2 s of an
+    8.5 s MIP in that separator, no proof in 10 s; with it off and at most 10 rounds at the
+    root, proven in 7.5 s, one run on a loaded machine); the connectivity rows come from the
+    constraint handler either way.
+    """
     scip.setParam("randomization/randomseedshift", int(seed))
     scip.setParam("lp/threads", int(threads))
     scip.setParam("timing/clocktype", 2)  # wall clock
     scip.setParam("misc/catchctrlc", False)
+    scip.setParam("separating/aggregation/freq", -1)
+    scip.setParam("separating/maxroundsroot", 10)

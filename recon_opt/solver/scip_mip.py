@@ -21,7 +21,6 @@ the rows it does not see.  No distance rows are needed: the handler is what forb
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any
 
@@ -31,33 +30,17 @@ from numpy.typing import NDArray
 from pyscipopt.scip import PY_SCIP_RESULT as SCIP_RESULT
 
 from recon_opt.solver.cuts import Cut
-from recon_opt.solver.mip import MipOutcome, MipStatus
+from recon_opt.solver.mip import MipOutcome
 from recon_opt.solver.model import ArcModel
 from recon_opt.solver.order_rows import add_order_rows
 from recon_opt.solver.scip import ScipModel
 from recon_opt.solver.separation import fractional_cuts
 from recon_opt.solver.solutions import columns_of, path_from
 
-__all__ = ["SCIP_STATUS", "Connectivity", "solve_scip_mip"]
+__all__ = ["Connectivity", "broken_rows", "solve_scip_mip"]
 
 VIOLATION = 1e-5
 """A row counts as broken (in the check and in enforcement alike) by more than this."""
-
-SCIP_STATUS: dict[str, MipStatus] = {
-    "optimal": MipStatus.OPTIMAL,
-    "gaplimit": MipStatus.OPTIMAL,
-    "infeasible": MipStatus.NO_BETTER,
-    "timelimit": MipStatus.STOPPED,
-    "userinterrupt": MipStatus.STOPPED,
-    "nodelimit": MipStatus.STOPPED,
-    "totalnodelimit": MipStatus.STOPPED,
-    "stallnodelimit": MipStatus.STOPPED,
-    "memlimit": MipStatus.STOPPED,
-    "notrun": MipStatus.STOPPED,
-}
-"""SCIP's statuses as the MIP loop reads them; any other is :attr:`MipStatus.ERROR`.
-``infeasible`` means that no path reaches the objective limit (the incumbent's value):
-nothing in the model beats the incumbent."""
 
 
 def broken_rows(model: ArcModel, point: NDArray[np.float64]) -> list[Cut]:
@@ -251,26 +234,15 @@ def _run(
     value: float,
     rel_gap: float,
 ) -> tuple[MipOutcome, dict[str, Any]]:
-    step = model.problem.objective_step
-    scip = copy.scip
-    scip.setParam("limits/gap", max(1e-7, rel_gap))
-    scip.setParam("limits/absgap", max(1e-6, (1 - 1e-6) * step))
-    if math.isfinite(value):
-        ahead = (1 - 1e-6) * step if step else 0.0
-        copy.set_objective_limit(value + ahead - 1e-6 * max(1.0, abs(value)))
+    """Limits, the start and the run; every path SCIP kept is offered."""
+    copy.aim(value, model.problem.objective_step, rel_gap)
     if warm is not None:
         copy.start_from(warm)
     copy.on_solution = lambda sol: offer(path_from(model, sol)[0])
     status = copy.run(deadline, should_stop)
     stats: dict[str, Any] = {"scip_status": status, "scip_cuts": handler.n_cuts}
-    if not copy.ran:
-        return MipOutcome(MipStatus.STOPPED, math.inf, 0), stats
-    stats.update(scip_nodes=int(scip.getNNodes()), scip_rejected=handler.n_rejected)
-    for sol in copy.solutions():
-        offer(path_from(model, sol)[0])
-    if copy.error:
-        return MipOutcome(MipStatus.ERROR, math.inf, 1, copy.error), stats
-    outcome = SCIP_STATUS.get(status, MipStatus.ERROR)
-    if outcome is MipStatus.ERROR:
-        return MipOutcome(outcome, math.inf, 1, f"SCIP ended with status {status}"), stats
-    return MipOutcome(outcome, copy.dual_bound, 1), stats
+    if copy.ran:
+        stats.update(scip_nodes=int(copy.scip.getNNodes()), scip_rejected=handler.n_rejected)
+        for sol in copy.solutions():
+            offer(path_from(model, sol)[0])
+    return copy.outcome(status), stats

@@ -10,6 +10,7 @@ expected to end in time, and otherwise the search uses that time.)
 from __future__ import annotations
 
 import contextlib
+import math
 import time
 from collections.abc import Callable
 from typing import Any, Protocol
@@ -26,6 +27,7 @@ from recon_opt.solver.mip import MipOutcome, MipStatus, solve_mip
 from recon_opt.solver.model import ArcModel
 from recon_opt.solver.params import Backend, OrderRows
 from recon_opt.solver.run import Run
+from recon_opt.solver.team_model import TeamModel
 from recon_opt.solver.team_moves import construct_team
 
 __all__ = [
@@ -448,6 +450,35 @@ def team_mip_phase(run: Run) -> None:
     if model is not None and _time_for_mip(run, "team_lp_s"):
         warm = inc.best_plan()
         warm_cols = None if warm is None else model.columns_of(warm)
+        if run.params.backend is Backend.SCIP:
+            _team_scip(run, model, warm_cols)
+            return
         # the search supplies incumbents: HiGHS's own heuristics off (p2.2.k: 8.5 s, not 14)
         options = {"mip_heuristic_effort": 0.0}
         _warm_mip(run, model, warm_cols, lambda sol: inc.offer_plan(model.plan_from(sol)), options)
+
+
+def _team_scip(run: Run, model: TeamModel, warm: NDArray[np.float64] | None) -> None:
+    """A team's model as a MIP on SCIP, started at the incumbent plan's columns ``warm``; its
+    dual bound, if it ran, tightens the run's bound."""
+    from recon_opt.solver.scip_team import solve_team_scip
+
+    inc = run.incumbents
+    outcome, stats = solve_team_scip(
+        model,
+        run.deadline,
+        run.stopped,
+        lambda sol: inc.offer_plan(model.plan_from(sol)),
+        (warm, inc.value),
+        run.stop.gap_tolerance,
+        run.seed,
+        run.params.threads,
+    )
+    run.stats.update(stats)
+    if outcome.status is MipStatus.ERROR:
+        run.error = outcome.message
+    elif outcome.status is MipStatus.NO_BETTER:
+        inc.tighten(inc.value)
+    elif math.isfinite(outcome.bound):
+        inc.tighten(max(outcome.bound, inc.value))
+    run.mark("mip")

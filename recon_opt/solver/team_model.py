@@ -41,7 +41,7 @@ from recon_opt.solver.cuts import Row, add_rows
 from recon_opt.solver.highs import InterruptibleHighs
 from recon_opt.solver.model import set_prizes
 
-__all__ = ["TeamModel", "vehicle_classes"]
+__all__ = ["TeamModel", "connectivity_rows", "vehicle_classes"]
 
 _INF = highspy.kHighsInf
 
@@ -251,7 +251,7 @@ class TeamModel:
         rows = [
             row
             for c in self.classes
-            for row in _connectivity_rows(c, col_values[c.x0 : c.x0 + c.keep.size], tolerance)
+            for row in connectivity_rows(c, col_values[c.x0 : c.x0 + c.keep.size], tolerance)
         ]
         add_rows(self.highs, rows)
         return len(rows)
@@ -332,7 +332,7 @@ class TeamModel:
         return col
 
 
-def _connectivity_rows(c: _Class, x: NDArray[np.float64], tolerance: float) -> list[Row]:
+def connectivity_rows(c: _Class, x: NDArray[np.float64], tolerance: float) -> list[Row]:
     """The connectivity rows of class ``c`` that its arc values ``x`` break by more than
     ``tolerance`` (see :meth:`TeamModel.separate`)."""
     tail, head, n_graph = c.tail, c.head, c.arcs.n_graph

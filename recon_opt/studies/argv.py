@@ -89,7 +89,7 @@ def round_settings(words: list[str]) -> argparse.Namespace:
     MaxRuntime(args.time_limit)
     if args.iterations is not None:
         MaxIterations(args.iterations)
-    SolveParams(threads=args.threads, order_rows=args.order_rows)
+    SolveParams(threads=args.threads, order_rows=args.order_rows, backend=args.backend)
     check_seed(args.seed)
     return args
 

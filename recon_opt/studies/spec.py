@@ -44,6 +44,7 @@ __all__ = ["SpecCheckStoppedError", "Task", "read_spec", "tasks_of"]
 _SURVEY_OPTIONS = ("seed", "n", "flat", "corr", "side", "lam", "beta")
 _SOLVE_OPTIONS = (
     "method",
+    "backend",
     "time_limit",
     "iterations",
     "threads",
