@@ -27,7 +27,7 @@ from typing import Any
 import highspy
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import csc_matrix
+from scipy.sparse import csc_matrix, csr_matrix
 
 from recon_opt.solver.mip import MipOutcome, MipStatus
 
@@ -117,10 +117,10 @@ class ScipModel:
 
         a = lp.a_matrix_
         n_rows = int(lp.num_row_)
-        matrix = csc_matrix(
-            (np.asarray(a.value_), np.asarray(a.index_), np.asarray(a.start_)),
-            shape=(n_rows, self.n_cols),
-        )
+        parts = (np.asarray(a.value_), np.asarray(a.index_), np.asarray(a.start_))
+        by_rows = a.format_ == highspy.MatrixFormat.kRowwise  # HiGHS keeps either
+        kind = csr_matrix if by_rows else csc_matrix
+        matrix = kind(parts, shape=(n_rows, self.n_cols)).tocsc()
         rows = matrix[:, self.copied].tocsr()
         lower, upper = np.asarray(lp.row_lower_), np.asarray(lp.row_upper_)
         for r in range(n_rows):

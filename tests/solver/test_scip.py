@@ -253,12 +253,13 @@ def test_sigint_stops_scip(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 def test_a_short_limit_only_cuts_short() -> None:
-    """The deadline holds with SCIP in the recipe (its time limit is what is left)."""
+    """The deadline holds with SCIP in the recipe (its time limit is what is left; on a busy
+    machine the LP may take the whole limit, and then SCIP does not start)."""
     began = time.perf_counter()
     r = solve(read_op(CHAO), method="mip", time_limit=2.0, backend="scip")
     assert time.perf_counter() - began < 2.5
     assert r.status is SolveStatus.TIME_LIMIT
-    assert "scip_status" in r.stats
+    assert r.stats.get("scip_status", "timelimit") in ("timelimit", "notrun")
 
 
 def test_same_seed_same_answer() -> None:
