@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from recon_opt.cli.shared import INTERRUPTED_EXIT, dumps
-from recon_opt.models import DEFAULT_SONAR_RANGE_M, ReconInputError
+from recon_opt.models import ReconInputError
 from recon_opt.options.arguments import (
     backend_arg,
     fleet_args,
@@ -131,7 +131,7 @@ def run_export(args: argparse.Namespace) -> int:
     check_directory(args.out, args.force, ("domain.pddl", "problem.pddl", "plan.pddl"), "--out")
     _check_fleet_args(args)
     if args.instance is not None:
-        if args.sonar_range != DEFAULT_SONAR_RANGE_M:
+        if args.sonar_range is not None:
             raise ReconInputError(
                 "--sonar-range shapes the round the seabed options make: an instance file's "
                 "waypoints already say what they cover"

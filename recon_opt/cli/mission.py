@@ -123,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
 
     progress = None if args.json else _progress(spec.fleet is not None)
     log = fly(spec, on_round=progress, stop=args.stop)
-    oracle = run_baseline(spec.seabed, "oracle", spec.endurance_m)
+    oracle = run_baseline(spec.seabed, "oracle", spec.endurance_m, spec.sonar_range_m)
     doc = log_to_dict(log, spec_to_dict(spec))
     is_fleet = isinstance(log, FleetLog)
     changed = differences(log, args.recorded) if args.replay is not None else []

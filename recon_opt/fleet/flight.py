@@ -64,7 +64,6 @@ from recon_opt.models import (
     Replan,
     RoundRecord,
     Seabed,
-    check_sonar_range,
 )
 from recon_opt.models.fleet import (
     DEFAULT_ENDURANCE_M,
@@ -214,7 +213,6 @@ class FleetFlight:
                 raise ReconInputError(
                     f"vehicle {a.name!r}: start {list(a.start)} is outside the {n}x{n} grid"
                 )
-            check_sonar_range(a.sonar_range_m, seabed.side_m, f"vehicle {a.name!r}: sonar range")
         self.vehicles = [
             FleetVehicle(seabed, a, a.start or share[0], stop)
             for a, share in zip(fleet.assets, self.shares, strict=True)
@@ -406,9 +404,11 @@ class FleetFlight:
         elif task.kind == "confirm":
             v.fly_route(list(task.route), Phase.CONFIRM)
         else:
-            v.fly_route(list(task.route), Phase.SURVEY)
+            col = task.route[0][1]
+            if not (task.whole and not v.knowledge.unknown_mask[:, col].any()):
+                v.fly_route(list(task.route), Phase.SURVEY)
             if task.whole:
-                v.layers = v.layers.with_survey_column(task.route[0][1])
+                v.layers = v.layers.with_survey_column(col)
         return True
 
     def _search(

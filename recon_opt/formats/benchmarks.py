@@ -186,10 +186,8 @@ def tsplib_distances(kind: str, coords: NDArray[np.float64]) -> NDArray[np.float
     raise ReconInputError(f"EDGE_WEIGHT_TYPE {kind!r} is not supported")
 
 
-def read_oplib(path: str | Path) -> OrienteeringProblem:
-    """An OPLib instance: a closed tour from node 1 (index 0, its score counts), ≤ COST_LIMIT."""
-    name = Path(path).name
-    lines = _text(path).splitlines()
+def _tsplib_parts(name: str, lines: list[str]) -> tuple[dict[str, str], dict[str, list[str]]]:
+    """A TSPLIB-style file's header fields and its sections' lines."""
     header: dict[str, str] = {}
     sections: dict[str, list[str]] = {}
     current: str | None = None
@@ -208,6 +206,13 @@ def read_oplib(path: str | Path) -> OrienteeringProblem:
         if current is None:
             raise ReconInputError(f"{name}: unexpected line {line!r} before any section")
         sections[current].append(line)
+    return header, sections
+
+
+def read_oplib(path: str | Path) -> OrienteeringProblem:
+    """An OPLib instance: a closed tour from node 1 (index 0, its score counts), ≤ COST_LIMIT."""
+    name = Path(path).name
+    header, sections = _tsplib_parts(name, _text(path).splitlines())
     for field in ("DIMENSION", "COST_LIMIT", "EDGE_WEIGHT_TYPE"):
         if field not in header:
             raise ReconInputError(f"{name}: header field {field} is missing")

@@ -56,6 +56,7 @@ from recon_opt.models import (
 )
 from recon_opt.models.checks import check_positive, check_seed
 from recon_opt.models.fleet import DEFAULT_ENDURANCE_M
+from recon_opt.models.sonar import check_sonar_range
 from recon_opt.solver.objectives import PlanError, check_path, path_value
 from recon_opt.solver.orienteering import DEFAULT_TIME_LIMIT, solve
 from recon_opt.solver.stop import Stop, StopFlag
@@ -179,7 +180,8 @@ class MissionConfig:
     sonar_range_m
         Metres each side of the track the vehicle's sonar observes (:mod:`recon_opt.world.swath`);
         default :data:`~recon_opt.models.DEFAULT_SONAR_RANGE_M` (50: with 100 m cells a leg
-        observes the cells it touches).
+        observes the cells it touches).  A fleet's vehicles each carry their own
+        (:class:`~recon_opt.models.fleet.Asset`).
     """
 
     planner: str = "auto"
@@ -231,7 +233,7 @@ class MissionConfig:
             raise ReconInputError(
                 f"phase3_order must be one of {', '.join(PHASE3_ORDERS)}, got {self.phase3_order!r}"
             )
-        check_positive(self.sonar_range_m, "sonar range")
+        check_sonar_range(self.sonar_range_m)
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
@@ -427,6 +429,8 @@ class Phase1Result:
         The first phase-2 planning problem, from the vehicle's final cell.
     candidate
         The best candidate corridor in the anchor graph, if any.
+    sonar_range_m
+        Metres each side of the track the sonar observed.
     """
 
     seabed: Seabed
@@ -437,6 +441,7 @@ class Phase1Result:
     hypotheses: HypothesisSet
     instance: ReconInstance
     candidate: Corridor | None
+    sonar_range_m: float = DEFAULT_SONAR_RANGE_M
 
     def summary(self) -> str:
         """A readable account of the survey and the first planning round."""
@@ -448,7 +453,8 @@ class Phase1Result:
             f"seabed      {sb.n}x{sb.n} cells of {sb.cell_m:.0f} m, {sb.flat_fraction:.0%} flat; "
             f"a flat corridor {'exists' if exists else 'does not exist'} in truth",
             f"lawnmower   {self.distance_m / 1000:.2f} km, observed {observed:.1%} "
-            f"of the area, vehicle now at {inst.start.id}",
+            f"of the area (sonar {self.sonar_range_m:g} m each side), vehicle now at "
+            f"{inst.start.id}",
             "",
             table(["layer", "anchors"], [[name, len(cells)] for name, cells in layers.items()]),
             "",
@@ -509,6 +515,7 @@ def run_phase1(
         hypotheses=hypotheses,
         instance=instance,
         candidate=candidate_corridor(knowledge, layers, hypotheses),
+        sonar_range_m=swath.range_m,
     )
 
 
@@ -645,7 +652,7 @@ class SingleFlight:
 
     def _plan_round(self, hyps: HypothesisSet) -> None:
         """Plan a round on its hypotheses ``hyps`` and fly it until a planned waypoint is
-        flat; with no waypoint left, survey one more column."""
+        flat; with no waypoint left, survey one more column (flown unless already all known)."""
         v, cfg = self.vehicle, self.cfg
         instance = build_instance(
             v.knowledge, self.layers, v.pos, cfg.lam, cfg.beta, cfg.horizon_m, hyps, v.swath
@@ -654,8 +661,11 @@ class SingleFlight:
             col = column_to_survey(self.layers)
             if col is None:
                 raise AuditError("every column is surveyed, yet neither a corridor nor no passage")
-            ends = sorted([(0, col), (self.seabed.n - 1, col)], key=lambda c: math.dist(c, v.pos))
-            v.fly_route(ends, Phase.SURVEY)
+            if v.knowledge.unknown_mask[:, col].any():  # a wide swath may have seen it all
+                ends = sorted(
+                    [(0, col), (self.seabed.n - 1, col)], key=lambda c: math.dist(c, v.pos)
+                )
+                v.fly_route(ends, Phase.SURVEY)
             self.layers = self.layers.with_survey_column(col)
             return
         path, record = _plan(instance, cfg, v.round, self.stop, v.knowledge, self.rest)

@@ -19,13 +19,16 @@ def final_knowledge(log: MissionLog, seabed: Seabed) -> Knowledge:
     return observed_by([log], seabed)
 
 
-def observed_by(logs: Sequence[MissionLog], seabed: Seabed) -> Knowledge:
-    """What the vehicles of ``logs`` observed together: what was in view of their starts and
-    every cell their legs observed (a log without legs counts cell (0, 0), the single
-    vehicle's launch)."""
+def observed_by(
+    logs: Sequence[MissionLog], seabed: Seabed, starts: Sequence[Cell] | None = None
+) -> Knowledge:
+    """What the vehicles of ``logs`` observed together: what was in view of their launch
+    cells ``starts`` and every cell their legs observed.  Without ``starts``, each log's first
+    leg's start (cell (0, 0), the single vehicle's launch, for a log without legs)."""
+    if starts is None:
+        starts = [log.legs[0].start if log.legs else (0, 0) for log in logs]
     cells: list[Cell] = []
-    for log in logs:
-        start = log.legs[0].start if log.legs else (0, 0)
+    for log, start in zip(logs, starts, strict=True):
         cells.extend(Swath.of(seabed, log.sonar_range_m).view(start))
         cells.extend(c for leg in log.legs for c in leg.observed)
     return Knowledge.unknown(seabed.n, seabed.side_m).observe(cells, seabed)

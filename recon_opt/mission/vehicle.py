@@ -88,10 +88,14 @@ class AUV:
     def fly_plan(self, waypoints: Sequence[Cell]) -> tuple[Cell, bool] | None:
         """Fly to each of a plan's waypoints in turn, assumed complex, and stop at the first
         one that is flat: return it and whether it was seen flat on the way to another
-        (a waypoint already known is not flown to).  None when every one was complex."""
+        (a waypoint is not flown to once everything in view of it is known).  None when every
+        one was complex."""
         for cell in waypoints:
             seen_before = self.knowledge.at(cell) is not CellState.UNKNOWN
-            if not seen_before:
+            unknown = self.knowledge.unknown_mask
+            if self.knowledge.at(cell) is not CellState.FLAT and any(
+                unknown[c] for c in self.swath.view(cell)
+            ):
                 self.fly(cell, Phase.PLAN)
             if self.knowledge.at(cell) is CellState.FLAT:
                 return cell, seen_before

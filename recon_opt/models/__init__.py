@@ -18,7 +18,11 @@ from recon_opt.models.mission_log import (
 from recon_opt.models.problem import EndRule, Objective, OrienteeringProblem, Vehicle
 from recon_opt.models.result import Incumbent, SolveResult, SolveStatus
 from recon_opt.models.schedule import Happening, Rendezvous, Schedule, Separation, Window
-from recon_opt.models.sonar import DEFAULT_SONAR_RANGE_M, check_sonar_range
+from recon_opt.models.sonar import (
+    DEFAULT_SONAR_RANGE_M,
+    check_sonar_range,
+    predated_sonar_range,
+)
 
 __all__ = [
     "DEFAULT_SIDE_M",
@@ -55,5 +59,6 @@ __all__ = [
     "Window",
     "cell_centre",
     "check_sonar_range",
+    "predated_sonar_range",
     "waypoint_id",
 ]

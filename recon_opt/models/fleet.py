@@ -9,7 +9,7 @@ from recon_opt.models.corridor import Corridor
 from recon_opt.models.errors import ReconInputError
 from recon_opt.models.grid import Cell
 from recon_opt.models.mission_log import MissionLog, Outcome, RoundRecord
-from recon_opt.models.sonar import DEFAULT_SONAR_RANGE_M
+from recon_opt.models.sonar import DEFAULT_SONAR_RANGE_M, check_sonar_range
 
 __all__ = [
     "DEFAULT_ENDURANCE_M",
@@ -80,7 +80,7 @@ class Asset:
         who = f"vehicle {self.name!r}"
         object.__setattr__(self, "speed_mps", _positive(self.speed_mps, f"{who}: speed"))
         object.__setattr__(self, "endurance_m", _positive(self.endurance_m, f"{who}: endurance"))
-        sonar = _positive(self.sonar_range_m, f"{who}: sonar range")
+        sonar = check_sonar_range(self.sonar_range_m, name=f"{who}: sonar range")
         object.__setattr__(self, "sonar_range_m", sonar)
         s = self.start
         if s is not None and not (

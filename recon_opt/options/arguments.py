@@ -104,7 +104,6 @@ def sonar_arg(p: argparse.ArgumentParser, per_vehicle: bool = False) -> None:
     p.add_argument(
         "--sonar-range",
         type=float,
-        default=DEFAULT_SONAR_RANGE_M,
         metavar="M",
         help="metres each side of the track the sonar observes: a leg observes the cells it "
         f"touches and those whose centres are within M of it{where} "
@@ -113,9 +112,12 @@ def sonar_arg(p: argparse.ArgumentParser, per_vehicle: bool = False) -> None:
 
 
 def sonar_range_of(args: argparse.Namespace, side_m: float) -> float:
-    """``--sonar-range``, checked against the side of the area it flies over."""
-    from recon_opt.models import check_sonar_range
+    """``--sonar-range``, or the default when it is not given; a range given must make a swath
+    no wider than the side of the area it flies over."""
+    from recon_opt.models import DEFAULT_SONAR_RANGE_M, check_sonar_range
 
+    if args.sonar_range is None:
+        return DEFAULT_SONAR_RANGE_M
     return check_sonar_range(args.sonar_range, side_m, "--sonar-range")
 
 

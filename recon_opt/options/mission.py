@@ -9,7 +9,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from recon_opt.models import ReconInputError, Seabed, check_sonar_range
+from recon_opt.models import DEFAULT_SONAR_RANGE_M, ReconInputError, Seabed, check_sonar_range
 from recon_opt.options.arguments import (
     fleet_args,
     objective_arg,
@@ -283,7 +283,9 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
     fleet = fleet_of(args, sonar)
     if fleet is not None:
         for a in fleet.assets:
-            check_sonar_range(a.sonar_range_m, seabed.side_m, f"vehicle {a.name!r}: sonar range")
+            if a.sonar_range_m != DEFAULT_SONAR_RANGE_M:
+                what = f"{args.fleet}: vehicle {a.name!r}: sonar range"
+                check_sonar_range(a.sonar_range_m, seabed.side_m, what)
         # the baselines a fleet is compared with fly its narrowest sonar
         sonar = min(a.sonar_range_m for a in fleet.assets)
     if args.baseline is not None:

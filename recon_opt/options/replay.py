@@ -35,6 +35,7 @@ from recon_opt.models import (
     RoundRecord,
     Seabed,
     check_sonar_range,
+    predated_sonar_range,
 )
 from recon_opt.models.fleet import DEFAULT_ENDURANCE_M, Asset, FleetLog
 
@@ -94,7 +95,7 @@ class MissionSpec:
         if self.baseline is not None and self.baseline not in BASELINES:
             names = ", ".join(BASELINES)
             raise ReconInputError(f"baseline must be one of {names}, got {self.baseline!r}")
-        check_sonar_range(self.sonar_range_m, self.seabed.side_m)
+        check_sonar_range(self.sonar_range_m)
         if self.config is not None and self.config.sonar_range_m != self.sonar_range_m:
             raise ReconInputError(
                 f"the mission's sonar range {self.sonar_range_m:g} m differs from its "
@@ -137,7 +138,7 @@ def _fleet_to_dict(fleet: FleetConfig) -> Document:
     return doc
 
 
-def _fleet_from_dict(doc: object) -> FleetConfig:
+def _fleet_from_dict(doc: object, predated_sonar_m: float) -> FleetConfig:
     if not isinstance(doc, dict):
         raise ReconInputError(f"field 'replay.fleet' must be an object, got {doc!r}")
     assets = doc.get("assets")
@@ -145,12 +146,18 @@ def _fleet_from_dict(doc: object) -> FleetConfig:
         raise ReconInputError("field 'replay.fleet.assets' must be a list of objects")
     try:
         vehicles = tuple(
-            Asset(**{**a, "start": tuple(a["start"]) if a.get("start") is not None else None})
+            Asset(
+                **{
+                    "sonar_range_m": predated_sonar_m,
+                    **a,
+                    "start": tuple(a["start"]) if a.get("start") is not None else None,
+                }
+            )
             for a in assets
         )
         settings = {k: v for k, v in doc.items() if k != "assets"}
         return FleetConfig(vehicles, **settings)
-    except TypeError as exc:
+    except (TypeError, ReconInputError) as exc:
         raise ReconInputError(f"field 'replay.fleet': {exc}") from None
 
 
@@ -164,43 +171,50 @@ def written_by(doc: object) -> str | None:
 
 
 def spec_from_dict(doc: object) -> MissionSpec:
-    """The spec of a mission log's ``replay`` object (or of a whole mission log)."""
+    """The spec of a mission log's ``replay`` object (or of a whole mission log).
+
+    A log written before the sonar's range was a setting flies again with
+    :func:`~recon_opt.models.sonar.predated_sonar_range` of its cells: its legs observed the
+    cells they touched."""
     if isinstance(doc, dict) and doc.get("schema") == "recon_opt.mission":
         if not isinstance(doc.get("replay"), dict):
             raise ReconInputError("the mission log has no 'replay' object to fly it again from")
         doc = doc["replay"]
     d = check_header(doc, "replay")
+    seabed = seabed_from_dict(d.get("seabed"))
+    predated = predated_sonar_range(seabed.cell_m)
     config = d.get("config")
-    cfg = None
-    if config is not None:
-        if not isinstance(config, dict):
-            raise ReconInputError(f"field 'replay.config' must be an object, got {config!r}")
-        names = {f.name for f in dataclasses.fields(MissionConfig)}
-        unknown = sorted(set(config) - names)
-        if unknown:
-            raise ReconInputError(f"field 'replay.config' has an unknown setting {unknown[0]!r}")
-        try:
-            cfg = MissionConfig(**{**PREDATED_SETTINGS, **config})
-        except TypeError as exc:
-            raise ReconInputError(f"field 'replay.config': {exc}") from None
+    cfg = _config_from_dict(config, predated) if config is not None else None
     endurance = d.get("endurance_m", DEFAULT_ENDURANCE_M)
     if not (isinstance(endurance, int | float) and math.isfinite(endurance) and endurance > 0):
         raise ReconInputError(f"field 'replay.endurance_m' must be > 0, got {endurance!r}")
     source = d.get("seabed_source", {})
     fleet = d.get("fleet")
-    seabed = seabed_from_dict(d.get("seabed"))
-    sonar = check_sonar_range(
-        d.get("sonar_range_m", DEFAULT_SONAR_RANGE_M), seabed.side_m, "field 'replay.sonar_range_m'"
-    )
+    sonar = check_sonar_range(d.get("sonar_range_m", predated), name="field 'replay.sonar_range_m'")
     return MissionSpec(
         seabed,
         cfg,
         d.get("baseline"),
         float(endurance),
         source if isinstance(source, dict) else {},
-        _fleet_from_dict(fleet) if fleet is not None else None,
+        _fleet_from_dict(fleet, predated) if fleet is not None else None,
         sonar,
     )
+
+
+def _config_from_dict(config: object, predated_sonar_m: float) -> MissionConfig:
+    """A planner mission's settings from ``replay.config``; the settings it does not record
+    take the values they had when it was flown."""
+    if not isinstance(config, dict):
+        raise ReconInputError(f"field 'replay.config' must be an object, got {config!r}")
+    names = {f.name for f in dataclasses.fields(MissionConfig)}
+    unknown = sorted(set(config) - names)
+    if unknown:
+        raise ReconInputError(f"field 'replay.config' has an unknown setting {unknown[0]!r}")
+    try:
+        return MissionConfig(**{**PREDATED_SETTINGS, "sonar_range_m": predated_sonar_m, **config})
+    except (TypeError, ReconInputError) as exc:
+        raise ReconInputError(f"field 'replay.config': {exc}") from None
 
 
 def differences(log: MissionLog | FleetLog, recorded: Document) -> list[str]:

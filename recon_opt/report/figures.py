@@ -7,6 +7,7 @@ Every drawing function takes ``ax=None`` (a new figure) and returns the axes.
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -22,6 +23,7 @@ from recon_opt.formats.outputs import (
     replacing,
     staging_directory,
 )
+from recon_opt.mission.summaries import observed_by
 from recon_opt.models import (
     Cell,
     Corridor,
@@ -348,6 +350,7 @@ def draw_trajectory(log: MissionLog, ax: Axes | None = None, upto: int | None = 
 
 
 SWATH = "#1f5fbf"
+_SWATH_ALPHA = 0.22
 _SWATH_PIXELS = 400
 """Pixels along each side of the raster the swath is drawn from."""
 
@@ -367,10 +370,10 @@ def draw_swath(log: MissionLog, ax: Axes | None = None) -> Axes:
         np.minimum(nearest, np.hypot(gx - x0 - t * dx, gy - y0 - t * dy), out=nearest)
     swept = (nearest <= reach).astype(float)
     if swept.any():
-        ax.contourf(gx, gy, swept, levels=[0.5, 1.5], colors=[SWATH], alpha=0.13, zorder=2)
+        ax.contourf(gx, gy, swept, levels=[0.5, 1.5], colors=[SWATH], alpha=_SWATH_ALPHA, zorder=2)
         ax.contour(gx, gy, swept, levels=[0.5], colors=[SWATH], linewidths=0.6, zorder=2)
         # an empty patch carries the legend's entry (contour sets have none)
-        ax.fill([], [], color=SWATH, alpha=0.3, label=f"sonar swath (±{reach:g} m)")
+        ax.fill([], [], color=SWATH, alpha=_SWATH_ALPHA, label=f"sonar swath (±{reach:g} m)")
     return ax
 
 
@@ -451,30 +454,18 @@ def mission_frames(
     """One PNG per round (what was known and flown by then, ``round_000.png`` …) and an
     animated GIF of them, ``mission.gif``, written as :func:`write_frames` does."""
     require("figures")
-    state = np.zeros((log.n, log.n), dtype=int)
     ends: list[tuple[int, int]] = []  # (round, number of legs flown by its end)
     for i, leg in enumerate(log.legs):
         if ends and ends[-1][0] == leg.round:
             ends[-1] = (leg.round, i + 1)
         else:
             ends.append((leg.round, i + 1))
-    done = 0
 
     def draw(ax: Axes, k: int) -> None:
-        nonlocal done
         rnd, upto = ends[k]
-        for leg in log.legs[done:upto]:
-            for c in leg.observed:
-                state[c] = 1 if seabed.flat[c] else 2
-        done = upto
         flown = sum(leg.length_m for leg in log.legs[:upto])
-        if log.legs:
-            state[log.legs[0].start] = 1 if seabed.flat[log.legs[0].start] else 2
-        draw_knowledge(
-            Knowledge(state.astype(np.int8), log.side_m),
-            ax,
-            title=f"round {rnd}: {flown / 1000:.1f} km",
-        )
+        then = dataclasses.replace(log, legs=log.legs[:upto])
+        draw_knowledge(observed_by([then], seabed), ax, title=f"round {rnd}: {flown / 1000:.1f} km")
         draw_trajectory(log, ax, upto=upto)
         plans = [r for r in log.rounds if r.round == rnd]
         if plans and len(plans[0].plan) > 1:

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 from recon_opt.formats.extras import require
 from recon_opt.mission.summaries import observed_by
-from recon_opt.models import Knowledge, Seabed
+from recon_opt.models import Seabed
 from recon_opt.models.fleet import FleetLog
 from recon_opt.report.figures import (
     CONFIRMED,
@@ -143,12 +143,11 @@ def fleet_frames(
         }
     )
 
-    launches = [v.legs[0].start for v in log.vehicles if v.legs]
+    launches = [v.legs[0].start if v.legs else (0, 0) for v in log.vehicles]
 
     def draw(ax: Axes, k: int) -> None:
         then = fleet_at(log, times[k])
-        seen = [c for v in then.vehicles for leg in v.legs for c in leg.observed]
-        known = Knowledge.unknown(seabed.n, seabed.side_m).observe([*launches, *seen], seabed)
+        known = observed_by(then.vehicles, seabed, launches)
         km = then.distance_m / 1000
         title = f"{times[k] / 60:.0f} min: {km:.1f} km flown, {len(then.surfacings)} rendezvous"
         draw_knowledge(known, ax, title=title)

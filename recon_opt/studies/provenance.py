@@ -18,7 +18,7 @@ __all__ = ["code_version"]
 
 @functools.cache
 def code_version() -> str:
-    """``0.2.0+g<commit>`` (``.dirty`` when the package's files differ from that commit) from
+    """``<version>+g<commit>`` (``.dirty`` when the package's files differ from that commit) from
     a git checkout, else the package version alone.
 
     Examples

@@ -195,28 +195,30 @@ def waypoints_of_interest(hypotheses: HypothesisSet, knowledge: Knowledge) -> tu
     return tuple(zip((cells // n).tolist(), (cells % n).tolist(), strict=True))
 
 
-def _seers(cells: list[Cell], knowledge: Knowledge, swath: Swath | None) -> dict[Cell, list[int]]:
+def _waypoints_in_view(
+    cells: list[Cell], knowledge: Knowledge, swath: Swath | None
+) -> dict[Cell, list[int]]:
     """Per unknown cell, the waypoints (indices into ``cells``) in whose view it lies."""
     if swath is None:
         return {c: [i] for i, c in enumerate(cells)}
     unknown = knowledge.unknown_mask
-    seers: dict[Cell, list[int]] = defaultdict(list)
+    in_view: dict[Cell, list[int]] = defaultdict(list)
     for i, w in enumerate(cells):
         for c in swath.view(w):
             if unknown[c]:
-                seers[c].append(i)
-    return seers
+                in_view[c].append(i)
+    return in_view
 
 
 def _coverage(
-    hset: HypothesisSet, cells: list[Cell], seers: dict[Cell, list[int]]
+    hset: HypothesisSet, cells: list[Cell], in_view: dict[Cell, list[int]]
 ) -> tuple[list[list[int]], dict[int, int]]:
     """Per waypoint, the open hypotheses it covers, numbered from 0 in the order first
     covered; and those numbers by the hypotheses' ids."""
     covers: list[list[int]] = [[] for _ in cells]
     used: dict[int, int] = {}
     for h in hset.open:
-        for i in dict.fromkeys(i for c in h.cells for i in seers.get(c, ())):
+        for i in dict.fromkeys(i for c in h.cells for i in in_view.get(c, ())):
             covers[i].append(used.setdefault(h.id, len(used)))
     return covers, used
 
@@ -278,7 +280,7 @@ def build_instance(
     check_waypoints_fit(int(knowledge.unknown_mask.sum()))
     hset = generate_hypotheses(knowledge, layers, beta) if hypotheses is None else hypotheses
     cells = [c for c in waypoints_of_interest(hset, knowledge) if c != start]
-    covers, used = _coverage(hset, cells, _seers(cells, knowledge, swath))
+    covers, used = _coverage(hset, cells, _waypoints_in_view(cells, knowledge, swath))
     kept = sorted(used, key=used.__getitem__)
     hyps = tuple(
         Hypothesis(used[k], h.a, h.b, h.cells, h.status, h.weight)

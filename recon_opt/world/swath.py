@@ -14,6 +14,8 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
+import numpy as np
+
 from recon_opt.models import DEFAULT_SONAR_RANGE_M, Cell, Knowledge, Seabed, check_sonar_range
 from recon_opt.world.seabed import supercover
 
@@ -52,7 +54,7 @@ class Swath:
     range_m: float = DEFAULT_SONAR_RANGE_M
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "range_m", check_sonar_range(self.range_m, self.n * self.cell_m))
+        object.__setattr__(self, "range_m", check_sonar_range(self.range_m))
 
     @classmethod
     def of(cls, grid: Seabed | Knowledge, range_m: float = DEFAULT_SONAR_RANGE_M) -> Swath:
@@ -66,7 +68,7 @@ class Swath:
 
     @property
     def width_m(self) -> float:
-        """The swath's width in metres: the range each side."""
+        """The swath's width in metres: twice the range."""
         return 2 * self.range_m
 
     def leg(self, a: Cell, b: Cell) -> tuple[Cell, ...]:
@@ -79,7 +81,7 @@ class Swath:
         return _leg_cells(cell, cell, self.n, self.reach)
 
 
-@lru_cache(maxsize=1 << 16)
+@lru_cache(maxsize=4096)
 def _leg_cells(a: Cell, b: Cell, n: int, reach: float) -> tuple[Cell, ...]:
     """The supercover of ``a``–``b``, then the grid's other cells whose centres lie within
     ``reach`` cells of the segment, sorted stably by the squared distance of their centres
@@ -99,20 +101,15 @@ def _band(a: Cell, b: Cell, n: int, reach: float) -> list[Cell]:
     dr, dc = br - ar, bc - ac
     length2 = dr * dr + dc * dc
     wide = math.floor(reach)
-    limit = reach * reach * (1 + _TOLERANCE)
-    rows = range(max(0, min(ar, br) - wide), min(n - 1, max(ar, br) + wide) + 1)
-    cols = range(max(0, min(ac, bc) - wide), min(n - 1, max(ac, bc) + wide) + 1)
-    out: list[Cell] = []
-    for r in rows:
-        for c in cols:
-            pr, pc = r - ar, c - ac
-            along = pr * dr + pc * dc  # the projection on the track, times its length
-            if length2 == 0 or along <= 0:
-                d2 = float(pr * pr + pc * pc)
-            elif along >= length2:
-                d2 = float((r - br) ** 2 + (c - bc) ** 2)
-            else:
-                d2 = (pr * pr + pc * pc) - along * along / length2
-            if d2 <= limit:
-                out.append((r, c))
-    return out
+    rows = np.arange(max(0, min(ar, br) - wide), min(n - 1, max(ar, br) + wide) + 1)
+    cols = np.arange(max(0, min(ac, bc) - wide), min(n - 1, max(ac, bc) + wide) + 1)
+    r, c = np.meshgrid(rows, cols, indexing="ij")
+    pr, pc = r - ar, c - ac
+    d2 = (pr * pr + pc * pc).astype(float)  # to a, where the nearest point of the track is a
+    if length2:
+        along = pr * dr + pc * dc  # the projection on the track, times its length
+        d2 = np.where(along >= length2, (r - br) ** 2 + (c - bc) ** 2, d2)
+        inside = (along > 0) & (along < length2)
+        d2 = np.where(inside, d2 - along * along / length2, d2)
+    keep = d2 <= reach * reach * (1 + _TOLERANCE)
+    return list(zip(r[keep].tolist(), c[keep].tolist(), strict=True))

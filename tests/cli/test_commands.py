@@ -82,7 +82,7 @@ BAD = [
     ),
     (
         ["mission", "--fleet", "@g.toml:[[vehicle]]\nname = 'a'\nsonar_range = -1\n"],
-        "vehicle 'a': sonar range must be a positive number, got -1",
+        "vehicle 'a': sonar range must be a finite number of metres > 0, got -1",
     ),
     (
         ["mission", "--fleet", "@h.toml:[[vehicle]]\nname = 'a'\nsonar_range = 1500\n"],

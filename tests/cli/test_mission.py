@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -93,3 +94,36 @@ def test_a_fine_grid_mission_reports_its_sonar_and_replays(
     replay = json.loads((tmp_path / "p.json").read_text())["replay"]
     assert replay["config"]["sonar_range_m"] == 70.0
     assert main(["mission", "--replay", str(tmp_path / "p.json")]) == 0
+
+
+@pytest.mark.parametrize("name", ["full_n10_40m.json", "greedy_n12_40m.json"])
+def test_a_fine_grid_log_without_a_sonar_range_replays(
+    name: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Logs of 40 m cells written before the sonar's range was a setting fly again as they
+    flew (each leg observing the cells it touches), not with the 50 m sonar."""
+    from recon_opt.options.replay import fly, spec_from_dict
+    from tests.paths import DATA
+
+    log = DATA / "logs" / name
+    recorded = json.loads(log.read_text())
+    assert "sonar_range_m" not in recorded["replay"]
+    assert main(["mission", "--replay", str(log), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["replay_matches"] is True
+    spec = spec_from_dict(recorded)
+    assert spec.sonar_range_m == 20.0
+    config = spec.config and dataclasses.replace(spec.config, sonar_range_m=50.0)
+    wide = dataclasses.replace(spec, sonar_range_m=50.0, config=config)
+    assert fly(wide).distance_m != recorded["distance_m"]
+
+
+def test_the_default_sonar_flies_areas_narrower_than_its_swath(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """On an 80 m area the default 50 m sonar sees the whole width: nothing to refuse, unless
+    the range is given."""
+    argv = ["mission", "--n", "8", "--side", "80", "--seed", "1", "--planner", "greedy"]
+    assert main(argv) == 0
+    assert "sonar 50 m each side" in capsys.readouterr().out
+    assert main([*argv, "--sonar-range", "50"]) == 2
+    assert "--sonar-range must be at most 40 m" in capsys.readouterr().err

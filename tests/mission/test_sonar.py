@@ -99,8 +99,8 @@ def test_a_waypoint_covers_the_hypotheses_in_view_of_it() -> None:
     wide = build_instance(kn, layers, (0, 0), swath=Swath.of(kn))
     narrow = build_instance(kn, layers, (0, 0))
     assert wide.waypoints == narrow.waypoints
-    for k in range(wide.n_waypoints):
-        assert set(narrow.coverage[k]) <= set(range(len(narrow.hypotheses)))
+    for w, cov in zip(narrow.waypoints, narrow.coverage, strict=True):
+        assert all(w.cell in narrow.hypotheses[k].cells for k in cov)
     covered_wide = sum(len(c) for c in wide.coverage)
     covered_narrow = sum(len(c) for c in narrow.coverage)
     assert covered_wide > covered_narrow
@@ -123,3 +123,22 @@ def test_a_fleet_flies_each_vehicles_sonar() -> None:
                 assert set(leg.observed) <= set(swath.leg(leg.start, leg.end))
     same = FleetConfig.identical(2, sonar_range_m=60.0)
     assert {a.sonar_range_m for a in same.assets} == {60.0}
+
+
+def test_a_plan_flies_to_a_known_waypoint_while_its_view_holds_unknown_cells() -> None:
+    """A waypoint seen complex on the way is flown to when cells in view of it are still
+    unknown (they are what the plan counted on), and skipped once all are known."""
+    from recon_opt.mission.vehicle import AUV
+    from recon_opt.models import Phase
+    from recon_opt.world.seabed import seabed_from_ascii
+
+    sb = seabed_from_ascii("\n".join(["#" * 9] * 9), side_m=9 * 40.0)  # 40 m cells
+    v = AUV(sb, 10_000.0, start=(4, 0))
+    v.fly((4, 3), Phase.PLAN)
+    assert v.knowledge.at((4, 4)) is CellState.COMPLEX  # one past the end, 40 m away
+    assert v.knowledge.at((3, 4)) is CellState.UNKNOWN  # √2 cells, 57 m from the end
+    assert v.fly_plan([(4, 4)]) is None
+    assert v.pos == (4, 4)
+    flown = len(v.legs)
+    assert v.fly_plan([(4, 3)]) is None
+    assert len(v.legs) == flown

@@ -148,9 +148,13 @@ def test_a_point_sees_the_cells_within_range_of_it() -> None:
 def test_bad_sonar_ranges_are_refused(value: object, message: str) -> None:
     with pytest.raises(ReconInputError, match=message.replace("(", r"\(").replace(")", r"\)")):
         check_sonar_range(value, AREA_M)
-    with pytest.raises(ReconInputError, match="sonar range"):
-        Swath(20, 100.0, value)  # type: ignore[arg-type]
+    if "at most" not in message:
+        with pytest.raises(ReconInputError, match="sonar range"):
+            Swath(20, 100.0, value)  # type: ignore[arg-type]
 
 
 def test_a_swath_as_wide_as_the_area_is_allowed() -> None:
+    """A user's range may make a swath as wide as the area; a default range on an area
+    narrower than its swath observes the whole width (nothing to refuse)."""
     assert check_sonar_range(1000, AREA_M) == 1000.0
+    assert len(Swath(8, 10.0).leg((4, 0), (4, 7))) == 64
