@@ -500,7 +500,8 @@ def run_fleet_mission(
         The vehicles and their rendezvous.
     config
         How the rounds are planned (planner, time limit, λ, β, confidence, seed, …); its
-        endurance is not used (each vehicle has its own); default :class:`MissionConfig()`.
+        endurance and sonar range are not used (each vehicle has its own); default
+        :class:`MissionConfig()`.
     on_round
         Called after each round is planned.
     stop
