@@ -100,6 +100,7 @@ def run(args: argparse.Namespace) -> int:
     from recon_opt import __version__
     from recon_opt.formats.documents import log_to_dict, write_document
     from recon_opt.mission.baselines import run_baseline
+    from recon_opt.mission.certify import certify
     from recon_opt.mission.summaries import fleet_summary, mission_summary
     from recon_opt.models.fleet import FleetLog
     from recon_opt.options.mission import spec_of
@@ -142,7 +143,8 @@ def run(args: argparse.Namespace) -> int:
     elif isinstance(log, FleetLog):
         say(fleet_summary(log, oracle) + "\n")
     else:
-        say(mission_summary(log, oracle) + "\n")
+        certified = certify(spec.seabed, spec.sonar_range_m)
+        say(mission_summary(log, oracle, certified) + "\n")
     if args.replay is not None:
         same = "the same outcome, distance and corridor"
         verdict = f"{same} as {args.replay}" if not changed else f"differs: {', '.join(changed)}"

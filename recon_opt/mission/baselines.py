@@ -1,4 +1,5 @@
-"""The baselines a mission is compared with (SPEC §7): full coverage, SeeByte, the oracle."""
+"""The baselines a mission is compared with (SPEC §7): full coverage, SeeByte, the oracle, and
+the certifying oracle (:mod:`recon_opt.mission.certify`)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import time
 import numpy as np
 
 from recon_opt.mission.audit import audit
+from recon_opt.mission.certify import certify
 from recon_opt.mission.vehicle import AUV, EnduranceSpentError
 from recon_opt.models import (
     DEFAULT_SONAR_RANGE_M,
@@ -20,12 +22,12 @@ from recon_opt.models import (
 )
 from recon_opt.models.fleet import DEFAULT_ENDURANCE_M
 from recon_opt.world.corridors import corners, known_corridor, shortest_corridor
-from recon_opt.world.survey import cells_along, lawnmower_route
+from recon_opt.world.survey import cells_along, lawnmower_route, route_length_m
 from recon_opt.world.swath import Swath
 
 __all__ = ["BASELINES", "boustrophedon_route", "coverage_rows", "run_baseline", "seebyte_lanes"]
 
-BASELINES = ("full", "seebyte", "oracle")
+BASELINES = ("full", "seebyte", "oracle", "certify")
 
 
 def coverage_rows(swath: Swath) -> list[int]:
@@ -110,8 +112,9 @@ def run_baseline(
     sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
 ) -> MissionLog:
     """A baseline mission: ``full`` (boustrophedon), ``seebyte`` (diagonal / side / diagonal)
-    or ``oracle`` (knows the seabed), each followed by the shortest flat corridor, with a
-    sonar of ``sonar_range_m`` metres each side.
+    or ``oracle`` (knows the seabed), each followed by the shortest flat corridor, or
+    ``certify`` (knows the seabed, observes a proof), with a sonar of ``sonar_range_m``
+    metres each side.
 
     Full coverage flies rows a swath apart (:func:`coverage_rows`; every row with 100 m
     cells).  SeeByte's scheme (paper §1, Figure 2) is
@@ -124,10 +127,15 @@ def run_baseline(
     oracle flies the lawnmower, then the corridor: nearly a lower bound, not a
     competitor (a mission that confirms a corridor with a shorter approach can
     fly a little less).  Without a corridor, full and SeeByte end with "no passage"
-    once all is classified; the oracle after the lawnmower.
+    once all is classified; the oracle after the lawnmower.  The certifying oracle flies the
+    lawnmower, then the route of :func:`~recon_opt.mission.certify.certify`, which observes
+    a flat corridor or a barrier of complex cells: its log reports that corridor, and "no
+    passage" once the barrier is observed.
     """
     if kind not in BASELINES:
         raise ReconInputError(f"baseline must be one of {', '.join(BASELINES)}, got {kind!r}")
+    if kind == "certify":
+        return _certified(seabed, endurance_m, sonar_range_m)
     t0 = time.perf_counter()
     n = seabed.n
     v = AUV(seabed, endurance_m, sonar_range_m=sonar_range_m)
@@ -165,4 +173,40 @@ def run_baseline(
     )
     if kind != "oracle":
         audit(log, seabed)
+    return log
+
+
+def _certified(seabed: Seabed, endurance_m: float, sonar_range_m: float) -> MissionLog:
+    """The certifying oracle's mission: the lawnmower, then the route that observes a
+    certificate (:func:`~recon_opt.mission.certify.certify`), audited."""
+    t0 = time.perf_counter()
+    found = certify(seabed, sonar_range_m)
+    v = AUV(seabed, endurance_m, sonar_range_m=sonar_range_m)
+    corridor = found.kind == "corridor"
+    try:
+        v.fly_route(list(lawnmower_route(seabed.n))[1:], Phase.SURVEY)
+        v.fly_route(list(found.route[1:]), Phase.CONFIRM)
+        outcome = Outcome.CORRIDOR if corridor else Outcome.NO_PASSAGE
+    except EnduranceSpentError:
+        outcome = Outcome.ENDURANCE
+    cells = list(found.cells) if corridor and outcome is Outcome.CORRIDOR else []
+    known = known_corridor(v.knowledge) if cells else None
+    log = MissionLog(
+        method="certify",
+        n=seabed.n,
+        side_m=seabed.side_m,
+        legs=tuple(v.legs),
+        rounds=(),
+        replans=(),
+        outcome=outcome,
+        corridor=tuple(corners(cells)),
+        corridor_cells=tuple(sorted(set(cells))),
+        corridor_length_m=route_length_m(cells, seabed.cell_m),
+        observed_fraction=v.knowledge.observed_fraction,
+        known_corridor=known.vertices if known else (),
+        known_corridor_length_m=known.length_m if known else 0.0,
+        sonar_range_m=v.swath.range_m,
+        wall_time_s=time.perf_counter() - t0,
+    )
+    audit(log, seabed)
     return log

@@ -375,7 +375,7 @@ def _lower_bound(problem: _Problem) -> tuple[float, list[Cell]]:
     """The bound in cells (the least ``V(a, b)``, see the module's docstring) and the path
     ``a → b`` of the pair that gives it (empty when the budget ran out first)."""
     pairs = _pairs(problem)
-    best, best_path = math.inf, []
+    best, best_path = math.inf, list[Cell]()
     for k, (g2, a, b) in enumerate(pairs):
         if g2 >= best:
             return best, best_path
@@ -435,7 +435,11 @@ def _cheapest_path(problem: _Problem, cost: Callable[[Cell], float]) -> list[Cel
 def _best_route(problem: _Problem, pair_path: list[Cell]) -> tuple[list[Cell], list[Cell]]:
     """The shortest route over the candidate certificate paths, and its path."""
     d0 = problem.d0
-    candidates = [_cheapest_path(problem, lambda c, lam=lam: 1.0 + lam * d0[c]) for lam in _LAMBDAS]
+
+    def weighted(lam: float) -> Callable[[Cell], float]:
+        return lambda c: 1.0 + lam * float(d0[c])
+
+    candidates = [_cheapest_path(problem, weighted(lam)) for lam in _LAMBDAS]
     if pair_path:
         candidates.append(pair_path)
     best: tuple[float, list[Cell], list[Cell]] | None = None

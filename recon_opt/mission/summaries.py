@@ -6,6 +6,7 @@ import statistics
 from collections.abc import Sequence
 
 from recon_opt.formats.tables import table
+from recon_opt.mission.certify import Certificate
 from recon_opt.models import Cell, Knowledge, MissionLog, Outcome, Seabed
 from recon_opt.models.fleet import FleetLog
 from recon_opt.world.swath import Swath
@@ -31,8 +32,12 @@ def observed_by(logs: Sequence[MissionLog], seabed: Seabed) -> Knowledge:
     return Knowledge.unknown(seabed.n, seabed.side_m).observe(cells, seabed)
 
 
-def mission_summary(log: MissionLog, oracle: MissionLog | None = None) -> str:
-    """A readable account of a mission: outcome, distance, rounds, replans, planning time."""
+def mission_summary(
+    log: MissionLog, oracle: MissionLog | None = None, certified: Certificate | None = None
+) -> str:
+    """A readable account of a mission: outcome, distance (after a decision, its ratio to the
+    oracle and, given ``certified``, to the certified lower bound), rounds, replans, planning
+    time."""
     km = log.distance_m / 1000
     lines = [f"outcome     {log.outcome.value.replace('_', ' ')} ({log.method})"]
     ratio = ""
@@ -40,6 +45,9 @@ def mission_summary(log: MissionLog, oracle: MissionLog | None = None) -> str:
     if oracle is not None and oracle.distance_m > 0 and decided:
         times_oracle = log.distance_m / oracle.distance_m
         ratio = f", {times_oracle:.2f} × the oracle's {oracle.distance_m / 1000:.1f} km"
+    if certified is not None and decided:
+        bound = certified.bound_distance_m
+        ratio += f", {log.distance_m / bound:.2f} × the certified bound's {bound / 1000:.1f} km"
     lines.append(f"distance    {km:.2f} km{ratio}")
     if log.corridor:
         lines.append(

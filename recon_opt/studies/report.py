@@ -1,8 +1,9 @@
 """A study's tables and figures, from its store: missions by seabed kind and method, solver
 runs by set, method and time limit.
 
-Mission rows: distance to a decision (median and 90th percentile), its ratio to the oracle and
-to full coverage on the same seabed (both flown by each task), rounds, replans, planning time
+Mission rows: distance to a decision (median and 90th percentile), its ratio to the oracle, to
+the certified bound (:mod:`recon_opt.mission.certify`; rows of older studies have none) and to
+full coverage on the same seabed (each computed by each task), rounds, replans, planning time
 per round, and how often the outcome is the truth's.  Solver rows: how often a run proves the
 optimum (and within 1 s), how often it decides (a gap of at most 1 %), the median gap to its own
 bound and to the best bound of any run of the instance, how often it reaches the best value of
@@ -113,6 +114,7 @@ def mission_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str
         "n",
         "distance km (median / p90)",
         "× oracle (median)",
+        "× certified bound (median)",
         "× full (median)",
         "rounds",
         "replans",
@@ -124,6 +126,8 @@ def mission_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str
         km = [_num(r, "distance_m") / 1000 for r in rs]
         oracle = [_num(r, "distance_m") / _num(r, "oracle_distance_m") for r in rs]
         full = [_num(r, "distance_m") / _num(r, "full_distance_m") for r in rs]
+        bound = [_num(r, "distance_m") / _num(r, "certified_bound_m") for r in rs]
+        bound = [b for b in bound if math.isfinite(b)]  # rows of older studies have none
         right = sum(map(right_outcome, rs))
         planned = [_num(r, "planning_median_s") for r in rs if _num(r, "rounds") > 0]
         body.append(
@@ -133,6 +137,7 @@ def mission_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str
                 len(rs),
                 f"{median(km):.1f} / {p90(km):.1f}",
                 f"{median(oracle):.2f}",
+                f"{median(bound):.2f}" if bound else "–",
                 f"{median(full):.2f}",
                 f"{median(_num(r, 'rounds') for r in rs):.0f}",
                 f"{median(_num(r, 'replans') for r in rs):.0f}",

@@ -43,6 +43,7 @@ SOLVE_FIELDS = ("status", "objective", "bound", "gap", "runtime", "time_to_first
 
 def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
     from recon_opt.formats.documents import log_to_dict
+    from recon_opt.mission.certify import certify
     from recon_opt.options.mission import spec_of
     from recon_opt.options.replay import fly
     from recon_opt.world.corridors import flat_corridor_exists
@@ -52,6 +53,7 @@ def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
     doc = log_to_dict(log)
     times = [r.planning_time_s for r in log.rounds]
     meetings = doc.get("rendezvous", [])
+    certified = certify(spec.seabed, spec.sonar_range_m)
     return {
         **{k: doc[k] for k in MISSION_FIELDS},
         # one vehicle flies without stopping, at the fleet's default speed
@@ -62,6 +64,10 @@ def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
         "corridor_exists": flat_corridor_exists(spec.seabed),
         "oracle_distance_m": _baseline_m(spec, "oracle"),
         "full_distance_m": _baseline_m(spec, "full"),
+        # the certifying oracle: the lawnmower and a route that observes a certificate, and
+        # the lawnmower and a lower bound on any such route
+        "certified_distance_m": certified.distance_m,
+        "certified_bound_m": certified.bound_distance_m,
         "planning_median_s": statistics.median(times) if times else 0.0,
     }
 
