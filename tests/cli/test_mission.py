@@ -52,11 +52,14 @@ def test_mission_json_contract(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert (frames / "mission.gif").exists()
 
 
-@pytest.mark.parametrize("baseline", ["full", "seebyte", "oracle"])
+@pytest.mark.parametrize("baseline", ["full", "seebyte", "oracle", "certify"])
 def test_mission_baselines(baseline: str, capsys: pytest.CaptureFixture[str]) -> None:
-    """`mission --baseline` flies the baseline and prints its summary."""
+    """`mission --baseline` flies the baseline and prints its summary, with its ratio to the
+    oracle and to the certified bound."""
     assert main(["mission", "--n", "10", "--seed", "1", "--baseline", baseline]) == 0
-    assert f"({baseline})" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert f"({baseline})" in out
+    assert "× the oracle's" in out and "× the certified bound's" in out
 
 
 def test_mission_barrier_check(capsys: pytest.CaptureFixture[str]) -> None:

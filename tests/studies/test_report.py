@@ -67,3 +67,18 @@ def test_the_solver_table_keeps_mf_runs_apart() -> None:
         ("recon", "100 %"),
         ("recon (mf)", "100 %"),
     ]
+
+
+def test_the_mission_table_has_the_ratio_to_the_certified_bound() -> None:
+    """The median ratio of the distance to ``certified_bound_m``; a dash for rows of studies
+    that did not record it."""
+    from recon_opt.studies.report import mission_table
+
+    base = {"kind": "mission", "error": None, "corridor_exists": True, "outcome": "corridor"}
+    base |= {"distance_m": 9000.0, "oracle_distance_m": 8000.0, "full_distance_m": 30000.0}
+    base |= {"rounds": 3, "replans": 1, "planning_median_s": 0.1, "method": "auto"}
+    head, _, with_bound = mission_table([{**base, "certified_bound_m": 7500.0}]).splitlines()
+    assert "× certified bound (median)" in head
+    assert "1.20" in with_bound.split()
+    without = mission_table([base]).splitlines()[2]
+    assert "–" in without.split()
