@@ -59,7 +59,8 @@ def test_mission_baselines(baseline: str, capsys: pytest.CaptureFixture[str]) ->
     assert main(["mission", "--n", "10", "--seed", "1", "--baseline", baseline]) == 0
     out = capsys.readouterr().out
     assert f"({baseline})" in out
-    assert "× the oracle's" in out and "× the certified bound's" in out
+    assert "× the oracle's" in out
+    assert "× the certified bound's" in out
 
 
 def test_mission_barrier_check(capsys: pytest.CaptureFixture[str]) -> None:

@@ -12,7 +12,7 @@ import itertools
 import math
 from collections import deque
 from fractions import Fraction
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import pytest
@@ -62,7 +62,7 @@ def _centre_within(p: Cell, q: Cell, cell: Cell, reach: float) -> bool:
     return math.hypot(px + t * dx - cx, py + t * dy - cy) <= reach * (1 + 1e-9)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _leg(p: Cell, q: Cell, n: int, reach: float) -> frozenset[Cell]:
     return frozenset(
         c
