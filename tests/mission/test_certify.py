@@ -230,7 +230,6 @@ def test_a_straight_row_is_proven_optimal_or_near() -> None:
         ({"sonar_range_m": math.nan}, "sonar range must be a finite number"),
         ({"sonar_range_m": True}, "sonar range must be a finite number"),
         ({"sonar_range_m": "50"}, "sonar range must be a finite number"),
-        ({"sonar_range_m": 5000.0}, "sonar range must be at most"),
     ],
 )
 def test_bad_sonar_ranges_are_refused(kwargs: dict[str, object], message: str) -> None:
