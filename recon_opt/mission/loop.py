@@ -32,6 +32,7 @@ from recon_opt.formats.tables import table
 from recon_opt.mission.audit import AuditError, audit
 from recon_opt.mission.baselines import BASELINES, run_baseline
 from recon_opt.mission.confirmation import PHASE3_ORDERS, traverse
+from recon_opt.mission.proofs import BARRIER_ROUTES, plan_proof
 from recon_opt.mission.summaries import final_knowledge, mission_summary
 from recon_opt.mission.vehicle import AUV, EnduranceSpentError, StoppedError
 from recon_opt.models import (
@@ -180,6 +181,16 @@ class MissionConfig:
         Metres each side of the track the vehicle's sonar observes (:mod:`recon_opt.world.swath`);
         default :data:`~recon_opt.models.DEFAULT_SONAR_RANGE_M` (50: with 100 m cells a leg
         observes the cells it touches).
+    barrier_route
+        How a barrier check chooses its barrier and flies it, one of
+        :data:`~recon_opt.mission.proofs.BARRIER_ROUTES`: ``"nearest"`` (default: the fewest
+        cells, nearest first) or ``"expected"`` (the barrier of least expected distance to a
+        decision per chance of holding, on the route of least expected distance; see
+        :mod:`recon_opt.mission.proofs`).  The check's timing is the same in both.
+    confidence_learning
+        After ``k`` failed phase-3 attempts the confidence needed is
+        ``1 − (1 − confidence) · confidence_learning^k``: each failure takes this share of the
+        doubt allowed so far.  In (0, 1]; default 1 (the confidence never changes).
     """
 
     planner: str = "auto"
@@ -199,6 +210,8 @@ class MissionConfig:
     replan: str = "always"
     phase3_order: str = "expected"
     sonar_range_m: float = DEFAULT_SONAR_RANGE_M
+    barrier_route: str = "nearest"
+    confidence_learning: float = 1.0
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -232,6 +245,14 @@ class MissionConfig:
                 f"phase3_order must be one of {', '.join(PHASE3_ORDERS)}, got {self.phase3_order!r}"
             )
         check_positive(self.sonar_range_m, "sonar range")
+        if self.barrier_route not in BARRIER_ROUTES:
+            raise ReconInputError(
+                f"barrier_route must be one of {', '.join(BARRIER_ROUTES)}, "
+                f"got {self.barrier_route!r}"
+            )
+        learn = self.confidence_learning
+        if isinstance(learn, bool) or not isinstance(learn, int | float) or not 0 < learn <= 1:
+            raise ReconInputError(f"confidence learning must lie in (0, 1], got {learn!r}")
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
@@ -246,16 +267,28 @@ class RoundStep:
     corridor: Corridor | None = None
 
 
-def round_step(cfg: MissionConfig, knowledge: Knowledge, cand: Corridor | None) -> RoundStep:
-    """The round's step for a vehicle knowing ``knowledge``, with candidate corridor ``cand``.
+def confidence_needed(cfg: MissionConfig, failed: int) -> float:
+    """The known-flat fraction a candidate needs for phase 3 after ``failed`` failed attempts:
+    ``1 − (1 − cfg.confidence) · cfg.confidence_learning^failed``."""
+    if cfg.confidence_learning == 1.0 or failed <= 0:
+        return cfg.confidence
+    return 1.0 - (1.0 - cfg.confidence) * cfg.confidence_learning**failed
+
+
+def round_step(
+    cfg: MissionConfig, knowledge: Knowledge, cand: Corridor | None, failed: int = 0
+) -> RoundStep:
+    """The round's step for a vehicle knowing ``knowledge``, with candidate corridor ``cand``,
+    after ``failed`` failed phase-3 attempts.
 
     The candidate is traversed if it is confident (known flat fraction at least
-    ``cfg.confidence``); with the barrier check, the smallest open barrier is checked
+    :func:`confidence_needed`); with the barrier check, the smallest open barrier is checked
     instead if it is likelier than the candidate, weighed for every candidate with
     ``cfg.barrier_first`` and only for one short of the confidence without.  One rule for
     the single vehicle and the fleet.
     """
-    confident = cand is not None and cand.known_flat_fraction >= cfg.confidence
+    needed = confidence_needed(cfg, failed)
+    confident = cand is not None and cand.known_flat_fraction >= needed
     if cfg.barrier_check and (cfg.barrier_first or not confident):
         barrier = minimum_barrier(knowledge)
         if barrier and barrier_is_likelier(knowledge, barrier, cand):
@@ -263,13 +296,26 @@ def round_step(cfg: MissionConfig, knowledge: Knowledge, cand: Corridor | None) 
     return RoundStep(corridor=cand if confident else None)
 
 
-def check_barrier(vehicle: AUV, barrier: tuple[Cell, ...], elapsed: float) -> RoundRecord:
-    """Fly to the barrier's cells, nearest first, until one is found flat or all are known;
-    the round's record has status :attr:`RoundStatus.BARRIER` and ``elapsed`` as planning time."""
+def check_barrier(
+    vehicle: AUV,
+    barrier: tuple[Cell, ...],
+    elapsed: float,
+    route: Sequence[Cell] | None = None,
+) -> RoundRecord:
+    """Fly to the barrier's cells, nearest first (or in the order of ``route``, skipping cells
+    already known), until one is found flat or all are known; the round's record has status
+    :attr:`RoundStatus.BARRIER` and ``elapsed`` as planning time."""
     left = set(barrier)
     flown: list[Cell] = [vehicle.pos]
+    queue = list(route) if route is not None else None
     while left:
-        target = min(left, key=lambda c: (math.dist(c, vehicle.pos), c))
+        if queue is None:
+            target = min(left, key=lambda c: (math.dist(c, vehicle.pos), c))
+        else:
+            queue = [c for c in queue if c in left]
+            if not queue:
+                break
+            target = queue.pop(0)
         vehicle.fly(target, Phase.PLAN)
         flown.append(target)
         known = vehicle.knowledge
@@ -619,9 +665,9 @@ class SingleFlight:
                 cand = candidate_corridor(v.knowledge, self.layers, hyps)
                 v.round += 1
                 began = time.perf_counter()
-                step = round_step(self.cfg, v.knowledge, cand)
+                step = round_step(self.cfg, v.knowledge, cand, self.attempts)
                 if step.barrier:
-                    self._record(check_barrier(v, step.barrier, time.perf_counter() - began))
+                    self._record(self._check(step.barrier, began))
                     self.rest = ()
                 elif step.corridor is not None:
                     self.attempts, self.rest = self.attempts + 1, ()
@@ -634,6 +680,16 @@ class SingleFlight:
             return Outcome.ENDURANCE, None
         except StoppedError:
             return Outcome.INTERRUPTED, None
+
+    def _check(self, barrier: tuple[Cell, ...], began: float) -> RoundRecord:
+        """A barrier check, of ``barrier`` nearest first or of the barrier and route that
+        :func:`~recon_opt.mission.proofs.plan_proof` plans (``cfg.barrier_route``)."""
+        v = self.vehicle
+        if self.cfg.barrier_route == "expected":
+            plan = plan_proof(v.knowledge, v.pos, v.swath)
+            if plan is not None:
+                return check_barrier(v, plan.barrier, time.perf_counter() - began, plan.route)
+        return check_barrier(v, barrier, time.perf_counter() - began)
 
     def _record(self, record: RoundRecord) -> None:
         self.rounds.append(record)

@@ -50,6 +50,8 @@ FLIGHT_OPTIONS = (
     "phase3_order",
     "barrier_check",
     "barrier_first",
+    "barrier_route",
+    "confidence_learning",
     "lam",
     "beta",
     "planner_seed",
@@ -121,6 +123,7 @@ def _loop_rules(p: argparse.ArgumentParser) -> None:
     """When phase 3 starts, the horizon, the replanning rule, phase 3's order, the barrier."""
     from recon_opt.mission import loop as m
     from recon_opt.mission.confirmation import PHASE3_ORDERS
+    from recon_opt.mission.proofs import BARRIER_ROUTES
     from recon_opt.world.barrier import BARRIER_ODDS
 
     p.add_argument(
@@ -164,6 +167,22 @@ def _loop_rules(p: argparse.ArgumentParser) -> None:
         default=m.MissionConfig().barrier_first,
         help="with the barrier check, weigh the barrier first: check a likelier barrier even "
         "when the candidate corridor is confident enough for phase 3 (default on)",
+    )
+    p.add_argument(
+        "--barrier-route",
+        choices=BARRIER_ROUTES,
+        default=m.MissionConfig().barrier_route,
+        help="how a barrier check flies: the fewest cells, nearest first (default nearest), or "
+        "the barrier of least expected distance to a decision per chance of holding, on the "
+        "route of least expected distance (expected)",
+    )
+    p.add_argument(
+        "--confidence-learning",
+        type=float,
+        default=m.MissionConfig().confidence_learning,
+        metavar="G",
+        help="after k failed phase-3 attempts the confidence needed is 1 - (1 - C) G^k, with C "
+        "the --confidence; in (0, 1] (default 1: it never changes)",
     )
 
 
@@ -312,6 +331,8 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         replan=args.replan,
         phase3_order=args.phase3_order,
         sonar_range_m=sonar,
+        barrier_route=args.barrier_route,
+        confidence_learning=args.confidence_learning,
     )
     return MissionSpec(seabed, config, source=source, fleet=fleet, sonar_range_m=sonar)
 

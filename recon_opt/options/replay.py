@@ -48,10 +48,16 @@ __all__ = [
     "written_by",
 ]
 
-PREDATED_SETTINGS: dict[str, Any] = {"barrier_first": False, "phase3_order": "nearer-end"}
+PREDATED_SETTINGS: dict[str, Any] = {
+    "barrier_first": False,
+    "phase3_order": "nearer-end",
+    "barrier_route": "nearest",
+    "confidence_learning": 1.0,
+}
 """The settings a log written before they existed does not record, each with the value its
 mission flew: such a log is flown again with these (the barrier weighed after the candidate's
-confidence, phase 3 from the nearer end), not with the settings' defaults."""
+confidence, phase 3 from the nearer end, barriers of the fewest cells nearest first, a fixed
+confidence), not with the settings' defaults."""
 
 
 @dataclass(frozen=True)

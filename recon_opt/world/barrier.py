@@ -16,8 +16,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 
-from recon_opt.models import Cell, Corridor, Knowledge
+from recon_opt.models import Cell, Corridor, Knowledge, ReconInputError
 
 __all__ = ["BARRIER_ODDS", "barrier_is_likelier", "minimum_barrier"]
 
@@ -31,12 +32,16 @@ Chosen on seeds 0–2 of the mission study (27 seabeds of 20 × 20, heuristic pl
 oracle with a corridor and 1.37 × (p90 2.0 / 2.4 / 2.1 / 2.8) without one."""
 
 
-def minimum_barrier(knowledge: Knowledge) -> tuple[Cell, ...] | None:
+def minimum_barrier(
+    knowledge: Knowledge, capacity: NDArray[np.int64] | None = None
+) -> tuple[Cell, ...] | None:
     """The smallest set of unknown cells that, all complex, proves "no passage".
 
     Returns None if no such set exists (the known flat cells already
     4-connect the sides) and an empty tuple if "no passage" is proven.
-    Cells are ordered by row, then column.
+    Cells are ordered by row, then column.  ``capacity`` (an ``n × n`` array of whole
+    numbers, each at least 1 and below 2²⁰) weighs each unknown cell: the barrier is then the
+    one of least total weight (default: 1 each, the fewest cells).
 
     Examples
     --------
@@ -49,6 +54,11 @@ def minimum_barrier(knowledge: Knowledge) -> tuple[Cell, ...] | None:
     """
     n = knowledge.n
     open_cells = ~knowledge.known_complex
+    big = _BIG
+    if capacity is None:
+        capacity = np.ones((n, n), dtype=np.int64)
+    else:
+        big = _infinite(capacity, knowledge)
     flat = knowledge.known_flat
     # node 2k is cell k's entry, 2k + 1 its exit; the source is 2n², the sink 2n² + 1
     source, sink = 2 * n * n, 2 * n * n + 1
@@ -66,14 +76,14 @@ def minimum_barrier(knowledge: Knowledge) -> tuple[Cell, ...] | None:
             if not open_cells[r, c]:
                 continue
             k = r * n + c
-            arc(2 * k, 2 * k + 1, _BIG if flat[r, c] else 1)
+            arc(2 * k, 2 * k + 1, big if flat[r, c] else int(capacity[r, c]))
             for rr, cc in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
                 if 0 <= rr < n and 0 <= cc < n and open_cells[rr, cc]:
-                    arc(2 * k + 1, 2 * (rr * n + cc), _BIG)
+                    arc(2 * k + 1, 2 * (rr * n + cc), big)
             if c == 0:
-                arc(source, 2 * k, _BIG)
+                arc(source, 2 * k, big)
             if c == n - 1:
-                arc(2 * k + 1, sink, _BIG)
+                arc(2 * k + 1, sink, big)
     from scipy.sparse import csr_matrix  # imported when first needed: commands start faster
     from scipy.sparse.csgraph import breadth_first_order, maximum_flow
 
@@ -82,7 +92,7 @@ def minimum_barrier(knowledge: Knowledge) -> tuple[Cell, ...] | None:
         (np.array(caps, dtype=np.int32), (np.array(tails), np.array(heads))), shape=(size, size)
     )
     flow = maximum_flow(graph, source, sink)
-    if flow.flow_value >= _BIG:
+    if flow.flow_value >= big:  # every cut crosses a known flat cell
         return None
     if flow.flow_value == 0:
         return ()
@@ -98,6 +108,20 @@ def minimum_barrier(knowledge: Knowledge) -> tuple[Cell, ...] | None:
         if open_cells[r, c] and reach[2 * (r * n + c)] and not reach[2 * (r * n + c) + 1]
     ]
     return tuple(cells)
+
+
+def _infinite(capacity: NDArray[np.int64], knowledge: Knowledge) -> int:
+    """A capacity no cut of unknown cells reaches: their weights' sum and one; refuses weights
+    that are not whole numbers of at least 1, or whose sum does not fit the flow's integers."""
+    n = knowledge.n
+    if capacity.shape != (n, n) or not np.issubdtype(capacity.dtype, np.integer):
+        raise ReconInputError(f"capacity must be an {n} x {n} array of whole numbers")
+    if capacity.min() < 1:
+        raise ReconInputError(f"capacities must be at least 1, got {capacity.min()}")
+    total = int(capacity[knowledge.unknown_mask].sum()) + 1
+    if total >= 2**31 - 1:
+        raise ReconInputError(f"capacities sum to {total - 1}, too much for a 32-bit flow")
+    return max(total, 2)
 
 
 def barrier_is_likelier(

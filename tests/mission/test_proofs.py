@@ -1,0 +1,207 @@
+"""Proofs of no passage planned by expected distance, and a confidence that learns from failed
+phase-3 attempts: their settings' bad input, weighted barriers, routes, and missions."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from recon_opt.cli import main
+from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
+from recon_opt.mission.loop import MissionConfig, audit, confidence_needed, run_mission
+from recon_opt.mission.proofs import (
+    ProofPlan,
+    barrier_candidates,
+    expected_proof_m,
+    plan_proof,
+    proof_route,
+)
+from recon_opt.models import CellState, Knowledge, Outcome, ReconInputError, RoundStatus
+from recon_opt.world.barrier import minimum_barrier
+from recon_opt.world.corridors import flat_corridor_exists
+from recon_opt.world.seabed import random_seabed
+
+BAD_CONFIG = [
+    ({"barrier_route": "shortest"}, "barrier_route must be one of nearest, expected"),
+    ({"barrier_route": ""}, "barrier_route must be one of"),
+    ({"confidence_learning": 0.0}, "confidence learning must lie in (0, 1], got 0.0"),
+    ({"confidence_learning": -0.5}, "confidence learning must lie in (0, 1]"),
+    ({"confidence_learning": 1.5}, "confidence learning must lie in (0, 1]"),
+    ({"confidence_learning": math.nan}, "confidence learning must lie in (0, 1]"),
+    ({"confidence_learning": True}, "confidence learning must lie in (0, 1], got True"),
+    ({"confidence_learning": "0.5"}, "confidence learning must lie in (0, 1], got '0.5'"),
+]
+
+
+@pytest.mark.parametrize(("settings", "message"), BAD_CONFIG)
+def test_bad_settings_are_refused(settings: dict[str, object], message: str) -> None:
+    """A barrier route not in the list, a learning rate outside (0, 1] or not a number."""
+    with pytest.raises(ReconInputError) as info:
+        MissionConfig(**settings)  # type: ignore[arg-type]
+    assert message in str(info.value)
+
+
+BAD_ARGV = [
+    (["--barrier-route", "tsp"], "invalid choice: 'tsp'"),
+    (["--confidence-learning", "0"], "confidence learning must lie in (0, 1], got 0.0"),
+    (["--confidence-learning", "2"], "confidence learning must lie in (0, 1], got 2.0"),
+    (["--confidence-learning", "nan"], "confidence learning must lie in (0, 1]"),
+    (["--confidence-learning", "half"], "invalid float value: 'half'"),
+    (["--vehicles", "2", "--barrier-route", "expected"], "a fleet checks barriers nearest"),
+    (["--vehicles", "2", "--confidence-learning", "0.5"], "a fleet checks barriers nearest"),
+]
+
+
+@pytest.mark.parametrize(("argv", "message"), BAD_ARGV)
+def test_bad_options_exit_2(
+    argv: list[str], message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The options' bad values: exit 2 with a one-line message and no traceback."""
+    assert main(["mission", "--n", "8", *argv]) == 2
+    err = capsys.readouterr().err
+    assert message in err
+    assert "Traceback" not in err
+
+
+def test_a_fleet_refuses_the_new_settings() -> None:
+    """A fleet flies barriers nearest first at a fixed confidence."""
+    sb = random_seabed(10, 0.5, 2.0, 1)
+    for cfg in (MissionConfig(barrier_route="expected"), MissionConfig(confidence_learning=0.5)):
+        with pytest.raises(ReconInputError, match="a fleet checks barriers nearest"):
+            run_fleet_mission(sb, FleetConfig.identical(2), cfg)
+
+
+@pytest.mark.parametrize(
+    ("confidence", "learning", "failed", "needed"),
+    [
+        (0.25, 1.0, 5, 0.25),
+        (0.25, 0.5, 0, 0.25),
+        (0.25, 0.5, 1, 0.625),
+        (0.25, 0.5, 2, 0.8125),
+        (0.0, 0.5, 3, 0.875),
+        (1.0, 0.5, 3, 1.0),
+    ],
+)
+def test_confidence_needed(confidence: float, learning: float, failed: int, needed: float) -> None:
+    """``1 − (1 − C) G^k`` after k failed attempts."""
+    cfg = MissionConfig(confidence=confidence, confidence_learning=learning)
+    assert confidence_needed(cfg, failed) == pytest.approx(needed)
+
+
+BAD_CAPACITY = [
+    (np.ones((3, 4), dtype=np.int64), "must be an 3 x 3 array of whole numbers"),
+    (np.ones((3, 3)), "must be an 3 x 3 array of whole numbers"),
+    (np.zeros((3, 3), dtype=np.int64), "capacities must be at least 1, got 0"),
+    (np.full((3, 3), 2**30, dtype=np.int64), "too much for a 32-bit flow"),
+]
+
+
+@pytest.mark.parametrize(("capacity", "message"), BAD_CAPACITY)
+def test_bad_capacities_are_refused(capacity: np.ndarray, message: str) -> None:
+    """A weighted barrier's capacities: the grid's shape, whole numbers, at least 1, in range."""
+    with pytest.raises(ReconInputError) as info:
+        minimum_barrier(Knowledge.unknown(3), capacity)
+    assert message in str(info.value)
+
+
+def test_a_weighted_barrier_avoids_heavy_cells() -> None:
+    """On an unknown 3 × 3 grid every column is a barrier of three cells; unit weights take
+    the first, a heavy first column moves the cut; ones give the unweighted barrier."""
+    k = Knowledge.unknown(3)
+    assert minimum_barrier(k, np.ones((3, 3), dtype=np.int64)) == minimum_barrier(k)
+    cap = np.ones((3, 3), dtype=np.int64)
+    cap[:, 0] = 5
+    cut = minimum_barrier(k, cap)
+    assert cut is not None and len(cut) == 3
+    assert all(c[1] != 0 for c in cut)
+
+
+def _map(text: str) -> tuple[Knowledge, np.ndarray]:
+    """Knowledge of ``#`` (complex), ``.`` (flat) and ``?`` (unknown) in 100 m cells, and flat
+    chances of 0.5 for the unknown."""
+    rows = text.split()
+    state = np.array(
+        [
+            [
+                {"#": CellState.COMPLEX, ".": CellState.FLAT, "?": CellState.UNKNOWN}[ch]
+                for ch in row
+            ]
+            for row in rows
+        ],
+        dtype=np.int8,
+    )
+    k = Knowledge(state, side_m=100.0 * len(rows))
+    chance = np.where(k.known_flat, 1.0, np.where(k.known_complex, 0.0, 0.5))
+    return k, chance
+
+
+def test_expected_proof_distance_by_hand() -> None:
+    """Two unknown cells in the middle column: flying to the near one (one cell away), then
+    the far one (two more), costs 100 + 0.5 × 200 m; the best route does no worse."""
+    k, chance = _map(".?.\n.#.\n.?.")
+    barrier = ((0, 1), (2, 1))
+    near_first = expected_proof_m([(2, 1), (0, 1)], barrier, k, (2, 2), chance)
+    assert near_first == pytest.approx(100 * math.sqrt(1) + 0.5 * 200)
+    route, best = proof_route(barrier, k, (2, 2), chance)
+    assert best <= near_first + 1e-9
+    assert set(route) == set(barrier)
+
+
+def test_a_leg_along_the_barrier_sees_its_cells() -> None:
+    """A column of unknown cells is seen whole by one leg from end to end: the best route
+    flies to the ends only, and costs less than cell by cell."""
+    k, chance = _map(".?...\n.?...\n.?...\n.?...\n.?...")
+    barrier = tuple((r, 1) for r in range(5))
+    route, best = proof_route(barrier, k, (0, 1), chance)
+    cell_by_cell = expected_proof_m([(r, 1) for r in range(5)], barrier, k, (0, 1), chance)
+    assert best <= cell_by_cell + 1e-9
+    assert math.isclose(cell_by_cell, 100 * (0.5 + 0.25 + 0.125 + 0.0625))
+
+
+def test_plan_proof_takes_the_likeliest_per_metre() -> None:
+    """Two open barriers of one cell each, as far from the vehicle: the one whose cell is
+    likelier complex is planned; no open barrier, no plan."""
+    k, chance = _map(".?.?.\n#####\n#####\n#####\n#####")
+    chance[0, 1], chance[0, 3] = 0.9, 0.1
+    assert set(barrier_candidates(k, chance, (0, 2))) >= {((0, 3),)}
+    plan = plan_proof(k, (0, 2), chance=chance)
+    assert isinstance(plan, ProofPlan) and plan.barrier == ((0, 3),)
+    assert plan.holds == pytest.approx(0.9)
+    flat_row = Knowledge(np.full((3, 3), CellState.FLAT, dtype=np.int8))
+    assert plan_proof(flat_row, (0, 0)) is None
+
+
+@pytest.mark.parametrize("seed", [0, 3, 7, 11])
+def test_missions_with_expected_proofs_are_right_and_repeat(seed: int) -> None:
+    """Seeded missions with proofs planned by expected distance and a learning confidence:
+    audited, right, and the same twice."""
+    rng = np.random.default_rng(seed)
+    sb = random_seabed(
+        int(rng.integers(8, 13)), float(rng.uniform(0.4, 0.7)), float(rng.uniform(0.5, 2.5)), seed
+    )
+    cfg = MissionConfig(
+        planner="heuristic",
+        time_limit=1.0,
+        seed=seed,
+        barrier_route="expected",
+        confidence_learning=0.5,
+    )
+    log = run_mission(sb, cfg)
+    want = Outcome.CORRIDOR if flat_corridor_exists(sb) else Outcome.NO_PASSAGE
+    assert log.outcome is want
+    audit(log, sb)
+    again = run_mission(sb, cfg)
+    assert again.distance_m == log.distance_m
+
+
+def test_an_expected_proof_ends_a_mission_without_a_corridor() -> None:
+    """A seabed without a corridor (20 × 20, flat 0.55, correlation 1, seed 103): barrier
+    checks planned by expected distance prove no passage, and their notes say so."""
+    sb = random_seabed(20, 0.55, 1.0, 103)
+    assert not flat_corridor_exists(sb)
+    log = run_mission(sb, MissionConfig(barrier_route="expected", seed=103))
+    assert log.outcome is Outcome.NO_PASSAGE
+    checks = [r for r in log.rounds if r.status is RoundStatus.BARRIER]
+    assert checks and all(r.note.startswith("barrier check of") for r in checks)
