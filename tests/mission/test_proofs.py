@@ -114,7 +114,8 @@ def test_a_weighted_barrier_avoids_heavy_cells() -> None:
     cap = np.ones((3, 3), dtype=np.int64)
     cap[:, 0] = 5
     cut = minimum_barrier(k, cap)
-    assert cut is not None and len(cut) == 3
+    assert cut is not None
+    assert len(cut) == 3
     assert all(c[1] != 0 for c in cut)
 
 
@@ -154,7 +155,7 @@ def test_a_leg_along_the_barrier_sees_its_cells() -> None:
     flies to the ends only, and costs less than cell by cell."""
     k, chance = _map(".?...\n.?...\n.?...\n.?...\n.?...")
     barrier = tuple((r, 1) for r in range(5))
-    route, best = proof_route(barrier, k, (0, 1), chance)
+    _route, best = proof_route(barrier, k, (0, 1), chance)
     cell_by_cell = expected_proof_m([(r, 1) for r in range(5)], barrier, k, (0, 1), chance)
     assert best <= cell_by_cell + 1e-9
     assert math.isclose(cell_by_cell, 100 * (0.5 + 0.25 + 0.125 + 0.0625))
@@ -167,7 +168,8 @@ def test_plan_proof_takes_the_likeliest_per_metre() -> None:
     chance[0, 1], chance[0, 3] = 0.9, 0.1
     assert set(barrier_candidates(k, chance, (0, 2))) >= {((0, 3),)}
     plan = plan_proof(k, (0, 2), chance=chance)
-    assert isinstance(plan, ProofPlan) and plan.barrier == ((0, 3),)
+    assert isinstance(plan, ProofPlan)
+    assert plan.barrier == ((0, 3),)
     assert plan.holds == pytest.approx(0.9)
     flat_row = Knowledge(np.full((3, 3), CellState.FLAT, dtype=np.int8))
     assert plan_proof(flat_row, (0, 0)) is None
@@ -204,4 +206,5 @@ def test_an_expected_proof_ends_a_mission_without_a_corridor() -> None:
     log = run_mission(sb, MissionConfig(barrier_route="expected", seed=103))
     assert log.outcome is Outcome.NO_PASSAGE
     checks = [r for r in log.rounds if r.status is RoundStatus.BARRIER]
-    assert checks and all(r.note.startswith("barrier check of") for r in checks)
+    assert checks
+    assert all(r.note.startswith("barrier check of") for r in checks)
