@@ -527,10 +527,10 @@ def run_fleet_mission(
             "a fleet's corridor is flown along from one end, as its task says: phase 3 order "
             f"{' or '.join(END_ORDERS)}, got {cfg.phase3_order!r}"
         )
-    if cfg.barrier_route != "nearest" or cfg.confidence_learning != 1.0:
+    if (cfg.barrier_route, cfg.barrier_weigh, cfg.confidence_learning) != ("nearest", "odds", 1):
         raise ReconInputError(
-            "a fleet checks barriers nearest first at a fixed confidence: barrier route "
-            "nearest and confidence learning 1"
+            "a fleet checks barriers nearest first at fixed odds and confidence: barrier "
+            "route nearest, barrier weigh odds and confidence learning 1"
         )
     if cfg.objective != "coverage":
         raise ReconInputError(

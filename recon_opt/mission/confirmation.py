@@ -33,6 +33,7 @@ from recon_opt.world.swath import Swath
 __all__ = [
     "END_ORDERS",
     "PHASE3_ORDERS",
+    "corridor_index",
     "end_first",
     "expected_attempt_m",
     "expected_end_first",
@@ -91,6 +92,26 @@ def expected_end_first(
         expected_attempt_m([pos, *v], corridor, knowledge, chance, swath) for v in (first, other)
     ]
     return other if costs[1] < costs[0] else first
+
+
+def corridor_index(
+    corridor: Corridor,
+    knowledge: Knowledge,
+    pos: Cell,
+    chance: NDArray[np.float64],
+    swath: Swath | None = None,
+) -> float:
+    """An attempt's expected metres per chance of confirming ``corridor``: the shorter
+    :func:`expected_attempt_m` of its two ends from ``pos`` over the product of its unknown
+    cells' flat ``chance`` (taken as independent); infinite when that product is 0."""
+    verts = nearer_end_first(corridor, pos)
+    cost = min(
+        expected_attempt_m([pos, *v], corridor, knowledge, chance, swath)
+        for v in (verts, verts[::-1])
+    )
+    unknown = knowledge.unknown_mask
+    confirms = math.prod(float(chance[c]) for c in corridor.cells if unknown[c])
+    return cost / confirms if confirms > 0 else math.inf
 
 
 END_ORDERS = ("nearer-end", "expected")

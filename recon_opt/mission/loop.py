@@ -31,8 +31,8 @@ import numpy as np
 from recon_opt.formats.tables import table
 from recon_opt.mission.audit import AuditError, audit
 from recon_opt.mission.baselines import BASELINES, run_baseline
-from recon_opt.mission.confirmation import PHASE3_ORDERS, traverse
-from recon_opt.mission.proofs import BARRIER_ROUTES, plan_proof
+from recon_opt.mission.confirmation import PHASE3_ORDERS, corridor_index, traverse
+from recon_opt.mission.proofs import BARRIER_ROUTES, BARRIER_WEIGHS, ProofPlan, plan_proof
 from recon_opt.mission.summaries import final_knowledge, mission_summary
 from recon_opt.mission.vehicle import AUV, EnduranceSpentError, StoppedError
 from recon_opt.models import (
@@ -187,6 +187,15 @@ class MissionConfig:
         cells, nearest first) or ``"expected"`` (the barrier of least expected distance to a
         decision per chance of holding, on the route of least expected distance; see
         :mod:`recon_opt.mission.proofs`).  The check's timing is the same in both.
+    barrier_weigh
+        How the barrier check weighs the barrier against the candidate corridor, one of
+        :data:`~recon_opt.mission.proofs.BARRIER_WEIGHS`: ``"odds"`` (default: the fewest
+        cells at least :data:`~recon_opt.world.barrier.BARRIER_ODDS` times likelier to hold,
+        with the observed flat fraction for every cell) or ``"expected"`` (the barrier of
+        :func:`~recon_opt.mission.proofs.plan_proof` when its expected metres per chance of
+        proving no passage are at most the candidate's attempt's per chance of confirming it,
+        each cell's chance from :func:`~recon_opt.world.flat_chance.flat_chance`; the barrier
+        then flies :func:`~recon_opt.mission.proofs.plan_proof`'s route).
     confidence_learning
         After ``k`` failed phase-3 attempts the confidence needed is
         ``1 − (1 − confidence) · confidence_learning^k``: each failure takes this share of the
@@ -211,6 +220,7 @@ class MissionConfig:
     phase3_order: str = "expected"
     sonar_range_m: float = DEFAULT_SONAR_RANGE_M
     barrier_route: str = "nearest"
+    barrier_weigh: str = "odds"
     confidence_learning: float = 1.0
 
     def __post_init__(self) -> None:
@@ -250,6 +260,11 @@ class MissionConfig:
                 f"barrier_route must be one of {', '.join(BARRIER_ROUTES)}, "
                 f"got {self.barrier_route!r}"
             )
+        if self.barrier_weigh not in BARRIER_WEIGHS:
+            raise ReconInputError(
+                f"barrier_weigh must be one of {', '.join(BARRIER_WEIGHS)}, "
+                f"got {self.barrier_weigh!r}"
+            )
         learn = self.confidence_learning
         if isinstance(learn, bool) or not isinstance(learn, int | float) or not 0 < learn <= 1:
             raise ReconInputError(f"confidence learning must lie in (0, 1], got {learn!r}")
@@ -265,6 +280,8 @@ class RoundStep:
 
     barrier: tuple[Cell, ...] | None = None
     corridor: Corridor | None = None
+    proof: ProofPlan | None = None
+    """The barrier's planned proof, when the step weighed it by expected distance."""
 
 
 def confidence_needed(cfg: MissionConfig, failed: int) -> float:
@@ -293,6 +310,31 @@ def round_step(
         barrier = minimum_barrier(knowledge)
         if barrier and barrier_is_likelier(knowledge, barrier, cand):
             return RoundStep(barrier=barrier)
+    return RoundStep(corridor=cand if confident else None)
+
+
+def expected_step(
+    cfg: MissionConfig, vehicle: AUV, cand: Corridor | None, failed: int = 0
+) -> RoundStep:
+    """The round's step weighed by expected distance (``cfg.barrier_weigh == "expected"``):
+    the planned proof (:func:`~recon_opt.mission.proofs.plan_proof`) is checked when its
+    expected metres per chance of holding are at most those of an attempt on ``cand`` per
+    chance of confirming it (:func:`~recon_opt.mission.confirmation.corridor_index`), weighed
+    for every candidate with ``cfg.barrier_first`` and only for one short of the confidence
+    without; else the candidate if confident, else a planning round."""
+    needed = confidence_needed(cfg, failed)
+    confident = cand is not None and cand.known_flat_fraction >= needed
+    if cfg.barrier_check and (cfg.barrier_first or not confident):
+        chance = flat_chance(vehicle.knowledge)
+        proof = plan_proof(vehicle.knowledge, vehicle.pos, vehicle.swath, chance)
+        if proof is not None:
+            against = (
+                math.inf
+                if cand is None
+                else corridor_index(cand, vehicle.knowledge, vehicle.pos, chance, vehicle.swath)
+            )
+            if proof.cost_per_chance <= against:
+                return RoundStep(barrier=proof.barrier, proof=proof)
     return RoundStep(corridor=cand if confident else None)
 
 
@@ -665,8 +707,14 @@ class SingleFlight:
                 cand = candidate_corridor(v.knowledge, self.layers, hyps)
                 v.round += 1
                 began = time.perf_counter()
-                step = round_step(self.cfg, v.knowledge, cand, self.attempts)
-                if step.barrier:
+                if self.cfg.barrier_weigh == "expected":
+                    step = expected_step(self.cfg, v, cand, self.attempts)
+                else:
+                    step = round_step(self.cfg, v.knowledge, cand, self.attempts)
+                if step.proof is not None:
+                    elapsed = time.perf_counter() - began
+                    self._record(check_barrier(v, step.proof.barrier, elapsed, step.proof.route))
+                elif step.barrier:
                     self._record(self._check(step.barrier, began))
                     self.rest = ()
                 elif step.corridor is not None:

@@ -38,6 +38,7 @@ from recon_opt.world.swath import Swath
 
 __all__ = [
     "BARRIER_ROUTES",
+    "BARRIER_WEIGHS",
     "PULLS",
     "ProofPlan",
     "barrier_candidates",
@@ -49,6 +50,12 @@ __all__ = [
 BARRIER_ROUTES = ("nearest", "expected")
 """How a barrier check chooses its barrier and flies it: the fewest cells, nearest first
 (``nearest``), or by expected distance to a decision (``expected``, :func:`plan_proof`)."""
+
+BARRIER_WEIGHS = ("odds", "expected")
+"""How the barrier is weighed against the candidate corridor: the fewest cells against the
+candidate's unknown ones at :data:`~recon_opt.world.barrier.BARRIER_ODDS` (``odds``), or
+:func:`plan_proof`'s expected metres per chance of holding against the candidate attempt's
+per chance of confirming it (``expected``)."""
 
 PULLS: tuple[float, ...] = (0.0, 1.0, 3.0)
 """Weights of the pull towards the vehicle in the likeliest barriers' capacities: each cell's

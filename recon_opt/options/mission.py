@@ -51,6 +51,7 @@ FLIGHT_OPTIONS = (
     "barrier_check",
     "barrier_first",
     "barrier_route",
+    "barrier_weigh",
     "confidence_learning",
     "lam",
     "beta",
@@ -123,7 +124,7 @@ def _loop_rules(p: argparse.ArgumentParser) -> None:
     """When phase 3 starts, the horizon, the replanning rule, phase 3's order, the barrier."""
     from recon_opt.mission import loop as m
     from recon_opt.mission.confirmation import PHASE3_ORDERS
-    from recon_opt.mission.proofs import BARRIER_ROUTES
+    from recon_opt.mission.proofs import BARRIER_ROUTES, BARRIER_WEIGHS
     from recon_opt.world.barrier import BARRIER_ODDS
 
     p.add_argument(
@@ -175,6 +176,14 @@ def _loop_rules(p: argparse.ArgumentParser) -> None:
         help="how a barrier check flies: the fewest cells, nearest first (default nearest), or "
         "the barrier of least expected distance to a decision per chance of holding, on the "
         "route of least expected distance (expected)",
+    )
+    p.add_argument(
+        "--barrier-weigh",
+        choices=BARRIER_WEIGHS,
+        default=m.MissionConfig().barrier_weigh,
+        help="how the barrier check weighs the barrier against the candidate corridor: the "
+        "fewest cells at fixed odds (default odds), or expected metres per chance of a "
+        "decision, each cell's chance estimated from its neighbours (expected)",
     )
     p.add_argument(
         "--confidence-learning",
@@ -332,6 +341,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         phase3_order=args.phase3_order,
         sonar_range_m=sonar,
         barrier_route=args.barrier_route,
+        barrier_weigh=args.barrier_weigh,
         confidence_learning=args.confidence_learning,
     )
     return MissionSpec(seabed, config, source=source, fleet=fleet, sonar_range_m=sonar)

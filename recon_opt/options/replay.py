@@ -52,6 +52,7 @@ PREDATED_SETTINGS: dict[str, Any] = {
     "barrier_first": False,
     "phase3_order": "nearer-end",
     "barrier_route": "nearest",
+    "barrier_weigh": "odds",
     "confidence_learning": 1.0,
 }
 """The settings a log written before they existed does not record, each with the value its

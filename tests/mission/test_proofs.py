@@ -26,6 +26,8 @@ from recon_opt.world.seabed import random_seabed
 BAD_CONFIG = [
     ({"barrier_route": "shortest"}, "barrier_route must be one of nearest, expected"),
     ({"barrier_route": ""}, "barrier_route must be one of"),
+    ({"barrier_weigh": "odd"}, "barrier_weigh must be one of odds, expected, got 'odd'"),
+    ({"barrier_weigh": None}, "barrier_weigh must be one of odds, expected, got None"),
     ({"confidence_learning": 0.0}, "confidence learning must lie in (0, 1], got 0.0"),
     ({"confidence_learning": -0.5}, "confidence learning must lie in (0, 1]"),
     ({"confidence_learning": 1.5}, "confidence learning must lie in (0, 1]"),
@@ -45,6 +47,8 @@ def test_bad_settings_are_refused(settings: dict[str, object], message: str) -> 
 
 BAD_ARGV = [
     (["--barrier-route", "tsp"], "invalid choice: 'tsp'"),
+    (["--barrier-weigh", "ratio"], "invalid choice: 'ratio'"),
+    (["--vehicles", "2", "--barrier-weigh", "expected"], "a fleet checks barriers nearest"),
     (["--confidence-learning", "0"], "confidence learning must lie in (0, 1], got 0.0"),
     (["--confidence-learning", "2"], "confidence learning must lie in (0, 1], got 2.0"),
     (["--confidence-learning", "nan"], "confidence learning must lie in (0, 1]"),
@@ -68,7 +72,11 @@ def test_bad_options_exit_2(
 def test_a_fleet_refuses_the_new_settings() -> None:
     """A fleet flies barriers nearest first at a fixed confidence."""
     sb = random_seabed(10, 0.5, 2.0, 1)
-    for cfg in (MissionConfig(barrier_route="expected"), MissionConfig(confidence_learning=0.5)):
+    for cfg in (
+        MissionConfig(barrier_route="expected"),
+        MissionConfig(barrier_weigh="expected"),
+        MissionConfig(confidence_learning=0.5),
+    ):
         with pytest.raises(ReconInputError, match="a fleet checks barriers nearest"):
             run_fleet_mission(sb, FleetConfig.identical(2), cfg)
 
@@ -175,10 +183,11 @@ def test_plan_proof_takes_the_likeliest_per_metre() -> None:
     assert plan_proof(flat_row, (0, 0)) is None
 
 
+@pytest.mark.parametrize("weigh", ["odds", "expected"])
 @pytest.mark.parametrize("seed", [0, 3, 7, 11])
-def test_missions_with_expected_proofs_are_right_and_repeat(seed: int) -> None:
-    """Seeded missions with proofs planned by expected distance and a learning confidence:
-    audited, right, and the same twice."""
+def test_missions_with_expected_proofs_are_right_and_repeat(seed: int, weigh: str) -> None:
+    """Seeded missions with proofs planned by expected distance (weighed at the odds or by
+    expected distance) and a learning confidence: audited, right, and the same twice."""
     rng = np.random.default_rng(seed)
     sb = random_seabed(
         int(rng.integers(8, 13)), float(rng.uniform(0.4, 0.7)), float(rng.uniform(0.5, 2.5)), seed
@@ -188,6 +197,7 @@ def test_missions_with_expected_proofs_are_right_and_repeat(seed: int) -> None:
         time_limit=1.0,
         seed=seed,
         barrier_route="expected",
+        barrier_weigh=weigh,
         confidence_learning=0.5,
     )
     log = run_mission(sb, cfg)
