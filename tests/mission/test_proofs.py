@@ -4,12 +4,14 @@ phase-3 attempts: their settings' bad input, weighted barriers, routes, and miss
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from recon_opt.cli import main
 from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
+from recon_opt.mission.confirmation import corridor_index
 from recon_opt.mission.loop import MissionConfig, audit, confidence_needed, run_mission
 from recon_opt.mission.proofs import (
     ProofPlan,
@@ -18,7 +20,14 @@ from recon_opt.mission.proofs import (
     plan_proof,
     proof_route,
 )
-from recon_opt.models import CellState, Knowledge, Outcome, ReconInputError, RoundStatus
+from recon_opt.models import (
+    CellState,
+    Corridor,
+    Knowledge,
+    Outcome,
+    ReconInputError,
+    RoundStatus,
+)
 from recon_opt.world.barrier import minimum_barrier
 from recon_opt.world.corridors import flat_corridor_exists
 from recon_opt.world.seabed import random_seabed
@@ -218,3 +227,42 @@ def test_an_expected_proof_ends_a_mission_without_a_corridor() -> None:
     checks = [r for r in log.rounds if r.status is RoundStatus.BARRIER]
     assert checks
     assert all(r.note.startswith("barrier check of") for r in checks)
+
+
+def test_corridor_index_by_hand() -> None:
+    """A straight corridor along row 0 of five 100 m cells, the vehicle at its west end, one
+    unknown cell (chance 0.5) at the east end: flown from the west it costs 400 m, from the
+    east 400 m of approach then nothing, so 400 m per chance 0.5 of confirming: 800."""
+    k, chance = _map("....?\n#####\n#####\n#####\n#####")
+    corridor = Corridor(((0, 0), (0, 4)), tuple((0, c) for c in range(5)), 0.8, 400.0)
+    assert corridor_index(corridor, k, (0, 0), chance) == pytest.approx(800.0)
+    chance[0, 4] = 0.0
+    assert corridor_index(corridor, k, (0, 0), chance) == math.inf
+
+
+@pytest.mark.parametrize(
+    ("seed", "flat", "corr", "planner", "barrier_check"),
+    [
+        (7, 0.55, 1.0, "auto", True),
+        (10, 0.55, 3.0, "greedy", False),
+        (2, 0.45, 3.0, "greedy", True),
+    ],
+)
+def test_committed_mission_study_rows_fly_again(
+    seed: int, flat: float, corr: float, planner: str, barrier_check: bool
+) -> None:
+    """With the new settings at their defaults the loop flies the mission study's committed
+    rows again: the same distance to the micrometre."""
+    pq = pytest.importorskip("pyarrow.parquet")
+    path = Path(__file__).resolve().parents[2] / "experiments/results/mission_study/results.parquet"
+    rows = [
+        r
+        for r in pq.read_table(path).to_pylist()
+        if (r["seed"], r["flat"], r["corr"], r["planner"], r["barrier_check"])
+        == (seed, flat, corr, planner, barrier_check)
+        and r["baseline"] is None
+    ]
+    assert len(rows) == 1
+    cfg = MissionConfig(planner=planner, barrier_check=barrier_check, seed=seed)
+    log = run_mission(random_seabed(20, flat, corr, seed), cfg)
+    assert log.distance_m == pytest.approx(rows[0]["distance_m"], abs=1e-6)
