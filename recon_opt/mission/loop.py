@@ -57,6 +57,7 @@ from recon_opt.models import (
 )
 from recon_opt.models.checks import check_positive, check_seed
 from recon_opt.models.fleet import DEFAULT_ENDURANCE_M
+from recon_opt.models.sonar import check_sonar_range
 from recon_opt.solver.objectives import PlanError, check_path, path_value
 from recon_opt.solver.orienteering import DEFAULT_TIME_LIMIT, solve
 from recon_opt.solver.stop import Stop, StopFlag
@@ -180,7 +181,8 @@ class MissionConfig:
     sonar_range_m
         Metres each side of the track the vehicle's sonar observes (:mod:`recon_opt.world.swath`);
         default :data:`~recon_opt.models.DEFAULT_SONAR_RANGE_M` (50: with 100 m cells a leg
-        observes the cells it touches).
+        observes the cells it touches).  A fleet's vehicles each carry their own
+        (:class:`~recon_opt.models.fleet.Asset`).
     barrier_route
         How a barrier check chooses its barrier and flies it, one of
         :data:`~recon_opt.mission.proofs.BARRIER_ROUTES`: ``"nearest"`` (default: the fewest
@@ -254,7 +256,7 @@ class MissionConfig:
             raise ReconInputError(
                 f"phase3_order must be one of {', '.join(PHASE3_ORDERS)}, got {self.phase3_order!r}"
             )
-        check_positive(self.sonar_range_m, "sonar range")
+        check_sonar_range(self.sonar_range_m)
         if self.barrier_route not in BARRIER_ROUTES:
             raise ReconInputError(
                 f"barrier_route must be one of {', '.join(BARRIER_ROUTES)}, "
@@ -515,6 +517,8 @@ class Phase1Result:
         The first phase-2 planning problem, from the vehicle's final cell.
     candidate
         The best candidate corridor in the anchor graph, if any.
+    sonar_range_m
+        Metres each side of the track the sonar observed.
     """
 
     seabed: Seabed
@@ -525,6 +529,7 @@ class Phase1Result:
     hypotheses: HypothesisSet
     instance: ReconInstance
     candidate: Corridor | None
+    sonar_range_m: float = DEFAULT_SONAR_RANGE_M
 
     def summary(self) -> str:
         """A readable account of the survey and the first planning round."""
@@ -536,7 +541,8 @@ class Phase1Result:
             f"seabed      {sb.n}x{sb.n} cells of {sb.cell_m:.0f} m, {sb.flat_fraction:.0%} flat; "
             f"a flat corridor {'exists' if exists else 'does not exist'} in truth",
             f"lawnmower   {self.distance_m / 1000:.2f} km, observed {observed:.1%} "
-            f"of the area, vehicle now at {inst.start.id}",
+            f"of the area (sonar {self.sonar_range_m:g} m each side), vehicle now at "
+            f"{inst.start.id}",
             "",
             table(["layer", "anchors"], [[name, len(cells)] for name, cells in layers.items()]),
             "",
@@ -597,6 +603,7 @@ def run_phase1(
         hypotheses=hypotheses,
         instance=instance,
         candidate=candidate_corridor(knowledge, layers, hypotheses),
+        sonar_range_m=swath.range_m,
     )
 
 
@@ -711,11 +718,8 @@ class SingleFlight:
                     step = expected_step(self.cfg, v, cand, self.attempts)
                 else:
                     step = round_step(self.cfg, v.knowledge, cand, self.attempts)
-                if step.proof is not None:
-                    elapsed = time.perf_counter() - began
-                    self._record(check_barrier(v, step.proof.barrier, elapsed, step.proof.route))
-                elif step.barrier:
-                    self._record(self._check(step.barrier, began))
+                if step.barrier:
+                    self._record(self._check(step, began))
                     self.rest = ()
                 elif step.corridor is not None:
                     self.attempts, self.rest = self.attempts + 1, ()
@@ -729,15 +733,18 @@ class SingleFlight:
         except StoppedError:
             return Outcome.INTERRUPTED, None
 
-    def _check(self, barrier: tuple[Cell, ...], began: float) -> RoundRecord:
-        """A barrier check, of ``barrier`` nearest first or of the barrier and route that
-        :func:`~recon_opt.mission.proofs.plan_proof` plans (``cfg.barrier_route``)."""
+    def _check(self, step: RoundStep, began: float) -> RoundRecord:
+        """The step's barrier check: its planned proof's barrier and route when it has one, else
+        the barrier and route :func:`~recon_opt.mission.proofs.plan_proof` plans
+        (``cfg.barrier_route == "expected"``), else its barrier nearest first."""
         v = self.vehicle
-        if self.cfg.barrier_route == "expected":
+        plan = step.proof
+        if plan is None and self.cfg.barrier_route == "expected":
             plan = plan_proof(v.knowledge, v.pos, v.swath)
-            if plan is not None:
-                return check_barrier(v, plan.barrier, time.perf_counter() - began, plan.route)
-        return check_barrier(v, barrier, time.perf_counter() - began)
+        if plan is not None:
+            return check_barrier(v, plan.barrier, time.perf_counter() - began, plan.route)
+        assert step.barrier is not None
+        return check_barrier(v, step.barrier, time.perf_counter() - began)
 
     def _record(self, record: RoundRecord) -> None:
         self.rounds.append(record)
@@ -749,7 +756,7 @@ class SingleFlight:
 
     def _plan_round(self, hyps: HypothesisSet) -> None:
         """Plan a round on its hypotheses ``hyps`` and fly it until a planned waypoint is
-        flat; with no waypoint left, survey one more column."""
+        flat; with no waypoint left, survey one more column (flown unless already all known)."""
         v, cfg = self.vehicle, self.cfg
         instance = build_instance(
             v.knowledge, self.layers, v.pos, cfg.lam, cfg.beta, cfg.horizon_m, hyps, v.swath
@@ -758,8 +765,11 @@ class SingleFlight:
             col = column_to_survey(self.layers)
             if col is None:
                 raise AuditError("every column is surveyed, yet neither a corridor nor no passage")
-            ends = sorted([(0, col), (self.seabed.n - 1, col)], key=lambda c: math.dist(c, v.pos))
-            v.fly_route(ends, Phase.SURVEY)
+            if v.knowledge.unknown_mask[:, col].any():  # a wide swath may have seen it all
+                ends = sorted(
+                    [(0, col), (self.seabed.n - 1, col)], key=lambda c: math.dist(c, v.pos)
+                )
+                v.fly_route(ends, Phase.SURVEY)
             self.layers = self.layers.with_survey_column(col)
             return
         path, record = _plan(instance, cfg, v.round, self.stop, v.knowledge, self.rest)
