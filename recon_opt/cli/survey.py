@@ -36,7 +36,7 @@ def run(args: argparse.Namespace) -> int:
     check_distinct({"--out": args.out, "--save-map": args.save_map, "--figure": args.figure})
     seabed = make_seabed(args)
     sonar = sonar_range_of(args, seabed.side_m)
-    result = run_phase1(seabed, lam=args.lam, beta=args.beta, sonar_range_m=sonar)
+    result = run_phase1(seabed, args.lam, args.beta, sonar, args.anchor_spacing)
     if args.stop.is_set():  # a signal during the survey: nothing is printed or written
         return INTERRUPTED_EXIT
     print(result.summary())

@@ -64,6 +64,7 @@ from recon_opt.models import (
     Replan,
     RoundRecord,
     Seabed,
+    anchor_spacing,
 )
 from recon_opt.models.fleet import (
     DEFAULT_ENDURANCE_M,
@@ -214,7 +215,13 @@ class FleetFlight:
                     f"vehicle {a.name!r}: start {list(a.start)} is outside the {n}x{n} grid"
                 )
         self.vehicles = [
-            FleetVehicle(seabed, a, a.start or share[0], stop)
+            FleetVehicle(
+                seabed,
+                a,
+                a.start or share[0],
+                stop,
+                anchor_spacing(cfg.anchor_spacing_m, seabed.cell_m),
+            )
             for a, share in zip(fleet.assets, self.shares, strict=True)
         ]
         self.narrowest = min((v.swath for v in self.vehicles), key=lambda w: w.range_m)

@@ -58,15 +58,19 @@ class FleetVehicle(AUV):
         Its launch cell.
     stop
         The stop flag.
+    spacing
+        Its survey columns' anchors this many cells apart along runs of flat cells.
     """
 
-    def __init__(self, seabed: Seabed, asset: Asset, start: Cell, stop: threading.Event):
+    def __init__(
+        self, seabed: Seabed, asset: Asset, start: Cell, stop: threading.Event, spacing: int = 1
+    ):
         super().__init__(seabed, asset.endurance_m, start, stop, asset.sonar_range_m)
         self.asset = asset
         self.launch = start
         self.clock = 0.0
         self.leg_clock: list[float] = []
-        self.layers = AnchorLayers.initial(seabed.n)
+        self.layers = AnchorLayers.initial(seabed.n, spacing)
         self.records: list[tuple[float, RoundRecord]] = []
         self.replans: list[tuple[float, Replan]] = []
         self.attempts = 0
@@ -134,7 +138,7 @@ def pool(vehicles: Sequence[FleetVehicle], seabed: Seabed) -> None:
     known = np.logical_or.reduce([~v.knowledge.unknown_mask for v in vehicles])
     columns = sorted({c for v in vehicles for c in v.layers.survey_columns})
     discovered = frozenset().union(*(v.layers.discovered for v in vehicles))
-    layers = AnchorLayers(seabed.n, tuple(columns), discovered)
+    layers = AnchorLayers(seabed.n, tuple(columns), discovered, vehicles[0].layers.spacing)
     for v in vehicles:
         new = np.argwhere(known & v.knowledge.unknown_mask)
         v.knowledge = v.knowledge.observe([(int(r), int(c)) for r, c in new], seabed)

@@ -52,6 +52,7 @@ from recon_opt.models import (
     RoundStatus,
     Seabed,
     SolveResult,
+    anchor_spacing,
     waypoint_id,
 )
 from recon_opt.models.checks import check_positive, check_seed
@@ -182,6 +183,10 @@ class MissionConfig:
         default :data:`~recon_opt.models.DEFAULT_SONAR_RANGE_M` (50: with 100 m cells a leg
         observes the cells it touches).  A fleet's vehicles each carry their own
         (:class:`~recon_opt.models.fleet.Asset`).
+    anchor_spacing_m
+        The survey columns' anchors this far apart along runs of flat cells
+        (:class:`~recon_opt.models.AnchorLayers`); default None, every flat cell (with 100 m
+        cells, 100 m is the same).
     """
 
     planner: str = "auto"
@@ -201,6 +206,7 @@ class MissionConfig:
     replan: str = "always"
     phase3_order: str = "expected"
     sonar_range_m: float = DEFAULT_SONAR_RANGE_M
+    anchor_spacing_m: float | None = None
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -234,6 +240,7 @@ class MissionConfig:
                 f"phase3_order must be one of {', '.join(PHASE3_ORDERS)}, got {self.phase3_order!r}"
             )
         check_sonar_range(self.sonar_range_m)
+        anchor_spacing(self.anchor_spacing_m, 1.0)
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
@@ -488,9 +495,11 @@ def run_phase1(
     lam: float = DEFAULT_LAMBDA,
     beta: float = DEFAULT_BETA,
     sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
+    anchor_spacing_m: float | None = None,
 ) -> Phase1Result:
     """Fly the lawnmower over ``seabed`` with a sonar of ``sonar_range_m`` metres each side and
-    formulate the first planning round.
+    formulate the first planning round, its anchors ``anchor_spacing_m`` apart (None: every
+    flat cell of the survey columns).
 
     Examples
     --------
@@ -503,7 +512,7 @@ def run_phase1(
     route = lawnmower_route(n)
     swath = Swath.of(seabed, sonar_range_m)
     knowledge = observe_route(Knowledge.unknown(n, seabed.side_m), seabed, route, swath)
-    layers = AnchorLayers.initial(n)
+    layers = AnchorLayers.initial(n, anchor_spacing(anchor_spacing_m, seabed.cell_m))
     hypotheses = generate_hypotheses(knowledge, layers, beta)
     instance = build_instance(knowledge, layers, route[-1], lam, beta, swath=swath)
     return Phase1Result(
@@ -609,7 +618,9 @@ class SingleFlight:
             seabed, cfg.endurance_m, stop=stop, sonar_range_m=cfg.sonar_range_m
         )
         self.lawnmower = tuple(lawnmower_route(seabed.n)[1:] if lawnmower is None else lawnmower)
-        self.layers = AnchorLayers.initial(seabed.n)
+        self.layers = AnchorLayers.initial(
+            seabed.n, anchor_spacing(cfg.anchor_spacing_m, seabed.cell_m)
+        )
         self.rounds: list[RoundRecord] = []
         self.replans: list[Replan] = []
         self.attempts = 0

@@ -1,6 +1,6 @@
 """Pure data: frozen, validated value objects. Imports nothing else from the package."""
 
-from recon_opt.models.anchors import AnchorLayers
+from recon_opt.models.anchors import AnchorLayers, anchor_spacing
 from recon_opt.models.corridor import Corridor
 from recon_opt.models.errors import ReconInputError
 from recon_opt.models.grid import DEFAULT_SIDE_M, Cell, CellState, Knowledge, Seabed
@@ -57,6 +57,7 @@ __all__ = [
     "Vehicle",
     "Waypoint",
     "Window",
+    "anchor_spacing",
     "cell_centre",
     "check_sonar_range",
     "predated_sonar_range",

@@ -2,12 +2,32 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 from recon_opt.models.errors import ReconInputError
 from recon_opt.models.grid import Cell, Knowledge
 
-__all__ = ["AnchorLayers"]
+__all__ = ["AnchorLayers", "anchor_spacing"]
+
+
+def anchor_spacing(spacing_m: float | None, cell_m: float) -> int:
+    """Anchors ``spacing_m`` metres apart as a number of cells (at least 1); None: every cell.
+
+    Examples
+    --------
+    >>> anchor_spacing(100.0, 100.0), anchor_spacing(100.0, 40.0), anchor_spacing(None, 40.0)
+    (1, 2, 1)
+    """
+    if spacing_m is None:
+        return 1
+    if isinstance(spacing_m, bool) or not (
+        isinstance(spacing_m, int | float) and math.isfinite(spacing_m) and spacing_m > 0
+    ):
+        raise ReconInputError(
+            f"anchor spacing must be a finite number of metres > 0, got {spacing_m!r}"
+        )
+    return max(1, math.floor(spacing_m / cell_m + 1e-9))
 
 
 @dataclass(frozen=True, slots=True)
@@ -28,6 +48,11 @@ class AnchorLayers:
         Fully surveyed columns, increasing; they must include 0 and ``n − 1``.
     discovered
         Cells found flat as plan waypoints.
+    spacing
+        A survey column's anchors along each run of its known-flat cells: the run's first
+        cell, every ``spacing``-th after it, and its last; default 1, every cell.  On fine grids
+        a spacing of a swath's width in cells keeps the hypotheses (pairs of anchors) and the
+        waypoints (their crossings) as many as over 100 m cells.
 
     Examples
     --------
@@ -41,6 +66,7 @@ class AnchorLayers:
     n: int
     survey_columns: tuple[int, ...]
     discovered: frozenset[Cell] = frozenset()
+    spacing: int = 1
 
     def __post_init__(self) -> None:
         cols = self.survey_columns
@@ -51,13 +77,17 @@ class AnchorLayers:
         for r, c in self.discovered:
             if not (0 <= r < self.n and 0 <= c < self.n):
                 raise ReconInputError(f"discovered anchor {(r, c)} is outside the grid")
+        s = self.spacing
+        if isinstance(s, bool) or not isinstance(s, int) or s < 1:
+            raise ReconInputError(f"anchor spacing must be a whole number of cells >= 1, got {s!r}")
 
     @classmethod
-    def initial(cls, n: int) -> AnchorLayers:
-        """The layers after the lawnmower: columns 0, ``n // 2`` and ``n − 1``."""
+    def initial(cls, n: int, spacing: int = 1) -> AnchorLayers:
+        """The layers after the lawnmower: columns 0, ``n // 2`` and ``n − 1``, with anchors
+        ``spacing`` cells apart along runs of flat cells."""
         if n < 3:
             raise ReconInputError(f"n must be at least 3, got n={n}")
-        return cls(n, (0, n // 2, n - 1))
+        return cls(n, (0, n // 2, n - 1), spacing=spacing)
 
     def with_anchor(self, cell: Cell) -> AnchorLayers:
         """A copy in which ``cell`` (found flat) is a discovered anchor."""
@@ -85,9 +115,20 @@ class AnchorLayers:
         return f"gap {self.survey_columns[gap]}-{self.survey_columns[gap + 1]}"
 
     def column_anchors(self, knowledge: Knowledge, col: int) -> tuple[Cell, ...]:
-        """Known-flat cells of survey column ``col``, top to bottom."""
+        """The anchors of survey column ``col``, top to bottom: its known-flat cells, along
+        each run of them the first, every ``spacing``-th after it and the last."""
         flat = knowledge.known_flat
-        return tuple((r, col) for r in range(self.n) if flat[r, col])
+        rows = [r for r in range(self.n) if flat[r, col]]
+        if self.spacing > 1:
+            kept, start = [], 0
+            for k, r in enumerate(rows):
+                if k == 0 or rows[k - 1] != r - 1:
+                    start = r
+                last = k == len(rows) - 1 or rows[k + 1] != r + 1
+                if last or (r - start) % self.spacing == 0:
+                    kept.append(r)
+            rows = kept
+        return tuple((r, col) for r in rows)
 
     def gap_anchors(self, knowledge: Knowledge, gap: int) -> tuple[Cell, ...]:
         """Known-flat discovered anchors inside gap ``gap``, sorted."""

@@ -13,6 +13,7 @@ from typing import Any
 
 __all__ = [
     "GENERATOR_DEFAULTS",
+    "anchor_spacing_arg",
     "backend_arg",
     "fleet_args",
     "iterations_arg",
@@ -108,6 +109,19 @@ def sonar_arg(p: argparse.ArgumentParser, per_vehicle: bool = False) -> None:
         help="metres each side of the track the sonar observes: a leg observes the cells it "
         f"touches and those whose centres are within M of it{where} "
         f"(default {DEFAULT_SONAR_RANGE_M:g}, a 100 m swath)",
+    )
+
+
+def anchor_spacing_arg(p: argparse.ArgumentParser) -> None:
+    """``--anchor-spacing M``: the survey columns' anchors this far apart along runs of flat
+    cells."""
+    p.add_argument(
+        "--anchor-spacing",
+        type=float,
+        metavar="M",
+        help="metres between the anchors of a survey column along each run of flat cells (its "
+        "first and last always anchors): fewer hypotheses and waypoints on fine grids "
+        "(default: every flat cell; with 100 m cells 100 is the same)",
     )
 
 

@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 
 from recon_opt.models import DEFAULT_SONAR_RANGE_M, ReconInputError, Seabed, check_sonar_range
 from recon_opt.options.arguments import (
+    anchor_spacing_arg,
     fleet_args,
     objective_arg,
     reward_args,
@@ -43,6 +44,7 @@ FLIGHT_OPTIONS = (
     "iterations",
     "endurance",
     "sonar_range",
+    "anchor_spacing",
     "gap",
     "confidence",
     "horizon",
@@ -108,6 +110,7 @@ def _planner_limits(p: argparse.ArgumentParser) -> None:
         help=f"endurance in metres (default {DEFAULT_ENDURANCE_M:g})",
     )
     sonar_arg(p, per_vehicle=True)
+    anchor_spacing_arg(p)
     p.add_argument(
         "--gap",
         type=float,
@@ -314,6 +317,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         replan=args.replan,
         phase3_order=args.phase3_order,
         sonar_range_m=sonar,
+        anchor_spacing_m=args.anchor_spacing,
     )
     return MissionSpec(seabed, config, source=source, fleet=fleet, sonar_range_m=sonar)
 

@@ -5,7 +5,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from recon_opt.options.arguments import reward_args, save_map_arg, seabed_args, sonar_arg
+from recon_opt.options.arguments import (
+    anchor_spacing_arg,
+    reward_args,
+    save_map_arg,
+    seabed_args,
+    sonar_arg,
+)
 
 __all__ = ["add_survey_options"]
 
@@ -15,6 +21,7 @@ def add_survey_options(survey: argparse.ArgumentParser) -> None:
     ``--save-map``, ``--force``."""
     seabed_args(survey)
     sonar_arg(survey)
+    anchor_spacing_arg(survey)
     reward_args(survey)
     survey.add_argument("--out", type=Path, help="write the instance as JSON to this file")
     survey.add_argument(

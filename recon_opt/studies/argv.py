@@ -102,11 +102,14 @@ def check_argv(argv: list[str]) -> None:
     if argv[0] == "round":
         survey, solve = split_round(argv)
         args = parse(survey)
+        from recon_opt.models import anchor_spacing
         from recon_opt.models.checks import check_positive
         from recon_opt.options.arguments import sonar_range_of
         from recon_opt.options.seabed import make_seabed
 
-        sonar_range_of(args, make_seabed(args).side_m)
+        seabed = make_seabed(args)
+        sonar_range_of(args, seabed.side_m)
+        anchor_spacing(args.anchor_spacing, seabed.cell_m)
         check_positive(args.lam, "lam (λ)")
         round_settings(solve)
         return

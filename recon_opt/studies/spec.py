@@ -8,8 +8,8 @@ does the same for
 ``recon-opt solve``: ``files`` maps a set's name to a glob (or a list of globs) of benchmark
 files, relative to the spec's folder, and the other keys are solve options.  ``[rounds]`` solves
 the first round after the lawnmower of generated seabeds: survey options (``seed``, ``n``,
-``flat``, ``corr``, ``side``, ``sonar_range``, ``lam``, ``beta``) and solve options
-(``planner_seed`` seeds the solver).  Every task is checked by the command line's own parser
+``flat``, ``corr``, ``side``, ``sonar_range``, ``anchor_spacing``, ``lam``, ``beta``) and solve
+options (``planner_seed`` seeds the solver).  Every task is checked by the command line's own parser
 and settings before anything runs: an unknown option or a bad value is an error that names the
 spec's line.
 
@@ -42,7 +42,17 @@ from recon_opt.studies.argv import OUTPUT_OPTIONS, check_argv, mission_options
 __all__ = ["SpecCheckStoppedError", "Task", "read_spec", "tasks_of"]
 
 
-_SURVEY_OPTIONS = ("seed", "n", "flat", "corr", "side", "sonar_range", "lam", "beta")
+_SURVEY_OPTIONS = (
+    "seed",
+    "n",
+    "flat",
+    "corr",
+    "side",
+    "sonar_range",
+    "anchor_spacing",
+    "lam",
+    "beta",
+)
 _SOLVE_OPTIONS = (
     "method",
     "backend",

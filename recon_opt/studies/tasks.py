@@ -105,7 +105,7 @@ def _run(task: Task) -> dict[str, Any]:
         args = parse(survey)
         seabed = make_seabed(args)
         sonar = sonar_range_of(args, seabed.side_m)
-        instance = run_phase1(seabed, args.lam, args.beta, sonar).instance
+        instance = run_phase1(seabed, args.lam, args.beta, sonar, args.anchor_spacing).instance
         return _solve_row(instance, round_settings(solve))
     from recon_opt.options.solve import problem_of
 

@@ -93,12 +93,14 @@ def candidate_corridor(
     """The candidate corridor with fewest unknown cells, or None if there is none.
 
     The anchor graph has the anchors as nodes, and as edges the
-    hypotheses that are not discarded (confirmed segments included) and
-    the pairs of 4-adjacent anchors (a segment between them touches only
-    the two flat cells).  A candidate corridor is a path in it from a
-    column-0 anchor to a column-(n − 1) anchor; this one minimises the
-    number of unknown cells along its edges, then its length.  Its
-    ``known_flat_fraction`` is measured over the union of its cells.
+    hypotheses that are not discarded (confirmed segments included), the
+    pairs of 4-adjacent anchors (a segment between them touches only
+    the two flat cells) and consecutive anchors of a survey column with
+    only flat cells between them (anchors spaced along a run).  A
+    candidate corridor is a path in it from a column-0 anchor to a
+    column-(n − 1) anchor; this one minimises the number of unknown cells
+    along its edges, then its length.  Its ``known_flat_fraction`` is
+    measured over the union of its cells.
     """
     import networkx as nx  # imported when first needed: a command starts faster
 
@@ -123,6 +125,12 @@ def candidate_corridor(
         for nb in ((r + 1, c), (r, c + 1)):
             if nb in anchors:
                 add_edge((r, c), nb)
+    flat = knowledge.known_flat
+    for col in layers.survey_columns:  # anchors spaced along a run of flat cells
+        column = layers.column_anchors(knowledge, col)
+        for (ra, _), (rb, _) in itertools.pairwise(column):
+            if rb - ra > 1 and flat[ra:rb, col].all():
+                add_edge((ra, col), (rb, col))
     sources = [a for a in anchors if a[1] == 0]
     sink: Cell = (-1, -1)
     for a in anchors:

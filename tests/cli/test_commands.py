@@ -89,6 +89,10 @@ BAD = [
         "vehicle 'a': sonar range must be at most 1000 m",
     ),
     (["survey", "--sonar-range", "0"], "--sonar-range must be a finite number of metres > 0"),
+    (["survey", "--anchor-spacing", "0"], "anchor spacing must be a finite number of metres"),
+    (["survey", "--anchor-spacing", "nan"], "anchor spacing must be a finite number of metres"),
+    (["mission", "--anchor-spacing", "-100"], "anchor spacing must be a finite number of metres"),
+    (["mission", "--anchor-spacing", "inf"], "anchor spacing must be a finite number of metres"),
     (["export", "--out", "{tmp}/x", "--sonar-range", "nan"], "--sonar-range must be"),
     (
         ["export", "@i.json:{}", "--out", "{tmp}/x", "--sonar-range", "80"],

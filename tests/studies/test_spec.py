@@ -27,6 +27,7 @@ BAD = [
     ("[solve]\nfiles = {x = 'none/*.txt'}\nmethod = ['auto']\n", "files 'x' match no file"),
     ("[solve]\nmethod = ['auto']\n", "files must map set names to globs"),
     ("[rounds]\nseed = [0]\ntime_limit = [0]\n", "line 3: [rounds] time_limit = 0"),
+    ("[rounds]\nseed = [0]\nanchor_spacing = [0]\n", "line 3: [rounds] anchor_spacing = 0"),
     ("[study]\nx = 1\n", "unknown table [study]"),
     ("", "the spec has no tasks"),
     ("[grid\nseed = 1", "not valid TOML"),
