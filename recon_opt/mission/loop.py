@@ -31,7 +31,8 @@ import numpy as np
 from recon_opt.formats.tables import table
 from recon_opt.mission.audit import AuditError, audit
 from recon_opt.mission.baselines import BASELINES, run_baseline
-from recon_opt.mission.confirmation import PHASE3_ORDERS, traverse
+from recon_opt.mission.confirmation import PHASE3_ORDERS, corridor_index, traverse
+from recon_opt.mission.proofs import BARRIER_ROUTES, BARRIER_WEIGHS, ProofPlan, plan_proof
 from recon_opt.mission.summaries import final_knowledge, mission_summary
 from recon_opt.mission.vehicle import AUV, EnduranceSpentError, StoppedError
 from recon_opt.models import (
@@ -187,6 +188,25 @@ class MissionConfig:
         The survey columns' anchors this far apart along runs of flat cells
         (:class:`~recon_opt.models.AnchorLayers`); default None, every flat cell (with 100 m
         cells, 100 m is the same).
+    barrier_route
+        How a barrier check chooses its barrier and flies it, one of
+        :data:`~recon_opt.mission.proofs.BARRIER_ROUTES`: ``"nearest"`` (default: the fewest
+        cells, nearest first) or ``"expected"`` (the barrier of least expected distance to a
+        decision per chance of holding, on the route of least expected distance; see
+        :mod:`recon_opt.mission.proofs`).  The check's timing is the same in both.
+    barrier_weigh
+        How the barrier check weighs the barrier against the candidate corridor, one of
+        :data:`~recon_opt.mission.proofs.BARRIER_WEIGHS`: ``"odds"`` (default: the fewest
+        cells at least :data:`~recon_opt.world.barrier.BARRIER_ODDS` times likelier to hold,
+        with the observed flat fraction for every cell) or ``"expected"`` (the barrier of
+        :func:`~recon_opt.mission.proofs.plan_proof` when its expected metres per chance of
+        proving no passage are at most the candidate's attempt's per chance of confirming it,
+        each cell's chance from :func:`~recon_opt.world.flat_chance.flat_chance`; the barrier
+        then flies :func:`~recon_opt.mission.proofs.plan_proof`'s route).
+    confidence_learning
+        After ``k`` failed phase-3 attempts the confidence needed is
+        ``1 − (1 − confidence) · confidence_learning^k``: each failure takes this share of the
+        doubt allowed so far.  In (0, 1]; default 1 (the confidence never changes).
     """
 
     planner: str = "auto"
@@ -207,6 +227,9 @@ class MissionConfig:
     phase3_order: str = "expected"
     sonar_range_m: float = DEFAULT_SONAR_RANGE_M
     anchor_spacing_m: float | None = None
+    barrier_route: str = "nearest"
+    barrier_weigh: str = "odds"
+    confidence_learning: float = 1.0
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -241,6 +264,19 @@ class MissionConfig:
             )
         check_sonar_range(self.sonar_range_m)
         anchor_spacing(self.anchor_spacing_m, 1.0)
+        if self.barrier_route not in BARRIER_ROUTES:
+            raise ReconInputError(
+                f"barrier_route must be one of {', '.join(BARRIER_ROUTES)}, "
+                f"got {self.barrier_route!r}"
+            )
+        if self.barrier_weigh not in BARRIER_WEIGHS:
+            raise ReconInputError(
+                f"barrier_weigh must be one of {', '.join(BARRIER_WEIGHS)}, "
+                f"got {self.barrier_weigh!r}"
+            )
+        learn = self.confidence_learning
+        if isinstance(learn, bool) or not isinstance(learn, int | float) or not 0 < learn <= 1:
+            raise ReconInputError(f"confidence learning must lie in (0, 1], got {learn!r}")
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
@@ -253,18 +289,32 @@ class RoundStep:
 
     barrier: tuple[Cell, ...] | None = None
     corridor: Corridor | None = None
+    proof: ProofPlan | None = None
+    """The barrier's planned proof, when the step weighed it by expected distance."""
 
 
-def round_step(cfg: MissionConfig, knowledge: Knowledge, cand: Corridor | None) -> RoundStep:
-    """The round's step for a vehicle knowing ``knowledge``, with candidate corridor ``cand``.
+def confidence_needed(cfg: MissionConfig, failed: int) -> float:
+    """The known-flat fraction a candidate needs for phase 3 after ``failed`` failed attempts:
+    ``1 − (1 − cfg.confidence) · cfg.confidence_learning^failed``."""
+    if cfg.confidence_learning == 1.0 or failed <= 0:
+        return cfg.confidence
+    return 1.0 - (1.0 - cfg.confidence) * cfg.confidence_learning**failed
+
+
+def round_step(
+    cfg: MissionConfig, knowledge: Knowledge, cand: Corridor | None, failed: int = 0
+) -> RoundStep:
+    """The round's step for a vehicle knowing ``knowledge``, with candidate corridor ``cand``,
+    after ``failed`` failed phase-3 attempts.
 
     The candidate is traversed if it is confident (known flat fraction at least
-    ``cfg.confidence``); with the barrier check, the smallest open barrier is checked
+    :func:`confidence_needed`); with the barrier check, the smallest open barrier is checked
     instead if it is likelier than the candidate, weighed for every candidate with
     ``cfg.barrier_first`` and only for one short of the confidence without.  One rule for
     the single vehicle and the fleet.
     """
-    confident = cand is not None and cand.known_flat_fraction >= cfg.confidence
+    needed = confidence_needed(cfg, failed)
+    confident = cand is not None and cand.known_flat_fraction >= needed
     if cfg.barrier_check and (cfg.barrier_first or not confident):
         barrier = minimum_barrier(knowledge)
         if barrier and barrier_is_likelier(knowledge, barrier, cand):
@@ -272,13 +322,51 @@ def round_step(cfg: MissionConfig, knowledge: Knowledge, cand: Corridor | None) 
     return RoundStep(corridor=cand if confident else None)
 
 
-def check_barrier(vehicle: AUV, barrier: tuple[Cell, ...], elapsed: float) -> RoundRecord:
-    """Fly to the barrier's cells, nearest first, until one is found flat or all are known;
-    the round's record has status :attr:`RoundStatus.BARRIER` and ``elapsed`` as planning time."""
+def expected_step(
+    cfg: MissionConfig, vehicle: AUV, cand: Corridor | None, failed: int = 0
+) -> RoundStep:
+    """The round's step weighed by expected distance (``cfg.barrier_weigh == "expected"``):
+    the planned proof (:func:`~recon_opt.mission.proofs.plan_proof`) is checked when its
+    expected metres per chance of holding are at most those of an attempt on ``cand`` per
+    chance of confirming it (:func:`~recon_opt.mission.confirmation.corridor_index`), weighed
+    for every candidate with ``cfg.barrier_first`` and only for one short of the confidence
+    without; else the candidate if confident, else a planning round."""
+    needed = confidence_needed(cfg, failed)
+    confident = cand is not None and cand.known_flat_fraction >= needed
+    if cfg.barrier_check and (cfg.barrier_first or not confident):
+        chance = flat_chance(vehicle.knowledge)
+        proof = plan_proof(vehicle.knowledge, vehicle.pos, vehicle.swath, chance)
+        if proof is not None:
+            against = (
+                math.inf
+                if cand is None
+                else corridor_index(cand, vehicle.knowledge, vehicle.pos, chance, vehicle.swath)
+            )
+            if proof.cost_per_chance <= against:
+                return RoundStep(barrier=proof.barrier, proof=proof)
+    return RoundStep(corridor=cand if confident else None)
+
+
+def check_barrier(
+    vehicle: AUV,
+    barrier: tuple[Cell, ...],
+    elapsed: float,
+    route: Sequence[Cell] | None = None,
+) -> RoundRecord:
+    """Fly to the barrier's cells, nearest first (or in the order of ``route``, skipping cells
+    already known), until one is found flat or all are known; the round's record has status
+    :attr:`RoundStatus.BARRIER` and ``elapsed`` as planning time."""
     left = set(barrier)
     flown: list[Cell] = [vehicle.pos]
+    queue = list(route) if route is not None else None
     while left:
-        target = min(left, key=lambda c: (math.dist(c, vehicle.pos), c))
+        if queue is None:
+            target = min(left, key=lambda c: (math.dist(c, vehicle.pos), c))
+        else:
+            queue = [c for c in queue if c in left]
+            if not queue:
+                break
+            target = queue.pop(0)
         vehicle.fly(target, Phase.PLAN)
         flown.append(target)
         known = vehicle.knowledge
@@ -637,9 +725,12 @@ class SingleFlight:
                 cand = candidate_corridor(v.knowledge, self.layers, hyps)
                 v.round += 1
                 began = time.perf_counter()
-                step = round_step(self.cfg, v.knowledge, cand)
+                if self.cfg.barrier_weigh == "expected":
+                    step = expected_step(self.cfg, v, cand, self.attempts)
+                else:
+                    step = round_step(self.cfg, v.knowledge, cand, self.attempts)
                 if step.barrier:
-                    self._record(check_barrier(v, step.barrier, time.perf_counter() - began))
+                    self._record(self._check(step, began))
                     self.rest = ()
                 elif step.corridor is not None:
                     self.attempts, self.rest = self.attempts + 1, ()
@@ -652,6 +743,19 @@ class SingleFlight:
             return Outcome.ENDURANCE, None
         except StoppedError:
             return Outcome.INTERRUPTED, None
+
+    def _check(self, step: RoundStep, began: float) -> RoundRecord:
+        """The step's barrier check: its planned proof's barrier and route when it has one, else
+        the barrier and route :func:`~recon_opt.mission.proofs.plan_proof` plans
+        (``cfg.barrier_route == "expected"``), else its barrier nearest first."""
+        v = self.vehicle
+        plan = step.proof
+        if plan is None and self.cfg.barrier_route == "expected":
+            plan = plan_proof(v.knowledge, v.pos, v.swath)
+        if plan is not None:
+            return check_barrier(v, plan.barrier, time.perf_counter() - began, plan.route)
+        assert step.barrier is not None
+        return check_barrier(v, step.barrier, time.perf_counter() - began)
 
     def _record(self, record: RoundRecord) -> None:
         self.rounds.append(record)
