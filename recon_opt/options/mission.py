@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 
 from recon_opt.models import DEFAULT_SONAR_RANGE_M, ReconInputError, Seabed, check_sonar_range
 from recon_opt.options.arguments import (
+    anchor_spacing_arg,
     fleet_args,
     objective_arg,
     reward_args,
@@ -43,6 +44,7 @@ FLIGHT_OPTIONS = (
     "iterations",
     "endurance",
     "sonar_range",
+    "anchor_spacing",
     "gap",
     "confidence",
     "horizon",
@@ -111,6 +113,7 @@ def _planner_limits(p: argparse.ArgumentParser) -> None:
         help=f"endurance in metres (default {DEFAULT_ENDURANCE_M:g})",
     )
     sonar_arg(p, per_vehicle=True)
+    anchor_spacing_arg(p)
     p.add_argument(
         "--gap",
         type=float,
@@ -342,6 +345,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         replan=args.replan,
         phase3_order=args.phase3_order,
         sonar_range_m=sonar,
+        anchor_spacing_m=args.anchor_spacing,
         barrier_route=args.barrier_route,
         barrier_weigh=args.barrier_weigh,
         confidence_learning=args.confidence_learning,
