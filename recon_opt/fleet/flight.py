@@ -39,7 +39,7 @@ import math
 import threading
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -53,6 +53,7 @@ from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, DecidedError, FleetVehicle
 from recon_opt.mission.audit import AuditError
 from recon_opt.mission.confirmation import END_ORDERS, traverse
 from recon_opt.mission.loop import MissionConfig, SingleFlight, flat_cause
+from recon_opt.mission.proofs import FIXED_BARRIER_RULES
 from recon_opt.mission.vehicle import EnduranceSpentError, StoppedError
 from recon_opt.models import (
     DEFAULT_SONAR_RANGE_M,
@@ -507,7 +508,9 @@ def run_fleet_mission(
         The vehicles and their rendezvous.
     config
         How the rounds are planned (planner, time limit, λ, β, confidence, seed, …); its
-        endurance and sonar range are not used (each vehicle has its own); default
+        endurance and sonar range are not used (each vehicle has its own), nor its barrier
+        route, weigh and confidence learning (the fleet flies
+        :data:`~recon_opt.mission.proofs.FIXED_BARRIER_RULES`); default
         :class:`MissionConfig()`.
     on_round
         Called after each round is planned.
@@ -521,7 +524,7 @@ def run_fleet_mission(
     >>> log.outcome.value, len(log.vehicles), log.makespan_s > 0
     ('corridor', 2, True)
     """
-    cfg = config or MissionConfig()
+    cfg = replace(config or MissionConfig(), **FIXED_BARRIER_RULES)
     if cfg.planner == "greedy":
         raise ReconInputError("a fleet is planned as a team: planner auto, mip or heuristic")
     if cfg.horizon_m is not None:
@@ -534,11 +537,6 @@ def run_fleet_mission(
         raise ReconInputError(
             "a fleet's corridor is flown along from one end, as its task says: phase 3 order "
             f"{' or '.join(END_ORDERS)}, got {cfg.phase3_order!r}"
-        )
-    if (cfg.barrier_route, cfg.barrier_weigh, cfg.confidence_learning) != ("nearest", "odds", 1):
-        raise ReconInputError(
-            "a fleet checks barriers nearest first at fixed odds and confidence: barrier "
-            "route nearest, barrier weigh odds and confidence learning 1"
         )
     if cfg.objective != "coverage":
         raise ReconInputError(

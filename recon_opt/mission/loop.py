@@ -190,23 +190,26 @@ class MissionConfig:
         cells, 100 m is the same).
     barrier_route
         How a barrier check chooses its barrier and flies it, one of
-        :data:`~recon_opt.mission.proofs.BARRIER_ROUTES`: ``"nearest"`` (default: the fewest
-        cells, nearest first) or ``"expected"`` (the barrier of least expected distance to a
-        decision per chance of holding, on the route of least expected distance; see
-        :mod:`recon_opt.mission.proofs`).  The check's timing is the same in both.
+        :data:`~recon_opt.mission.proofs.BARRIER_ROUTES`: ``"expected"`` (default: the barrier
+        of least expected distance to a decision per chance of holding, on the route of least
+        expected distance; see :mod:`recon_opt.mission.proofs`) or ``"nearest"`` (the fewest
+        cells, nearest first: the loop of 0.2.0 and a fleet's rule).  The check's timing is
+        the same in both.
     barrier_weigh
         How the barrier check weighs the barrier against the candidate corridor, one of
-        :data:`~recon_opt.mission.proofs.BARRIER_WEIGHS`: ``"odds"`` (default: the fewest
-        cells at least :data:`~recon_opt.world.barrier.BARRIER_ODDS` times likelier to hold,
-        with the observed flat fraction for every cell) or ``"expected"`` (the barrier of
-        :func:`~recon_opt.mission.proofs.plan_proof` when its expected metres per chance of
+        :data:`~recon_opt.mission.proofs.BARRIER_WEIGHS`: ``"expected"`` (default: the barrier
+        of :func:`~recon_opt.mission.proofs.plan_proof` when its expected metres per chance of
         proving no passage are at most the candidate's attempt's per chance of confirming it,
         each cell's chance from :func:`~recon_opt.world.flat_chance.flat_chance`; the barrier
-        then flies :func:`~recon_opt.mission.proofs.plan_proof`'s route).
+        then flies :func:`~recon_opt.mission.proofs.plan_proof`'s route) or ``"odds"`` (the
+        fewest cells at least :data:`~recon_opt.world.barrier.BARRIER_ODDS` times likelier to
+        hold, with the observed flat fraction for every cell: the loop of 0.2.0 and a fleet's
+        rule).
     confidence_learning
         After ``k`` failed phase-3 attempts the confidence needed is
         ``1 − (1 − confidence) · confidence_learning^k``: each failure takes this share of the
-        doubt allowed so far.  In (0, 1]; default 1 (the confidence never changes).
+        doubt allowed so far.  In (0, 1]; default 0.5 (1: the confidence never changes, the
+        loop of 0.2.0 and a fleet's rule).
     """
 
     planner: str = "auto"
@@ -227,9 +230,9 @@ class MissionConfig:
     phase3_order: str = "expected"
     sonar_range_m: float = DEFAULT_SONAR_RANGE_M
     anchor_spacing_m: float | None = None
-    barrier_route: str = "nearest"
-    barrier_weigh: str = "odds"
-    confidence_learning: float = 1.0
+    barrier_route: str = "expected"
+    barrier_weigh: str = "expected"
+    confidence_learning: float = 0.5
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:

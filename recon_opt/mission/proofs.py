@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,6 +40,7 @@ from recon_opt.world.swath import Swath
 __all__ = [
     "BARRIER_ROUTES",
     "BARRIER_WEIGHS",
+    "FIXED_BARRIER_RULES",
     "PULLS",
     "ProofPlan",
     "barrier_candidates",
@@ -56,6 +58,16 @@ BARRIER_WEIGHS = ("odds", "expected")
 candidate's unknown ones at :data:`~recon_opt.world.barrier.BARRIER_ODDS` (``odds``), or
 :func:`plan_proof`'s expected metres per chance of holding against the candidate attempt's
 per chance of confirming it (``expected``)."""
+
+FIXED_BARRIER_RULES: dict[str, Any] = {
+    "barrier_route": "nearest",
+    "barrier_weigh": "odds",
+    "confidence_learning": 1.0,
+}
+"""The :class:`~recon_opt.mission.loop.MissionConfig` settings of barriers checked at fixed
+odds, nearest first, against a fixed confidence: the loop of package 0.2.0
+(``MissionConfig(**FIXED_BARRIER_RULES)``), and the rules a fleet flies whatever its
+configuration names (its barrier check is weighed in the team's tasks)."""
 
 PULLS: tuple[float, ...] = (0.0, 1.0, 3.0)
 """Weights of the pull towards the vehicle in the likeliest barriers' capacities: each cell's

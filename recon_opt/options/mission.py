@@ -175,26 +175,28 @@ def _loop_rules(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--barrier-route",
         choices=BARRIER_ROUTES,
-        default=m.MissionConfig().barrier_route,
-        help="how a barrier check flies: the fewest cells, nearest first (default nearest), or "
-        "the barrier of least expected distance to a decision per chance of holding, on the "
-        "route of least expected distance (expected)",
+        default=None,
+        help="how a barrier check flies: the barrier of least expected distance to a decision "
+        "per chance of holding, on the route of least expected distance (default expected), "
+        "or the fewest cells, nearest first (nearest: the loop of 0.2.0 and a fleet's rule)",
     )
     p.add_argument(
         "--barrier-weigh",
         choices=BARRIER_WEIGHS,
-        default=m.MissionConfig().barrier_weigh,
-        help="how the barrier check weighs the barrier against the candidate corridor: the "
-        "fewest cells at fixed odds (default odds), or expected metres per chance of a "
-        "decision, each cell's chance estimated from its neighbours (expected)",
+        default=None,
+        help="how the barrier check weighs the barrier against the candidate corridor: "
+        "expected metres per chance of a decision, each cell's chance estimated from its "
+        "neighbours (default expected), or the fewest cells at fixed odds (odds: the loop of "
+        "0.2.0 and a fleet's rule)",
     )
     p.add_argument(
         "--confidence-learning",
         type=float,
-        default=m.MissionConfig().confidence_learning,
+        default=None,
         metavar="G",
         help="after k failed phase-3 attempts the confidence needed is 1 - (1 - C) G^k, with C "
-        "the --confidence; in (0, 1] (default 1: it never changes)",
+        "the --confidence; in (0, 1] (default 0.5; 1: it never changes, the loop of 0.2.0 and "
+        "a fleet's rule)",
     )
 
 
@@ -346,11 +348,24 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         phase3_order=args.phase3_order,
         sonar_range_m=sonar,
         anchor_spacing_m=args.anchor_spacing,
-        barrier_route=args.barrier_route,
-        barrier_weigh=args.barrier_weigh,
-        confidence_learning=args.confidence_learning,
+        **_barrier_rules(args, fleet is not None),
     )
     return MissionSpec(seabed, config, source=source, fleet=fleet, sonar_range_m=sonar)
+
+
+def _barrier_rules(args: argparse.Namespace, fleet: bool) -> dict[str, Any]:
+    """The barrier route, weigh and confidence learning the arguments give (those not given are
+    the planner's defaults), or a fleet's own rules, which refuse them."""
+    from recon_opt.mission.proofs import FIXED_BARRIER_RULES
+
+    given = {k: getattr(args, k) for k in FIXED_BARRIER_RULES if getattr(args, k) is not None}
+    if fleet and given:
+        option = "--" + next(iter(given)).replace("_", "-")
+        raise ReconInputError(
+            f"a fleet checks barriers nearest first at fixed odds and confidence: {option} "
+            "cannot be given with --vehicles or --fleet"
+        )
+    return dict(FIXED_BARRIER_RULES) if fleet else given
 
 
 def _check_endurance(endurance_m: float, seabed: Seabed) -> None:

@@ -12,6 +12,7 @@ import pytest
 from recon_opt.cli import main
 from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
 from recon_opt.mission.loop import MissionConfig, audit, run_mission
+from recon_opt.mission.proofs import FIXED_BARRIER_RULES
 from recon_opt.models import Outcome, RoundStatus
 from recon_opt.options.replay import MissionSpec, spec_from_dict, spec_to_dict
 from recon_opt.world.corridors import flat_corridor_exists
@@ -39,10 +40,12 @@ def test_missions_with_barrier_check_are_right(planner: str, seed: int) -> None:
 
 
 def test_barrier_check_on_the_default_seabed() -> None:
-    """The CLI's default seabed of seed 0 has no corridor: one greedy leg, then two barrier
-    rounds prove it (10.7 km; the SPEC §6 mission flies 17.8 km there with auto)."""
+    """The CLI's default seabed of seed 0 has no corridor: with the fixed barrier rules, one
+    greedy leg, then two barrier rounds prove it (10.7 km; the SPEC §6 mission flies 17.8 km
+    there with auto)."""
     sb = random_seabed(20, 0.5, 2.0, 0)
-    log = run_mission(sb, MissionConfig(planner="greedy", barrier_check=True))
+    cfg = MissionConfig(planner="greedy", barrier_check=True, **FIXED_BARRIER_RULES)
+    log = run_mission(sb, cfg)
     assert log.outcome is Outcome.NO_PASSAGE
     barrier = RoundStatus.BARRIER
     assert [r.status for r in log.rounds] == [RoundStatus.FEASIBLE, barrier, barrier]
@@ -53,11 +56,12 @@ def test_barrier_check_on_the_default_seabed() -> None:
 def test_barrier_first_weighs_the_barrier_before_a_confident_corridor() -> None:
     """At confidence 0 every candidate corridor is confident enough for phase 3: without
     ``barrier_first`` the mission tries it (and fails: this seabed has no corridor), with it
-    the likelier barrier is checked first; both are right."""
+    the likelier barrier at fixed odds is checked first; both are right."""
     sb = random_seabed(10, 0.4, 1.5, 0)
     barrier = RoundStatus.BARRIER
-    late = run_mission(sb, MissionConfig(planner="greedy", confidence=0.0, barrier_first=False))
-    first = run_mission(sb, MissionConfig(planner="greedy", confidence=0.0, barrier_first=True))
+    rules = {"planner": "greedy", "confidence": 0.0, **FIXED_BARRIER_RULES}
+    late = run_mission(sb, MissionConfig(barrier_first=False, **rules))
+    first = run_mission(sb, MissionConfig(barrier_first=True, **rules))
     assert late.phase3_attempts == 1
     assert [r.status for r in late.rounds].count(barrier) == 0
     assert first.phase3_attempts == 0

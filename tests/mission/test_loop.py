@@ -12,6 +12,7 @@ from recon_opt.mission.loop import (
     run_baseline,
     run_mission,
 )
+from recon_opt.mission.proofs import FIXED_BARRIER_RULES
 from recon_opt.models import AnchorLayers, Knowledge, MissionLog, Outcome, ReconInputError, Seabed
 from recon_opt.world.corridors import flat_corridor_exists
 from recon_opt.world.hypotheses import build_instance, generate_hypotheses
@@ -181,8 +182,11 @@ def test_planted_flat_waypoint_triggers_one_replan() -> None:
     naming it, and the next round's instance joins the new anchor to its layers.  Seed 9 is
     the first whose greedy mission has two rounds and a complex first waypoint."""
     base = random_seabed(12, 0.5, 1.5, 9)
-    # confidence 0.75 and phase 3 not after the barrier: settings that plan rounds here
-    loop = MissionConfig(planner="greedy", confidence=0.75, barrier_first=False)
+    # confidence 0.75, phase 3 not after the barrier, fixed barrier rules: settings that plan
+    # rounds here
+    loop = MissionConfig(
+        planner="greedy", confidence=0.75, barrier_first=False, **FIXED_BARRIER_RULES
+    )
     log = run_mission(base, loop)
     assert len(log.rounds) >= 2
     assert not base.flat[log.rounds[0].plan[1]]

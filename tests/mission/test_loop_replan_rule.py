@@ -10,6 +10,7 @@ import pytest
 from recon_opt.cli import main
 from recon_opt.mission.audit import audit
 from recon_opt.mission.loop import MissionConfig, run_mission
+from recon_opt.mission.proofs import FIXED_BARRIER_RULES
 from recon_opt.models import ReconInputError
 from recon_opt.world.corridors import flat_corridor_exists
 from recon_opt.world.seabed import random_seabed
@@ -28,8 +29,11 @@ def test_better_flies_on_the_rest_of_the_plan_it_keeps(seed: int) -> None:
     previous plan's waypoints after the one found flat, in order (those still of interest),
     worth at least the new plan's value less the round's gap; the mission decides rightly."""
     sb = random_seabed(n=20, flat_fraction=0.5, correlation=2.0, seed=seed)
-    # confidence 0.75 and phase 3 not after the barrier: settings that plan many rounds here
-    cfg = MissionConfig(replan="better", confidence=0.75, barrier_first=False)
+    # confidence 0.75, phase 3 not after the barrier, fixed barrier rules: settings that plan
+    # many rounds here
+    cfg = MissionConfig(
+        replan="better", confidence=0.75, barrier_first=False, **FIXED_BARRIER_RULES
+    )
     log = run_mission(sb, cfg)
     assert log.outcome.value == ("corridor" if flat_corridor_exists(sb) else "no_passage")
     audit(log, sb)

@@ -14,6 +14,7 @@ from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
 from recon_opt.mission.confirmation import corridor_index
 from recon_opt.mission.loop import MissionConfig, audit, confidence_needed, run_mission
 from recon_opt.mission.proofs import (
+    FIXED_BARRIER_RULES,
     ProofPlan,
     barrier_candidates,
     expected_proof_m,
@@ -78,16 +79,16 @@ def test_bad_options_exit_2(
     assert "Traceback" not in err
 
 
-def test_a_fleet_refuses_the_new_settings() -> None:
-    """A fleet flies barriers nearest first at a fixed confidence."""
+def test_a_fleet_flies_the_fixed_barrier_rules() -> None:
+    """A fleet flies barriers nearest first at fixed odds and confidence, whatever its
+    configuration names: the planner's defaults fly the same fleet mission as the fixed
+    rules."""
     sb = random_seabed(10, 0.5, 2.0, 1)
-    for cfg in (
-        MissionConfig(barrier_route="expected"),
-        MissionConfig(barrier_weigh="expected"),
-        MissionConfig(confidence_learning=0.5),
-    ):
-        with pytest.raises(ReconInputError, match="a fleet checks barriers nearest"):
-            run_fleet_mission(sb, FleetConfig.identical(2), cfg)
+    fleet = FleetConfig.identical(2)
+    fixed = run_fleet_mission(sb, fleet, MissionConfig(**FIXED_BARRIER_RULES))
+    default = run_fleet_mission(sb, fleet, MissionConfig())
+    assert default.makespan_s == fixed.makespan_s
+    assert [v.legs for v in default.vehicles] == [v.legs for v in fixed.vehicles]
 
 
 @pytest.mark.parametrize(
@@ -251,8 +252,8 @@ def test_corridor_index_by_hand() -> None:
 def test_committed_mission_study_rows_fly_again(
     seed: int, flat: float, corr: float, planner: str, barrier_check: bool
 ) -> None:
-    """With the new settings at their defaults the loop flies the mission study's committed
-    rows again: the same distance to the micrometre."""
+    """With the fixed barrier rules (the loop of 0.2.0) the loop flies the mission study's
+    committed rows again: the same distance to the micrometre."""
     pq = pytest.importorskip("pyarrow.parquet")
     path = Path(__file__).resolve().parents[2] / "experiments/results/mission_study/results.parquet"
     rows = [
@@ -263,6 +264,8 @@ def test_committed_mission_study_rows_fly_again(
         and r["baseline"] is None
     ]
     assert len(rows) == 1
-    cfg = MissionConfig(planner=planner, barrier_check=barrier_check, seed=seed)
+    cfg = MissionConfig(
+        planner=planner, barrier_check=barrier_check, seed=seed, **FIXED_BARRIER_RULES
+    )
     log = run_mission(random_seabed(20, flat, corr, seed), cfg)
     assert log.distance_m == pytest.approx(rows[0]["distance_m"], abs=1e-6)

@@ -11,6 +11,7 @@ import pytest
 
 from recon_opt.cli import main
 from recon_opt.mission.loop import MissionConfig, run_mission
+from recon_opt.mission.proofs import FIXED_BARRIER_RULES
 from recon_opt.models import EndRule, Objective, OrienteeringProblem, ReconInputError, Vehicle
 from recon_opt.solver.objectives import coverage_value, expected_value, path_length
 from recon_opt.solver.orienteering import solve
@@ -190,8 +191,15 @@ def test_a_receding_horizon_bounds_every_plan() -> None:
     from recon_opt.world.survey import route_length_m
 
     sb = random_seabed(n=12, flat_fraction=0.55, seed=1)
-    # confidence 0.75 and phase 3 not after the barrier: settings that plan rounds here
-    cfg = MissionConfig(horizon_m=500.0, time_limit=1.0, confidence=0.75, barrier_first=False)
+    # confidence 0.75, phase 3 not after the barrier, fixed barrier rules: settings that plan
+    # rounds here
+    cfg = MissionConfig(
+        horizon_m=500.0,
+        time_limit=1.0,
+        confidence=0.75,
+        barrier_first=False,
+        **FIXED_BARRIER_RULES,
+    )
     log = run_mission(sb, cfg)
     planned = [r for r in log.rounds if r.status.value != "BARRIER" and not r.note]
     assert planned
