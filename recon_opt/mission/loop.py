@@ -4,8 +4,10 @@
 Phase 1 flies the coarse lawnmower.  Phase 2 repeats rounds: hypotheses and
 waypoints from what is known; if a candidate corridor is confident enough
 (at least ``confidence`` of its cells known flat) go to phase 3, else check
-the smallest open barrier if it is likelier than the candidate (the barrier
-check; with ``barrier_first`` the barrier is weighed before the candidate's
+a barrier if it is the quicker decision (the barrier check: by default the
+barrier and route of least expected distance per chance of holding, weighed
+against the candidate's attempt, :mod:`recon_opt.mission.proofs`; with
+``barrier_first`` the barrier is weighed before the candidate's
 confidence), else plan with a time bound and fly the plan leg by leg,
 observing every cell a leg touches.  A planned waypoint found flat is a plan
 failure: it becomes an anchor and the round is planned again.  Phase 3 flies from the vehicle to
@@ -142,12 +144,10 @@ class MissionConfig:
         A round's plan is accepted once proven within this relative gap of
         the optimum; default :data:`DEFAULT_ROUND_GAP` (5 %).
     barrier_check
-        Before planning a round, weigh the smallest open barrier (the fewest
-        unknown cells that, all complex, prove no passage) against the
-        candidate corridor, and if the barrier is at least
-        :data:`~recon_opt.world.barrier.BARRIER_ODDS` times likelier to hold, fly to
-        its cells (nearest first) until it holds or one is found flat (SPEC §6:
-        the loop runs until it concludes that no passage exists); default True.
+        Before planning a round, weigh a barrier (unknown cells that, all complex, prove no
+        passage) against the candidate corridor as ``barrier_weigh`` says, and if it wins,
+        fly to its cells as ``barrier_route`` says until it holds or one is found flat
+        (SPEC §6: the loop runs until it concludes that no passage exists); default True.
         False gives the paper's literal loop.
     barrier_first
         With the barrier check, weigh the barrier before the candidate corridor's
