@@ -67,6 +67,47 @@ def _check_outputs(args: argparse.Namespace) -> None:
         stdout="--log",
     )
     check_directory(args.frames, args.force, FRAME_FILES, "--frames")
+    _check_mission_files(args)
+
+
+MISSION_FILES = ("geojson", "kml", "csv")
+"""The mission files ``mission`` writes on the globe, by option."""
+
+
+def _check_mission_files(args: argparse.Namespace) -> None:
+    """The mission files' outputs and the area's placement, checked before any flight: a
+    missing extra, a bad origin, heading or CRS, an output that exists or is no file."""
+    from recon_opt.formats.extras import require
+    from recon_opt.formats.outputs import check_distinct, check_file
+    from recon_opt.options.mission import placement_of
+
+    asked = {f"--{k}": getattr(args, k) for k in MISSION_FILES}
+    args.globe = None
+    if all(path is None for path in asked.values()):
+        return
+    require("mission files")
+    for flag, path in asked.items():
+        check_file(path, args.force, flag)
+    check_distinct(
+        {**asked, "--log": args.log, "--figure": args.figure, "--save-map": args.save_map}
+    )
+    from recon_opt.report.globe import Globe
+
+    args.globe = Globe.of(placement_of(args))
+
+
+def _write_mission_files(args: argparse.Namespace, log: Any, say: Callable[[str], None]) -> None:
+    """Write the mission files the arguments ask for, each atomically."""
+    if args.globe is None:
+        return
+    from recon_opt.formats.outputs import write_text_atomically
+    from recon_opt.report import mission_files
+
+    for key in MISSION_FILES:
+        path = getattr(args, key)
+        if path is not None:
+            text = getattr(mission_files, f"mission_{key}")(log, args.globe)
+            say(f"{key:<11} written to {write_text_atomically(path, text)}")
 
 
 def _progress(fleet: bool) -> Callable[[RoundRecord], None]:
@@ -156,6 +197,7 @@ def run(args: argparse.Namespace) -> int:
         write_document(doc, args.log, force=True)
         say(f"log         written to {args.log}")
     if not args.stop.is_set():
+        _write_mission_files(args, log, say)
         _draw(args, log, spec.seabed, say)
     if args.figure is not None or args.frames is not None:
         say(f"wall time   {time.perf_counter() - began:.1f} s with the figures")

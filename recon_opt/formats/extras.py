@@ -1,7 +1,8 @@
 """The optional parts of the package and the extra that installs each.
 
 The core (``pip install recon-opt``) solves, flies missions and exports PDDL; figures need the
-``plot`` extra and studies the ``studies`` extra.  :func:`require` checks for a feature's
+``plot`` extra, studies the ``studies`` extra and mission files on the globe the ``geo``
+extra.  :func:`require` checks for a feature's
 modules without importing them and, when one is missing, raises :class:`MissingExtraError`
 with one line naming the extra to install; the command line prints that line and exits 2.
 """
@@ -24,6 +25,7 @@ class Feature(NamedTuple):
 FEATURES: dict[str, Feature] = {
     "figures": Feature("plot", ("matplotlib",)),
     "studies": Feature("studies", ("dask.distributed", "pyarrow")),
+    "mission files": Feature("geo", ("pyproj",)),
 }
 """The optional features by name (the name is what the error message says needs them)."""
 

@@ -27,9 +27,10 @@ from recon_opt.options.solve import check_threads
 
 if TYPE_CHECKING:
     from recon_opt.fleet.flight import FleetConfig
+    from recon_opt.models.placement import Placement
     from recon_opt.options.replay import MissionSpec
 
-__all__ = ["FLIGHT_OPTIONS", "add_mission_options", "fleet_of", "spec_of"]
+__all__ = ["FLIGHT_OPTIONS", "add_mission_options", "fleet_of", "placement_of", "spec_of"]
 
 FLIGHT_OPTIONS = (
     "seed",
@@ -214,6 +215,36 @@ def _outputs(p: argparse.ArgumentParser) -> None:
     p.add_argument("--frames", type=Path, help="write one PNG per round and a GIF here")
     save_map_arg(p)
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
+    _globe(p)
+
+
+def _globe(p: argparse.ArgumentParser) -> None:
+    """Where the area lies on the globe and the mission files written there."""
+    from recon_opt.models.placement import DEFAULT_ORIGIN
+
+    g = p.add_argument_group("the area on the globe and mission files (the geo extra)")
+    g.add_argument(
+        "--origin",
+        metavar="LAT,LON",
+        help="the area's south-west corner in degrees, WGS 84 "
+        f"(default {DEFAULT_ORIGIN[0]},{DEFAULT_ORIGIN[1]}: the eastern Solent)",
+    )
+    g.add_argument(
+        "--heading",
+        type=float,
+        default=0.0,
+        metavar="DEG",
+        help="the bearing of the area's columns, clockwise from grid north (default 0)",
+    )
+    g.add_argument(
+        "--crs", help="a projected CRS in metres (default: the UTM zone of the south-west corner)"
+    )
+    for flag, what in (
+        ("--geojson", "the mission as GeoJSON (legs, waypoints, plans, corridor, area)"),
+        ("--kml", "the mission as KML for Google Earth"),
+        ("--csv", "every vehicle's waypoints as CSV (lat, lon, time, speed, vehicle)"),
+    ):
+        g.add_argument(flag, type=Path, help=f"write {what}")
 
 
 def _fleet_options(p: argparse.ArgumentParser) -> None:
@@ -379,3 +410,19 @@ def _check_endurance(endurance_m: float, seabed: Seabed) -> None:
             f"endurance {endurance_m:g} m is shorter than the phase-1 lawnmower "
             f"({lawnmower:,.0f} m on this seabed), which a mission flies before it plans"
         )
+
+
+def placement_of(args: argparse.Namespace) -> Placement:
+    """The area's placement the arguments give: ``--origin LAT,LON``, ``--heading``, ``--crs``."""
+    from recon_opt.models.placement import DEFAULT_ORIGIN, Placement
+
+    lat, lon = DEFAULT_ORIGIN
+    if args.origin is not None:
+        parts = args.origin.split(",")
+        try:
+            lat, lon = (float(v) for v in parts)
+        except ValueError:
+            raise ReconInputError(
+                f"--origin must be LAT,LON in degrees, got {args.origin!r}"
+            ) from None
+    return Placement(lat, lon, args.heading, args.crs)
