@@ -90,6 +90,7 @@ __all__ = [
     "Phase1Result",
     "SingleFlight",
     "audit",
+    "check_confidence_learning",
     "final_knowledge",
     "mission_summary",
     "run_baseline",
@@ -277,9 +278,7 @@ class MissionConfig:
                 f"barrier_weigh must be one of {', '.join(BARRIER_WEIGHS)}, "
                 f"got {self.barrier_weigh!r}"
             )
-        learn = self.confidence_learning
-        if isinstance(learn, bool) or not isinstance(learn, int | float) or not 0 < learn <= 1:
-            raise ReconInputError(f"confidence learning must lie in (0, 1], got {learn!r}")
+        check_confidence_learning(self.confidence_learning)
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
@@ -294,6 +293,12 @@ class RoundStep:
     corridor: Corridor | None = None
     proof: ProofPlan | None = None
     """The barrier's planned proof, when the step weighed it by expected distance."""
+
+
+def check_confidence_learning(learn: object) -> None:
+    """Refuse a confidence learning outside (0, 1] (:attr:`MissionConfig.confidence_learning`)."""
+    if isinstance(learn, bool) or not isinstance(learn, int | float) or not 0 < learn <= 1:
+        raise ReconInputError(f"confidence learning must lie in (0, 1], got {learn!r}")
 
 
 def confidence_needed(cfg: MissionConfig, failed: int) -> float:

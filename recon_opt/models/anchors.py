@@ -27,7 +27,8 @@ def anchor_spacing(spacing_m: float | None, cell_m: float) -> int:
         raise ReconInputError(
             f"anchor spacing must be a finite number of metres > 0, got {spacing_m!r}"
         )
-    return max(1, math.floor(spacing_m / cell_m + 1e-9))
+    # a spacing longer than any grid keeps only a run's ends; the cap keeps floor() finite
+    return max(1, math.floor(min(spacing_m / cell_m, 2.0**31) + 1e-9))
 
 
 @dataclass(frozen=True, slots=True)

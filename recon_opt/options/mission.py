@@ -9,7 +9,13 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from recon_opt.models import DEFAULT_SONAR_RANGE_M, ReconInputError, Seabed, check_sonar_range
+from recon_opt.models import (
+    DEFAULT_SONAR_RANGE_M,
+    ReconInputError,
+    Seabed,
+    anchor_spacing,
+    check_sonar_range,
+)
 from recon_opt.options.arguments import (
     anchor_spacing_arg,
     fleet_args,
@@ -162,9 +168,9 @@ def _loop_rules(p: argparse.ArgumentParser) -> None:
         "--barrier-check",
         action=argparse.BooleanOptionalAction,
         default=m.MissionConfig().barrier_check,
-        help=f"before a round, check the smallest open barrier when it is {BARRIER_ODDS:g} "
-        "times likelier than the candidate corridor (SPEC §6; on by default; "
-        "--no-barrier-check flies the paper's literal loop)",
+        help="before a round, check a barrier when it is the quicker decision, as "
+        f"--barrier-weigh says (with odds: {BARRIER_ODDS:g} times likelier than the candidate "
+        "corridor) (SPEC §6; on by default; --no-barrier-check flies the paper's literal loop)",
     )
     p.add_argument(
         "--barrier-first",
@@ -328,7 +334,7 @@ def fleet_of(args: argparse.Namespace, sonar_range_m: float) -> FleetConfig | No
 def spec_of(args: argparse.Namespace) -> MissionSpec:
     """What to fly: the arguments' mission, or a log's with ``--replay``."""
     from recon_opt.formats.documents import read_document
-    from recon_opt.mission.loop import MissionConfig
+    from recon_opt.mission.loop import MissionConfig, check_confidence_learning
     from recon_opt.options.replay import MissionSpec, spec_from_dict
 
     if args.replay is not None:
@@ -352,6 +358,9 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
                 check_sonar_range(a.sonar_range_m, seabed.side_m, what)
         # the baselines a fleet is compared with fly its narrowest sonar
         sonar = min(a.sonar_range_m for a in fleet.assets)
+    anchor_spacing(args.anchor_spacing, seabed.cell_m)
+    if args.confidence_learning is not None:
+        check_confidence_learning(args.confidence_learning)
     if args.baseline is not None:
         baseline, endurance = args.baseline, args.endurance
         return MissionSpec(
@@ -390,13 +399,17 @@ def _barrier_rules(args: argparse.Namespace, fleet: bool) -> dict[str, Any]:
     from recon_opt.mission.proofs import FIXED_BARRIER_RULES
 
     given = {k: getattr(args, k) for k in FIXED_BARRIER_RULES if getattr(args, k) is not None}
-    if fleet and given:
-        option = "--" + next(iter(given)).replace("_", "-")
-        raise ReconInputError(
-            f"a fleet checks barriers nearest first at fixed odds and confidence: {option} "
-            "cannot be given with --vehicles or --fleet"
-        )
-    return dict(FIXED_BARRIER_RULES) if fleet else given
+    if not fleet:
+        return given
+    for key, value in given.items():
+        if value != FIXED_BARRIER_RULES[key]:
+            option = "--" + key.replace("_", "-")
+            raise ReconInputError(
+                f"a fleet checks barriers nearest first at fixed odds and confidence: {option} "
+                f"{value} cannot be given with --vehicles or --fleet "
+                f"(a fleet's is {FIXED_BARRIER_RULES[key]})"
+            )
+    return dict(FIXED_BARRIER_RULES)
 
 
 def _check_endurance(endurance_m: float, seabed: Seabed) -> None:

@@ -93,6 +93,8 @@ BAD = [
     (["survey", "--anchor-spacing", "nan"], "anchor spacing must be a finite number of metres"),
     (["mission", "--anchor-spacing", "-100"], "anchor spacing must be a finite number of metres"),
     (["mission", "--anchor-spacing", "inf"], "anchor spacing must be a finite number of metres"),
+    (["mission", "--baseline", "full", "--anchor-spacing", "nan"], "anchor spacing must be"),
+    (["mission", "--baseline", "full", "--confidence-learning", "7"], "confidence learning must"),
     (["export", "--out", "{tmp}/x", "--sonar-range", "nan"], "--sonar-range must be"),
     (
         ["export", "@i.json:{}", "--out", "{tmp}/x", "--sonar-range", "80"],

@@ -26,10 +26,12 @@ from tests.conftest import knowledge_from_text
         (150.0, 50.0, 3),
         (30.0, 100.0, 1),
         (99.99, 50.0, 1),
+        (1.7e308, 0.9, 2**31),
     ],
 )
 def test_spacing_in_cells(spacing_m: float | None, cell_m: float, cells: int) -> None:
-    """Whole cells of at most the spacing, at least one."""
+    """Whole cells of at most the spacing, at least one; a spacing longer than any grid is
+    capped (a run keeps only its ends)."""
     assert anchor_spacing(spacing_m, cell_m) == cells
 
 
