@@ -76,23 +76,27 @@ MISSION_FILES = ("geojson", "kml", "csv")
 
 def _check_mission_files(args: argparse.Namespace) -> None:
     """The mission files' outputs and the area's placement, checked before any flight: a
-    missing extra, a bad origin, heading or CRS, an output that exists or is no file."""
-    from recon_opt.formats.extras import require
+    missing extra, a bad origin, heading or CRS, an output that exists or is no file, a
+    placement with no file to place."""
     from recon_opt.formats.outputs import check_distinct, check_file
     from recon_opt.options.mission import placement_of
+    from recon_opt.report.globe import Globe
 
     asked = {f"--{k}": getattr(args, k) for k in MISSION_FILES}
     args.globe = None
     if all(path is None for path in asked.values()):
+        placing = [f"--{k}" for k in ("origin", "heading", "crs") if getattr(args, k) is not None]
+        if placing:
+            raise ReconInputError(
+                f"{placing[0]} places the mission files: give --geojson, --kml or --csv"
+            )
         return
-    require("mission files")
     for flag, path in asked.items():
+        if path is not None and str(path) == "-":
+            raise ReconInputError(f"{flag} writes a file: '-' (standard output) is not one")
         check_file(path, args.force, flag)
-    check_distinct(
-        {**asked, "--log": args.log, "--figure": args.figure, "--save-map": args.save_map}
-    )
-    from recon_opt.report.globe import Globe
-
+    others = {"--log": args.log, "--figure": args.figure, "--save-map": args.save_map}
+    check_distinct({**asked, **others, "--frames": args.frames}, stdout="--log")
     args.globe = Globe.of(placement_of(args))
 
 

@@ -7,8 +7,8 @@ in a metric projection: the corner at ``(lat, lon)`` in WGS 84, the ``y`` axis t
 ``heading_deg`` clockwise from the projection's grid north, in the CRS named (default: the UTM
 zone of the corner, chosen when the placement is used).
 
-Without a placement a mission sits at :data:`DEFAULT_ORIGIN`, in the eastern Solent off
-Portsmouth (open water for the default 2 km square), heading 0.
+Without a placement a mission sits at :data:`DEFAULT_ORIGIN`, in the English Channel south-east
+of the Isle of Wight, heading 0.
 """
 
 from __future__ import annotations
@@ -20,8 +20,9 @@ from recon_opt.models.errors import ReconInputError
 
 __all__ = ["DEFAULT_ORIGIN", "Placement"]
 
-DEFAULT_ORIGIN = (50.70, -1.10)
-"""The default south-west corner, ``(lat, lon)`` in degrees (WGS 84): the eastern Solent."""
+DEFAULT_ORIGIN = (50.62, -0.95)
+"""The default south-west corner, ``(lat, lon)`` in degrees (WGS 84): the English Channel some
+8 km south-east of the Isle of Wight."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -38,7 +39,9 @@ class Placement:
         clockwise from the projection's grid north, in [0, 360); default 0.
     crs
         A CRS for :class:`pyproj.CRS` to read (``"EPSG:32630"``, a PROJ string); it must be
-        projected, in metres. Default None: the UTM zone of the corner.
+        projected, in metres, meant for the corner and true to scale there within 0.5 %.
+        Default None: the corner's standard UTM zone (the zones' exceptions at Norway and
+        Svalbard are not applied).
     """
 
     lat: float = DEFAULT_ORIGIN[0]

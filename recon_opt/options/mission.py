@@ -233,12 +233,12 @@ def _globe(p: argparse.ArgumentParser) -> None:
         "--origin",
         metavar="LAT,LON",
         help="the area's south-west corner in degrees, WGS 84 "
-        f"(default {DEFAULT_ORIGIN[0]},{DEFAULT_ORIGIN[1]}: the eastern Solent)",
+        f"(default {DEFAULT_ORIGIN[0]},{DEFAULT_ORIGIN[1]}: south-east of the Isle of Wight; "
+        "a negative latitude as --origin=-33.9,151.2)",
     )
     g.add_argument(
         "--heading",
         type=float,
-        default=0.0,
         metavar="DEG",
         help="the bearing of the area's columns, clockwise from grid north (default 0)",
     )
@@ -438,4 +438,5 @@ def placement_of(args: argparse.Namespace) -> Placement:
             raise ReconInputError(
                 f"--origin must be LAT,LON in degrees, got {args.origin!r}"
             ) from None
-    return Placement(lat, lon, args.heading, args.crs)
+    heading = 0.0 if args.heading is None else args.heading
+    return Placement(lat, lon, heading, args.crs)

@@ -41,8 +41,11 @@ class Globe:
         32630
         >>> lon, lat = g.lonlat(0.0, 0.0)
         >>> round(lat, 6), round(lon, 6)
-        (50.7, -1.1)
+        (50.62, -0.95)
         """
+        from recon_opt.formats.extras import require
+
+        require("mission files")
         from pyproj import CRS, Transformer
         from pyproj.exceptions import CRSError
 
@@ -53,6 +56,7 @@ class Globe:
             raise ReconInputError(f"crs {name!r} is not a coordinate reference system") from exc
         if not crs.is_projected or crs.axis_info[0].unit_name not in ("metre", "meter"):
             raise ReconInputError(f"crs {name!r} must be projected, in metres")
+        _check_fits(crs, name, placement)
         to_crs = Transformer.from_crs("EPSG:4326", crs, always_xy=True)
         corner = to_crs.transform(placement.lon, placement.lat)
         if not all(math.isfinite(v) for v in corner):
@@ -73,3 +77,33 @@ class Globe:
         """Longitude and latitude (degrees, WGS 84) of the grid point ``(x, y)``."""
         lon, lat = self._to_wgs84.transform(*self.projected(x, y))
         return float(lon), float(lat)
+
+
+MAX_SCALE_ERROR = 0.005
+"""The largest departure from 1 of the CRS's scale at the corner: beyond it, a leg's length in
+the projection (which is the grid's) would differ from its length on the ground by more."""
+
+
+def _check_fits(crs: Any, name: str, placement: Placement) -> None:
+    """Refuse a CRS not defined at the corner (outside its area of use) or one whose scale there
+    departs from 1 by more than :data:`MAX_SCALE_ERROR`."""
+    from pyproj import Proj
+
+    where = f"{placement.lat}, {placement.lon}"
+    use = crs.area_of_use
+    if use is not None:
+        west, south, east, north = use.bounds
+        inside_lon = (
+            west <= placement.lon <= east if west <= east else not east < placement.lon < west
+        )
+        if not (south <= placement.lat <= north and inside_lon):
+            raise ReconInputError(
+                f"crs {name!r} is not meant for the corner {where} (its area: {use.name})"
+            )
+    factors = Proj(crs).get_factors(placement.lon, placement.lat)
+    error = max(abs(factors.meridional_scale - 1), abs(factors.parallel_scale - 1))
+    if not math.isfinite(error) or error > MAX_SCALE_ERROR:
+        raise ReconInputError(
+            f"crs {name!r} distorts distances at the corner {where} by {error:.1%}: "
+            "choose a CRS made for the area (the default is its UTM zone)"
+        )

@@ -24,7 +24,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from recon_opt.models import Cell, Leg, MissionLog, cell_centre, waypoint_id
+from recon_opt.models import Cell, Leg, MissionLog, RoundRecord, cell_centre, waypoint_id
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS, FleetLog
 from recon_opt.report.globe import Globe
 
@@ -76,8 +76,9 @@ def _grid(log: MissionLog | FleetLog) -> tuple[int, float]:
     return first.n, first.side_m
 
 
-def _corridor(log: MissionLog | FleetLog) -> tuple[Cell, ...]:
-    return log.vehicles[0].corridor if isinstance(log, FleetLog) else log.corridor
+def _rounds(log: MissionLog | FleetLog) -> list[tuple[RoundRecord, ...]]:
+    """Each vehicle's own rounds (a fleet's vehicle logs hold the plans each flew)."""
+    return [v.rounds for v in log.vehicles] if isinstance(log, FleetLog) else [log.rounds]
 
 
 def _features(log: MissionLog | FleetLog, globe: Globe) -> list[dict[str, Any]]:
@@ -98,17 +99,19 @@ def _features(log: MissionLog | FleetLog, globe: Globe) -> list[dict[str, Any]]:
                 _feature("LineString", line, kind="leg", **props, **times, length_m=leg.length_m)
             )
             out.append(_waypoint(log, globe, t, leg.end, k, end, leg.phase.value))
-    rounds = log.rounds
-    for r in rounds:
-        if len(r.plan) >= 2:
-            line = [_point(globe, log, c) for c in r.plan]
-            out.append(_feature("LineString", line, kind="plan", round=r.round))
-    cells = _corridor(log)
-    if cells:
+    for t, rounds in zip(tracks(log), _rounds(log), strict=True):
+        for seq, r in enumerate(rounds):
+            if len(r.plan) >= 2:
+                line = [_point(globe, log, c) for c in r.plan]
+                where = {"vehicle": t.vehicle, "round": r.round, "seq": seq}
+                out.append(_feature("LineString", line, kind="plan", **where))
+    first = log.vehicles[0] if isinstance(log, FleetLog) else log
+    if first.corridor:
         size = side / n
-        length = sum(math.dist(a, b) for a, b in itertools.pairwise(cells)) * size
-        line = [_point(globe, log, c) for c in cells]
-        out.append(_feature("LineString", line, kind="corridor", cells=len(cells), length_m=length))
+        length = sum(math.dist(a, b) for a, b in itertools.pairwise(first.corridor)) * size
+        line = [_point(globe, log, c) for c in first.corridor]
+        cells = len(first.corridor_cells)
+        out.append(_feature("LineString", line, kind="corridor", cells=cells, length_m=length))
     return out
 
 

@@ -167,11 +167,17 @@ def test_bad_placements(fields: dict, message: str) -> None:
         ("EPSG:4326", "crs 'EPSG:4326' must be projected, in metres"),
         ("no such crs", "crs 'no such crs' is not a coordinate reference system"),
         ("EPSG:2227", "crs 'EPSG:2227' must be projected, in metres"),
+        ("EPSG:3857", "crs 'EPSG:3857' distorts distances at the corner 50.62, -0.95 by 57.6%"),
+        ("EPSG:3031", "crs 'EPSG:3031' is not meant for the corner 50.62, -0.95"),
+        ("EPSG:27700@0,0", "crs 'EPSG:27700' is not meant for the corner 0.0, 0.0"),
     ],
 )
 def test_bad_crs(crs: str, message: str) -> None:
+    """A CRS must be projected in metres, meant for the corner and true to scale there."""
+    name, _, at = crs.partition("@")
+    where = dict(zip(("lat", "lon"), map(float, at.split(",")), strict=True)) if at else {}
     with pytest.raises(ReconInputError) as err:
-        Globe.of(Placement(crs=crs))
+        Globe.of(Placement(crs=name, **where))
     assert message in str(err.value)
 
 
@@ -183,6 +189,8 @@ def test_bad_crs(crs: str, message: str) -> None:
         (["--origin", "95,0"], "latitude must lie in [-80, 84] degrees, got 95.0"),
         (["--heading", "400"], "heading must be a bearing in [0, 360) degrees"),
         (["--crs", "EPSG:4326"], "crs 'EPSG:4326' must be projected, in metres"),
+        (["--geojson", "-"], "--geojson writes a file: '-' (standard output) is not one"),
+        (["--kml", "{tmp}/same", "--frames", "{tmp}/same"], "--kml and --frames both name"),
     ],
 )
 def test_bad_globe_options(
@@ -190,11 +198,42 @@ def test_bad_globe_options(
 ) -> None:
     """Bad options are one-line errors before any flight, and no file is written."""
     out = tmp_path / "m.geojson"
+    extra = [a.replace("{tmp}", str(tmp_path)) for a in extra]
     assert main(["mission", "--n", "8", "--geojson", str(out), *extra]) == 2
     err = capsys.readouterr().err
     assert message in err
     assert "Traceback" not in err
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "placing", [["--origin", "51,1"], ["--heading", "30"], ["--crs", "EPSG:32631"]]
+)
+def test_a_placement_needs_a_file_to_place(
+    placing: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["mission", "--n", "8", *placing]) == 2
+    assert "places the mission files: give --geojson, --kml or --csv" in capsys.readouterr().err
+
+
+def test_plans_and_the_corridor(mission: MissionLog, fleet: FleetLog) -> None:
+    """Each plan feature names its vehicle, its round and its place among the vehicle's plans
+    (a fleet's vehicles plan apart, and replan within a round); the corridor counts its cells,
+    not its turning points."""
+    globe = Globe.of(Placement())
+    for log in (mission, fleet):
+        doc = json.loads(mission_geojson(log, globe))
+        plans = [f["properties"] for f in doc["features"] if f["properties"]["kind"] == "plan"]
+        keys = [(p["vehicle"], p["seq"]) for p in plans]
+        assert len(keys) == len(set(keys)) > 0
+        for v in {p["vehicle"] for p in plans}:
+            rounds = [p["round"] for p in plans if p["vehicle"] == v]
+            assert rounds == sorted(rounds)
+        corridor = [f for f in doc["features"] if f["properties"]["kind"] == "corridor"]
+        first = log.vehicles[0] if isinstance(log, FleetLog) else log
+        assert [f["properties"]["cells"] for f in corridor] == (
+            [len(first.corridor_cells)] if first.corridor else []
+        )
 
 
 def test_mission_files_from_the_command_line(
