@@ -28,7 +28,7 @@ from recon_opt.models import Cell, Leg, MissionLog, RoundRecord, cell_centre, wa
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS, FleetLog
 from recon_opt.report.globe import Globe
 
-__all__ = ["Track", "mission_csv", "mission_geojson", "mission_kml", "tracks"]
+__all__ = ["CSV_COLUMNS", "Track", "mission_csv", "mission_geojson", "mission_kml", "tracks"]
 
 _DIGITS = 7
 """Decimal places of a longitude or latitude: about a centimetre."""
