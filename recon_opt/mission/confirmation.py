@@ -86,12 +86,24 @@ def expected_end_first(
 ) -> list[Cell]:
     """The corridor's vertices from the end whose attempt is shorter in expectation
     (:func:`expected_attempt_m`); a tie goes to the nearer end."""
+    (near_m, first), (far_m, other) = _both_ends(corridor, knowledge, pos, chance, swath)
+    return other if far_m < near_m else first
+
+
+def _both_ends(
+    corridor: Corridor,
+    knowledge: Knowledge,
+    pos: Cell,
+    chance: NDArray[np.float64],
+    swath: Swath | None,
+) -> list[tuple[float, list[Cell]]]:
+    """The corridor's vertices from each end, nearer end first, each with the expected metres
+    of its attempt from ``pos`` (:func:`expected_attempt_m`)."""
     first = nearer_end_first(corridor, pos)
-    other = first[::-1]
-    costs = [
-        expected_attempt_m([pos, *v], corridor, knowledge, chance, swath) for v in (first, other)
+    return [
+        (expected_attempt_m([pos, *v], corridor, knowledge, chance, swath), v)
+        for v in (first, first[::-1])
     ]
-    return other if costs[1] < costs[0] else first
 
 
 def corridor_index(
@@ -104,11 +116,7 @@ def corridor_index(
     """An attempt's expected metres per chance of confirming ``corridor``: the shorter
     :func:`expected_attempt_m` of its two ends from ``pos`` over the product of its unknown
     cells' flat ``chance`` (taken as independent); infinite when that product is 0."""
-    verts = nearer_end_first(corridor, pos)
-    cost = min(
-        expected_attempt_m([pos, *v], corridor, knowledge, chance, swath)
-        for v in (verts, verts[::-1])
-    )
+    cost = min(m for m, _ in _both_ends(corridor, knowledge, pos, chance, swath))
     unknown = knowledge.unknown_mask
     confirms = math.prod(float(chance[c]) for c in corridor.cells if unknown[c])
     return cost / confirms if confirms > 0 else math.inf

@@ -65,15 +65,15 @@ def _timed(
     return tuple(out)
 
 
-def _point(globe: Globe, log: MissionLog | FleetLog, cell: Cell) -> list[float]:
-    n, side = _grid(log)
-    lon, lat = globe.lonlat(*cell_centre(cell, n, side))
+def _point(globe: Globe, log: MissionLog, cell: Cell) -> list[float]:
+    lon, lat = globe.lonlat(*cell_centre(cell, log.n, log.side_m))
     return [round(lon, _DIGITS), round(lat, _DIGITS)]
 
 
-def _grid(log: MissionLog | FleetLog) -> tuple[int, float]:
-    first = log.vehicles[0] if isinstance(log, FleetLog) else log
-    return first.n, first.side_m
+def _first(log: MissionLog | FleetLog) -> MissionLog:
+    """The single vehicle's log, or a fleet's first vehicle's (whose grid, corridor and
+    outcome are the fleet's)."""
+    return log.vehicles[0] if isinstance(log, FleetLog) else log
 
 
 def _rounds(log: MissionLog | FleetLog) -> list[tuple[RoundRecord, ...]]:
@@ -83,40 +83,40 @@ def _rounds(log: MissionLog | FleetLog) -> list[tuple[RoundRecord, ...]]:
 
 def _features(log: MissionLog | FleetLog, globe: Globe) -> list[dict[str, Any]]:
     """The area, every leg, every waypoint, each round's plan and the corridor, as features."""
-    n, side = _grid(log)
+    first = _first(log)
+    n, side = first.n, first.side_m
     ring = [(0.0, 0.0), (side, 0.0), (side, side), (0.0, side), (0.0, 0.0)]
     area = [[round(v, _DIGITS) for v in globe.lonlat(x, y)] for x, y in ring]
     out = [_feature("Polygon", [area], kind="area", n=n, side_m=side, crs=globe.crs.to_string())]
     for t in tracks(log):
         if t.legs:
             start = t.legs[0][0].start
-            out.append(_waypoint(log, globe, t, start, 0, t.legs[0][1], "start"))
+            out.append(_waypoint(first, globe, t, start, 0, t.legs[0][1], "start"))
         for k, (leg, begin, end) in enumerate(t.legs, start=1):
-            line = [_point(globe, log, leg.start), _point(globe, log, leg.end)]
+            line = [_point(globe, first, leg.start), _point(globe, first, leg.end)]
             props = {"vehicle": t.vehicle, "phase": leg.phase.value, "round": leg.round}
             times = {"start_s": round(begin, 3), "end_s": round(end, 3)}
             out.append(
                 _feature("LineString", line, kind="leg", **props, **times, length_m=leg.length_m)
             )
-            out.append(_waypoint(log, globe, t, leg.end, k, end, leg.phase.value))
+            out.append(_waypoint(first, globe, t, leg.end, k, end, leg.phase.value))
     for t, rounds in zip(tracks(log), _rounds(log), strict=True):
         for seq, r in enumerate(rounds):
             if len(r.plan) >= 2:
-                line = [_point(globe, log, c) for c in r.plan]
+                line = [_point(globe, first, c) for c in r.plan]
                 where = {"vehicle": t.vehicle, "round": r.round, "seq": seq}
                 out.append(_feature("LineString", line, kind="plan", **where))
-    first = log.vehicles[0] if isinstance(log, FleetLog) else log
     if first.corridor:
         size = side / n
         length = sum(math.dist(a, b) for a, b in itertools.pairwise(first.corridor)) * size
-        line = [_point(globe, log, c) for c in first.corridor]
+        line = [_point(globe, first, c) for c in first.corridor]
         cells = len(first.corridor_cells)
         out.append(_feature("LineString", line, kind="corridor", cells=cells, length_m=length))
     return out
 
 
 def _waypoint(
-    log: MissionLog | FleetLog,
+    first: MissionLog,
     globe: Globe,
     t: Track,
     cell: Cell,
@@ -126,7 +126,7 @@ def _waypoint(
 ) -> dict[str, Any]:
     return _feature(
         "Point",
-        _point(globe, log, cell),
+        _point(globe, first, cell),
         kind="waypoint",
         vehicle=t.vehicle,
         seq=seq,
