@@ -242,12 +242,12 @@ def _draw(args: argparse.Namespace, log: Any, seabed: Any, truth: Any, say: Any)
 
     fleet = isinstance(log, FleetLog)
     if args.figure is not None:
-        if fleet:
-            figure = fleet_figure(log, seabed)
-        elif log.risk is not None:
+        if log.risk is not None:
             from recon_opt.report.general_figures import general_figure
 
             figure = general_figure(log, truth)
+        elif fleet:
+            figure = fleet_figure(log, seabed)
         else:
             figure = mission_figure(log, seabed, final_knowledge(log, seabed))
         say(f"figure      written to {save_figure(figure, args.figure)}")

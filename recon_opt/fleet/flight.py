@@ -75,11 +75,17 @@ from recon_opt.models.fleet import (
     Surfacing,
     default_period,
 )
-from recon_opt.world.corridors import no_passage_proven
 from recon_opt.world.hypotheses import build_instance
 from recon_opt.world.survey import route_length_m
 
-__all__ = ["FleetConfig", "audit_fleet", "run_fleet_mission"]
+__all__ = [
+    "FleetConfig",
+    "FleetFlight",
+    "audit_fleet",
+    "fleet_config",
+    "flown_log",
+    "run_fleet_mission",
+]
 
 
 @dataclass(frozen=True, slots=True)
@@ -202,13 +208,8 @@ class FleetFlight:
         stop: threading.Event,
     ):
         n = seabed.n
-        self.seabed, self.fleet, self.cfg, self.on_round, self.stop = (
-            seabed,
-            fleet,
-            cfg,
-            on_round,
-            stop,
-        )
+        self.seabed, self.fleet, self.cfg = seabed, fleet, cfg
+        self.on_round, self.stop = on_round, stop
         self.shares = fleet_shares(n, [a.speed_mps for a in fleet.assets])
         for a in fleet.assets:
             if a.start is not None and not (a.start[0] < n and a.start[1] < n):
@@ -216,14 +217,8 @@ class FleetFlight:
                     f"vehicle {a.name!r}: start {list(a.start)} is outside the {n}x{n} grid"
                 )
         self.vehicles = [
-            FleetVehicle(
-                seabed,
-                a,
-                a.start or share[0],
-                stop,
-                anchor_spacing(cfg.anchor_spacing_m, seabed.cell_m),
-            )
-            for a, share in zip(fleet.assets, self.shares, strict=True)
+            self._vehicle(a, a.start or share[0], k)
+            for k, (a, share) in enumerate(zip(fleet.assets, self.shares, strict=True))
         ]
         self.narrowest = min((v.swath for v in self.vehicles), key=lambda w: w.range_m)
         """The narrowest sonar of the fleet: a team round's waypoint covers what any vehicle
@@ -236,6 +231,11 @@ class FleetFlight:
         self.origin = 0.0
         """When the first window opens (the lawnmower's end); the others follow every period."""
 
+    def _vehicle(self, asset: Asset, start: Cell, k: int) -> FleetVehicle:
+        """The fleet's ``k``-th vehicle, ``asset``, launched at ``start``."""
+        spacing = anchor_spacing(self.cfg.anchor_spacing_m, self.seabed.cell_m)
+        return FleetVehicle(self.seabed, asset, start, self.stop, spacing)
+
     # ----------------------------------------------------------------- the mission
     def fly(self) -> Outcome:
         """Phase 1, then rendezvous and the flights between them until a decision, the
@@ -247,7 +247,7 @@ class FleetFlight:
             while self.decision is None:
                 self._meet(place, window)
                 last = self.surfacings[-1]
-                if any(no_passage_proven(v.knowledge) for v in self.vehicles):
+                if any([v.proves_no_passage() for v in self.vehicles]):
                     self.decision = Decision(last.time_s, Outcome.NO_PASSAGE)
                     break
                 place, window = self._central(place) if last.exchanged else self._alone(place)
@@ -394,18 +394,22 @@ class FleetFlight:
 
     def _fly_task(self, task: Task, place: Cell, window: tuple[float, float]) -> None:
         """Fly a task, then search alone on the way to ``place``."""
-        if self._flown(task):
+        if self._flown(task, place, window[1]):
             self._search(task.vehicle, None, place, window, f"{task.kind} done")
 
-    def _flown(self, task: Task) -> bool:
-        """Fly ``task``; False if it confirmed the corridor (the mission is decided)."""
+    def _flown(self, task: Task, place: Cell, deadline: float) -> bool:
+        """Fly ``task``; False if it confirmed the corridor (the mission is decided).  Looks
+        again at the corridor's cells are flown while the vehicle can still be at ``place``
+        by ``deadline``."""
         v = task.vehicle
         if task.kind == "barrier":
             self._record(check_in_order(v, task), (v,))
         elif task.kind == "confirm" and task.whole:
             assert task.corridor is not None
             v.attempts += 1
-            if traverse(v, task.corridor, self.cfg.phase3_order):
+            if traverse(v, task.corridor, self.cfg.phase3_order) and v.certifies(
+                task.corridor.cells, lambda cell: v.can_look(cell, place, deadline)
+            ):
                 k = self.vehicles.index(v)
                 self._decide(Decision(v.clock, Outcome.CORRIDOR, k, task.corridor))
                 return False
@@ -442,7 +446,7 @@ class FleetFlight:
                 why = f"after {list(cell)}"
             task = task_alone(self.cfg, v, place, window[1])
             if task is not None:
-                if not self._flown(task):
+                if not self._flown(task, place, window[1]):
                     return
                 plan = None
                 continue
@@ -524,6 +528,16 @@ def run_fleet_mission(
     >>> log.outcome.value, len(log.vehicles), log.makespan_s > 0
     ('corridor', 2, True)
     """
+    began = time.perf_counter()
+    flight = FleetFlight(seabed, fleet, fleet_config(config), on_round, stop or threading.Event())
+    log = flown_log(flight, began)
+    audit_fleet(log, seabed)
+    return log
+
+
+def fleet_config(config: MissionConfig | None) -> MissionConfig:
+    """The config a fleet flies: ``config`` (default :class:`MissionConfig()`) with the
+    fleet's barrier rules; a rule a fleet cannot take is a :class:`ReconInputError`."""
     cfg = replace(config or MissionConfig(), **FIXED_BARRIER_RULES)
     if cfg.planner == "greedy":
         raise ReconInputError("a fleet is planned as a team: planner auto, mip or heuristic")
@@ -542,17 +556,19 @@ def run_fleet_mission(
         raise ReconInputError(
             f"a fleet is planned on the coverage objective, got objective {cfg.objective!r}"
         )
-    began = time.perf_counter()
-    flight = FleetFlight(seabed, fleet, cfg, on_round, stop or threading.Event())
+    return cfg
+
+
+def flown_log(flight: FleetFlight, began: float) -> FleetLog:
+    """Fly ``flight`` and return its log (not yet audited); ``began`` is when it was set up
+    (:func:`time.perf_counter`)."""
     outcome = flight.fly()
-    log = fleet_log(
+    return fleet_log(
         flight.vehicles,
         flight.surfacings,
         [r for _, r in flight.rounds],
         flight.decision,
         outcome,
-        cfg,
+        flight.cfg,
         time.perf_counter() - began,
     )
-    audit_fleet(log, seabed)
-    return log

@@ -31,7 +31,7 @@ from recon_opt.models.fleet import Decision, FleetLog, Surfacing
 from recon_opt.solver.temporal_lp import schedule
 from recon_opt.world.corridors import known_corridor
 
-__all__ = ["audit_fleet", "fleet_log", "fleet_schedule"]
+__all__ = ["audit_fleet", "audit_timing", "fleet_log", "fleet_schedule"]
 
 
 def fleet_schedule(
@@ -157,10 +157,15 @@ def fleet_log(
 
 def audit_fleet(log: FleetLog, seabed: Seabed) -> None:
     """Check a fleet mission against the truth: its outcome (as
-    :func:`~recon_opt.mission.audit.audit` does for one vehicle), and every vehicle at the place
-    of each rendezvous, inside its window, and every leg's start time a schedule of the legs in
-    order."""
+    :func:`~recon_opt.mission.audit.audit` does for one vehicle), and its clock
+    (:func:`audit_timing`)."""
     audit(log.vehicles[0], seabed)
+    audit_timing(log)
+
+
+def audit_timing(log: FleetLog) -> None:
+    """Check a fleet's clock: every vehicle at the place of each rendezvous, inside its window,
+    and every leg's start time a schedule of the legs in order."""
     for s in log.surfacings:
         if not s.window[0] - 1e-6 <= s.time_s <= s.window[1] + 1e-6:
             raise AuditError(f"the rendezvous at {s.time_s:.1f} s is outside its window {s.window}")

@@ -26,7 +26,7 @@ from recon_opt.models import (
     Seabed,
 )
 from recon_opt.models.fleet import Asset
-from recon_opt.world.corridors import known_corridor, no_passage_proven
+from recon_opt.world.corridors import known_corridor
 from recon_opt.world.survey import route_length_m
 
 __all__ = ["ARRIVAL_MARGIN_S", "DecidedError", "FleetVehicle", "pool"]
@@ -91,10 +91,27 @@ class FleetVehicle(AUV):
         self.leg_clock.append(self.clock)
         self.clock += self.legs[-1].length_m / self.asset.speed_mps
         seen = {self.knowledge.at(c) for c in self.legs[-1].observed}
-        if CellState.COMPLEX in seen and no_passage_proven(self.knowledge):
+        if CellState.COMPLEX in seen and self.proves_no_passage():
             raise DecidedError(Outcome.NO_PASSAGE)
-        if CellState.FLAT in seen and (corridor := known_corridor(self.knowledge)) is not None:
+        if CellState.FLAT in seen and (corridor := self.seen_corridor()) is not None:
             raise DecidedError(Outcome.CORRIDOR, corridor)
+
+    def seen_corridor(self) -> Corridor | None:
+        """A corridor whose every cell it has seen flat, which decides the mission the moment
+        it is seen (None if there is none)."""
+        return known_corridor(self.knowledge)
+
+    def hear(self, vehicles: Sequence[FleetVehicle]) -> None:
+        """Learn at a rendezvous what any of ``vehicles`` has observed."""
+        known = np.logical_or.reduce([~v.knowledge.unknown_mask for v in vehicles])
+        new = np.argwhere(known & self.knowledge.unknown_mask)
+        self.knowledge = self.knowledge.observe([(int(r), int(c)) for r, c in new], self.seabed)
+
+    def can_look(self, cell: Cell, place: Cell, deadline: float) -> bool:
+        """Whether it can fly a pass over ``cell`` (out to a neighbour and back if need be)
+        and still be at ``place`` by ``deadline``, less the margin."""
+        spare = 2 * self.seabed.cell_m / self.asset.speed_mps
+        return self.clock + self.seconds_to(place, [cell]) + spare + ARRIVAL_MARGIN_S <= deadline
 
     def assumed(self) -> Knowledge:
         """What it knows, with the unknown waypoints of the others' plans taken as complex."""
@@ -135,11 +152,9 @@ class FleetVehicle(AUV):
 
 def pool(vehicles: Sequence[FleetVehicle], seabed: Seabed) -> None:
     """Every vehicle learns what any of them knows: cells, anchors and survey columns."""
-    known = np.logical_or.reduce([~v.knowledge.unknown_mask for v in vehicles])
     columns = sorted({c for v in vehicles for c in v.layers.survey_columns})
     discovered = frozenset().union(*(v.layers.discovered for v in vehicles))
     layers = AnchorLayers(seabed.n, tuple(columns), discovered, vehicles[0].layers.spacing)
     for v in vehicles:
-        new = np.argwhere(known & v.knowledge.unknown_mask)
-        v.knowledge = v.knowledge.observe([(int(r), int(c)) for r, c in new], seabed)
+        v.hear(vehicles)
         v.layers = layers

@@ -437,8 +437,10 @@ def fleet_log_to_dict(log: FleetLog, replay: Document | None = None) -> Document
         "phase3_attempts": sum(v.phase3_attempts for v in log.vehicles),
         **_corridors(first),
         "planning_time_s": log.planning_time_s,
+        "planning_time_per_round_s": [r.planning_time_s for r in log.rounds],
         "observed_fraction": log.observed_fraction,
         "wall_time_s": log.wall_time_s,
+        **(risk_to_dict(log.risk) if log.risk is not None else {}),
         "vehicles": [
             {
                 "name": a.name,

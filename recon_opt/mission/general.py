@@ -78,18 +78,6 @@ class GeneralFlight(SingleFlight):
         super().__init__(truth.seabed, cfg, on_round, stop, vehicle=vehicle)
         self.truth, self.sensing = truth, sensing
 
-    def proven(self) -> bool:
-        """Whether the blocked cells separate the sides, every one of them still blocked on
-        what is known now (a cell the neighbours' prior has since made clearable is undecided
-        again, and the mission goes on)."""
-        if not super().proven():
-            return False
-        return not self.vehicle.reopen()
-
-    def certified(self, corridor: Corridor) -> bool:
-        """Look again at ``corridor``'s cells until it is within ``r*`` (True) or cannot be."""
-        return self.vehicle.certify(corridor.cells)
-
 
 def is_two_class(truth: MinedSeabed, sensing: Sensing) -> bool:
     """Whether a general mission is the two-class world's (SPEC §9.6): flat and complex cells

@@ -6,7 +6,7 @@ which knows classes and mines and flies only the looks that certify its corridor
   still undecided nearest first, one more pass each, until every cell is cleared or blocked
   (the area's class posteriors confident, as the pass cap decides every cell); then the safest
   corridor on what is known, flown from its nearer end and certified at ``r*`` as phase 3 does
-  (:meth:`~recon_opt.mission.sensing.SensingAUV.certify`), the next safest if a look blocks it,
+  (:meth:`~recon_opt.mission.sensing.SensingAUV.certifies`), the next safest if a look blocks it,
   and "no corridor" once none is left.
 - **oracle** flies the lawnmower (as the two-class oracle does), then the chain of cells without
   a mine that is cheapest to certify from where it is: the approach to the chain's nearer end,
@@ -80,7 +80,7 @@ def _fly_chain(v: SensingAUV, chain: tuple[Cell, ...]) -> bool:
     if math.dist(v.pos, cells[-1]) < math.dist(v.pos, cells[0]):
         cells.reverse()
     v.fly_route(corners(cells), Phase.CONFIRM)
-    return v.certify(chain)
+    return v.certifies(chain)
 
 
 def _corridor(chain: tuple[Cell, ...], v: SensingAUV) -> Corridor:

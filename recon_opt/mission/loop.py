@@ -70,7 +70,6 @@ from recon_opt.world.corridors import (
     candidate_corridor,
     flat_corridor_exists,
     known_corridor,
-    no_passage_proven,
 )
 from recon_opt.world.flat_chance import flat_chance
 from recon_opt.world.hypotheses import (
@@ -774,13 +773,13 @@ class SingleFlight:
             return Outcome.INTERRUPTED, None
 
     def proven(self) -> bool:
-        """Whether no passage is proven: the cells known complex separate the sides."""
-        return no_passage_proven(self.vehicle.knowledge)
+        """Whether no passage is proven on what the vehicle knows."""
+        return self.vehicle.proves_no_passage()
 
     def certified(self, corridor: Corridor) -> bool:
-        """Whether a corridor flown whole is a decision: with one look deciding a cell, it is
-        (every cell of it was seen flat)."""
-        return True
+        """Whether a corridor flown whole is a decision, the vehicle's looks again at it
+        included."""
+        return self.vehicle.certifies(corridor.cells)
 
     def _check(self, step: RoundStep, began: float) -> RoundRecord:
         """The step's barrier check: its planned proof's barrier and route when it has one, else

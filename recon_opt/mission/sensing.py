@@ -16,12 +16,18 @@ from __future__ import annotations
 
 import math
 import threading
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from recon_opt.mission.vehicle import AUV
-from recon_opt.models import DEFAULT_SONAR_RANGE_M, Cell, CellState, Knowledge, Phase
+from recon_opt.models import (
+    DEFAULT_SONAR_RANGE_M,
+    Cell,
+    CellState,
+    Knowledge,
+    Phase,
+)
 from recon_opt.models.checks import check_seed
 from recon_opt.models.classes import MinedSeabed
 from recon_opt.models.evidence import Evidence, Look
@@ -44,7 +50,7 @@ class SensingAUV(AUV):
     blocked or undecided (unseen, or seen and not yet decided). Its *knowledge*, the view the
     two-class loop plans on: blocked cells complex; cleared cells, and undecided ones that one
     more quiet pass could clear, flat; the rest unknown. So hypotheses anchor on cells that look
-    clear, phase 3 certifies them (:meth:`certify`), and cells that need several more looks stay
+    clear, phase 3 certifies them (:meth:`certifies`), and cells that need several more looks stay
     waypoints of interest.
 
     Parameters
@@ -69,14 +75,20 @@ class SensingAUV(AUV):
         sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
         seed: int = 0,
     ):
+        self.start_sensing(truth, sensing, (check_seed(seed), LOOK_STREAM))
+        super().__init__(truth.seabed, endurance_m, start, stop, sonar_range_m)
+
+    def start_sensing(self, truth: MinedSeabed, sensing: Sensing, stream: Sequence[int]) -> None:
+        """Know nothing yet, the looks to come drawn from the seed sequence ``stream``; runs
+        before :class:`~recon_opt.mission.vehicle.AUV`'s ``__init__``, which looks at the
+        launch cell (a subclass that is also another kind of vehicle calls it first)."""
         self.truth, self.sensing = truth, sensing
-        self.rng = np.random.default_rng([check_seed(seed), LOOK_STREAM])
+        self.rng = np.random.default_rng(list(stream))
         self.evidence = Evidence.none(truth.n)
         self.verdicts = np.zeros((truth.n, truth.n), dtype=np.int8)
         self.likely = np.zeros((truth.n, truth.n), dtype=bool)
         self.held: set[Cell] = set()
         self.looks: list[Look] = []
-        super().__init__(truth.seabed, endurance_m, start, stop, sonar_range_m)
 
     def posterior(self) -> Posterior:
         """The exact posterior of every cell on every pass so far."""
@@ -93,17 +105,27 @@ class SensingAUV(AUV):
         self._look(new)
         return new
 
-    def certify(self, cells: Sequence[Cell]) -> bool:
+    def proves_no_passage(self) -> bool:
+        """Whether the blocked cells separate the sides, every one of them still blocked on
+        what is known now (a cell the neighbours' prior has since made clearable is undecided
+        again, and the mission goes on)."""
+        return super().proves_no_passage() and not self.reopen()
+
+    def certifies(self, cells: Sequence[Cell], fits: Callable[[Cell], bool] | None = None) -> bool:
         """Look again at a corridor's ``cells`` until its risk is within ``r*`` (True) or
         cannot be (False): its undecided cells nearest first until each is decided, then its
         riskiest cell with passes left under the cap; a blocked cell, or a risk no pass left
-        can bring to ``r*`` (its riskiest cell then held blocked), fails."""
+        can bring to ``r*`` (its riskiest cell then held blocked), fails. With ``fits``, it
+        stops (False, nothing held) before a look at a cell for which ``fits`` is False."""
         s = self.sensing
         while not any(self.verdicts[c] == CellState.COMPLEX for c in cells):
             undecided = [c for c in cells if self.undecided(c)]
             if undecided:
                 pos = self.pos
-                self.fly(min(undecided, key=lambda c: (math.dist(c, pos), c)), Phase.CONFIRM)
+                nearest = min(undecided, key=lambda c: (math.dist(c, pos), c))
+                if fits is not None and not fits(nearest):
+                    return False
+                self.pass_over(nearest, Phase.CONFIRM)
                 continue
             mine = self.posterior().mine
             if corridor_risk(cells, mine) <= s.max_risk:
@@ -112,6 +134,8 @@ class SensingAUV(AUV):
             worst = max(left or cells, key=lambda c: (mine[c], -math.dist(c, self.pos), c))
             if not left:
                 self.block(worst)
+                return False
+            if fits is not None and not fits(worst):
                 return False
             self.look_again(worst)
         return False
@@ -154,6 +178,10 @@ class SensingAUV(AUV):
         self._show((cell,))
 
     def fly(self, target: Cell, phase: Phase) -> None:
+        """Fly to ``target``, a pass over it (:meth:`pass_over`)."""
+        self.pass_over(target, phase)
+
+    def pass_over(self, target: Cell, phase: Phase) -> None:
         """Fly to ``target``; where the vehicle already is over an undecided ``target``, fly out
         to a neighbour and back, another pass over it."""
         if target == self.pos and self.undecided(target):
@@ -167,12 +195,19 @@ class SensingAUV(AUV):
     def _look(self, cells: Sequence[Cell]) -> None:
         if not cells:
             return
-        looks = [look_at(c, self.truth, self.sensing.sensor, self.rng) for c in cells]
+        self.learn([look_at(c, self.truth, self.sensing.sensor, self.rng) for c in cells])
+
+    def learn(self, looks: Sequence[Look]) -> None:
+        """Take ``looks`` into what it knows and decide their cells afresh (those
+        :meth:`block` holds stay blocked)."""
+        if not looks:
+            return
+        cells = tuple(dict.fromkeys(look.cell for look in looks))
         self.looks.extend(looks)
         self.evidence = self.evidence.with_looks(looks)
         post = self.posterior()
         for cell, verdict in cell_verdicts(post, self.evidence, self.sensing, cells).items():
-            self.verdicts[cell] = verdict
+            self.verdicts[cell] = CellState.COMPLEX if cell in self.held else verdict
         self._mark_likely(post, cells)
         self._show(cells)
 

@@ -142,6 +142,8 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
             f"{first.corridor_length_m / 1000:.2f} km, "
             f"from {first.corridor[0]} to {first.corridor[-1]}"
         )
+    if log.risk is not None:
+        lines += risk_lines(log.risk, log.outcome)
     lost = sum(not s.exchanged for s in log.surfacings)
     lines.append(
         f"rounds      {len(log.rounds)} planned, {log.replans} replans; planning "

@@ -9,9 +9,10 @@ is set.
 from __future__ import annotations
 
 import threading
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from recon_opt.models import DEFAULT_SONAR_RANGE_M, Cell, CellState, Knowledge, Leg, Phase, Seabed
+from recon_opt.world.corridors import no_passage_proven
 from recon_opt.world.survey import cells_along, route_length_m
 from recon_opt.world.swath import Swath
 
@@ -85,6 +86,17 @@ class AUV:
         new = tuple(c for c in cells if unknown[c])
         self.knowledge = self.knowledge.observe(new, self.seabed)
         return new
+
+    def proves_no_passage(self) -> bool:
+        """Whether what it knows proves that no passage exists: the cells known complex
+        separate the sides."""
+        return no_passage_proven(self.knowledge)
+
+    def certifies(self, cells: Sequence[Cell], fits: Callable[[Cell], bool] | None = None) -> bool:
+        """Whether a corridor of ``cells`` flown whole is a decision: with one look deciding a
+        cell, it is (every cell of it was seen flat); a vehicle whose looks err looks again
+        where ``fits`` allows (:class:`~recon_opt.mission.sensing.SensingAUV`)."""
+        return True
 
     def fly_route(self, route: list[Cell], phase: Phase) -> None:
         """Fly through every cell of ``route`` in turn."""

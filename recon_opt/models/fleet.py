@@ -9,6 +9,7 @@ from recon_opt.models.corridor import Corridor
 from recon_opt.models.errors import ReconInputError
 from recon_opt.models.grid import Cell
 from recon_opt.models.mission_log import MissionLog, Outcome, RoundRecord
+from recon_opt.models.risk_report import RiskReport
 from recon_opt.models.sonar import DEFAULT_SONAR_RANGE_M, check_sonar_range
 
 __all__ = [
@@ -158,6 +159,9 @@ class FleetLog:
         Fraction of the area observed by any vehicle at the end.
     wall_time_s
         Seconds the simulation took.
+    risk
+        In the general world (SPEC §9), the risk account of what the deciding vehicle knew
+        (the first vehicle's without a decision by one); None in the two-class world.
     """
 
     method: str
@@ -170,6 +174,7 @@ class FleetLog:
     makespan_s: float
     observed_fraction: float
     wall_time_s: float = 0.0
+    risk: RiskReport | None = None
 
     @property
     def distance_m(self) -> float:

@@ -355,15 +355,9 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
     if args.endurance <= 0:
         raise ReconInputError(f"endurance must be a positive distance, got {args.endurance}")
     seabed, truth, sensing = _world_of(args)
-    general = truth is not None
     source = seabed_source(args)
     sonar = sonar_range_of(args, seabed.side_m)
     fleet = fleet_of(args, sonar)
-    if fleet is not None and general:
-        raise ReconInputError(
-            f"a fleet flies the two-class world only: {general_given(args)[0]} cannot be given "
-            "with --vehicles or --fleet"
-        )
     if fleet is not None:
         for a in fleet.assets:
             if a.sonar_range_m != DEFAULT_SONAR_RANGE_M:

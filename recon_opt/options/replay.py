@@ -19,6 +19,7 @@ from typing import Any
 
 from recon_opt import __version__
 from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
+from recon_opt.fleet.general import run_general_fleet_mission
 from recon_opt.formats.documents import (
     Document,
     check_header,
@@ -117,8 +118,6 @@ class MissionSpec:
         if (self.truth is None) != (self.sensing is None):
             raise ReconInputError("a general mission needs both its truth and its sensing")
         if self.truth is not None:
-            if self.fleet is not None:
-                raise ReconInputError("the general world is flown by one vehicle")
             if self.baseline is not None and self.baseline not in GENERAL_BASELINES:
                 raise ReconInputError(
                     f"baseline {self.baseline!r} flies the two-class world only "
@@ -158,6 +157,10 @@ def fly(
         )
     if spec.baseline is not None:
         return run_baseline(spec.seabed, spec.baseline, spec.endurance_m, spec.sonar_range_m)
+    if spec.fleet is not None and spec.truth is not None and spec.sensing is not None:
+        return run_general_fleet_mission(
+            spec.truth, spec.sensing, spec.fleet, spec.config, on_round, stop
+        )
     if spec.fleet is not None:
         return run_fleet_mission(spec.seabed, spec.fleet, spec.config, on_round, stop)
     if spec.truth is not None:

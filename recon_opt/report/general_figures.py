@@ -12,7 +12,9 @@ from recon_opt.formats.extras import require
 from recon_opt.models import MissionLog
 from recon_opt.models.classes import MinedSeabed, SeabedClass
 from recon_opt.models.evidence import Evidence
+from recon_opt.models.fleet import FleetLog
 from recon_opt.report.figures import CONFIRMED, cell_xy, draw_grid, draw_trajectory
+from recon_opt.report.fleet_figures import draw_fleet
 from recon_opt.world.posterior import Posterior, posterior
 
 if TYPE_CHECKING:
@@ -24,12 +26,13 @@ CLASS_COLOURS = ["#efe2bf", "#cdb77a", "#9c8a6a", "#5b4d41"]
 """Flat, rippled, mixed, complex: light to dark, as the seabed grades."""
 
 
-def mission_posterior(log: MissionLog) -> tuple[Evidence, Posterior]:
-    """The evidence and the posterior at the end of a general mission, from its looks."""
+def mission_posterior(log: MissionLog | FleetLog) -> tuple[Evidence, Posterior]:
+    """The evidence and the posterior at the end of a general mission (a fleet's: what the
+    deciding vehicle knew), from its looks."""
     report = log.risk
     if report is None:
         raise ValueError("the mission has no risk account: it flew the two-class world")
-    evidence = Evidence.none(log.n).with_looks(report.looks)
+    evidence = Evidence.none(report.knowledge.n).with_looks(report.looks)
     s = report.sensing
     return evidence, posterior(evidence, s.sensor, s.mine_density)
 
@@ -59,10 +62,11 @@ def _mines(ax: Axes, truth: MinedSeabed, evidence: Evidence) -> None:
             ax.scatter(x, y, s=70, linewidths=1.6, zorder=7, label=label, **style)
 
 
-def general_figure(log: MissionLog, truth: MinedSeabed) -> Any:
-    """Three panels: the truth (classes, mines detected and missed, legs by phase, the accepted
-    corridor), the likeliest class per cell shaded by how sure the vehicle is, and the chance of
-    a mine per cell (log scale) with the contacts and the corridor's risk.
+def general_figure(log: MissionLog | FleetLog, truth: MinedSeabed) -> Any:
+    """Three panels: the truth (classes, mines detected and missed, legs by phase, or a fleet's
+    by vehicle with its rendezvous, the accepted corridor), the likeliest class per cell shaded
+    by how sure the vehicle is (a fleet's deciding vehicle), and the chance of a mine per cell
+    (log scale) with the contacts and the corridor's risk.
 
     Returns
     -------
@@ -74,13 +78,17 @@ def general_figure(log: MissionLog, truth: MinedSeabed) -> Any:
 
     report = log.risk
     evidence, post = mission_posterior(log)
-    n, side = log.n, log.side_m
+    first = log.vehicles[0] if isinstance(log, FleetLog) else log
+    n, side = first.n, first.side_m
     fig, (left, mid, right) = plt.subplots(1, 3, figsize=(20, 7.8), layout="constrained")
     draw_grid(left, np.asarray(truth.classes), CLASS_COLOURS, side, "Truth: classes, mines, legs")
     for cls in SeabedClass:
         left.fill([], [], color=CLASS_COLOURS[cls], edgecolor="#999999", label=cls.name.lower())
-    draw_trajectory(log, left)
-    _corridor(left, log, "accepted corridor")
+    if isinstance(log, FleetLog):
+        draw_fleet(log, left)
+    else:
+        draw_trajectory(log, left)
+    _corridor(left, first, "accepted corridor")
     _mines(left, truth, evidence)
     left.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=4, frameon=False, fontsize=8)
 
@@ -108,15 +116,16 @@ def general_figure(log: MissionLog, truth: MinedSeabed) -> Any:
     right.set_aspect("equal")
     fig.colorbar(image, ax=right, shrink=0.75, label="chance of a mine")
     risk = "" if report is None or report.risk is None else f", risk {report.risk:.3f}"
-    _corridor(right, log, f"accepted corridor{risk}")
+    _corridor(right, first, f"accepted corridor{risk}")
     contacts = [tuple(c) for c in np.argwhere(evidence.detected)]
     if contacts:
         x, y = cell_xy(contacts, n, side)
         right.scatter(x, y, marker="x", s=46, c="#1f5fbf", zorder=7, label="contact reported")
     right.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=2, frameon=False, fontsize=8)
     r_star = "" if report is None else f" (r* {report.sensing.max_risk:g})"
+    who = f"{len(log.assets)} vehicles, " if isinstance(log, FleetLog) else ""
     fig.suptitle(
-        f"{log.method}: {log.outcome.value.replace('_', ' ')} after "
+        f"{who}{log.method}: {log.outcome.value.replace('_', ' ')} after "
         f"{log.distance_m / 1000:.1f} km, {len(log.rounds)} rounds{risk}{r_star}"
     )
     return fig

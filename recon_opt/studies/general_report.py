@@ -51,8 +51,30 @@ def upper_bound(hits: int, trials: int, level: float = 0.95) -> float:
     return float(beta.ppf(level, hits + 1, trials - hits))
 
 
-def _group(row: dict[str, Any]) -> tuple[str, ...]:
+def _settings(row: dict[str, Any]) -> tuple[str, ...]:
     return tuple(str(row.get(k) if row.get(k) is not None else "-") for k in _GENERAL_KEYS)
+
+
+def _vehicles(row: dict[str, Any]) -> int:
+    return int(row.get("fleet_size") or 1)
+
+
+def _group(row: dict[str, Any]) -> tuple[str, ...]:
+    return (*_settings(row), str(_vehicles(row)))
+
+
+def _makespans(rows: list[dict[str, Any]]) -> dict[tuple[Any, ...], float]:
+    """One vehicle's makespan per seabed and settings, to pair a fleet's with."""
+    return {
+        (r.get("seed"), r.get("n"), *_settings(r)): r["makespan_s"]
+        for r in rows
+        if _vehicles(r) == 1 and r.get("makespan_s")
+    }
+
+
+def _span_ratio(row: dict[str, Any], one: dict[tuple[Any, ...], float]) -> float | None:
+    base = one.get((row.get("seed"), row.get("n"), *_settings(row)))
+    return row["makespan_s"] / base if base else None
 
 
 def _ratio(row: dict[str, Any], key: str) -> float | None:
@@ -72,16 +94,20 @@ def _med(values: Iterable[float | None], fmt: str = "{:.3f}") -> str:
 
 
 def general_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:
-    """Per group of general settings: missions and their outcomes, distance against the best of
-    full coverage and SeeByte and against the oracle, the median risk accepted by the mission
-    and by the baselines, and the calibration of the accepted corridors."""
+    """Per group of general settings and fleet size: missions and their outcomes, distance (a
+    fleet's over all its vehicles) against the best of full coverage and SeeByte and against the
+    oracle, the makespan and its ratio to one vehicle's on the same seabeds, the median risk
+    accepted by the mission and by the baselines, and the calibration of the accepted
+    corridors."""
     groups: dict[tuple[str, ...], list[dict[str, Any]]] = defaultdict(list)
     for r in rows:
         if r.get("error") is None and r.get("true_mines") is not None:
             groups[_group(r)].append(r)
+    one = _makespans([r for rs in groups.values() for r in rs])
     head = [
-        "fractions", "mines", "sensor", "r*", "cap", "missions", "corridor / none / endurance",
-        "× best coverage", "× oracle", "risk: mission / full / seebyte",
+        "fractions", "mines", "sensor", "r*", "cap", "vehicles", "missions",
+        "corridor / none / endurance", "× best coverage", "× oracle",
+        "makespan h (× one vehicle's)", "risk: mission / full / seebyte",
         "missed-mine corridors", "share (95 % bound)", "Σ risk reported", "wall s",
     ]  # fmt: skip
     out = []
@@ -100,6 +126,8 @@ def general_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str
                 " / ".join(map(str, counts)),
                 _med(_best(r) for r in rs),
                 _med(_ratio(r, "oracle_distance_m") for r in rs),
+                _med((r.get("makespan_s", 0) / 3600 for r in rs), "{:.2f}")
+                + _med((_span_ratio(r, one) for r in rs), " ({:.2f})"),
                 " / ".join(
                     _med((r.get(k) for r in rs), "{:.4f}")
                     for k in ("risk", "full_risk", "seebyte_risk")

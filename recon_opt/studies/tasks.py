@@ -101,7 +101,9 @@ def _general_row(spec: MissionSpec, doc: dict[str, Any]) -> dict[str, Any]:
         "passes": account["passes"],
         "clear_level": account["clear_level"],
         "true_mines": int(truth.mines.sum()),
-        "makespan_s": doc["distance_m"] / DEFAULT_SPEED_MPS,
+        "makespan_s": doc.get("makespan_s", doc["distance_m"] / DEFAULT_SPEED_MPS),
+        "fleet_size": len(doc.get("vehicles", [None])),
+        "rendezvous": len(doc.get("rendezvous", [])),
         "planning_median_s": statistics.median(times) if times else 0.0,
         **baselines,
     }

@@ -121,7 +121,6 @@ BAD = [
     (["mission", "--max-risk", "1"], "max risk must lie in [0, 1)"),
     (["mission", "--pass-cap", "0"], "pass cap must be a whole number >= 1"),
     (["mission", "--mines", "0.1", "--baseline", "certify"], "flies the two-class world only"),
-    (["mission", "--mines", "0.1", "--vehicles", "2"], "a fleet flies the two-class world only"),
     (["mission", "--map", "@four.txt:.~.\n...\n...\n\n.*\n...\n..."], "classes' shape"),
     (["mission", "--map", "@f.txt:.~.\n...\n...", "--fractions", "1,0,0,0"], "with --map"),
     (["solve", "{tmp}/nothing.json"], "does not exist"),

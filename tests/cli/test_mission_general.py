@@ -96,3 +96,23 @@ def test_general_baselines_and_the_oracle(capsys: pytest.CaptureFixture[str]) ->
     full = _json([*FOUR, "--sensor", "default", "--baseline", "full"], capsys)
     assert full["distance_m"] > mission["distance_m"]
     assert full["method"] == "full"
+
+
+def test_a_fleet_on_four_classes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """``--vehicles 2`` in the general world: the JSON's risk keys beside the fleet's, the
+    three-panel figure with each vehicle's legs, and a log that replays."""
+    from recon_opt.cli.mission import FLEET_JSON_KEYS
+
+    fleet = [*FOUR, "--sensor", "default", "--vehicles", "2"]
+    doc = _json(fleet, capsys)
+    for key in JSON_KEYS + FLEET_JSON_KEYS + GENERAL_JSON_KEYS:
+        assert key in doc
+    assert doc["makespan_s"] > 0 and len(doc["vehicles"]) == 2
+    if doc["outcome"] == "corridor":
+        assert 0 <= doc["risk"] <= 0.05
+    log, fig = tmp_path / "fleet.json", tmp_path / "fleet.png"
+    assert main(["mission", *fleet, "--log", str(log), "--figure", str(fig)]) == 0
+    assert fig.stat().st_size > 0
+    capsys.readouterr()
+    assert main(["mission", "--replay", str(log)]) == 0
+    assert "the same outcome" in capsys.readouterr().out
