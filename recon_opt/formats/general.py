@@ -132,14 +132,17 @@ def read_sensor(path: str | Path) -> Sensor:
 def sensing_from_dict(doc: object, where: str = "sensing") -> Sensing:
     """The sensing of :func:`sensing_to_dict`'s document."""
     keys = ("sensor", "mine_density", "max_risk", "pass_cap")
-    if not isinstance(doc, dict) or sorted(doc) != sorted(keys):
-        raise ReconInputError(f"field {where!r} must be an object of {', '.join(keys)}")
+    if not isinstance(doc, dict) or not set(keys) <= set(doc) <= {*keys, "look_worth_m"}:
+        raise ReconInputError(
+            f"field {where!r} must be an object of {', '.join(keys)} (and look_worth_m)"
+        )
     try:
         return Sensing(
             sensor_from_dict(doc["sensor"], f"field '{where}.sensor'"),
             doc["mine_density"],
             doc["max_risk"],
             doc["pass_cap"],
+            doc.get("look_worth_m", 0.0),
         )
     except ReconInputError as exc:
         raise ReconInputError(f"field {where!r}: {exc}") from None

@@ -18,6 +18,7 @@ def sensing_to_dict(sensing: Sensing) -> dict[str, Any]:
         "mine_density": list(sensing.mine_density),
         "max_risk": sensing.max_risk,
         "pass_cap": sensing.pass_cap,
+        "look_worth_m": sensing.look_worth_m,
     }
 
 

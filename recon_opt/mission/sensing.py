@@ -127,9 +127,14 @@ class SensingAUV(AUV):
                     return False
                 self.pass_over(nearest, Phase.CONFIRM)
                 continue
-            mine = self.posterior().mine
+            post = self.posterior()
+            mine = post.mine
             if corridor_risk(cells, mine) <= s.max_risk:
-                return True
+                worth = self._worth_a_look(cells, post)
+                if worth is None or (fits is not None and not fits(worth)):
+                    return True
+                self.look_again(worth)
+                continue
             left = [c for c in cells if self.evidence.passes[c] < s.pass_cap]
             worst = max(left or cells, key=lambda c: (mine[c], -math.dist(c, self.pos), c))
             if not left:
@@ -139,6 +144,25 @@ class SensingAUV(AUV):
                 return False
             self.look_again(worst)
         return False
+
+    def _worth_a_look(self, cells: Sequence[Cell], post: Posterior) -> Cell | None:
+        """The cell of a corridor within ``r*`` whose next look, if quiet, lowers its risk
+        most per metre flown to it, if that fall is worth the metres
+        (:attr:`~recon_opt.models.sensor.Sensing.look_worth_m` per 0.01); else None."""
+        s = self.sensing
+        left = [c for c in cells if self.evidence.passes[c] < s.pass_cap]
+        if s.look_worth_m <= 0 or not left:
+            return None
+        quiet = best_case_mine(post, s.sensor, 1)
+        safe = math.prod(1.0 - float(post.mine[c]) for c in cells)
+        best, best_rate = None, 0.0
+        for c in left:
+            after = safe / (1.0 - float(post.mine[c])) * (1.0 - float(quiet[c]))
+            fall = after - safe  # the corridor's risk before less after
+            metres = self.truth.cell_m * (2.0 if c == self.pos else math.dist(c, self.pos))
+            if fall * s.look_worth_m / 0.01 >= metres and fall / metres > best_rate:
+                best, best_rate = c, fall / metres
+        return best
 
     def look_again(self, cell: Cell) -> None:
         """One more pass over a decided ``cell``, to certify a corridor: fly to it (out to a

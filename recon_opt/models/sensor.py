@@ -65,6 +65,15 @@ def check_pass_cap(value: object) -> int:
     return value
 
 
+def check_look_worth(value: object) -> float:
+    """Metres of travel a fall of 0.01 in a corridor's risk is worth: a finite number >= 0."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ReconInputError(f"look worth must be metres >= 0, got {value!r}")
+    if not (math.isfinite(value) and value >= 0.0):
+        raise ReconInputError(f"look worth must be metres >= 0, got {value!r}")
+    return float(value)
+
+
 _DEFAULT_CONFUSION = (
     (0.90, 0.07, 0.02, 0.01),
     (0.08, 0.80, 0.10, 0.02),
@@ -183,6 +192,11 @@ class Sensing:
         ``r*``, the acceptable risk of an accepted corridor; default :data:`DEFAULT_MAX_RISK`.
     pass_cap
         Passes over one cell at most; default :data:`DEFAULT_PASS_CAP`.
+    look_worth_m
+        Metres of travel that a fall of 0.01 in an accepted corridor's risk is worth: once a
+        corridor is within ``r*``, its cells are looked at again while a look's fall in its
+        risk (if the pass is quiet) is worth the metres to fly it; default 0 (a corridor is
+        accepted the moment it is within ``r*``).
 
     The defaults are the two-class world of SPEC §1: one look decides a cell.
     """
@@ -191,6 +205,7 @@ class Sensing:
     mine_density: tuple[float, float, float, float] = TODAYS_MINES
     max_risk: float = DEFAULT_MAX_RISK
     pass_cap: int = DEFAULT_PASS_CAP
+    look_worth_m: float = 0.0
 
     def __post_init__(self) -> None:
         if not isinstance(self.sensor, Sensor):
@@ -199,6 +214,7 @@ class Sensing:
         object.__setattr__(self, "mine_density", rho)
         check_max_risk(self.max_risk)
         check_pass_cap(self.pass_cap)
+        object.__setattr__(self, "look_worth_m", check_look_worth(self.look_worth_m))
 
     def clear_level(self, n: int) -> float:
         """``τ``: the mine chance at or below which a cell is cleared on an ``n × n`` grid,

@@ -98,7 +98,7 @@ def seabed_args(p: argparse.ArgumentParser) -> None:
     )
 
 
-GENERAL_OPTIONS = ("fractions", "mines", "sensor", "max_risk", "pass_cap")
+GENERAL_OPTIONS = ("fractions", "mines", "sensor", "max_risk", "pass_cap", "look_worth")
 """The options of the general world (SPEC §9); a mission given none of them (and no four-class
 map) is the two-class world's."""
 
@@ -143,6 +143,14 @@ def general_args(p: argparse.ArgumentParser) -> None:
         type=int,
         metavar="K",
         help=f"passes over one cell at most (default {DEFAULT_PASS_CAP})",
+    )
+    g.add_argument(
+        "--look-worth",
+        type=float,
+        metavar="M",
+        help="metres of travel a fall of 0.01 in the accepted corridor's risk is worth: once "
+        "within r*, its cells are looked at again while a look is worth its metres (default 0: "
+        "accept the corridor the moment it is within r*)",
     )
 
 

@@ -99,9 +99,15 @@ def sensing_of(args: argparse.Namespace) -> Sensing:
             density,  # type: ignore[arg-type]
             DEFAULT_MAX_RISK if args.max_risk is None else args.max_risk,
             DEFAULT_PASS_CAP if args.pass_cap is None else args.pass_cap,
+            0.0 if args.look_worth is None else args.look_worth,
         )
     except ReconInputError as exc:
-        flag = {"mine density": "--mines", "max risk": "--max-risk", "pass cap": "--pass-cap"}
+        flag = {
+            "mine density": "--mines",
+            "max risk": "--max-risk",
+            "pass cap": "--pass-cap",
+            "look worth": "--look-worth",
+        }
         named = next((f for k, f in flag.items() if k in str(exc)), None)
         raise ReconInputError(f"{named}: {exc}" if named else str(exc)) from None
 

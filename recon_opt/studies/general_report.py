@@ -21,7 +21,7 @@ from recon_opt.formats.tables import markdown_table, table
 
 __all__ = ["general_rows", "general_table", "upper_bound", "write_general_figure"]
 
-_GENERAL_KEYS = ("fractions", "mines", "sensor", "max_risk", "pass_cap")
+_GENERAL_KEYS = ("fractions", "mines", "sensor", "max_risk", "pass_cap", "look_worth")
 
 
 def general_rows(rows: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -105,7 +105,7 @@ def general_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str
             groups[_group(r)].append(r)
     one = _makespans([r for rs in groups.values() for r in rs])
     head = [
-        "fractions", "mines", "sensor", "r*", "cap", "vehicles", "missions",
+        "fractions", "mines", "sensor", "r*", "cap", "look worth m", "vehicles", "missions",
         "corridor / none / endurance", "× best coverage", "× oracle",
         "makespan h (× one vehicle's)", "risk: mission / full / seebyte",
         "missed-mine corridors", "share (95 % bound)", "Σ risk reported", "wall s",

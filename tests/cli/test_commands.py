@@ -120,6 +120,7 @@ BAD = [
     ),
     (["mission", "--max-risk", "1"], "max risk must lie in [0, 1)"),
     (["mission", "--pass-cap", "0"], "pass cap must be a whole number >= 1"),
+    (["mission", "--look-worth", "-5"], "--look-worth: look worth must be metres >= 0"),
     (["mission", "--mines", "0.1", "--baseline", "certify"], "flies the two-class world only"),
     (["mission", "--map", "@four.txt:.~.\n...\n...\n\n.*\n...\n..."], "classes' shape"),
     (["mission", "--map", "@f.txt:.~.\n...\n...", "--fractions", "1,0,0,0"], "with --map"),

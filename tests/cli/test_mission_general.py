@@ -107,7 +107,8 @@ def test_a_fleet_on_four_classes(tmp_path: Path, capsys: pytest.CaptureFixture[s
     doc = _json(fleet, capsys)
     for key in JSON_KEYS + FLEET_JSON_KEYS + GENERAL_JSON_KEYS:
         assert key in doc
-    assert doc["makespan_s"] > 0 and len(doc["vehicles"]) == 2
+    assert doc["makespan_s"] > 0
+    assert len(doc["vehicles"]) == 2
     if doc["outcome"] == "corridor":
         assert 0 <= doc["risk"] <= 0.05
     log, fig = tmp_path / "fleet.json", tmp_path / "fleet.png"

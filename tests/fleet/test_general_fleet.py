@@ -45,7 +45,8 @@ def test_the_two_class_fleet_flies_as_before(seed: int, k: int) -> None:
     assert general.outcome is today.outcome
     assert general.makespan_s == today.makespan_s
     assert [v.legs for v in general.vehicles] == [v.legs for v in today.vehicles]
-    assert general.risk is not None and general.risk.missed_mines == 0
+    assert general.risk is not None
+    assert general.risk.missed_mines == 0
 
 
 def _vehicles(seed: int = 5) -> list[SensingFleetVehicle]:
@@ -98,7 +99,8 @@ def test_a_four_class_fleet_certifies_its_corridor_and_keeps_its_rendezvous(seed
     assert log.outcome in (Outcome.CORRIDOR, Outcome.NO_PASSAGE)
     assert log.risk is not None
     if log.outcome is Outcome.CORRIDOR:
-        assert log.risk.risk is not None and log.risk.risk <= sensing.max_risk
+        assert log.risk.risk is not None
+        assert log.risk.risk <= sensing.max_risk
     again = run_general_fleet_mission(truth, sensing, FleetConfig.identical(2), cfg)
     assert [v.legs for v in again.vehicles] == [v.legs for v in log.vehicles]
     assert again.risk == log.risk
@@ -119,7 +121,9 @@ def test_the_audit_rejects_a_risk_reported_too_low() -> None:
     truth = random_mined_seabed(14, MIX, 2.0, 0, mine_density=RHO)
     sensing = Sensing(Sensor.default(), RHO)
     log = run_general_fleet_mission(truth, sensing, FleetConfig.identical(2), MissionConfig())
-    assert log.outcome is Outcome.CORRIDOR and log.risk is not None and log.risk.risk
+    assert log.outcome is Outcome.CORRIDOR
+    assert log.risk is not None
+    assert log.risk.risk
     mine = mission_posterior(log)[1].mine
     assert corridor_risk(log.vehicles[0].corridor_cells, mine) == pytest.approx(log.risk.risk)
     low = dataclasses.replace(log, risk=dataclasses.replace(log.risk, risk=log.risk.risk / 2))

@@ -30,8 +30,10 @@ def test_round_trips(tmp_path: Path) -> None:
     path.write_text(json.dumps(doc))
     assert read_mined_seabed(path) == truth
     assert is_four_class(path)
-    sensing = Sensing(Sensor.default(), (0.01, 0.02, 0.03, 0.04), 0.1, 3)
+    sensing = Sensing(Sensor.default(), (0.01, 0.02, 0.03, 0.04), 0.1, 3, 2500.0)
     assert sensing_from_dict(json.loads(json.dumps(sensing_to_dict(sensing)))) == sensing
+    older = {k: v for k, v in sensing_to_dict(sensing).items() if k != "look_worth_m"}
+    assert sensing_from_dict(older).look_worth_m == 0.0  # a log without it: no look worth
 
 
 def test_which_maps_are_four_class(tmp_path: Path) -> None:
@@ -73,7 +75,25 @@ def test_bad_sensor_files(tmp_path: Path, text: str, message: str) -> None:
 
 @pytest.mark.parametrize(
     "doc",
-    [None, {}, {"sensor": {}, "mine_density": [0] * 4, "max_risk": 0.1, "pass_cap": 2}],
+    [
+        None,
+        {},
+        {"sensor": {}, "mine_density": [0] * 4, "max_risk": 0.1, "pass_cap": 2},
+        {
+            "sensor": Sensor.default().to_dict(),
+            "mine_density": [0] * 4,
+            "max_risk": 0.1,
+            "pass_cap": 2,
+            "look_worth_m": -1,
+        },
+        {
+            "sensor": Sensor.default().to_dict(),
+            "mine_density": [0] * 4,
+            "max_risk": 0.1,
+            "pass_cap": 2,
+            "extra": 1,
+        },
+    ],
 )
 def test_bad_sensing(doc: object) -> None:
     with pytest.raises(ReconInputError, match="sensing"):

@@ -155,3 +155,24 @@ def test_is_two_class() -> None:
     assert is_two_class(two, Sensing())
     assert not is_two_class(four, Sensing())
     assert not is_two_class(two, Sensing(Sensor.default()))
+
+
+@pytest.mark.parametrize("seed", fast_first(range(6), 2))
+def test_looks_worth_their_metres_buy_the_accepted_risk_down(seed: int) -> None:
+    """With a look worth: the mission flies the same legs until its corridor is within r*,
+    then looks again; on the same corridor its risk is lower. A perfect sensor looks no more."""
+    truth = random_mined_seabed(14, (0.45, 0.25, 0.15, 0.15), 2.0, seed, mine_density=RHO)
+    cfg = MissionConfig(seed=seed)
+    plain = run_general_mission(truth, Sensing(Sensor.default(), RHO), cfg)
+    worth = run_general_mission(truth, Sensing(Sensor.default(), RHO, look_worth_m=20000.0), cfg)
+    assert worth.legs[: len(plain.legs)] == plain.legs
+    assert plain.risk is not None
+    assert worth.risk is not None
+    if plain.corridor == worth.corridor and plain.risk.risk is not None:
+        assert worth.risk.risk is not None
+        assert worth.risk.risk <= plain.risk.risk
+    perfect = Sensing(Sensor.perfect(), RHO, look_worth_m=20000.0)
+    assert (
+        run_general_mission(truth, perfect, cfg).legs
+        == run_general_mission(truth, Sensing(Sensor.perfect(), RHO), cfg).legs
+    )

@@ -64,3 +64,20 @@ def test_bad_evidence(readings: np.ndarray, detections: np.ndarray, message: str
 def test_a_look_outside_the_grid_is_refused() -> None:
     with pytest.raises(ReconInputError, match="outside"):
         Evidence.none(3).with_looks([Look((3, 0), SeabedClass.FLAT, False)])
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"max_risk": 1.0}, "max risk must lie in"),
+        ({"pass_cap": 0}, "pass cap must be a whole number"),
+        ({"look_worth_m": -1.0}, "look worth must be metres >= 0, got -1.0"),
+        ({"look_worth_m": float("inf")}, "look worth must be metres >= 0"),
+        ({"look_worth_m": True}, "look worth must be metres >= 0, got True"),
+    ],
+)
+def test_bad_sensing(kwargs: dict[str, object], message: str) -> None:
+    from recon_opt.models.sensor import Sensing
+
+    with pytest.raises(ReconInputError, match=message):
+        Sensing(**kwargs)  # type: ignore[arg-type]
