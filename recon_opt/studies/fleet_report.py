@@ -23,12 +23,15 @@ __all__ = ["fleet_label", "fleet_rows", "fleet_table", "write_fleet_figure"]
 
 
 def fleet_rows(rows: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
-    """The mission rows of a fleet study (they set ``vehicles`` or ``fleet``)."""
+    """The two-class world's mission rows of a fleet study (they set ``vehicles`` or
+    ``fleet``); the general world's fleets are in its own table
+    (:mod:`recon_opt.studies.general_report`)."""
     return [
         r
         for r in rows
         if r.get("kind") == "mission"
         and (r.get("vehicles") is not None or r.get("fleet") is not None)
+        and r.get("corridor_exists") is not None
     ]
 
 

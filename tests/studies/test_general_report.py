@@ -64,3 +64,31 @@ def test_the_figure(tmp_path: Path) -> None:
     assert path is not None
     assert path.stat().st_size > 10_000
     assert write_general_figure([], tmp_path) is None
+
+
+def test_a_general_fleet_study_reports_in_the_general_table() -> None:
+    """Fleet rows of the general world are grouped by fleet size with their makespan against
+    one vehicle's; the two-class fleet table leaves them out."""
+    from recon_opt.studies.fleet_report import fleet_rows
+
+    base = {
+        "kind": "mission",
+        "seed": 1,
+        "n": 20,
+        "fractions": "0.45,0.25,0.15,0.15",
+        "outcome": "corridor",
+        "distance_m": 9000.0,
+        "true_mines": 3,
+        "missed_mines": 0,
+        "risk": 0.01,
+        "error": None,
+        "corridor_exists": None,
+    }
+    rows = [
+        {**base, "vehicles": 1, "fleet_size": 1, "makespan_s": 6000.0},
+        {**base, "vehicles": 2, "fleet_size": 2, "makespan_s": 4200.0, "distance_m": 12000.0},
+    ]
+    assert fleet_rows(rows) == []
+    text = general_table(rows)
+    assert "4200" not in text
+    assert "1.17 (0.70)" in text
