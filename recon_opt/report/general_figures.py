@@ -123,9 +123,11 @@ def general_figure(log: MissionLog | FleetLog, truth: MinedSeabed) -> Any:
         right.scatter(x, y, marker="x", s=46, c="#1f5fbf", zorder=7, label="contact reported")
     right.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=2, frameon=False, fontsize=8)
     r_star = "" if report is None else f" (r* {report.sensing.max_risk:g})"
-    who = f"{len(log.assets)} vehicles, " if isinstance(log, FleetLog) else ""
+    who, span = "", ""
+    if isinstance(log, FleetLog):
+        who, span = f"{len(log.assets)} vehicles, ", f"{log.makespan_s / 60:.0f} min, "
     fig.suptitle(
-        f"{who}{log.method}: {log.outcome.value.replace('_', ' ')} after "
+        f"{who}{log.method}: {log.outcome.value.replace('_', ' ')} after {span}"
         f"{log.distance_m / 1000:.1f} km, {len(log.rounds)} rounds{risk}{r_star}"
     )
     return fig
