@@ -210,6 +210,7 @@ class FleetFlight:
         n = seabed.n
         self.seabed, self.fleet, self.cfg = seabed, fleet, cfg
         self.on_round, self.stop = on_round, stop
+        self.spacing = anchor_spacing(cfg.anchor_spacing_m, seabed.cell_m)
         self.shares = fleet_shares(n, [a.speed_mps for a in fleet.assets])
         for a in fleet.assets:
             if a.start is not None and not (a.start[0] < n and a.start[1] < n):
@@ -233,8 +234,7 @@ class FleetFlight:
 
     def _vehicle(self, asset: Asset, start: Cell, k: int) -> FleetVehicle:
         """The fleet's ``k``-th vehicle, ``asset``, launched at ``start``."""
-        spacing = anchor_spacing(self.cfg.anchor_spacing_m, self.seabed.cell_m)
-        return FleetVehicle(self.seabed, asset, start, self.stop, spacing)
+        return FleetVehicle(self.seabed, asset, start, self.stop, self.spacing)
 
     # ----------------------------------------------------------------- the mission
     def fly(self) -> Outcome:

@@ -29,7 +29,7 @@ from recon_opt.fleet.vehicle import FleetVehicle
 from recon_opt.mission.general import audit_risk, risk_report
 from recon_opt.mission.loop import MissionConfig
 from recon_opt.mission.sensing import LOOK_STREAM, SensingAUV
-from recon_opt.models import Cell, Corridor, Knowledge, Phase, RoundRecord, anchor_spacing
+from recon_opt.models import Cell, Corridor, Knowledge, Phase, RoundRecord
 from recon_opt.models.classes import MinedSeabed
 from recon_opt.models.evidence import Look
 from recon_opt.models.fleet import Asset, FleetLog
@@ -124,10 +124,9 @@ class _GeneralFleetFlight(FleetFlight):
         super().__init__(truth.seabed, fleet, cfg, on_round, stop)
 
     def _vehicle(self, asset: Asset, start: Cell, k: int) -> FleetVehicle:
-        spacing = anchor_spacing(self.cfg.anchor_spacing_m, self.seabed.cell_m)
         stream = (self.cfg.seed, LOOK_STREAM, k)
         return SensingFleetVehicle(
-            self.truth, self.sensing, asset, start, self.stop, spacing, stream
+            self.truth, self.sensing, asset, start, self.stop, self.spacing, stream
         )
 
 

@@ -21,13 +21,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from recon_opt.mission.vehicle import AUV
-from recon_opt.models import (
-    DEFAULT_SONAR_RANGE_M,
-    Cell,
-    CellState,
-    Knowledge,
-    Phase,
-)
+from recon_opt.models import DEFAULT_SONAR_RANGE_M, Cell, CellState, Knowledge, Phase
 from recon_opt.models.checks import check_seed
 from recon_opt.models.classes import MinedSeabed
 from recon_opt.models.evidence import Evidence, Look
@@ -118,12 +112,13 @@ class SensingAUV(AUV):
         can bring to ``r*`` (its riskiest cell then held blocked), fails. With ``fits``, it
         stops (False, nothing held) before a look at a cell for which ``fits`` is False."""
         s = self.sensing
+        can = fits or (lambda _: True)
         while not any(self.verdicts[c] == CellState.COMPLEX for c in cells):
             undecided = [c for c in cells if self.undecided(c)]
             if undecided:
                 pos = self.pos
                 nearest = min(undecided, key=lambda c: (math.dist(c, pos), c))
-                if fits is not None and not fits(nearest):
+                if not can(nearest):
                     return False
                 self.pass_over(nearest, Phase.CONFIRM)
                 continue
@@ -131,7 +126,7 @@ class SensingAUV(AUV):
             mine = post.mine
             if corridor_risk(cells, mine) <= s.max_risk:
                 worth = self._worth_a_look(cells, post)
-                if worth is None or (fits is not None and not fits(worth)):
+                if worth is None or not can(worth):
                     return True
                 self.look_again(worth)
                 continue
@@ -140,7 +135,7 @@ class SensingAUV(AUV):
             if not left:
                 self.block(worst)
                 return False
-            if fits is not None and not fits(worst):
+            if not can(worst):
                 return False
             self.look_again(worst)
         return False
