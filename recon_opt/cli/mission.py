@@ -72,7 +72,7 @@ def _check_outputs(args: argparse.Namespace) -> None:
     _check_mission_files(args)
 
 
-MISSION_FILES = ("geojson", "kml", "csv")
+MISSION_FILES = ("geojson", "kml", "csv", "html")
 """The mission files ``mission`` writes on the globe, by option."""
 
 
@@ -90,7 +90,7 @@ def _check_mission_files(args: argparse.Namespace) -> None:
         placing = [f"--{k}" for k in ("origin", "heading", "crs") if getattr(args, k) is not None]
         if placing:
             raise ReconInputError(
-                f"{placing[0]} places the mission files: give --geojson, --kml or --csv"
+                f"{placing[0]} places the mission files: give --geojson, --kml, --csv or --html"
             )
         return
     for flag, path in asked.items():
@@ -102,17 +102,24 @@ def _check_mission_files(args: argparse.Namespace) -> None:
     args.globe = Globe.of(placement_of(args))
 
 
-def _write_mission_files(args: argparse.Namespace, log: Any, say: Callable[[str], None]) -> None:
-    """Write the mission files the arguments ask for, each atomically."""
+def _write_mission_files(
+    args: argparse.Namespace, log: Any, truth: Any, say: Callable[[str], None]
+) -> None:
+    """Write the mission files the arguments ask for, each atomically; the map page colours
+    what the vehicles observed of ``truth``, the seabed they flew."""
     if args.globe is None:
         return
     from recon_opt.formats.outputs import write_text_atomically
     from recon_opt.report import mission_files
+    from recon_opt.report.map_page import map_page
 
     for key in MISSION_FILES:
         path = getattr(args, key)
         if path is not None:
-            text = getattr(mission_files, f"mission_{key}")(log, args.globe)
+            if key == "html":
+                text = map_page(log, truth, args.globe)
+            else:
+                text = getattr(mission_files, f"mission_{key}")(log, args.globe)
             say(f"{key:<11} written to {write_text_atomically(path, text)}")
 
 
@@ -203,7 +210,7 @@ def run(args: argparse.Namespace) -> int:
         write_document(doc, args.log, force=True)
         say(f"log         written to {args.log}")
     if not args.stop.is_set():
-        _write_mission_files(args, log, say)
+        _write_mission_files(args, log, spec.truth or spec.seabed, say)
         _draw(args, log, spec.seabed, spec.truth, say)
     if args.figure is not None or args.frames is not None:
         say(f"wall time   {time.perf_counter() - began:.1f} s with the figures")

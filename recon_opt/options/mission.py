@@ -261,6 +261,7 @@ def _globe(p: argparse.ArgumentParser) -> None:
         ("--geojson", "the mission as GeoJSON (legs, waypoints, plans, corridor, area)"),
         ("--kml", "the mission as KML for Google Earth"),
         ("--csv", "every vehicle's waypoints as CSV (lat, lon, time, speed, vehicle)"),
+        ("--html", "an offline map page: the area, what was known, legs, plans, corridor"),
     ):
         g.add_argument(flag, type=Path, help=f"write {what}")
 

@@ -28,7 +28,15 @@ from recon_opt.models import Cell, Leg, MissionLog, RoundRecord, cell_centre, wa
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS, FleetLog
 from recon_opt.report.globe import Globe
 
-__all__ = ["CSV_COLUMNS", "Track", "mission_csv", "mission_geojson", "mission_kml", "tracks"]
+__all__ = [
+    "CSV_COLUMNS",
+    "Track",
+    "mission_csv",
+    "mission_features",
+    "mission_geojson",
+    "mission_kml",
+    "tracks",
+]
 
 _DIGITS = 7
 """Decimal places of a longitude or latitude: about a centimetre."""
@@ -81,8 +89,9 @@ def _rounds(log: MissionLog | FleetLog) -> list[tuple[RoundRecord, ...]]:
     return [v.rounds for v in log.vehicles] if isinstance(log, FleetLog) else [log.rounds]
 
 
-def _features(log: MissionLog | FleetLog, globe: Globe) -> list[dict[str, Any]]:
-    """The area, every leg, every waypoint, each round's plan and the corridor, as features."""
+def mission_features(log: MissionLog | FleetLog, globe: Globe) -> list[dict[str, Any]]:
+    """The area, every leg, every waypoint, each round's plan and the corridor, as GeoJSON
+    features (dictionaries); each one's ``kind`` property says which."""
     first = _first(log)
     n, side = first.n, first.side_m
     ring = [(0.0, 0.0), (side, 0.0), (side, side), (0.0, side), (0.0, 0.0)]
@@ -145,7 +154,7 @@ def _feature(geometry_type: str, coordinates: Any, **properties: Any) -> dict[st
 def mission_geojson(log: MissionLog | FleetLog, globe: Globe) -> str:
     """The mission as one GeoJSON FeatureCollection (RFC 7946: WGS 84, longitude first); each
     feature's ``kind`` is ``area``, ``leg``, ``waypoint``, ``plan`` or ``corridor``."""
-    doc = {"type": "FeatureCollection", "features": _features(log, globe)}
+    doc = {"type": "FeatureCollection", "features": mission_features(log, globe)}
     return json.dumps(doc, indent=1) + "\n"
 
 
@@ -154,7 +163,7 @@ def mission_kml(log: MissionLog | FleetLog, globe: Globe) -> str:
     kml = ET.Element("kml", xmlns="http://www.opengis.net/kml/2.2")
     doc = ET.SubElement(kml, "Document")
     ET.SubElement(doc, "name").text = f"recon_opt mission ({log.method}, {log.outcome.value})"
-    for f in _features(log, globe):
+    for f in mission_features(log, globe):
         mark = ET.SubElement(doc, "Placemark")
         p = f["properties"]
         ET.SubElement(mark, "name").text = str(p.get("name") or p["kind"])
@@ -187,7 +196,7 @@ def mission_csv(log: MissionLog | FleetLog, globe: Globe) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(CSV_COLUMNS)
-    for f in _features(log, globe):
+    for f in mission_features(log, globe):
         p = f["properties"]
         if p["kind"] == "waypoint":
             lon, lat = f["geometry"]["coordinates"]

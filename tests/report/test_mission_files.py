@@ -213,7 +213,8 @@ def test_a_placement_needs_a_file_to_place(
     placing: list[str], capsys: pytest.CaptureFixture[str]
 ) -> None:
     assert main(["mission", "--n", "8", *placing]) == 2
-    assert "places the mission files: give --geojson, --kml or --csv" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "places the mission files: give --geojson, --kml, --csv or --html" in err
 
 
 def test_plans_and_the_corridor(mission: MissionLog, fleet: FleetLog) -> None:
