@@ -80,17 +80,17 @@ def _check_mission_files(args: argparse.Namespace) -> None:
     """The mission files' outputs and the area's placement, checked before any flight: a
     missing extra, a bad origin, heading or CRS, an output that exists or is no file, a
     placement with no file to place."""
+    from recon_opt.formats.globe import Globe
     from recon_opt.formats.outputs import check_distinct, check_file
-    from recon_opt.options.mission import placement_of
-    from recon_opt.report.globe import Globe
+    from recon_opt.options.seabed import placement_of
 
     asked = {f"--{k}": getattr(args, k) for k in MISSION_FILES}
     args.globe = None
     if all(path is None for path in asked.values()):
         placing = [f"--{k}" for k in ("origin", "heading", "crs") if getattr(args, k) is not None]
-        if placing:
+        if placing and args.product is None:
             raise ReconInputError(
-                f"{placing[0]} places the mission files: give --geojson, --kml, --csv or --html"
+                f"{placing[0]} places the area: give --product, --geojson, --kml, --csv or --html"
             )
         return
     for flag, path in asked.items():

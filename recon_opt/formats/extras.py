@@ -26,6 +26,7 @@ FEATURES: dict[str, Feature] = {
     "figures": Feature("plot", ("matplotlib",)),
     "studies": Feature("studies", ("dask.distributed", "pyarrow")),
     "mission files": Feature("geo", ("pyproj",)),
+    "seabed products": Feature("geo", ("pyproj", "rasterio", "shapely")),
 }
 """The optional features by name (the name is what the error message says needs them)."""
 

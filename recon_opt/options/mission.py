@@ -42,11 +42,10 @@ from recon_opt.options.solve import check_threads
 if TYPE_CHECKING:
     from recon_opt.fleet.flight import FleetConfig
     from recon_opt.models.classes import MinedSeabed
-    from recon_opt.models.placement import Placement
     from recon_opt.models.sensor import Sensing
     from recon_opt.options.replay import MissionSpec
 
-__all__ = ["FLIGHT_OPTIONS", "add_mission_options", "fleet_of", "placement_of", "spec_of"]
+__all__ = ["FLIGHT_OPTIONS", "add_mission_options", "fleet_of", "spec_of"]
 
 FLIGHT_OPTIONS = (
     "seed",
@@ -264,6 +263,19 @@ def _globe(p: argparse.ArgumentParser) -> None:
         ("--html", "an offline map page: the area, what was known, legs, plans, corridor"),
     ):
         g.add_argument(flag, type=Path, help=f"write {what}")
+    g.add_argument(
+        "--product",
+        type=Path,
+        metavar="FILE",
+        help="the seabed from a classified product laid under the grid: a GeoTIFF or "
+        "classified GeoJSON polygons (overrides the generator; --n and --side set the grid)",
+    )
+    g.add_argument(
+        "--product-codes",
+        type=Path,
+        metavar="CODES.toml",
+        help="the product's codes and the class each stands for, and the resampling rule",
+    )
 
 
 def _fleet_options(p: argparse.ArgumentParser) -> None:
@@ -473,20 +485,3 @@ def _check_endurance(endurance_m: float, seabed: Seabed) -> None:
             f"endurance {endurance_m:g} m is shorter than the phase-1 lawnmower "
             f"({lawnmower:,.0f} m on this seabed), which a mission flies before it plans"
         )
-
-
-def placement_of(args: argparse.Namespace) -> Placement:
-    """The area's placement the arguments give: ``--origin LAT,LON``, ``--heading``, ``--crs``."""
-    from recon_opt.models.placement import DEFAULT_ORIGIN, Placement
-
-    lat, lon = DEFAULT_ORIGIN
-    if args.origin is not None:
-        parts = args.origin.split(",")
-        try:
-            lat, lon = (float(v) for v in parts)
-        except ValueError:
-            raise ReconInputError(
-                f"--origin must be LAT,LON in degrees, got {args.origin!r}"
-            ) from None
-    heading = 0.0 if args.heading is None else args.heading
-    return Placement(lat, lon, heading, args.crs)

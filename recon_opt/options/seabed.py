@@ -4,20 +4,39 @@ a map file, and where it came from, for the mission log."""
 from __future__ import annotations
 
 import argparse
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
 
 from recon_opt.models import ReconInputError, Seabed
-from recon_opt.models.classes import MinedSeabed
+from recon_opt.models.classes import MinedSeabed, SeabedClass
 from recon_opt.models.sensor import Sensing
 from recon_opt.options.arguments import GENERAL_OPTIONS, GENERATOR_DEFAULTS
 
-__all__ = ["general_given", "make_seabed", "make_truth", "seabed_source", "sensing_of"]
+if TYPE_CHECKING:
+    from recon_opt.formats.products import ProductCodes
+    from recon_opt.models.placement import Placement
+
+__all__ = [
+    "general_given",
+    "make_seabed",
+    "make_truth",
+    "placement_of",
+    "product_classes",
+    "seabed_source",
+    "sensing_of",
+]
 
 
 def seabed_source(args: argparse.Namespace) -> dict[str, Any]:
     """Where the seabed of the arguments comes from, for the mission log."""
     if args.map is not None:
         return {"map": str(args.map), "side_m": args.side}
+    if getattr(args, "product", None) is not None:
+        place = {k: getattr(args, k) for k in ("origin", "heading", "crs")}
+        product = {"product": str(args.product), "codes": str(args.product_codes)}
+        return {**product, "n": args.n, "side_m": args.side, **place}
     source = {"seed": args.seed, "n": args.n, "flat": args.flat, "corr": args.corr}
     if getattr(args, "fractions", None) is not None:
         del source["flat"]
@@ -34,14 +53,60 @@ def make_seabed(args: argparse.Namespace) -> Seabed:
     if args.map is not None:
         _check_map_alone(args)
         return read_seabed(args.map, args.side)
+    classes = product_classes(args)
+    if classes is not None:
+        return Seabed(classes == SeabedClass.FLAT, args.side)
     _check_fits(args, args.flat)
     return random_seabed(args.n, args.flat, args.corr, args.seed, args.side)
 
 
 def _check_map_alone(args: argparse.Namespace) -> None:
+    if getattr(args, "product", None) is not None:
+        raise ReconInputError("--map and --product exclude each other: give one seabed")
     given = [k for k, d in GENERATOR_DEFAULTS.items() if getattr(args, k) != d]
     if given:
         raise ReconInputError(f"--{given[0]} cannot be given with --map: the map sets the seabed")
+
+
+def _product_codes(args: argparse.Namespace) -> ProductCodes | None:
+    """The codes file of the arguments' ``--product`` (None without one); each needs the
+    other, and a product sets the seabed's classes (``--n`` and ``--side`` its grid)."""
+    from recon_opt.formats.products import read_codes
+
+    product, codes = getattr(args, "product", None), getattr(args, "product_codes", None)
+    if product is None and codes is None:
+        return None
+    if product is None or codes is None:
+        given, needed = (
+            ("--product", "--product-codes")
+            if codes is None
+            else (
+                "--product-codes",
+                "--product",
+            )
+        )
+        raise ReconInputError(f"{given} needs {needed}")
+    for key in ("flat", "corr"):
+        if getattr(args, key) != GENERATOR_DEFAULTS[key]:
+            raise ReconInputError(f"--{key} cannot be given with --product: it sets the seabed")
+    if getattr(args, "fractions", None) is not None:
+        raise ReconInputError("--fractions cannot be given with --product: it sets the seabed")
+    return read_codes(codes)
+
+
+def product_classes(args: argparse.Namespace) -> NDArray[np.int8] | None:
+    """The classes of the arguments' ``--product`` on the ``--n`` × ``--n`` grid of side
+    ``--side`` placed by ``--origin``, ``--heading`` and ``--crs``; None without one."""
+    from recon_opt.formats.globe import Globe
+    from recon_opt.formats.products import read_product
+
+    codes = _product_codes(args)
+    if codes is None:
+        return None
+    if not isinstance(args.n, int) or args.n < 3:
+        raise ReconInputError(f"--n must be at least 3 cells, got {args.n!r}")
+    globe = Globe.of(placement_of(args))
+    return read_product(args.product, codes, args.n, args.side, globe)
 
 
 def _check_fits(args: argparse.Namespace, flat: float) -> None:
@@ -72,6 +137,9 @@ def general_given(args: argparse.Namespace) -> list[str]:
     ]
     if getattr(args, "map", None) is not None and is_four_class(args.map):
         given.append("--map (a four-class map)")
+    codes = _product_codes(args)
+    if codes is not None and set(codes.classes.values()) - {SeabedClass.FLAT, SeabedClass.COMPLEX}:
+        given.append("--product-codes (rippled or mixed classes)")
     return given
 
 
@@ -117,13 +185,17 @@ def make_truth(args: argparse.Namespace, sensing: Sensing) -> MinedSeabed:
     ``f,0,0,1-f``) or a ``--map``, its mines drawn from ``sensing``'s densities with
     ``--seed`` where the map marks none."""
     from recon_opt.formats.general import read_mined_seabed
-    from recon_opt.world.terrain import random_mined_seabed
+    from recon_opt.world.terrain import draw_mines, random_mined_seabed
 
     if args.map is not None:
         if args.fractions is not None:
             raise ReconInputError("--fractions cannot be given with --map: the map sets the seabed")
         _check_map_alone(args)
         return read_mined_seabed(args.map, args.side, sensing.mine_density, args.seed)
+    classes = product_classes(args)
+    if classes is not None:
+        mines = draw_mines(classes, sensing.mine_density, args.seed)
+        return MinedSeabed(classes, mines, args.side)
     if args.fractions is None:
         fractions = [args.flat, 0.0, 0.0, 1.0 - args.flat]
     else:
@@ -139,3 +211,20 @@ def make_truth(args: argparse.Namespace, sensing: Sensing) -> MinedSeabed:
         raise ReconInputError(
             f"--fractions: {exc}" if "fractions" in str(exc) else str(exc)
         ) from None
+
+
+def placement_of(args: argparse.Namespace) -> Placement:
+    """The area's placement the arguments give: ``--origin LAT,LON``, ``--heading``, ``--crs``."""
+    from recon_opt.models.placement import DEFAULT_ORIGIN, Placement
+
+    lat, lon = DEFAULT_ORIGIN
+    if args.origin is not None:
+        parts = args.origin.split(",")
+        try:
+            lat, lon = (float(v) for v in parts)
+        except ValueError:
+            raise ReconInputError(
+                f"--origin must be LAT,LON in degrees, got {args.origin!r}"
+            ) from None
+    heading = 0.0 if args.heading is None else args.heading
+    return Placement(lat, lon, heading, args.crs)

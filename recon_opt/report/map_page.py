@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from recon_opt import __version__
+from recon_opt.formats.globe import Globe
 from recon_opt.mission.summaries import observed_by
 from recon_opt.models import MissionLog, Seabed
 from recon_opt.models.classes import MinedSeabed
@@ -34,7 +35,6 @@ from recon_opt.models.fleet import FleetLog
 from recon_opt.models.grid import Knowledge
 from recon_opt.report.figures import PHASE_COLOURS
 from recon_opt.report.fleet_figures import FRAME_STEPS, VEHICLE_COLOURS, fleet_at
-from recon_opt.report.globe import Globe
 from recon_opt.report.mission_files import mission_features, tracks
 
 __all__ = ["CELL_STATES", "map_page", "page_data"]

@@ -2,7 +2,7 @@
 
 Every vehicle's legs with their phase, round and times, its waypoints in flight order, each
 round's plan, the area and the confirmed corridor, in WGS 84 longitude and latitude through a
-:class:`~recon_opt.report.globe.Globe`. A single vehicle cruises at
+:class:`~recon_opt.formats.globe.Globe`. A single vehicle cruises at
 :data:`~recon_opt.models.fleet.DEFAULT_SPEED_MPS` without waiting, so its times are its distance
 over its speed (what the temporal LP gives a plan with no windows); a fleet's legs start when
 its temporal LP scheduled them (:attr:`~recon_opt.models.fleet.FleetLog.leg_starts`).
@@ -24,9 +24,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from recon_opt.formats.globe import Globe
 from recon_opt.models import Cell, Leg, MissionLog, RoundRecord, cell_centre, waypoint_id
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS, FleetLog
-from recon_opt.report.globe import Globe
 
 __all__ = [
     "CSV_COLUMNS",

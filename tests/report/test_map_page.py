@@ -16,6 +16,7 @@ import pytest
 
 from recon_opt.cli import main
 from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
+from recon_opt.formats.globe import Globe
 from recon_opt.mission.general import run_general_mission
 from recon_opt.mission.loop import MissionConfig, run_mission
 from recon_opt.mission.summaries import final_knowledge
@@ -25,7 +26,6 @@ from recon_opt.models.fleet import FleetLog
 from recon_opt.models.placement import Placement
 from recon_opt.models.sensor import Sensing, Sensor
 from recon_opt.report.fleet_figures import FRAME_STEPS
-from recon_opt.report.globe import Globe
 from recon_opt.report.map_page import map_page, page_data
 from recon_opt.world.seabed import random_seabed
 from recon_opt.world.terrain import random_mined_seabed

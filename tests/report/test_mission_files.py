@@ -16,11 +16,11 @@ import shapely.geometry as shapely_geometry
 
 from recon_opt.cli import main
 from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
+from recon_opt.formats.globe import Globe
 from recon_opt.mission.loop import MissionConfig, run_mission
 from recon_opt.models import MissionLog, ReconInputError
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS, FleetLog
 from recon_opt.models.placement import DEFAULT_ORIGIN, Placement
-from recon_opt.report.globe import Globe
 from recon_opt.report.mission_files import (
     CSV_COLUMNS,
     mission_csv,
@@ -214,7 +214,7 @@ def test_a_placement_needs_a_file_to_place(
 ) -> None:
     assert main(["mission", "--n", "8", *placing]) == 2
     err = capsys.readouterr().err
-    assert "places the mission files: give --geojson, --kml, --csv or --html" in err
+    assert "places the area: give --product, --geojson, --kml, --csv or --html" in err
 
 
 def test_plans_and_the_corridor(mission: MissionLog, fleet: FleetLog) -> None:

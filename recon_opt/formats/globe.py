@@ -73,6 +73,12 @@ class Globe:
         north = self._corner[1] - x * math.sin(h) + y * math.cos(h)
         return east, north
 
+    def transformer_to(self, crs: str) -> Any:
+        """A :class:`pyproj.Transformer` from :attr:`crs` to ``crs`` (longitude, easting first)."""
+        from pyproj import Transformer
+
+        return Transformer.from_crs(self.crs, crs, always_xy=True)
+
     def lonlat(self, x: float, y: float) -> tuple[float, float]:
         """Longitude and latitude (degrees, WGS 84) of the grid point ``(x, y)``."""
         lon, lat = self._to_wgs84.transform(*self.projected(x, y))
