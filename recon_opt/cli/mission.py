@@ -197,7 +197,8 @@ def run(args: argparse.Namespace) -> int:
     elif isinstance(log, FleetLog):
         say(fleet_summary(log, oracle) + "\n")
     else:
-        certified = certify(spec.seabed, spec.sonar_range_m) if two_class else None
+        open_waters = not spec.seabed.no_fly_cells
+        certified = certify(spec.seabed, spec.sonar_range_m) if two_class and open_waters else None
         say(mission_summary(log, oracle, certified) + "\n")
     if args.replay is not None:
         same = "the same outcome, distance and corridor"

@@ -88,9 +88,10 @@ class FleetVehicle(AUV):
         super().fly(target, phase)
         if len(self.legs) == flown:
             return
-        self.leg_clock.append(self.clock)
-        self.clock += self.legs[-1].length_m / self.asset.speed_mps
-        seen = {self.knowledge.at(c) for c in self.legs[-1].observed}
+        for leg in self.legs[flown:]:
+            self.leg_clock.append(self.clock)
+            self.clock += leg.length_m / self.asset.speed_mps
+        seen = {self.knowledge.at(c) for leg in self.legs[flown:] for c in leg.observed}
         if CellState.COMPLEX in seen and self.proves_no_passage():
             raise DecidedError(Outcome.NO_PASSAGE)
         if CellState.FLAT in seen and (corridor := self.seen_corridor()) is not None:

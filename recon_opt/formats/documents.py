@@ -121,7 +121,8 @@ def _rows(doc: Document, chars: str) -> list[str]:
 
 
 def seabed_to_dict(seabed: Seabed) -> Document:
-    """A seabed as a JSON-ready dict: ``rows`` of ``.`` (flat) and ``#`` (complex)."""
+    """A seabed as a JSON-ready dict: ``rows`` of ``.`` (flat), ``#`` (complex) and ``X``
+    (no-fly)."""
     return {**header("seabed"), "side_m": seabed.side_m, "rows": seabed.to_ascii().splitlines()}
 
 
@@ -129,7 +130,7 @@ def seabed_from_dict(doc: object) -> Seabed:
     """The seabed of a ``recon_opt.seabed`` document."""
     d = check_header(doc, "seabed")
     side = float(_field(d, "side_m", (int, float)))
-    return seabed_from_ascii("\n".join(_rows(d, ".#")), side)
+    return seabed_from_ascii("\n".join(_rows(d, ".#X")), side)
 
 
 def knowledge_to_dict(knowledge: Knowledge) -> Document:
@@ -168,7 +169,8 @@ def _waypoint_from_dict(d: object, where: str) -> Waypoint:
 
 
 def instance_to_dict(instance: ReconInstance) -> Document:
-    """A recon instance as a JSON-ready dict (distances are derived from x, y and not stored)."""
+    """A recon instance as a JSON-ready dict (distances are derived from x, y and the no-fly
+    cells, and not stored)."""
     return {
         **header("instance"),
         "n": instance.n,
@@ -192,6 +194,7 @@ def instance_to_dict(instance: ReconInstance) -> Document:
             }
             for h in instance.hypotheses
         ],
+        **({"no_fly": [list(c) for c in instance.no_fly]} if instance.no_fly else {}),
     }
 
 
@@ -199,6 +202,9 @@ def instance_from_dict(doc: object) -> ReconInstance:
     """The recon instance of a ``recon_opt.instance`` document."""
     d = check_header(doc, "instance")
     budget = d.get("budget")
+    no_fly = d.get("no_fly", [])
+    if not isinstance(no_fly, list):
+        raise ReconInputError("field 'no_fly' must be a list of cells [row, col]")
     if budget is not None and (isinstance(budget, bool) or not isinstance(budget, int | float)):
         raise ReconInputError(f"field 'budget' must be a number or null, got {budget!r}")
     wps = _field(d, "waypoints", list)
@@ -242,6 +248,7 @@ def instance_from_dict(doc: object) -> ReconInstance:
         side_m=float(_field(d, "side_m", (int, float))),
         budget=None if budget is None else float(budget),
         beta=float(_field(d, "beta", (int, float))),
+        no_fly=tuple(_cell(c, "no_fly") for c in no_fly),
     )
 
 

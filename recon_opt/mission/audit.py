@@ -5,8 +5,8 @@ from __future__ import annotations
 import itertools
 
 from recon_opt.models import Cell, MissionLog, Outcome, Seabed
+from recon_opt.models.grid import supercover
 from recon_opt.world.corridors import flat_corridor_exists
-from recon_opt.world.seabed import supercover
 
 __all__ = ["AuditError", "audit"]
 

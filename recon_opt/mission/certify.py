@@ -74,7 +74,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from recon_opt.mission.vehicle import AUV
-from recon_opt.models import DEFAULT_SONAR_RANGE_M, Cell, Knowledge, Phase, Seabed
+from recon_opt.models import (
+    DEFAULT_SONAR_RANGE_M,
+    Cell,
+    Knowledge,
+    Phase,
+    ReconInputError,
+    Seabed,
+)
 from recon_opt.world.corridors import connects_sides
 from recon_opt.world.survey import cells_along, lawnmower_route, route_length_m
 from recon_opt.world.swath import Swath
@@ -246,6 +253,11 @@ def certify(seabed: Seabed, sonar_range_m: float = DEFAULT_SONAR_RANGE_M) -> Cer
     >>> c.kind, c.route, round(c.route_m, 1), round(c.bound_m, 1)
     ('corridor', ((3, 3), (1, 1)), 1414.2, 1060.7)
     """
+    if seabed.no_fly_cells:
+        raise ReconInputError(
+            "the certifying oracle's bound is proved for open waters: it does not take an "
+            "area with exclusion zones"
+        )
     v = AUV(seabed, math.inf, sonar_range_m=sonar_range_m)
     lawnmower = list(lawnmower_route(seabed.n))
     v.fly_route(lawnmower[1:], Phase.SURVEY)

@@ -610,11 +610,18 @@ def run_phase1(
     n = seabed.n
     route = lawnmower_route(n)
     swath = Swath.of(seabed, sonar_range_m)
+    if seabed.no_fly_cells:  # the lawnmower as flown around the zones
+        vehicle = AUV(seabed, math.inf, sonar_range_m=sonar_range_m)
+        vehicle.fly_route(list(route[1:]), Phase.SURVEY)
+        route = (route[0], *(leg.end for leg in vehicle.legs))
     if knowledge is None:
         knowledge = observe_route(Knowledge.unknown(n, seabed.side_m), seabed, route, swath)
+        knowledge = knowledge.observe(seabed.no_fly_cells, seabed)
     layers = AnchorLayers.initial(n, anchor_spacing(anchor_spacing_m, seabed.cell_m))
     hypotheses = generate_hypotheses(knowledge, layers, beta)
-    instance = build_instance(knowledge, layers, route[-1], lam, beta, swath=swath)
+    instance = build_instance(
+        knowledge, layers, route[-1], lam, beta, swath=swath, no_fly=seabed.no_fly_cells
+    )
     return Phase1Result(
         seabed=seabed,
         route=route,
@@ -807,7 +814,15 @@ class SingleFlight:
         flat; with no waypoint left, survey one more column (flown unless already all known)."""
         v, cfg = self.vehicle, self.cfg
         instance = build_instance(
-            v.knowledge, self.layers, v.pos, cfg.lam, cfg.beta, cfg.horizon_m, hyps, v.swath
+            v.knowledge,
+            self.layers,
+            v.pos,
+            cfg.lam,
+            cfg.beta,
+            cfg.horizon_m,
+            hyps,
+            v.swath,
+            self.seabed.no_fly_cells,
         )
         if instance.n_waypoints == 0:
             col = column_to_survey(self.layers)

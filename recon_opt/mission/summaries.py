@@ -24,12 +24,13 @@ def final_knowledge(log: MissionLog, seabed: Seabed) -> Knowledge:
 def observed_by(
     logs: Sequence[MissionLog], seabed: Seabed, starts: Sequence[Cell] | None = None
 ) -> Knowledge:
-    """What the vehicles of ``logs`` observed together: what was in view of their launch
-    cells ``starts`` and every cell their legs observed.  Without ``starts``, each log's first
+    """What the vehicles of ``logs`` observed together: the no-fly cells (known from the
+    launch), what was in view of their launch cells ``starts`` and every cell their legs
+    observed.  Without ``starts``, each log's first
     leg's start (cell (0, 0), the single vehicle's launch, for a log without legs)."""
     if starts is None:
         starts = [log.legs[0].start if log.legs else (0, 0) for log in logs]
-    cells: list[Cell] = []
+    cells: list[Cell] = list(seabed.no_fly_cells)
     for log, start in zip(logs, starts, strict=True):
         cells.extend(Swath.of(seabed, log.sonar_range_m).view(start))
         cells.extend(c for leg in log.legs for c in leg.observed)

@@ -3,15 +3,29 @@
 A vehicle flies straight legs between cell centres and observes what its sonar's swath
 covers (:mod:`recon_opt.world.swath`: the cells a leg touches, and those whose centres are
 within the sonar's range of it); it refuses a leg past its endurance, and any leg once the stop flag
-is set.
+is set. Where exclusion zones make cells no-fly it knows them complex from the launch, and a
+leg whose straight line would meet one is flown as the path around them
+(:class:`~recon_opt.models.waters.Waters`), one straight leg per segment.
 """
 
 from __future__ import annotations
 
+import itertools
 import threading
 from collections.abc import Callable, Sequence
 
-from recon_opt.models import DEFAULT_SONAR_RANGE_M, Cell, CellState, Knowledge, Leg, Phase, Seabed
+from recon_opt.models import (
+    DEFAULT_SONAR_RANGE_M,
+    Cell,
+    CellState,
+    Knowledge,
+    Leg,
+    Phase,
+    ReconInputError,
+    Seabed,
+)
+from recon_opt.models.grid import supercover
+from recon_opt.models.waters import Waters
 from recon_opt.world.corridors import no_passage_proven
 from recon_opt.world.survey import cells_along, route_length_m
 from recon_opt.world.swath import Swath
@@ -56,27 +70,33 @@ class AUV:
         self.seabed = seabed
         self.stop = stop or threading.Event()
         self.swath = Swath.of(seabed, sonar_range_m)
+        self.waters = Waters.of(seabed.no_fly, seabed.n)
+        if not self.waters.flyable(start):
+            raise ReconInputError(f"the launch cell {start} is no-fly: it lies in a zone")
         self.knowledge = Knowledge.unknown(seabed.n, seabed.side_m)
         self.round = 0
-        self.observe(cells_along([start], self.swath))
+        self.observe((*cells_along([start], self.swath), *seabed.no_fly_cells))
         self.pos = start
         self.endurance_m = endurance_m
         self.legs: list[Leg] = []
         self.distance = 0.0
 
     def fly(self, target: Cell, phase: Phase) -> None:
-        """Fly straight to ``target``, observing what the swath covers."""
+        """Fly to ``target``, straight or around the no-fly cells, observing what the swath
+        covers."""
         if self.stop.is_set():
             raise StoppedError
         if target == self.pos:
             return
-        length = route_length_m([self.pos, target], self.seabed.cell_m)
-        if self.distance + length > self.endurance_m + 1e-9:
+        route = self.waters.path(self.pos, target)
+        if self.distance + route_length_m(route, self.seabed.cell_m) > self.endurance_m + 1e-9:
             raise EnduranceSpentError
-        new = self.observe(cells_along([self.pos, target], self.swath), self.pos)
-        self.legs.append(Leg(self.pos, target, length, phase, self.round, new))
-        self.distance += length
-        self.pos = target
+        for a, b in itertools.pairwise(route):
+            length = route_length_m([a, b], self.seabed.cell_m)
+            new = self.observe(cells_along([a, b], self.swath), a)
+            self.legs.append(Leg(a, b, length, phase, self.round, new))
+            self.distance += length
+            self.pos = b
 
     def observe(self, cells: Sequence[Cell], leg_start: Cell | None = None) -> tuple[Cell, ...]:
         """Observe ``cells`` (in view of the vehicle; ``leg_start`` the cell of the leg's start,
@@ -99,9 +119,17 @@ class AUV:
         return True
 
     def fly_route(self, route: list[Cell], phase: Phase) -> None:
-        """Fly through every cell of ``route`` in turn."""
+        """Fly through every cell of ``route`` in turn; a turning point that is no-fly is
+        replaced by the free cell nearest it on the straight line from where the vehicle is
+        (a lane ends at the zone)."""
         for cell in route:
-            self.fly(cell, phase)
+            target = cell if self.waters.flyable(cell) else self._lane_end(cell)
+            self.fly(target, phase)
+
+    def _lane_end(self, cell: Cell) -> Cell:
+        """The free cell nearest ``cell`` among those the line from here to it meets."""
+        free = [c for c in supercover(self.pos, cell) if self.waters.flyable(c)]
+        return min(free, key=lambda c: ((c[0] - cell[0]) ** 2 + (c[1] - cell[1]) ** 2, c))
 
     def fly_plan(self, waypoints: Sequence[Cell]) -> tuple[Cell, bool] | None:
         """Fly to each of a plan's waypoints in turn, assumed complex, and stop at the first

@@ -6,6 +6,7 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from enum import IntEnum
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -13,7 +14,15 @@ from numpy.typing import NDArray
 
 from recon_opt.models.errors import ReconInputError
 
-__all__ = ["DEFAULT_SIDE_M", "Cell", "CellState", "Knowledge", "Seabed", "frozen_array"]
+__all__ = [
+    "DEFAULT_SIDE_M",
+    "Cell",
+    "CellState",
+    "Knowledge",
+    "Seabed",
+    "frozen_array",
+    "supercover",
+]
 
 Cell = tuple[int, int]
 """A grid cell as ``(row, col)``; row 0 is the top edge, col 0 the left edge."""
@@ -58,17 +67,22 @@ class Seabed:
     side_m
         Side of the square area in metres; default 2000, so a 20 × 20 grid
         has 100 m cells.
+    no_fly
+        Boolean array of the same shape, ``True`` where no vehicle may go (a cell an exclusion
+        zone touches, SPEC §10.2); such a cell is never flat: it is no part of a corridor.
+        Default None: every cell may be flown.
 
     Examples
     --------
     >>> import numpy as np
     >>> sb = Seabed(np.ones((3, 3), dtype=bool))
-    >>> sb.n, sb.cell_m
-    (3, 666.666...)
+    >>> sb.n, sb.cell_m, sb.no_fly_cells
+    (3, 666.666..., ())
     """
 
     flat: NDArray[np.bool_]
     side_m: float = DEFAULT_SIDE_M
+    no_fly: NDArray[np.bool_] | None = None
 
     def __post_init__(self) -> None:
         arr = np.asarray(self.flat)
@@ -80,6 +94,16 @@ class Seabed:
             raise ReconInputError(f"flat must be a boolean array, got dtype {arr.dtype}")
         _check_side(self.side_m)
         object.__setattr__(self, "flat", frozen_array(arr))
+        zones = np.zeros(arr.shape, dtype=bool) if self.no_fly is None else np.asarray(self.no_fly)
+        if zones.shape != arr.shape or zones.dtype != np.bool_:
+            raise ReconInputError(
+                f"no_fly must be a boolean array of shape {arr.shape}, got {zones.dtype} "
+                f"of shape {zones.shape}"
+            )
+        if (zones & arr).any():
+            r, c = (int(v) for v in np.argwhere(zones & arr)[0])
+            raise ReconInputError(f"cell ({r}, {c}) is no-fly and flat: a no-fly cell is complex")
+        object.__setattr__(self, "no_fly", frozen_array(zones))
 
     @property
     def n(self) -> int:
@@ -100,17 +124,32 @@ class Seabed:
         """Whether ``cell`` is flat in truth."""
         return bool(self.flat[cell])
 
+    @property
+    def no_fly_cells(self) -> tuple[Cell, ...]:
+        """The cells no vehicle may go to, in row-major order."""
+        assert self.no_fly is not None  # made an array by __post_init__
+        return tuple((int(r), int(c)) for r, c in np.argwhere(self.no_fly))
+
     def to_ascii(self) -> str:
-        """The map as text: ``.`` flat, ``#`` complex, one row per line."""
-        return "\n".join("".join("." if v else "#" for v in row) for row in self.flat)
+        """The map as text: ``.`` flat, ``#`` complex, ``X`` no-fly, one row per line."""
+        assert self.no_fly is not None
+        return "\n".join(
+            "".join("X" if z else "." if v else "#" for v, z in zip(row, zones, strict=True))
+            for row, zones in zip(self.flat, self.no_fly, strict=True)
+        )
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Seabed):
             return NotImplemented
-        return self.side_m == other.side_m and np.array_equal(self.flat, other.flat)
+        return (
+            self.side_m == other.side_m
+            and np.array_equal(self.flat, other.flat)
+            and np.array_equal(self.no_fly, other.no_fly)  # type: ignore[arg-type]
+        )
 
     def __hash__(self) -> int:
-        return hash((self.side_m, self.flat.tobytes(), self.n))
+        assert self.no_fly is not None
+        return hash((self.side_m, self.flat.tobytes(), self.no_fly.tobytes(), self.n))
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -208,3 +247,41 @@ class Knowledge:
 
     def __hash__(self) -> int:
         return hash((self.side_m, self.state.tobytes(), self.n))
+
+
+@lru_cache(maxsize=1 << 16)
+def supercover(a: Cell, b: Cell) -> tuple[Cell, ...]:
+    """Every cell whose closed square the segment between the centres of ``a`` and ``b`` meets.
+
+    Exact: the computation is in integers (cell centres are at odd
+    coordinates on a grid of half cells), so a segment through a grid
+    corner includes all four cells that meet there.  The result is sorted
+    and symmetric in ``a`` and ``b``, and contains both ends.
+
+    Examples
+    --------
+    >>> supercover((0, 0), (0, 2))
+    ((0, 0), (0, 1), (0, 2))
+    >>> supercover((0, 0), (1, 1))
+    ((0, 0), (0, 1), (1, 0), (1, 1))
+    """
+    (ra, ca), (rb, cb) = a, b
+    if (ca, ra) > (cb, rb):
+        (ra, ca), (rb, cb) = (rb, cb), (ra, ca)
+    x0, y0, x1, y1 = 2 * ca + 1, 2 * ra + 1, 2 * cb + 1, 2 * rb + 1
+    dx, dy = x1 - x0, y1 - y0
+    if dx == 0:
+        lo, hi = min(ra, rb), max(ra, rb)
+        return tuple((r, ca) for r in range(lo, hi + 1))
+    cells: list[Cell] = []
+    for col in range(ca, cb + 1):
+        xa, xb = max(2 * col, x0), min(2 * col + 2, x1)
+        # y at xa and xb, as numerators over dx
+        ya = y0 * dx + (xa - x0) * dy
+        yb = y0 * dx + (xb - x0) * dy
+        ylo, yhi = min(ya, yb), max(ya, yb)
+        # rows whose closed band [2r, 2r+2] meets [ylo/dx, yhi/dx]
+        r_lo = -((2 * dx - ylo) // (2 * dx))  # ceil(ylo / (2 dx)) - 1
+        r_hi = yhi // (2 * dx)
+        cells.extend((r, col) for r in range(max(r_lo, 0), r_hi + 1))
+    return tuple(sorted(cells))

@@ -115,6 +115,10 @@ class ReconInstance:
         Optional bound on the path length in metres; default none.
     beta
         The β used for the weights (recorded for reference); default 1.
+    no_fly
+        Cells no vehicle may go to (SPEC §10.2); default none. A leg whose straight line
+        meets one is valued at the length of its path around them
+        (:class:`~recon_opt.models.waters.Waters`).
     """
 
     start: Waypoint
@@ -126,6 +130,7 @@ class ReconInstance:
     side_m: float = DEFAULT_SIDE_M
     budget: float | None = None
     beta: float = 1.0
+    no_fly: tuple[Cell, ...] = ()
     distances: NDArray[np.float64] = field(init=False, repr=False, compare=False)
     weights: NDArray[np.float64] = field(init=False, repr=False, compare=False)
 
@@ -169,11 +174,28 @@ class ReconInstance:
                     )
             if len(set(cov)) != len(cov):
                 raise ReconInputError(f"coverage[{i}] lists a hypothesis twice")
-        xy = np.array([[w.x, w.y] for w in nodes], dtype=np.float64)
-        dist = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2))
-        object.__setattr__(self, "distances", _readonly(dist))
+        object.__setattr__(self, "distances", _readonly(self._distances(nodes)))
         weights = np.array([h.weight for h in self.hypotheses], dtype=np.float64)
         object.__setattr__(self, "weights", _readonly(weights))
+
+    def _distances(self, nodes: tuple[Waypoint, ...]) -> NDArray[np.float64]:
+        """Every two nodes' leg length in metres: straight, or around the no-fly cells."""
+        if not self.no_fly:
+            xy = np.array([[w.x, w.y] for w in nodes], dtype=np.float64)
+            out: NDArray[np.float64] = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(2))
+            return out
+        from recon_opt.models.waters import Waters
+
+        mask = np.zeros((self.n, self.n), dtype=bool)
+        for r, c in self.no_fly:
+            if not (0 <= r < self.n and 0 <= c < self.n):
+                raise ReconInputError(f"no-fly cell {(r, c)} is outside the {self.n}x{self.n} grid")
+            mask[r, c] = True
+        for w in nodes:
+            if mask[w.cell]:
+                raise ReconInputError(f"waypoint {w.id}: cell {w.cell} is no-fly")
+        cells = [w.cell for w in nodes]
+        return Waters.of(mask, self.n).distances(cells) * (self.side_m / self.n)
 
     @property
     def nodes(self) -> tuple[Waypoint, ...]:

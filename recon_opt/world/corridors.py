@@ -19,8 +19,8 @@ from recon_opt.models import (
     Knowledge,
     Seabed,
 )
+from recon_opt.models.grid import supercover
 from recon_opt.world.hypotheses import HypothesisSet
-from recon_opt.world.seabed import supercover
 from recon_opt.world.survey import route_length_m
 
 if TYPE_CHECKING:

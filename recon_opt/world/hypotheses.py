@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections import defaultdict
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,7 +22,7 @@ from recon_opt.models import (
     Waypoint,
 )
 from recon_opt.models.checks import check_positive
-from recon_opt.world.seabed import supercover
+from recon_opt.models.grid import supercover
 from recon_opt.world.sizes import check_hypotheses_fit, check_waypoints_fit
 from recon_opt.world.swath import Swath
 
@@ -232,6 +233,7 @@ def build_instance(
     budget: float | None = None,
     hypotheses: HypothesisSet | None = None,
     swath: Swath | None = None,
+    no_fly: Sequence[Cell] = (),
 ) -> ReconInstance:
     """The recon orienteering instance of a round, from what is known and where the vehicle is.
 
@@ -256,6 +258,8 @@ def build_instance(
         What the vehicle's sonar observes: a waypoint covers every open hypothesis with an
         unknown cell in view of it (:meth:`Swath.view`); default None, the waypoint's own cell
         (the same as the paper's sonar over 100 m cells).
+    no_fly
+        The cells no vehicle may go to: the legs around them are the instance's distances.
 
     Returns
     -------
@@ -298,4 +302,5 @@ def build_instance(
         side_m=side,
         budget=budget,
         beta=float(beta),
+        no_fly=tuple(no_fly),
     )

@@ -1,15 +1,14 @@
-"""Seabeds: the seeded correlated generator, ASCII maps, arrays, and the supercover of a segment."""
+"""Seabeds: the seeded correlated generator, ASCII maps and arrays."""
 
 from __future__ import annotations
 
 import math
 import textwrap
-from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from recon_opt.models import DEFAULT_SIDE_M, Cell, ReconInputError, Seabed
+from recon_opt.models import DEFAULT_SIDE_M, ReconInputError, Seabed
 from recon_opt.models.checks import check_seed
 
 __all__ = [
@@ -17,7 +16,6 @@ __all__ = [
     "random_seabed",
     "seabed_from_array",
     "seabed_from_ascii",
-    "supercover",
 ]
 
 
@@ -85,7 +83,8 @@ def noise_order(n: int, correlation: float, seed: int) -> NDArray[np.intp]:
 
 
 def seabed_from_ascii(text: str, side_m: float = DEFAULT_SIDE_M) -> Seabed:
-    """A seabed from a map: ``.`` flat, ``#`` complex, one row per line.
+    """A seabed from a map: ``.`` flat, ``#`` complex, ``X`` a cell in an exclusion zone
+    (no-fly, SPEC §10.2), one row per line.
 
     Blank lines before and after the map, white space at the ends of lines and
     indentation common to all lines are ignored.
@@ -113,15 +112,16 @@ def seabed_from_ascii(text: str, side_m: float = DEFAULT_SIDE_M) -> Seabed:
                 f"the map is ragged: row {i} has {len(line)} cells, row 1 has {width}"
             )
         for j, ch in enumerate(line, start=1):
-            if ch not in ".#":
+            if ch not in ".#X":
                 raise ReconInputError(
                     f"the map has an unknown character {ch!r} at row {i}, column {j} "
-                    "(use '.' for flat, '#' for complex)"
+                    "(use '.' for flat, '#' for complex, 'X' for no-fly)"
                 )
     if len(lines) != width:
         raise ReconInputError(f"the map must be square, got {len(lines)} rows of {width} cells")
     flat = np.array([[ch == "." for ch in line] for line in lines], dtype=bool)
-    return Seabed(flat, side_m)
+    no_fly = np.array([[ch == "X" for ch in line] for line in lines], dtype=bool)
+    return Seabed(flat, side_m, no_fly if no_fly.any() else None)
 
 
 def seabed_from_array(array: ArrayLike, side_m: float = DEFAULT_SIDE_M) -> Seabed:
@@ -136,41 +136,3 @@ def seabed_from_array(array: ArrayLike, side_m: float = DEFAULT_SIDE_M) -> Seabe
         r, c = (int(v) for v in np.argwhere(~np.isfinite(arr))[0])
         raise ReconInputError(f"the seabed array has a non-finite value {arr[r, c]} at [{r}, {c}]")
     return Seabed(arr.astype(bool), side_m)
-
-
-@lru_cache(maxsize=1 << 16)
-def supercover(a: Cell, b: Cell) -> tuple[Cell, ...]:
-    """Every cell whose closed square the segment between the centres of ``a`` and ``b`` meets.
-
-    Exact: the computation is in integers (cell centres are at odd
-    coordinates on a grid of half cells), so a segment through a grid
-    corner includes all four cells that meet there.  The result is sorted
-    and symmetric in ``a`` and ``b``, and contains both ends.
-
-    Examples
-    --------
-    >>> supercover((0, 0), (0, 2))
-    ((0, 0), (0, 1), (0, 2))
-    >>> supercover((0, 0), (1, 1))
-    ((0, 0), (0, 1), (1, 0), (1, 1))
-    """
-    (ra, ca), (rb, cb) = a, b
-    if (ca, ra) > (cb, rb):
-        (ra, ca), (rb, cb) = (rb, cb), (ra, ca)
-    x0, y0, x1, y1 = 2 * ca + 1, 2 * ra + 1, 2 * cb + 1, 2 * rb + 1
-    dx, dy = x1 - x0, y1 - y0
-    if dx == 0:
-        lo, hi = min(ra, rb), max(ra, rb)
-        return tuple((r, ca) for r in range(lo, hi + 1))
-    cells: list[Cell] = []
-    for col in range(ca, cb + 1):
-        xa, xb = max(2 * col, x0), min(2 * col + 2, x1)
-        # y at xa and xb, as numerators over dx
-        ya = y0 * dx + (xa - x0) * dy
-        yb = y0 * dx + (xb - x0) * dy
-        ylo, yhi = min(ya, yb), max(ya, yb)
-        # rows whose closed band [2r, 2r+2] meets [ylo/dx, yhi/dx]
-        r_lo = -((2 * dx - ylo) // (2 * dx))  # ceil(ylo / (2 dx)) - 1
-        r_hi = yhi // (2 * dx)
-        cells.extend((r, col) for r in range(max(r_lo, 0), r_hi + 1))
-    return tuple(sorted(cells))

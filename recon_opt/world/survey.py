@@ -8,7 +8,7 @@ import math
 from collections.abc import Sequence
 
 from recon_opt.models import Cell, Knowledge, ReconInputError, Seabed
-from recon_opt.world.seabed import supercover
+from recon_opt.models.grid import supercover
 from recon_opt.world.swath import Swath
 
 __all__ = [

@@ -17,7 +17,7 @@ from functools import lru_cache
 import numpy as np
 
 from recon_opt.models import DEFAULT_SONAR_RANGE_M, Cell, Knowledge, Seabed, check_sonar_range
-from recon_opt.world.seabed import supercover
+from recon_opt.models.grid import supercover
 
 __all__ = ["Swath"]
 

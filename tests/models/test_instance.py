@@ -7,8 +7,9 @@ import pytest
 
 from recon_opt.mission.loop import run_phase1
 from recon_opt.models import HypothesisStatus, ReconInputError, ReconInstance
+from recon_opt.models.grid import supercover
 from recon_opt.world.hypotheses import generate_hypotheses
-from recon_opt.world.seabed import random_seabed, supercover
+from recon_opt.world.seabed import random_seabed
 
 
 @pytest.mark.parametrize("seed", range(6))

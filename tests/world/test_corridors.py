@@ -12,6 +12,7 @@ import pytest
 
 from recon_opt.mission.loop import run_phase1
 from recon_opt.models import AnchorLayers, Cell, HypothesisStatus, Knowledge
+from recon_opt.models.grid import supercover
 from recon_opt.world.corridors import (
     candidate_corridor,
     flat_corridor_exists,
@@ -19,7 +20,7 @@ from recon_opt.world.corridors import (
     shortest_corridor,
 )
 from recon_opt.world.hypotheses import HypothesisSet, generate_hypotheses
-from recon_opt.world.seabed import random_seabed, seabed_from_ascii, supercover
+from recon_opt.world.seabed import random_seabed, seabed_from_ascii
 from tests.conftest import knowledge_from_text
 
 

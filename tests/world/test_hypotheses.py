@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 
 from recon_opt.models import AnchorLayers, CellState, HypothesisStatus, Knowledge, ReconInputError
+from recon_opt.models.grid import supercover
 from recon_opt.world.hypotheses import build_instance, generate_hypotheses, waypoints_of_interest
-from recon_opt.world.seabed import random_seabed, supercover
+from recon_opt.world.seabed import random_seabed
 from recon_opt.world.survey import lawnmower_route, observe_route
 from tests.conftest import knowledge_from_text
 

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from recon_opt.world.seabed import supercover
+from recon_opt.models.grid import supercover
 
 
 def segment_meets_square(a: tuple[int, int], b: tuple[int, int], cell: tuple[int, int]) -> bool:

@@ -9,7 +9,7 @@ from fractions import Fraction
 import pytest
 
 from recon_opt.models import ReconInputError, check_sonar_range
-from recon_opt.world.seabed import supercover
+from recon_opt.models.grid import supercover
 from recon_opt.world.survey import cells_along
 from recon_opt.world.swath import Swath, _band
 
