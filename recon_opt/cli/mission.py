@@ -88,9 +88,10 @@ def _check_mission_files(args: argparse.Namespace) -> None:
     args.globe = None
     if all(path is None for path in asked.values()):
         placing = [f"--{k}" for k in ("origin", "heading", "crs") if getattr(args, k) is not None]
-        if placing and args.product is None:
+        if placing and args.product is None and args.zones is None:
             raise ReconInputError(
-                f"{placing[0]} places the area: give --product, --geojson, --kml, --csv or --html"
+                f"{placing[0]} places the area: give --product, --zones, --geojson, --kml, "
+                "--csv or --html"
             )
         return
     for flag, path in asked.items():
@@ -175,6 +176,10 @@ def run(args: argparse.Namespace) -> int:
         if not args.json:
             print(text, file=text_out)
 
+    if "zones" in spec.source:
+        from recon_opt.formats.zones import zones_line
+
+        print(zones_line(spec.source["zones"]), file=sys.stderr)
     progress = None if args.json else _progress(spec.fleet is not None)
     log = fly(spec, on_round=progress, stop=args.stop)
     oracle, two_class = _oracle_of(spec)

@@ -73,6 +73,13 @@ class Globe:
         north = self._corner[1] - x * math.sin(h) + y * math.cos(h)
         return east, north
 
+    def grid_point(self, east: Any, north: Any) -> tuple[Any, Any]:
+        """The grid point ``(x, y)`` of an easting and northing in :attr:`crs` (numbers or
+        arrays): :meth:`projected` undone."""
+        h = math.radians(self.placement.heading_deg)
+        de, dn = east - self._corner[0], north - self._corner[1]
+        return de * math.cos(h) - dn * math.sin(h), de * math.sin(h) + dn * math.cos(h)
+
     def transformer_to(self, crs: str) -> Any:
         """A :class:`pyproj.Transformer` from :attr:`crs` to ``crs`` (longitude, easting first)."""
         from pyproj import Transformer

@@ -30,7 +30,6 @@ it or on its no-data), a code the codes file does not name, an invalid polygon.
 
 from __future__ import annotations
 
-import json
 import math
 import tomllib
 import warnings
@@ -43,6 +42,7 @@ from numpy.typing import NDArray
 
 from recon_opt.formats.documents import read_text
 from recon_opt.formats.extras import require
+from recon_opt.formats.geojson import read_polygons
 from recon_opt.formats.globe import Globe
 from recon_opt.models import ReconInputError
 from recon_opt.models.classes import SeabedClass
@@ -56,9 +56,6 @@ RULES = ("majority", "hazard")
 """How a cell's samples make its class: the most frequent class, or the most hazardous."""
 
 _CLASS_NAMES = {c.name.lower(): c for c in SeabedClass}
-
-_UNREADABLE = (AttributeError, KeyError, TypeError, ValueError)
-"""What shapely raises, besides its own errors, on a geometry it cannot read."""
 
 
 @dataclass(frozen=True)
@@ -198,29 +195,16 @@ def _raster_samples(
 def _polygon_samples(
     path: Path, codes: ProductCodes, east: NDArray[Any], north: NDArray[Any], globe: Globe
 ) -> NDArray[np.int8]:
-    require("seabed products")
     import shapely
-    from shapely.validation import explain_validity
 
-    doc = _feature_collection(path)
     geometries, classes = [], []
-    for k, feature in enumerate(doc["features"]):
-        where = f"feature {k}"
-        try:
-            geometry = shapely.geometry.shape(feature.get("geometry"))
-        except (*_UNREADABLE, shapely.errors.ShapelyError) as exc:
-            raise ReconInputError(f"{where} has no geometry shapely can read ({exc})") from None
-        if geometry.geom_type not in ("Polygon", "MultiPolygon"):
-            raise ReconInputError(f"{where} is a {geometry.geom_type}, not a polygon")
-        if not geometry.is_valid:
-            raise ReconInputError(f"{where} is not a valid polygon: {explain_validity(geometry)}")
-        properties = feature.get("properties") or {}
+    for k, (geometry, properties) in enumerate(read_polygons(path, "seabed product")):
         if codes.property not in properties:
-            raise ReconInputError(f"{where} has no property {codes.property!r}")
+            raise ReconInputError(f"feature {k} has no property {codes.property!r}")
         code = properties[codes.property]
         codes_text = str(int(code)) if isinstance(code, float) and code.is_integer() else str(code)
         geometries.append(geometry)
-        classes.append(int(codes.class_of(codes_text, f"of {where}")))
+        classes.append(int(codes.class_of(codes_text, f"of feature {k}")))
     lon, lat = globe.transformer_to("EPSG:4326").transform(east, north)
     points = shapely.points(np.asarray(lon), np.asarray(lat))
     hits = shapely.STRtree(geometries).query(points, predicate="intersects")
@@ -228,24 +212,6 @@ def _polygon_samples(
     np.maximum.at(out, hits[0], np.asarray(classes, dtype=np.int8)[hits[1]])
     _check_covered(out >= 0, "outside every polygon")
     return out
-
-
-def _feature_collection(path: Path) -> dict[str, Any]:
-    """A GeoJSON FeatureCollection in WGS 84 (RFC 7946; a legacy ``crs`` member must say so)."""
-    try:
-        doc = json.loads(read_text(path, "seabed product"))
-    except json.JSONDecodeError as exc:
-        raise ReconInputError(f"is not valid JSON: {exc.msg} at line {exc.lineno}") from None
-    if not isinstance(doc, dict) or doc.get("type") != "FeatureCollection":
-        raise ReconInputError("must be a GeoJSON FeatureCollection")
-    if not isinstance(doc.get("features"), list):
-        raise ReconInputError("must hold a list of features")
-    crs = doc.get("crs")
-    if crs is not None:
-        name = str((crs.get("properties") or {}).get("name", "")) if isinstance(crs, dict) else ""
-        if not any(tag in name.upper() for tag in ("CRS84", "EPSG::4326", "EPSG:4326")):
-            raise ReconInputError(f"is in the CRS {name or crs!r}: GeoJSON must be WGS 84")
-    return doc
 
 
 def _check_covered(covered: NDArray[np.bool_], how: str) -> None:

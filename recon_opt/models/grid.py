@@ -104,6 +104,8 @@ class Seabed:
             r, c = (int(v) for v in np.argwhere(zones & arr)[0])
             raise ReconInputError(f"cell ({r}, {c}) is no-fly and flat: a no-fly cell is complex")
         object.__setattr__(self, "no_fly", frozen_array(zones))
+        if zones.any():
+            _check_reachable(zones)
 
     @property
     def n(self) -> int:
@@ -150,6 +152,25 @@ class Seabed:
     def __hash__(self) -> int:
         assert self.no_fly is not None
         return hash((self.side_m, self.flat.tobytes(), self.no_fly.tobytes(), self.n))
+
+
+def _check_reachable(no_fly: NDArray[np.bool_]) -> None:
+    """Refuse no-fly cells that cover the launch cell (0, 0) or cut free cells off from it: a
+    vehicle could never reach them."""
+    from scipy.ndimage import label
+
+    if no_fly[0, 0]:
+        raise ReconInputError(
+            "the launch cell (0, 0) is no-fly: a vehicle must start in free water"
+        )
+    labels, _ = label(~no_fly)
+    cut = (labels != labels[0, 0]) & ~no_fly
+    if cut.any():
+        r, c = (int(v) for v in np.argwhere(cut)[0])
+        raise ReconInputError(
+            f"the no-fly cells cut the area in two: {int(cut.sum())} free cells, the first "
+            f"({r}, {c}), cannot be reached from the launch cell (0, 0)"
+        )
 
 
 @dataclass(frozen=True, slots=True, eq=False)

@@ -271,6 +271,13 @@ def _globe(p: argparse.ArgumentParser) -> None:
         "classified GeoJSON polygons (overrides the generator; --n and --side set the grid)",
     )
     g.add_argument(
+        "--zones",
+        type=Path,
+        metavar="ZONES.geojson",
+        help="exclusion zones (GeoJSON polygons, WGS 84) no vehicle enters: the cells they "
+        "touch are no-fly, legs go around them, no corridor passes them",
+    )
+    g.add_argument(
         "--product-codes",
         type=Path,
         metavar="CODES.toml",
@@ -369,6 +376,8 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         raise ReconInputError(f"endurance must be a positive distance, got {args.endurance}")
     seabed, truth, sensing = _world_of(args)
     source = seabed_source(args)
+    if getattr(args, "zones", None) is not None:
+        seabed, source["zones"] = _zoned(args, seabed)
     sonar = sonar_range_of(args, seabed.side_m)
     fleet = fleet_of(args, sonar)
     if fleet is not None:
@@ -439,6 +448,27 @@ def _replayed(args: argparse.Namespace) -> MissionSpec:
         raise ReconInputError(f"--replay flies the logged mission: {option} cannot be given")
     args.recorded = read_document(args.replay)
     return spec_from_dict(args.recorded)
+
+
+def _zoned(args: argparse.Namespace, seabed: Seabed) -> tuple[Seabed, dict[str, Any]]:
+    """``seabed`` with the ``--zones`` laid where ``--origin``, ``--heading`` and ``--crs``
+    place the grid, and what was laid, for the log; a fleet or the general world with zones
+    is refused."""
+    from recon_opt.formats.globe import Globe
+    from recon_opt.formats.zones import lay_zones, read_zones, zone_cells
+    from recon_opt.options.seabed import placement_of
+
+    if general_given(args):
+        raise ReconInputError("--zones flies the two-class world: give no general-world option")
+    if args.vehicles != 1 or args.fleet is not None:
+        raise ReconInputError("--zones flies one vehicle: a fleet among zones is not offered")
+    if args.baseline == "certify":
+        raise ReconInputError(
+            "--baseline certify: the certifying oracle's bound is proved for open waters"
+        )
+    globe = Globe.of(placement_of(args))
+    laid = lay_zones(seabed, zone_cells(read_zones(args.zones), seabed.n, seabed.side_m, globe))
+    return laid.seabed, laid.record(args.zones)
 
 
 def _world_of(args: argparse.Namespace) -> tuple[Seabed, MinedSeabed | None, Sensing | None]:

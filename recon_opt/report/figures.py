@@ -49,6 +49,7 @@ __all__ = [
     "draw_grid",
     "draw_hypotheses",
     "draw_knowledge",
+    "draw_no_fly",
     "draw_plans",
     "draw_route",
     "draw_seabed",
@@ -111,6 +112,34 @@ def draw_grid(ax: Axes, image: np.ndarray, colours: list[str], side_m: float, ti
     ax.set_xlabel("x (m, east)")
     ax.set_ylabel("y (m, north)")
     ax.set_title(title)
+
+
+NO_FLY = "#c0392b"
+
+
+def draw_no_fly(seabed: Seabed, ax: Axes) -> Axes:
+    """The no-fly cells (exclusion zones) hatched red over what is drawn."""
+    cells = seabed.no_fly_cells
+    if cells:
+        from matplotlib.patches import Rectangle
+
+        size = seabed.cell_m
+        for k, (r, c) in enumerate(cells):
+            corner = (c * size, (seabed.n - r - 1) * size)
+            ax.add_patch(
+                Rectangle(
+                    corner,
+                    size,
+                    size,
+                    facecolor="none",
+                    edgecolor=NO_FLY,
+                    hatch="xx",
+                    linewidth=0,
+                    zorder=3,
+                    label="no-fly (zone)" if k == 0 else None,
+                )
+            )
+    return ax
 
 
 def _shading_legend(ax: Axes, unknown: bool) -> None:
@@ -431,6 +460,8 @@ def mission_figure(log: MissionLog, seabed: Seabed, knowledge: Knowledge) -> Any
         )
     if no_passage:
         draw_barrier(barrier_cells(knowledge), n, side, left)
+    for ax in (left, right):
+        draw_no_fly(seabed, ax)
     left.legend(loc="upper left", bbox_to_anchor=(0, -0.09), ncol=3, frameon=False)
     draw_knowledge(knowledge, right, title=f"Observed ({log.observed_fraction:.0%}) and plans")
     draw_swath(log, right)
