@@ -26,10 +26,7 @@ def write_raster(
     cols, rows = np.meshgrid(np.arange(count), np.arange(count))
     east = west + (cols + 0.5) * pixel_m
     northing = north - (rows + 0.5) * pixel_m
-    h = math.radians(globe.placement.heading_deg)
-    de, dn = east - east0, northing - north0
-    x = de * math.cos(h) - dn * math.sin(h)
-    y = de * math.sin(h) + dn * math.cos(h)
+    x, y = globe.grid_point(east, northing)
     c = np.clip(np.floor(x / (side_m / n)).astype(int), 0, n - 1)
     r = np.clip(n - 1 - np.floor(y / (side_m / n)).astype(int), 0, n - 1)
     data = (classes[r, c] + 1).astype(np.uint8)

@@ -104,10 +104,11 @@ def _check_mission_files(args: argparse.Namespace) -> None:
 
 
 def _write_mission_files(
-    args: argparse.Namespace, log: Any, truth: Any, say: Callable[[str], None]
+    args: argparse.Namespace, log: Any, spec: Any, say: Callable[[str], None]
 ) -> None:
-    """Write the mission files the arguments ask for, each atomically; the map page colours
-    what the vehicles observed of ``truth``, the seabed they flew."""
+    """Write the mission files the arguments ask for, each atomically, with the no-fly cells
+    of the mission ``spec``'s seabed; the map page colours what the vehicles observed of the
+    seabed they flew."""
     if args.globe is None:
         return
     from recon_opt.formats.outputs import write_text_atomically
@@ -118,9 +119,10 @@ def _write_mission_files(
         path = getattr(args, key)
         if path is not None:
             if key == "html":
-                text = map_page(log, truth, args.globe)
+                text = map_page(log, spec.truth or spec.seabed, args.globe)
             else:
-                text = getattr(mission_files, f"mission_{key}")(log, args.globe)
+                write = getattr(mission_files, f"mission_{key}")
+                text = write(log, args.globe, spec.seabed.no_fly_cells)
             say(f"{key:<11} written to {write_text_atomically(path, text)}")
 
 
@@ -216,7 +218,7 @@ def run(args: argparse.Namespace) -> int:
         write_document(doc, args.log, force=True)
         say(f"log         written to {args.log}")
     if not args.stop.is_set():
-        _write_mission_files(args, log, spec.truth or spec.seabed, say)
+        _write_mission_files(args, log, spec, say)
         _draw(args, log, spec.seabed, spec.truth, say)
     if args.figure is not None or args.frames is not None:
         say(f"wall time   {time.perf_counter() - began:.1f} s with the figures")

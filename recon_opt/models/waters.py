@@ -126,22 +126,20 @@ class Waters:
         from scipy.sparse import coo_matrix
 
         n, free = self.n, ~self.no_fly
-        rows, cols, lengths = [], [], []
+        edges: dict[tuple[int, int], float] = {}
         for r, c in np.argwhere(free):
+            p = (int(r), int(c))
             for dr, dc in _STEPS:
-                q = (int(r) + dr, int(c) + dc)
-                if 0 <= q[0] < n and 0 <= q[1] < n and free[q] and self.clear((r, c), q):
-                    rows.append(r * n + c)
-                    cols.append(q[0] * n + q[1])
-                    lengths.append(math.hypot(dr, dc))
-        corners = self._corners()
-        for p, q in itertools.combinations(corners, 2):
-            if self.clear(p, q):
-                rows.append(p[0] * n + p[1])
-                cols.append(q[0] * n + q[1])
-                lengths.append(math.dist(p, q))
-        graph = coo_matrix((lengths, (rows, cols)), shape=(n * n, n * n)).tocsr()
-        return graph + graph.T
+                q = (p[0] + dr, p[1] + dc)
+                if 0 <= q[0] < n and 0 <= q[1] < n and free[q] and self.clear(p, q):
+                    edges[p[0] * n + p[1], q[0] * n + q[1]] = math.hypot(dr, dc)
+        for p, q in itertools.combinations(self._corners(), 2):
+            key = (p[0] * n + p[1], q[0] * n + q[1])
+            if key not in edges and key[::-1] not in edges and self.clear(p, q):
+                edges[key] = math.dist(p, q)
+        ends = np.array(list(edges), dtype=np.int64).reshape(-1, 2)
+        graph = coo_matrix((list(edges.values()), (ends[:, 0], ends[:, 1])), shape=(n * n,) * 2)
+        return (graph + graph.T).tocsr()
 
     def _corners(self) -> list[Cell]:
         """The free cells at the zones' convex corners: diagonal to a no-fly cell, with both

@@ -44,6 +44,7 @@ CELL_STATES = {
     "f": "flat (cleared)",
     "c": "complex (blocked)",
     "s": "seen, undecided",
+    "x": "no-fly (exclusion zone)",
 }
 """The letters a frame's cells are written in, one per cell, row-major from cell (0, 0)."""
 
@@ -91,7 +92,7 @@ def page_data(
         "n": n,
         "side_m": side,
         "nodes": nodes,
-        "features": mission_features(log, globe),
+        "features": mission_features(log, globe, _seabed(truth).no_fly_cells),
         "frames": _frames(log, truth),
         "colours": {"phase": PHASE_COLOURS, "vehicle": list(VEHICLE_COLOURS)},
         "states": CELL_STATES,
@@ -106,9 +107,13 @@ def map_page(log: MissionLog | FleetLog, truth: Seabed | MinedSeabed, globe: Glo
     return template.replace("/*MISSION_DATA*/null", data.replace("</", "<\\/"))
 
 
+def _seabed(truth: Seabed | MinedSeabed) -> Seabed:
+    return truth.seabed if isinstance(truth, MinedSeabed) else truth
+
+
 def _frames(log: MissionLog | FleetLog, truth: Seabed | MinedSeabed) -> list[dict[str, Any]]:
     """The page's frames on the mission's clock, each with the cells known by then."""
-    seabed = truth.seabed if isinstance(truth, MinedSeabed) else truth
+    seabed = _seabed(truth)
     logs = list(log.vehicles) if isinstance(log, FleetLog) else [log]
     launches = [v.legs[0].start if v.legs else (0, 0) for v in logs]
     ends = _frame_times(log)
@@ -117,7 +122,8 @@ def _frames(log: MissionLog | FleetLog, truth: Seabed | MinedSeabed) -> list[dic
         then = fleet_at(log, t).vehicles if isinstance(log, FleetLog) else [_single_at(log, t)]
         known = observed_by(then, seabed, launches)
         last = k == len(ends) - 1
-        frames.append({"t_s": round(t, 3), "label": label, "cells": _letters(known, log, last)})
+        letters = _letters(known, log, last, seabed.no_fly)
+        frames.append({"t_s": round(t, 3), "label": label, "cells": letters})
     return frames
 
 
@@ -148,8 +154,9 @@ def _single_at(log: MissionLog, t: float) -> MissionLog:
     return dataclasses.replace(log, legs=log.legs[:upto])
 
 
-def _letters(known: Knowledge, log: MissionLog | FleetLog, last: bool) -> str:
-    """One letter per cell: what was known of it; the general world's verdicts at the end."""
+def _letters(known: Knowledge, log: MissionLog | FleetLog, last: bool, no_fly: Any) -> str:
+    """One letter per cell: what was known of it (no-fly cells as such); the general world's
+    verdicts at the end."""
     risk = log.risk
     seen = ~known.unknown_mask
     grid = np.full(known.state.shape, "u")
@@ -163,4 +170,5 @@ def _letters(known: Knowledge, log: MissionLog | FleetLog, last: bool) -> str:
         grid[seen] = "s"
         grid[verdict.known_flat] = "f"
         grid[verdict.known_complex] = "c"
+    grid[no_fly] = "x"
     return "".join(grid.ravel().tolist())

@@ -89,14 +89,17 @@ def _rounds(log: MissionLog | FleetLog) -> list[tuple[RoundRecord, ...]]:
     return [v.rounds for v in log.vehicles] if isinstance(log, FleetLog) else [log.rounds]
 
 
-def mission_features(log: MissionLog | FleetLog, globe: Globe) -> list[dict[str, Any]]:
-    """The area, every leg, every waypoint, each round's plan and the corridor, as GeoJSON
-    features (dictionaries); each one's ``kind`` property says which."""
+def mission_features(
+    log: MissionLog | FleetLog, globe: Globe, no_fly: Sequence[Cell] = ()
+) -> list[dict[str, Any]]:
+    """The area, its ``no_fly`` cells, every leg, every waypoint, each round's plan and the
+    corridor, as GeoJSON features (dictionaries); each one's ``kind`` property says which."""
     first = _first(log)
     n, side = first.n, first.side_m
     ring = [(0.0, 0.0), (side, 0.0), (side, side), (0.0, side), (0.0, 0.0)]
     area = [[round(v, _DIGITS) for v in globe.lonlat(x, y)] for x, y in ring]
     out = [_feature("Polygon", [area], kind="area", n=n, side_m=side, crs=globe.crs.to_string())]
+    out.extend(_no_fly_features(no_fly, n, side, globe))
     for t in tracks(log):
         if t.legs:
             start = t.legs[0][0].start
@@ -121,6 +124,19 @@ def mission_features(log: MissionLog | FleetLog, globe: Globe) -> list[dict[str,
         line = [_point(globe, first, c) for c in first.corridor]
         cells = len(first.corridor_cells)
         out.append(_feature("LineString", line, kind="corridor", cells=cells, length_m=length))
+    return out
+
+
+def _no_fly_features(
+    no_fly: Sequence[Cell], n: int, side: float, globe: Globe
+) -> list[dict[str, Any]]:
+    """One square polygon per no-fly cell, named as a waypoint of that cell would be."""
+    size, out = side / n, []
+    for row, col in no_fly:
+        x0, y0 = col * size, (n - row - 1) * size
+        square = [(x0, y0), (x0 + size, y0), (x0 + size, y0 + size), (x0, y0 + size), (x0, y0)]
+        corners = [[round(v, _DIGITS) for v in globe.lonlat(x, y)] for x, y in square]
+        out.append(_feature("Polygon", [corners], kind="no_fly", name=waypoint_id((row, col))))
     return out
 
 
@@ -151,19 +167,20 @@ def _feature(geometry_type: str, coordinates: Any, **properties: Any) -> dict[st
     return {"type": "Feature", "geometry": geometry, "properties": properties}
 
 
-def mission_geojson(log: MissionLog | FleetLog, globe: Globe) -> str:
+def mission_geojson(log: MissionLog | FleetLog, globe: Globe, no_fly: Sequence[Cell] = ()) -> str:
     """The mission as one GeoJSON FeatureCollection (RFC 7946: WGS 84, longitude first); each
-    feature's ``kind`` is ``area``, ``leg``, ``waypoint``, ``plan`` or ``corridor``."""
-    doc = {"type": "FeatureCollection", "features": mission_features(log, globe)}
+    feature's ``kind`` is ``area``, ``no_fly`` (a cell of ``no_fly``), ``leg``, ``waypoint``,
+    ``plan`` or ``corridor``."""
+    doc = {"type": "FeatureCollection", "features": mission_features(log, globe, no_fly)}
     return json.dumps(doc, indent=1) + "\n"
 
 
-def mission_kml(log: MissionLog | FleetLog, globe: Globe) -> str:
+def mission_kml(log: MissionLog | FleetLog, globe: Globe, no_fly: Sequence[Cell] = ()) -> str:
     """The mission as a KML document: one placemark per feature of :func:`mission_geojson`."""
     kml = ET.Element("kml", xmlns="http://www.opengis.net/kml/2.2")
     doc = ET.SubElement(kml, "Document")
     ET.SubElement(doc, "name").text = f"recon_opt mission ({log.method}, {log.outcome.value})"
-    for f in mission_features(log, globe):
+    for f in mission_features(log, globe, no_fly):
         mark = ET.SubElement(doc, "Placemark")
         p = f["properties"]
         ET.SubElement(mark, "name").text = str(p.get("name") or p["kind"])
@@ -191,8 +208,9 @@ CSV_COLUMNS = ("vehicle", "seq", "waypoint", "lat", "lon", "time_s", "speed_mps"
 (``seq`` 0 is its start; ``phase`` is that of the leg that reaches it)."""
 
 
-def mission_csv(log: MissionLog | FleetLog, globe: Globe) -> str:
-    """The waypoint list of every vehicle, in flight order, as CSV with :data:`CSV_COLUMNS`."""
+def mission_csv(log: MissionLog | FleetLog, globe: Globe, no_fly: Sequence[Cell] = ()) -> str:
+    """The waypoint list of every vehicle, in flight order, as CSV with :data:`CSV_COLUMNS`
+    (``no_fly`` is taken for the same call as the other files' and lists no waypoint)."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(CSV_COLUMNS)
