@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from recon_opt.formats.geojson import read_polygons
 from recon_opt.formats.globe import Globe
 from recon_opt.models import ReconInputError, Seabed
+from recon_opt.models.classes import MinedSeabed, SeabedClass
 
 __all__ = ["ZonesLaid", "lay_zones", "read_zones", "zone_cells", "zones_line"]
 
@@ -33,6 +34,8 @@ class ZonesLaid:
     """A seabed with its exclusion zones laid: the zones' own cells and those they cut off."""
 
     seabed: Seabed
+    """The two-class seabed (the general truth's, for a general world)."""
+    truth: MinedSeabed | None
     zone_cells: int
     """Cells a zone shares area with."""
     cut_off: int
@@ -91,9 +94,10 @@ def _inverse(to_wgs84: Any, lon: Any, lat: Any) -> tuple[Any, Any]:
     return east, north
 
 
-def lay_zones(seabed: Seabed, no_fly: NDArray[np.bool_]) -> ZonesLaid:
+def lay_zones(seabed: Seabed | MinedSeabed, no_fly: NDArray[np.bool_]) -> ZonesLaid:
     """``seabed`` with the cells of ``no_fly`` (and any the seabed already had) no-fly, and the
-    free cells they cut off from the launch cell with them.
+    free cells they cut off from the launch cell with them: complex, and in a general world's
+    truth free of mines.
 
     Raises
     ------
@@ -109,5 +113,9 @@ def lay_zones(seabed: Seabed, no_fly: NDArray[np.bool_]) -> ZonesLaid:
     labels, _ = label(~zones)
     cut = (labels != labels[0, 0]) & ~zones
     mask = zones | cut
-    laid = Seabed(seabed.flat & ~mask, seabed.side_m, mask)
-    return ZonesLaid(laid, int(zones.sum()), int(cut.sum()))
+    counts = int(zones.sum()), int(cut.sum())
+    if isinstance(seabed, MinedSeabed):
+        classes = np.where(mask, int(SeabedClass.COMPLEX), seabed.classes).astype(np.int8)
+        truth = MinedSeabed(classes, seabed.mines & ~mask, seabed.side_m, mask)
+        return ZonesLaid(truth.seabed, truth, *counts)
+    return ZonesLaid(Seabed(seabed.flat & ~mask, seabed.side_m, mask), None, *counts)

@@ -143,7 +143,7 @@ def risk_report(
 ) -> RiskReport:
     """The risk account of a flight of ``v`` over ``truth`` that accepted ``confirmed``."""
     post = v.posterior()
-    decision = decide(post, v.evidence, sensing)
+    decision = decide(post, v.evidence, sensing, truth.no_fly)
     contacts = v.evidence.detected
     safest = decision.safest
     missed = 0 if confirmed is None else int(sum(truth.mines[c] for c in confirmed.cells))

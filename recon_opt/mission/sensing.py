@@ -81,7 +81,10 @@ class SensingAUV(AUV):
         self.evidence = Evidence.none(truth.n)
         self.verdicts = np.zeros((truth.n, truth.n), dtype=np.int8)
         self.likely = np.zeros((truth.n, truth.n), dtype=bool)
-        self.held: set[Cell] = set()
+        self.held: set[Cell] = set(truth.no_fly_cells)
+        """Cells held blocked: no pass can clear them (a no-fly cell from the start)."""
+        for cell in self.held:
+            self.verdicts[cell] = CellState.COMPLEX
         self.looks: list[Look] = []
 
     def posterior(self) -> Posterior:
@@ -208,8 +211,12 @@ class SensingAUV(AUV):
         super().fly(target, phase)
 
     def _neighbour(self, cell: Cell) -> Cell:
+        """A neighbour of ``cell`` to fly out to and back from: east, west, south or north,
+        the first on the grid and free."""
         r, c = cell
-        return (r, c + 1) if c + 1 < self.truth.n else (r, c - 1)
+        n = self.truth.n
+        around = [(r, c + 1), (r, c - 1), (r + 1, c), (r - 1, c)]
+        return next(q for q in around if 0 <= q[0] < n and 0 <= q[1] < n and self.waters.flyable(q))
 
     def _look(self, cells: Sequence[Cell]) -> None:
         if not cells:

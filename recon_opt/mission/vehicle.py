@@ -73,9 +73,10 @@ class AUV:
         self.waters = Waters.of(seabed.no_fly, seabed.n)
         if not self.waters.flyable(start):
             raise ReconInputError(f"the launch cell {start} is no-fly: it lies in a zone")
-        self.knowledge = Knowledge.unknown(seabed.n, seabed.side_m)
+        unknown = Knowledge.unknown(seabed.n, seabed.side_m)
+        self.knowledge = unknown.observe(seabed.no_fly_cells, seabed)
         self.round = 0
-        self.observe((*cells_along([start], self.swath), *seabed.no_fly_cells))
+        self.observe(cells_along([start], self.swath))
         self.pos = start
         self.endurance_m = endurance_m
         self.legs: list[Leg] = []

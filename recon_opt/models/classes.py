@@ -85,6 +85,9 @@ class MinedSeabed:
         Boolean array of the same shape; ``True`` where a mine lies.
     side_m
         Side of the square area in metres; default 2000.
+    no_fly
+        Boolean array of the same shape, ``True`` where no vehicle may go (an exclusion
+        zone's cells, SPEC §10.2), each of them complex; default None: none.
 
     Examples
     --------
@@ -97,6 +100,7 @@ class MinedSeabed:
     classes: NDArray[np.int8]
     mines: NDArray[np.bool_]
     side_m: float = DEFAULT_SIDE_M
+    no_fly: NDArray[np.bool_] | None = None
 
     def __post_init__(self) -> None:
         arr = np.asarray(self.classes)
@@ -114,9 +118,14 @@ class MinedSeabed:
                 f"mines must be a boolean array of shape {arr.shape}, got {mines.dtype} "
                 f"of shape {mines.shape}"
             )
-        Seabed(arr == SeabedClass.FLAT, self.side_m)  # checks side_m
+        zones = Seabed(arr == SeabedClass.FLAT, self.side_m, self.no_fly).no_fly  # checks them
+        assert zones is not None
+        if (arr[zones] != SeabedClass.COMPLEX).any():
+            r, c = (int(v) for v in np.argwhere(zones & (arr != SeabedClass.COMPLEX))[0])
+            raise ReconInputError(f"cell ({r}, {c}) is no-fly: its class must be complex")
         object.__setattr__(self, "classes", frozen_array(arr, np.int8))
         object.__setattr__(self, "mines", frozen_array(mines))
+        object.__setattr__(self, "no_fly", zones)
 
     @property
     def n(self) -> int:
@@ -130,8 +139,14 @@ class MinedSeabed:
 
     @property
     def seabed(self) -> Seabed:
-        """The two-class seabed of SPEC §1: flat where the class is flat."""
-        return Seabed(np.asarray(self.classes == SeabedClass.FLAT), self.side_m)
+        """The two-class seabed of SPEC §1: flat where the class is flat (its no-fly cells as
+        this one's)."""
+        return Seabed(np.asarray(self.classes == SeabedClass.FLAT), self.side_m, self.no_fly)
+
+    @property
+    def no_fly_cells(self) -> tuple[Cell, ...]:
+        """The cells no vehicle may go to, in row-major order."""
+        return self.seabed.no_fly_cells
 
     def fractions(self) -> tuple[float, float, float, float]:
         """The fraction of cells of each class."""
@@ -143,8 +158,13 @@ class MinedSeabed:
         return [(int(r), int(c)) for r, c in np.argwhere(self.mines)]
 
     def to_ascii(self) -> str:
-        """The classes as text, one symbol per class (``.~+#``), one row per line."""
-        return "\n".join("".join(CLASS_SYMBOLS[v] for v in row) for row in self.classes)
+        """The classes as text, one symbol per class (``.~+#``, ``X`` a no-fly cell), one row
+        per line."""
+        assert self.no_fly is not None
+        return "\n".join(
+            "".join("X" if z else CLASS_SYMBOLS[v] for v, z in zip(row, zones, strict=True))
+            for row, zones in zip(self.classes, self.no_fly, strict=True)
+        )
 
     def mines_ascii(self) -> str:
         """The mines as text: ``*`` a mine, ``.`` none, one row per line."""
@@ -157,7 +177,11 @@ class MinedSeabed:
             self.side_m == other.side_m
             and np.array_equal(self.classes, other.classes)
             and np.array_equal(self.mines, other.mines)
+            and np.array_equal(self.no_fly, other.no_fly)  # type: ignore[arg-type]
         )
 
     def __hash__(self) -> int:
-        return hash((self.side_m, self.classes.tobytes(), self.mines.tobytes()))
+        assert self.no_fly is not None
+        return hash(
+            (self.side_m, self.classes.tobytes(), self.mines.tobytes(), self.no_fly.tobytes())
+        )

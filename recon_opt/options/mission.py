@@ -41,6 +41,7 @@ from recon_opt.options.solve import check_threads
 
 if TYPE_CHECKING:
     from recon_opt.fleet.flight import FleetConfig
+    from recon_opt.formats.zones import ZonesLaid
     from recon_opt.models.classes import MinedSeabed
     from recon_opt.models.sensor import Sensing
     from recon_opt.options.replay import MissionSpec
@@ -377,7 +378,8 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
     seabed, truth, sensing = _world_of(args)
     source = seabed_source(args)
     if getattr(args, "zones", None) is not None:
-        seabed, source["zones"] = _zoned(args, seabed)
+        laid = _zoned(args, truth or seabed)
+        seabed, truth, source["zones"] = laid.seabed, laid.truth, laid.record(args.zones)
     sonar = sonar_range_of(args, seabed.side_m)
     fleet = fleet_of(args, sonar)
     if fleet is not None:
@@ -450,16 +452,13 @@ def _replayed(args: argparse.Namespace) -> MissionSpec:
     return spec_from_dict(args.recorded)
 
 
-def _zoned(args: argparse.Namespace, seabed: Seabed) -> tuple[Seabed, dict[str, Any]]:
-    """``seabed`` with the ``--zones`` laid where ``--origin``, ``--heading`` and ``--crs``
-    place the grid, and what was laid, for the log; a fleet or the general world with zones
-    is refused."""
+def _zoned(args: argparse.Namespace, seabed: Seabed | MinedSeabed) -> ZonesLaid:
+    """``seabed`` (a general world's truth) with the ``--zones`` laid where ``--origin``,
+    ``--heading`` and ``--crs`` place the grid; a fleet with zones is refused."""
     from recon_opt.formats.globe import Globe
     from recon_opt.formats.zones import lay_zones, read_zones, zone_cells
     from recon_opt.options.seabed import placement_of
 
-    if general_given(args):
-        raise ReconInputError("--zones flies the two-class world: give no general-world option")
     if args.vehicles != 1 or args.fleet is not None:
         raise ReconInputError("--zones flies one vehicle: a fleet among zones is not offered")
     if args.baseline == "certify":
@@ -467,8 +466,7 @@ def _zoned(args: argparse.Namespace, seabed: Seabed) -> tuple[Seabed, dict[str, 
             "--baseline certify: the certifying oracle's bound is proved for open waters"
         )
     globe = Globe.of(placement_of(args))
-    laid = lay_zones(seabed, zone_cells(read_zones(args.zones), seabed.n, seabed.side_m, globe))
-    return laid.seabed, laid.record(args.zones)
+    return lay_zones(seabed, zone_cells(read_zones(args.zones), seabed.n, seabed.side_m, globe))
 
 
 def _world_of(args: argparse.Namespace) -> tuple[Seabed, MinedSeabed | None, Sensing | None]:

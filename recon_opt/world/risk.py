@@ -232,10 +232,15 @@ class RiskDecision:
         return self.accepted or self.no_corridor
 
 
-def decide(posterior: Posterior, evidence: Evidence, sensing: Sensing) -> RiskDecision:
+def decide(
+    posterior: Posterior,
+    evidence: Evidence,
+    sensing: Sensing,
+    no_fly: NDArray[np.bool_] | None = None,
+) -> RiskDecision:
     """The safest corridor, and whether it is accepted or no corridor can reach ``r*`` within
-    the passes left under the cap."""
-    blocked = evidence.detected
+    the passes left under the cap; no corridor passes a cell of ``no_fly``."""
+    blocked = evidence.detected if no_fly is None else evidence.detected | no_fly
     safest = safest_corridor(posterior.mine, blocked, evidence.seen)
     more = np.maximum(sensing.pass_cap - evidence.passes, 0)
     optimistic = safest_corridor(best_case_mine(posterior, sensing.sensor, more), blocked)

@@ -22,6 +22,7 @@ from recon_opt.models.classes import (
     N_CLASSES,
     TODAYS_MINES,
     MinedSeabed,
+    SeabedClass,
     check_class_vector,
 )
 from recon_opt.world.seabed import noise_order
@@ -114,9 +115,9 @@ def mined_seabed_from_ascii(
     seed: int = 0,
 ) -> MinedSeabed:
     """A general seabed from a map: ``.`` flat, ``~`` rippled, ``+`` mixed, ``#`` complex,
-    one row per line; optionally, after a blank line, a block of the same shape marking each
-    mine with ``*`` (``.`` elsewhere). Without that block the mines are drawn from
-    ``mine_density`` with ``seed``.
+    ``X`` a no-fly (complex) cell, one row per line; optionally, after a blank line, a block
+    of the same shape marking each mine with ``*`` (``.`` elsewhere). Without that block the
+    mines are drawn from ``mine_density`` with ``seed``.
 
     Examples
     --------
@@ -140,7 +141,7 @@ def mined_seabed_from_ascii(
             f"the map has {len(blocks)} blocks of rows: expected the classes and, "
             "after a blank line, at most one block of mines"
         )
-    rows = _block(blocks[0], CLASS_SYMBOLS, "the classes", 1)
+    rows = _block(blocks[0], CLASS_SYMBOLS + "X", "the classes", 1)
     width = len(rows[0])
     for i, line in enumerate(rows, start=1):
         if len(line) != width:
@@ -149,13 +150,19 @@ def mined_seabed_from_ascii(
             )
     if len(rows) != width:
         raise ReconInputError(f"the map must be square, got {len(rows)} rows of {width} cells")
-    classes = np.array([[CLASS_SYMBOLS.index(ch) for ch in line] for line in rows], dtype=np.int8)
+    complex_ = int(SeabedClass.COMPLEX)  # a no-fly cell is complex
+    classes = np.array(
+        [[complex_ if ch == "X" else CLASS_SYMBOLS.index(ch) for ch in line] for line in rows],
+        dtype=np.int8,
+    )
+    no_fly = np.array([[ch == "X" for ch in line] for line in rows], dtype=bool)
+    zones = no_fly if no_fly.any() else None
     if len(blocks) == 1:
-        return MinedSeabed(classes, draw_mines(classes, mine_density, seed), side_m)
+        return MinedSeabed(classes, draw_mines(classes, mine_density, seed), side_m, zones)
     marks = _block(blocks[1], ".*", "the mines", len(rows) + 2)
     if len(marks) != width or any(len(line) != width for line in marks):
         raise ReconInputError(
             f"the block of mines must have the classes' shape, {width} rows of {width} cells"
         )
     mines = np.array([[ch == "*" for ch in line] for line in marks], dtype=bool)
-    return MinedSeabed(classes, mines, side_m)
+    return MinedSeabed(classes, mines, side_m, zones)

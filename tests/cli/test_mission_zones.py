@@ -90,7 +90,6 @@ BOW_TIE = shapely_geometry.Polygon(
             "covers the launch cell",
         ),
         (_collection(*ZONES), ["--vehicles", "2"], "--zones flies one vehicle"),
-        (_collection(*ZONES), ["--fractions", "0.5,0.1,0.1,0.3"], "--zones flies the two-class"),
         (_collection(*ZONES), ["--baseline", "certify"], "proved for open waters"),
         ({"type": "Feature"}, [], "must be a GeoJSON FeatureCollection"),
         (_collection(*ZONES), ["--origin", "50.755,200"], "longitude must lie in"),
@@ -100,7 +99,6 @@ BOW_TIE = shapely_geometry.Polygon(
         "self-intersecting",
         "over the launch",
         "fleet",
-        "general world",
         "certify",
         "not a collection",
         "longitude out of range",
@@ -124,3 +122,11 @@ def test_bad_zones(
 def test_a_missing_zones_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["mission", "--zones", str(tmp_path / "none.geojson"), *PLACE]) == 2
     assert "zones file" in capsys.readouterr().err
+
+
+def test_zones_in_the_general_world(zones: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["mission", "--seed", "3", "--planner", "greedy", "--zones", str(zones), *PLACE]
+    argv += ["--fractions", "0.5,0.15,0.1,0.25", "--sensor", "default", "--json"]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert "risk" in doc

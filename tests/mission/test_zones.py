@@ -18,12 +18,17 @@ from recon_opt.formats.globe import Globe
 from recon_opt.formats.zones import lay_zones, zone_cells
 from recon_opt.mission.audit import audit
 from recon_opt.mission.baselines import run_baseline
+from recon_opt.mission.general import run_general_mission
+from recon_opt.mission.general_baselines import run_general_baseline
 from recon_opt.mission.loop import MissionConfig, run_mission
 from recon_opt.models import MissionLog, ReconInputError, Seabed
+from recon_opt.models.classes import MinedSeabed
 from recon_opt.models.placement import Placement
+from recon_opt.models.sensor import Sensing, Sensor
 from recon_opt.report.mission_files import mission_geojson
 from recon_opt.world.hypotheses import build_instance
 from recon_opt.world.seabed import random_seabed
+from recon_opt.world.terrain import mined_seabed_from_ascii, random_mined_seabed
 
 SOLENT = Placement(lat=50.755, lon=-1.13)
 """The area's south-west corner: the Solent, south of Portsmouth Harbour's mouth."""
@@ -123,6 +128,40 @@ def test_the_solver_values_a_leg_at_the_path_flown(seabed: Seabed) -> None:
         flier.pos = nodes[0]
         flier.fly(nodes[j], Phase.PLAN)
         assert flier.distance == pytest.approx(instance.distances[0, j])
+
+
+@pytest.fixture(scope="module")
+def general_truth() -> MinedSeabed:
+    rho = (0.0, 0.01, 0.03, 0.2)
+    truth = random_mined_seabed(20, (0.5, 0.15, 0.1, 0.25), 2.0, 4, mine_density=rho)
+    laid = lay_zones(truth, zone_cells(ZONES, 20, 2000.0, Globe.of(SOLENT)))
+    assert laid.truth is not None
+    return laid.truth
+
+
+SENSING = Sensing(Sensor.default(), (0.0, 0.01, 0.03, 0.2))
+
+
+@pytest.mark.parametrize("kind", ["mission", "full", "seebyte", "oracle"])
+def test_the_general_world_keeps_out_of_the_zones(general_truth: MinedSeabed, kind: str) -> None:
+    """In the general world too no leg meets a zone, the no-fly cells are never looked at,
+    and neither the accepted nor the safest corridor passes one."""
+    if kind == "mission":
+        log = run_general_mission(general_truth, SENSING, MissionConfig(seed=4, time_limit=1.0))
+    else:
+        log = run_general_baseline(general_truth, SENSING, kind, seed=4)
+    assert _legs_meeting_zones(log) == []
+    assert log.risk is not None
+    zones = set(general_truth.no_fly_cells)
+    assert not {look.cell for look in log.risk.looks} & zones
+    assert not set(log.corridor_cells) & zones
+    assert not set(log.risk.safest) & zones
+
+
+def test_a_four_class_map_keeps_its_no_fly_cells(general_truth: MinedSeabed) -> None:
+    text = general_truth.to_ascii() + "\n\n" + general_truth.mines_ascii()
+    assert "X" in text
+    assert mined_seabed_from_ascii(text) == general_truth
 
 
 def test_a_zone_outside_the_area_or_over_the_launch() -> None:
