@@ -75,7 +75,7 @@ from recon_opt.models.fleet import (
     Surfacing,
     default_period,
 )
-from recon_opt.world.hypotheses import build_instance
+from recon_opt.models.waters import Waters
 from recon_opt.world.survey import route_length_m
 
 __all__ = [
@@ -217,8 +217,9 @@ class FleetFlight:
                 raise ReconInputError(
                     f"vehicle {a.name!r}: start {list(a.start)} is outside the {n}x{n} grid"
                 )
+        waters = Waters.of(seabed.no_fly, n)
         self.vehicles = [
-            self._vehicle(a, a.start or share[0], k)
+            self._vehicle(a, a.start or waters.nearest_flyable(share[0]), k)
             for k, (a, share) in enumerate(zip(fleet.assets, self.shares, strict=True))
         ]
         self.narrowest = min((v.swath for v in self.vehicles), key=lambda w: w.range_m)
@@ -260,7 +261,7 @@ class FleetFlight:
     def _lawnmower(self) -> tuple[Cell, tuple[float, float]]:
         """Every vehicle flies its piece, then plans alone to the first rendezvous: the cell
         nearest the pieces' ends, when the last vehicle can be there (the windows' origin)."""
-        place = first_place(self.shares)
+        place = self.vehicles[0].waters.nearest_flyable(first_place(self.shares))
         self.origin = max(
             v.seconds_to(place, s) for v, s in zip(self.vehicles, self.shares, strict=True)
         )
@@ -351,7 +352,7 @@ class FleetFlight:
             v.round = self.round
         first = self.vehicles[0]
         knowledge, layers = first.knowledge, first.layers
-        instance = build_instance(knowledge, layers, here, cfg.lam, cfg.beta, swath=self.narrowest)
+        instance = first.round_instance(cfg, here, self.narrowest)
         tasks = fleet_tasks(cfg, self.vehicles, knowledge, layers, instance, here)
         ends = [t.end for t in tasks if t.end is not None]
         place = ends[0] if ends else rendezvous_place(instance)
@@ -457,8 +458,7 @@ class FleetFlight:
     def _replan(self, v: FleetVehicle, place: Cell, deadline: float, why: str) -> list[Cell]:
         """``v`` alone, on its own knowledge: waypoints from where it is to ``place`` by
         ``deadline``."""
-        cfg = self.cfg
-        instance = build_instance(v.assumed(), v.layers, v.pos, cfg.lam, cfg.beta, swath=v.swath)
+        instance = v.round_instance(self.cfg, v.pos, v.swath, v.assumed())
         return self._plan(instance, place, [v], deadline, f"{why}: ")[0]
 
     def _plan(

@@ -73,11 +73,9 @@ def rendezvous_problem(
     else:
         e = len(cells)
         meet = Waypoint.of_cell(end, n, instance.side_m)
-        xy = np.array([[w.x, w.y] for w in (*instance.nodes, meet)], dtype=np.float64)
-        distances = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2))
         problem = dataclasses.replace(
             problem,
-            distances=distances,
+            distances=instance.leg_lengths([*cells, end]),
             covers=(*problem.covers, ()),
             labels=(*problem.labels, meet.id),
         )

@@ -30,7 +30,7 @@ from recon_opt.models import (
     RoundStatus,
 )
 from recon_opt.world.corridors import candidate_corridor
-from recon_opt.world.hypotheses import build_instance, generate_hypotheses
+from recon_opt.world.hypotheses import generate_hypotheses
 from recon_opt.world.survey import cells_along
 
 __all__ = ["Task", "check_in_order", "due_task", "fleet_tasks", "task_alone"]
@@ -105,7 +105,7 @@ def task_alone(cfg: MissionConfig, v: FleetVehicle, place: Cell, deadline: float
     before ``deadline``; else once between rendezvous the part of it that fits."""
     task = due_task(cfg, v, v.knowledge, v.layers, v.pos)
     if task is None:
-        instance = build_instance(v.assumed(), v.layers, v.pos, cfg.lam, cfg.beta, swath=v.swath)
+        instance = v.round_instance(cfg, v.pos, v.swath, v.assumed())
         col = column_to_survey(v.layers) if instance.n_waypoints == 0 else None
         if col is None:
             return None
@@ -164,13 +164,15 @@ def _fits(v: FleetVehicle, route: Sequence[Cell], place: Cell, deadline: float) 
 
 
 def _part(v: FleetVehicle, route: Sequence[Cell], place: Cell, deadline: float) -> tuple[Cell, ...]:
-    """The longest beginning of ``route`` (its turning points, then a cell on the next
+    """The longest beginning of ``route`` (its turning points, then a free cell on the next
     leg) that ``v`` can fly and still reach ``place`` before ``deadline``."""
     best: tuple[Cell, ...] = ()
     done: list[Cell] = []
     here = v.pos
     for vertex in route:
         for cell in cells_along([here, vertex])[1:]:
+            if not v.waters.flyable(cell):
+                continue
             trial = (*done, cell)
             if not _fits(v, trial, place, deadline):
                 return best

@@ -7,11 +7,13 @@ another vehicle at time ``t`` cuts what it did from ``t`` on (:meth:`FleetVehicl
 
 from __future__ import annotations
 
+import itertools
 import threading
 from collections.abc import Sequence
 
 import numpy as np
 
+from recon_opt.mission.loop import MissionConfig
 from recon_opt.mission.vehicle import AUV
 from recon_opt.models import (
     AnchorLayers,
@@ -21,13 +23,15 @@ from recon_opt.models import (
     Knowledge,
     Outcome,
     Phase,
+    ReconInstance,
     Replan,
     RoundRecord,
     Seabed,
 )
 from recon_opt.models.fleet import Asset
 from recon_opt.world.corridors import known_corridor
-from recon_opt.world.survey import route_length_m
+from recon_opt.world.hypotheses import build_instance
+from recon_opt.world.swath import Swath
 
 __all__ = ["ARRIVAL_MARGIN_S", "DecidedError", "FleetVehicle", "pool"]
 
@@ -124,10 +128,32 @@ class FleetVehicle(AUV):
             state[c] = CellState.COMPLEX
         return Knowledge(state, self.knowledge.side_m)
 
+    def round_instance(
+        self,
+        cfg: MissionConfig,
+        start: Cell,
+        swath: Swath,
+        knowledge: Knowledge | None = None,
+    ) -> ReconInstance:
+        """A round's instance from ``start`` on ``knowledge`` (default what it knows) with its
+        survey columns, waypoints covering what ``swath`` observes, legs around the no-fly
+        cells."""
+        return build_instance(
+            self.knowledge if knowledge is None else knowledge,
+            self.layers,
+            start,
+            cfg.lam,
+            cfg.beta,
+            swath=swath,
+            no_fly=self.seabed.no_fly_cells,
+        )
+
     def seconds_to(self, cell: Cell, via: Sequence[Cell] = ()) -> float:
-        """Seconds to fly from here through ``via`` to ``cell``."""
-        route = [self.pos, *via, cell]
-        return route_length_m(route, self.seabed.cell_m) / self.asset.speed_mps
+        """Seconds to fly from here through ``via`` to ``cell``, as :meth:`fly_route` would
+        (around the no-fly cells)."""
+        route = [self.pos, *self.as_flown([*via, cell])]
+        cells = sum(self.waters.length(a, b) for a, b in itertools.pairwise(route))
+        return cells * self.seabed.cell_m / self.asset.speed_mps
 
     def budget_until(self, deadline: float) -> float:
         """Metres it can fly before ``deadline`` (less the margin) and within its endurance."""

@@ -123,14 +123,21 @@ class AUV:
         """Fly through every cell of ``route`` in turn; a turning point that is no-fly is
         replaced by the free cell nearest it on the straight line from where the vehicle is
         (a lane ends at the zone)."""
-        for cell in route:
-            target = cell if self.waters.flyable(cell) else self._lane_end(cell)
+        for target in self.as_flown(route):
             self.fly(target, phase)
 
-    def _lane_end(self, cell: Cell) -> Cell:
-        """The free cell nearest ``cell`` among those the line from here to it meets."""
-        free = [c for c in supercover(self.pos, cell) if self.waters.flyable(c)]
-        return min(free, key=lambda c: ((c[0] - cell[0]) ** 2 + (c[1] - cell[1]) ** 2, c))
+    def as_flown(self, route: Sequence[Cell]) -> list[Cell]:
+        """The turning points :meth:`fly_route` flies for ``route`` from where the vehicle is:
+        each no-fly one replaced by the free cell nearest it on the line from the one before
+        (a lane ends at the zone)."""
+        out, here = [], self.pos
+        for cell in route:
+            if not self.waters.flyable(cell):
+                free = [c for c in supercover(here, cell) if self.waters.flyable(c)]
+                cell = min(free, key=lambda c: ((c[0] - cell[0]) ** 2 + (c[1] - cell[1]) ** 2, c))
+            out.append(cell)
+            here = cell
+        return out
 
     def fly_plan(self, waypoints: Sequence[Cell]) -> tuple[Cell, bool] | None:
         """Fly to each of a plan's waypoints in turn, assumed complex, and stop at the first

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -174,14 +175,21 @@ class ReconInstance:
                     )
             if len(set(cov)) != len(cov):
                 raise ReconInputError(f"coverage[{i}] lists a hypothesis twice")
-        object.__setattr__(self, "distances", _readonly(self._distances(nodes)))
+        object.__setattr__(self, "distances", _readonly(self.leg_lengths([w.cell for w in nodes])))
         weights = np.array([h.weight for h in self.hypotheses], dtype=np.float64)
         object.__setattr__(self, "weights", _readonly(weights))
 
-    def _distances(self, nodes: tuple[Waypoint, ...]) -> NDArray[np.float64]:
-        """Every two nodes' leg length in metres: straight, or around the no-fly cells."""
+    def leg_lengths(self, cells: Sequence[Cell]) -> NDArray[np.float64]:
+        """The leg lengths in metres between every two of ``cells`` (the nodes' for
+        :attr:`distances`): straight, or around the no-fly cells.
+
+        Raises
+        ------
+        ReconInputError
+            If a no-fly cell is off the grid, or one of ``cells`` is no-fly.
+        """
         if not self.no_fly:
-            xy = np.array([[w.x, w.y] for w in nodes], dtype=np.float64)
+            xy = np.array([cell_centre(c, self.n, self.side_m) for c in cells], dtype=np.float64)
             out: NDArray[np.float64] = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(2))
             return out
         from recon_opt.models.waters import Waters
@@ -191,10 +199,9 @@ class ReconInstance:
             if not (0 <= r < self.n and 0 <= c < self.n):
                 raise ReconInputError(f"no-fly cell {(r, c)} is outside the {self.n}x{self.n} grid")
             mask[r, c] = True
-        for w in nodes:
-            if mask[w.cell]:
-                raise ReconInputError(f"waypoint {w.id}: cell {w.cell} is no-fly")
-        cells = [w.cell for w in nodes]
+        for cell in cells:
+            if mask[cell]:
+                raise ReconInputError(f"cell {cell} is no-fly: no leg goes there")
         return Waters.of(mask, self.n).distances(cells) * (self.side_m / self.n)
 
     @property

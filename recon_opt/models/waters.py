@@ -78,6 +78,16 @@ class Waters:
         """Whether a vehicle may go to ``cell``."""
         return not self.no_fly[cell]
 
+    def nearest_flyable(self, cell: Cell) -> Cell:
+        """``cell`` if a vehicle may go there, else the free cell nearest it (the first in
+        row-major order among the nearest)."""
+        if self.flyable(cell):
+            return cell
+        free = np.argwhere(~self.no_fly)
+        gap = ((free - np.array(cell)) ** 2).sum(axis=1)
+        r, c = free[int(np.argmin(gap))]
+        return (int(r), int(c))
+
     def clear(self, a: Cell, b: Cell) -> bool:
         """Whether the straight segment between the centres of ``a`` and ``b`` keeps out of every
         no-fly cell (its closed square)."""

@@ -454,13 +454,11 @@ def _replayed(args: argparse.Namespace) -> MissionSpec:
 
 def _zoned(args: argparse.Namespace, seabed: Seabed | MinedSeabed) -> ZonesLaid:
     """``seabed`` (a general world's truth) with the ``--zones`` laid where ``--origin``,
-    ``--heading`` and ``--crs`` place the grid; a fleet with zones is refused."""
+    ``--heading`` and ``--crs`` place the grid."""
     from recon_opt.formats.globe import Globe
     from recon_opt.formats.zones import lay_zones, read_zones, zone_cells
     from recon_opt.options.seabed import placement_of
 
-    if args.vehicles != 1 or args.fleet is not None:
-        raise ReconInputError("--zones flies one vehicle: a fleet among zones is not offered")
     if args.baseline == "certify":
         raise ReconInputError(
             "--baseline certify: the certifying oracle's bound is proved for open waters"

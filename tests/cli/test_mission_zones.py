@@ -89,7 +89,6 @@ BOW_TIE = shapely_geometry.Polygon(
             [],
             "covers the launch cell",
         ),
-        (_collection(*ZONES), ["--vehicles", "2"], "--zones flies one vehicle"),
         (_collection(*ZONES), ["--baseline", "certify"], "proved for open waters"),
         ({"type": "Feature"}, [], "must be a GeoJSON FeatureCollection"),
         (_collection(*ZONES), ["--origin", "50.755,200"], "longitude must lie in"),
@@ -98,7 +97,6 @@ BOW_TIE = shapely_geometry.Polygon(
         "outside",
         "self-intersecting",
         "over the launch",
-        "fleet",
         "certify",
         "not a collection",
         "longitude out of range",
@@ -124,9 +122,15 @@ def test_a_missing_zones_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert "zones file" in capsys.readouterr().err
 
 
-def test_zones_in_the_general_world(zones: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    argv = ["mission", "--seed", "3", "--planner", "greedy", "--zones", str(zones), *PLACE]
-    argv += ["--fractions", "0.5,0.15,0.1,0.25", "--sensor", "default", "--json"]
-    assert main(argv) == 0
+@pytest.mark.parametrize(
+    "extra",
+    [["--fractions", "0.5,0.15,0.1,0.25", "--sensor", "default"], ["--vehicles", "2"]],
+    ids=["general world", "fleet"],
+)
+def test_zones_in_the_general_world_and_for_a_fleet(
+    zones: Path, extra: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = ["mission", "--seed", "3", "--time-limit", "1", "--zones", str(zones), *PLACE]
+    assert main([*argv, *extra, "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
-    assert "risk" in doc
+    assert doc["outcome"] in ("corridor", "no_passage")
