@@ -29,7 +29,9 @@ JSON_KEYS = (
 )
 """The keys of ``mission --json`` (a public contract), from the log's document."""
 FLEET_JSON_KEYS = ("makespan_s", "vehicles", "rendezvous")
-"""The keys ``mission --json`` adds for a fleet (a public contract)."""
+"""The keys ``mission --json`` has for a fleet and for one vehicle alike (a public contract):
+one vehicle's makespan is its distance at the cruise speed, its ``vehicles`` one entry, its
+``rendezvous`` none."""
 GENERAL_JSON_KEYS = ("risk", "mines_detected", "missed_mines", "contacts")
 """The keys ``mission --json`` adds in the general world (a public contract)."""
 
@@ -126,6 +128,19 @@ def _write_mission_files(
             say(f"{key:<11} written to {write_text_atomically(path, text)}")
 
 
+def _one_vehicle(log: Any) -> dict[str, Any]:
+    """A single vehicle's :data:`FLEET_JSON_KEYS`: it cruises without waiting, so its makespan
+    is its distance over the cruise speed."""
+    from recon_opt.models.fleet import DEFAULT_SPEED_MPS
+
+    vehicle = {"name": "auv", "distance_m": log.distance_m, "legs": len(log.legs)}
+    return {
+        "makespan_s": log.distance_m / DEFAULT_SPEED_MPS,
+        "vehicles": [{**vehicle, "replans": len(log.replans)}],
+        "rendezvous": [],
+    }
+
+
 def _progress(fleet: bool) -> Callable[[RoundRecord], None]:
     """Progress lines on standard error, one a round: a mission's by its round number, a
     fleet's by the order in which its vehicles' rounds happen on the fleet's clock (each
@@ -200,6 +215,8 @@ def run(args: argparse.Namespace) -> int:
                 {k: v[k] for k in ("name", "distance_m", "legs", "replans")}
                 for v in doc["vehicles"]
             ]
+        else:
+            fields.update(_one_vehicle(log))
         print(dumps({**fields, **extra}))
     elif isinstance(log, FleetLog):
         say(fleet_summary(log, oracle) + "\n")

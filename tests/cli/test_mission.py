@@ -48,6 +48,12 @@ def test_mission_json_contract(tmp_path: Path, capsys: pytest.CaptureFixture[str
     truth = flat_corridor_exists(random_seabed(10, 0.5, 2.0, 3))
     assert doc["outcome"] == ("corridor" if truth else "no_passage")
     assert (doc["corridor"] != []) is truth
+    # one vehicle has a fleet's keys too, to compare K = 1 with a fleet's
+    assert doc["makespan_s"] == pytest.approx(doc["distance_m"] / 1.5)
+    assert doc["rendezvous"] == []
+    [vehicle] = doc["vehicles"]
+    assert vehicle["distance_m"] == doc["distance_m"]
+    assert vehicle["replans"] == doc["replans"]
     assert json.loads(log.read_text())["schema"] == "recon_opt.mission"
     assert fig.read_bytes().startswith(b"\x89PNG")
     assert (frames / "mission.gif").exists()
