@@ -74,7 +74,8 @@ def draw_fleet(log: FleetLog, ax: Axes) -> Axes:
 
 def fleet_figure(log: FleetLog, seabed: Seabed) -> Any:
     """The fleet figure: the truth with every vehicle's legs, the rendezvous and the corridor
-    (or the barrier); what the fleet observed.
+    (or the barrier); what the fleet observed; below, each vehicle's time
+    (:func:`~recon_opt.report.timeline.draw_timeline`).
 
     Returns
     -------
@@ -83,9 +84,18 @@ def fleet_figure(log: FleetLog, seabed: Seabed) -> Any:
     require("figures")
     import matplotlib.pyplot as plt
 
+    from recon_opt.report.timeline import draw_timeline
+
     first = log.vehicles[0]
     n, side = first.n, first.side_m
-    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 8.2), layout="constrained")
+    fig, axes = plt.subplot_mosaic(
+        [["left", "right"], ["time", "time"]],
+        figsize=(13, 10.2),
+        layout="constrained",
+        height_ratios=[4.6, 0.6 + 0.3 * len(log.assets)],
+    )
+    left, right = axes["left"], axes["right"]
+    draw_timeline(log, axes["time"])
     draw_seabed(seabed, left, title="Truth, each vehicle's legs and the rendezvous")
     draw_fleet(log, left)
     known = observed_by(log.vehicles, seabed)
