@@ -512,9 +512,8 @@ def run_fleet_mission(
         The vehicles and their rendezvous.
     config
         How the rounds are planned (planner, time limit, λ, β, confidence, seed, …); its
-        endurance and sonar range are not used (each vehicle has its own), nor its barrier
-        route, weigh and confidence learning (the fleet flies
-        :data:`~recon_opt.mission.proofs.FIXED_BARRIER_RULES`); default
+        endurance and sonar range are not used (each vehicle has its own), nor its confidence
+        learning (a fleet's tasks weigh every candidate at the fixed confidence); default
         :class:`MissionConfig()`.
     on_round
         Called after each round is planned.
@@ -536,9 +535,10 @@ def run_fleet_mission(
 
 
 def fleet_config(config: MissionConfig | None) -> MissionConfig:
-    """The config a fleet flies: ``config`` (default :class:`MissionConfig()`) with the
-    fleet's barrier rules; a rule a fleet cannot take is a :class:`ReconInputError`."""
-    cfg = replace(config or MissionConfig(), **FIXED_BARRIER_RULES)
+    """The config a fleet flies: ``config`` (default :class:`MissionConfig()`) at the fixed
+    confidence; a rule a fleet cannot take is a :class:`ReconInputError`."""
+    fixed = FIXED_BARRIER_RULES["confidence_learning"]
+    cfg = replace(config or MissionConfig(), confidence_learning=fixed)
     if cfg.planner == "greedy":
         raise ReconInputError("a fleet is planned as a team: planner auto, mip or heuristic")
     if cfg.horizon_m is not None:

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, FleetVehicle
 from recon_opt.mission.audit import AuditError
 from recon_opt.mission.confirmation import end_first
-from recon_opt.mission.loop import MissionConfig, column_to_survey, round_step
+from recon_opt.mission.loop import MissionConfig, column_to_survey, expected_step, round_step
+from recon_opt.mission.proofs import plan_proof
 from recon_opt.models import (
     AnchorLayers,
     Cell,
@@ -84,15 +85,23 @@ def due_task(
     cfg: MissionConfig, v: FleetVehicle, knowledge: Knowledge, layers: AnchorLayers, here: Cell
 ) -> Task | None:
     """For ``v`` at ``here``, as the single vehicle decides at each round: a confident
-    candidate corridor to traverse (its far end the task's end), else a barrier likelier
-    than the candidate to check (with the barrier check on), else None; with
-    ``barrier_first`` the barrier is weighed first."""
+    candidate corridor to traverse (its far end the task's end), else a barrier worth
+    checking before the candidate (with the barrier check on; weighed and routed as
+    ``cfg.barrier_weigh`` and ``cfg.barrier_route`` say), else None; with ``barrier_first``
+    the barrier is weighed first."""
     hyps = generate_hypotheses(knowledge, layers, cfg.beta)
     cand = candidate_corridor(knowledge, layers, hyps)
-    step = round_step(cfg, knowledge, cand)
+    if cfg.barrier_weigh == "expected":
+        step = expected_step(cfg, knowledge, here, v.swath, cand)
+    else:
+        step = round_step(cfg, knowledge, cand)
     if step.barrier:
-        cells = tuple(_nearest_first(here, step.barrier))
-        return Task(v, "barrier", cells, barrier=step.barrier)
+        plan = step.proof
+        if plan is None and cfg.barrier_route == "expected":
+            plan = plan_proof(knowledge, here, v.swath)
+        cells = plan.route if plan is not None else tuple(_nearest_first(here, step.barrier))
+        barrier = plan.barrier if plan is not None else step.barrier
+        return Task(v, "barrier", cells, barrier=barrier)
     if step.corridor is not None:
         verts = tuple(end_first(step.corridor, knowledge, here, cfg.phase3_order, v.swath))
         return Task(v, "confirm", verts, end=verts[-1], corridor=step.corridor)

@@ -332,24 +332,29 @@ def round_step(
 
 
 def expected_step(
-    cfg: MissionConfig, vehicle: AUV, cand: Corridor | None, failed: int = 0
+    cfg: MissionConfig,
+    knowledge: Knowledge,
+    pos: Cell,
+    swath: Swath,
+    cand: Corridor | None,
+    failed: int = 0,
 ) -> RoundStep:
-    """The round's step weighed by expected distance (``cfg.barrier_weigh == "expected"``):
-    the planned proof (:func:`~recon_opt.mission.proofs.plan_proof`) is checked when its
-    expected metres per chance of holding are at most those of an attempt on ``cand`` per
-    chance of confirming it (:func:`~recon_opt.mission.confirmation.corridor_index`), weighed
-    for every candidate with ``cfg.barrier_first`` and only for one short of the confidence
-    without; else the candidate if confident, else a planning round."""
+    """The round's step weighed by expected distance (``cfg.barrier_weigh == "expected"``)
+    for a vehicle at ``pos`` knowing ``knowledge`` whose sonar observes ``swath``: the planned
+    proof (:func:`~recon_opt.mission.proofs.plan_proof`) is checked when its expected metres
+    per chance of holding are at most those of an attempt on ``cand`` per chance of confirming
+    it (:func:`~recon_opt.mission.confirmation.corridor_index`), weighed for every candidate
+    with ``cfg.barrier_first`` and only for one short of the confidence without; else the
+    candidate if confident, else a planning round.  One rule for the single vehicle and the
+    fleet."""
     needed = confidence_needed(cfg, failed)
     confident = cand is not None and cand.known_flat_fraction >= needed
     if cfg.barrier_check and (cfg.barrier_first or not confident):
-        chance = flat_chance(vehicle.knowledge)
-        proof = plan_proof(vehicle.knowledge, vehicle.pos, vehicle.swath, chance)
+        chance = flat_chance(knowledge)
+        proof = plan_proof(knowledge, pos, swath, chance)
         if proof is not None:
             against = (
-                math.inf
-                if cand is None
-                else corridor_index(cand, vehicle.knowledge, vehicle.pos, chance, vehicle.swath)
+                math.inf if cand is None else corridor_index(cand, knowledge, pos, chance, swath)
             )
             if proof.cost_per_chance <= against:
                 return RoundStep(barrier=proof.barrier, proof=proof)
@@ -759,7 +764,7 @@ class SingleFlight:
                 v.round += 1
                 began = time.perf_counter()
                 if self.cfg.barrier_weigh == "expected":
-                    step = expected_step(self.cfg, v, cand, self.attempts)
+                    step = expected_step(self.cfg, v.knowledge, v.pos, v.swath, cand, self.attempts)
                 else:
                     step = round_step(self.cfg, v.knowledge, cand, self.attempts)
                 if step.barrier:

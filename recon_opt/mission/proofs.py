@@ -66,8 +66,8 @@ FIXED_BARRIER_RULES: dict[str, Any] = {
 }
 """The :class:`~recon_opt.mission.loop.MissionConfig` settings of barriers checked at fixed
 odds, nearest first, against a fixed confidence: the loop of package 0.2.0
-(``MissionConfig(**FIXED_BARRIER_RULES)``), and the rules a fleet flies whatever its
-configuration names (its barrier check is weighed in the team's tasks)."""
+(``MissionConfig(**FIXED_BARRIER_RULES)``); a fleet takes its fixed confidence (its tasks
+weigh every candidate as if none had failed)."""
 
 PULLS: tuple[float, ...] = (0.0, 1.0, 3.0)
 """Weights of the pull towards the vehicle in the likeliest barriers' capacities: each cell's

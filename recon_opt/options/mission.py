@@ -483,21 +483,21 @@ def _world_of(args: argparse.Namespace) -> tuple[Seabed, MinedSeabed | None, Sen
 
 def _barrier_rules(args: argparse.Namespace, fleet: bool) -> dict[str, Any]:
     """The barrier route, weigh and confidence learning the arguments give (those not given are
-    the planner's defaults), or a fleet's own rules, which refuse them."""
+    the planner's defaults); a fleet weighs every candidate at the fixed confidence, and
+    refuses a learning one."""
     from recon_opt.mission.proofs import FIXED_BARRIER_RULES
 
     given = {k: getattr(args, k) for k in FIXED_BARRIER_RULES if getattr(args, k) is not None}
     if not fleet:
         return given
-    for key, value in given.items():
-        if value != FIXED_BARRIER_RULES[key]:
-            option = "--" + key.replace("_", "-")
-            raise ReconInputError(
-                f"a fleet checks barriers nearest first at fixed odds and confidence: {option} "
-                f"{value} cannot be given with --vehicles or --fleet "
-                f"(a fleet's is {FIXED_BARRIER_RULES[key]})"
-            )
-    return dict(FIXED_BARRIER_RULES)
+    fixed = FIXED_BARRIER_RULES["confidence_learning"]
+    if given.get("confidence_learning", fixed) != fixed:
+        raise ReconInputError(
+            f"a fleet weighs candidates at a fixed confidence: --confidence-learning "
+            f"{given['confidence_learning']} cannot be given with --vehicles or --fleet "
+            f"(a fleet's is {fixed})"
+        )
+    return {**given, "confidence_learning": fixed}
 
 
 def _check_endurance(endurance_m: float, seabed: Seabed) -> None:

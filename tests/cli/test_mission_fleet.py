@@ -89,8 +89,6 @@ def test_mission_fleet_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
         (["--vehicles", "2", "--baseline", "oracle"], "--baseline flies one vehicle"),
         (["--vehicles", "2", "--planner", "greedy"], "planned as a team"),
         (["--vehicles", "2", "--objective", "mf"], "coverage objective"),
-        (["--vehicles", "2", "--barrier-route", "expected"], "--barrier-route expected cannot"),
-        (["--vehicles", "2", "--barrier-weigh", "expected"], "--barrier-weigh expected cannot"),
         (["--vehicles", "2", "--confidence-learning", "0.5"], "--confidence-learning 0.5 cannot"),
         (["--fleet", "missing.toml"], "fleet file 'missing.toml' does not exist"),
     ],

@@ -116,7 +116,7 @@ def test_a_lost_exchange_keeps_knowledge_apart_and_the_place() -> None:
     what it saw, and the fleet meets again at the same place."""
     sb = random_seabed(n=12, flat_fraction=0.55, seed=1)
     fleet = FleetConfig.identical(2, rendezvous_every_s=900.0, window_s=120.0, comms_loss=0.5)
-    cfg = dataclasses.replace(QUICK, seed=0)
+    cfg = dataclasses.replace(QUICK, seed=3)
     log = run_fleet_mission(sb, fleet, cfg)
     draws = np.random.default_rng([cfg.seed, 13]).random(len(log.surfacings))
     assert [s.exchanged for s in log.surfacings] == list(draws >= 0.5)

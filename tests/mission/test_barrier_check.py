@@ -81,11 +81,12 @@ def test_barrier_first_without_the_barrier_check_changes_nothing() -> None:
 
 def test_a_fleet_weighs_the_barrier_first_too() -> None:
     """The fleet decides as the single vehicle does: with ``barrier_first`` it checks more
-    barriers on the seabed above, and is right."""
+    barriers on the seabed above (barriers weighed at odds, nearest first), and is right."""
     sb = random_seabed(10, 0.4, 1.5, 0)
     counts = []
     for first in (False, True):
-        cfg = MissionConfig(confidence=0.0, barrier_first=first)
+        rules = {"barrier_weigh": "odds", "barrier_route": "nearest"}
+        cfg = MissionConfig(confidence=0.0, barrier_first=first, **rules)
         log = run_fleet_mission(sb, FleetConfig.identical(2), cfg)
         assert log.outcome is Outcome.NO_PASSAGE
         counts.append([r.status for r in log.rounds].count(RoundStatus.BARRIER))

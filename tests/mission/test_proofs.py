@@ -58,13 +58,11 @@ def test_bad_settings_are_refused(settings: dict[str, object], message: str) -> 
 BAD_ARGV = [
     (["--barrier-route", "tsp"], "invalid choice: 'tsp'"),
     (["--barrier-weigh", "ratio"], "invalid choice: 'ratio'"),
-    (["--vehicles", "2", "--barrier-weigh", "expected"], "a fleet checks barriers nearest"),
     (["--confidence-learning", "0"], "confidence learning must lie in (0, 1], got 0.0"),
     (["--confidence-learning", "2"], "confidence learning must lie in (0, 1], got 2.0"),
     (["--confidence-learning", "nan"], "confidence learning must lie in (0, 1]"),
     (["--confidence-learning", "half"], "invalid float value: 'half'"),
-    (["--vehicles", "2", "--barrier-route", "expected"], "a fleet checks barriers nearest"),
-    (["--vehicles", "2", "--confidence-learning", "0.5"], "a fleet checks barriers nearest"),
+    (["--vehicles", "2", "--confidence-learning", "0.5"], "a fleet weighs candidates at a fixed"),
 ]
 
 
