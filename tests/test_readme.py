@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import doctest
+import json
 import re
 import shlex
 import subprocess
@@ -11,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+from recon_opt.cli import main
 from tests.paths import ROOT
 
 README = ROOT / "README.md"
@@ -78,6 +80,22 @@ def test_readme_python_example() -> None:
         test = parser.get_doctest(ex, {}, f"README[{i}]", str(README), 0)
         runner.run(test)
     assert runner.failures == 0
+
+
+@pytest.mark.slow
+def test_readme_zones_example(tmp_path: Path) -> None:
+    """The README's mission among exclusion zones runs from the repository and writes its map
+    page and GeoJSON."""
+    text = README.read_text(encoding="utf-8")
+    blocks = re.findall(r"```bash\n(.*?)\n```", text, re.S)
+    [command] = [c for c in blocks if "--zones examples/" in c]
+    argv = shlex.split(command)[1:]
+    argv = [str(ROOT / a) if a.startswith("examples/") else a for a in argv]
+    argv = [str(tmp_path / a) if a.startswith("mission.") else a for a in argv]
+    assert main(argv) == 0
+    assert (tmp_path / "mission.html").stat().st_size > 0
+    doc = json.loads((tmp_path / "mission.geojson").read_text())
+    assert any(f["properties"]["kind"] == "no_fly" for f in doc["features"])
 
 
 def test_ci_runs_the_readme_test_command() -> None:
