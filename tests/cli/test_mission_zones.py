@@ -48,6 +48,7 @@ def test_zones_from_the_command_line(
     doc = json.loads(out["geojson"].read_text())
     no_fly = [f for f in doc["features"] if f["properties"]["kind"] == "no_fly"]
     assert no_fly
+    assert all(shapely_geometry.shape(f["geometry"]).is_valid for f in no_fly)
     page = re.search(r"const MISSION = (\{.*?\});\n", out["html"].read_text())
     assert page is not None
     frames = json.loads(page.group(1))["frames"]
