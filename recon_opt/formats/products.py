@@ -182,13 +182,14 @@ def _raster_samples(
     values = band[np.clip(rows, 0, band.shape[0] - 1), np.clip(cols, 0, band.shape[1] - 1)]
     covered = inside & ~np.ma.getmaskarray(values)
     _check_covered(covered, "on its no-data or outside it")
-    lookup: dict[Any, int] = {}
-    out = np.empty(len(values), dtype=np.int8)
-    for index, value in enumerate(np.ma.getdata(values).tolist()):
-        if value not in lookup:
-            code = str(int(value)) if float(value).is_integer() else str(value)
-            lookup[value] = int(codes.class_of(code, _cell_of(index, len(east))))
-        out[index] = lookup[value]
+    distinct, first, which = np.unique(
+        np.ma.getdata(values), return_index=True, return_inverse=True
+    )
+    classes = np.empty(len(distinct), dtype=np.int8)
+    for k, (value, index) in enumerate(zip(distinct.tolist(), first.tolist(), strict=True)):
+        code = str(int(value)) if float(value).is_integer() else str(value)
+        classes[k] = int(codes.class_of(code, _cell_of(index, len(east))))
+    out: NDArray[np.int8] = classes[np.ravel(which)]
     return out
 
 

@@ -22,6 +22,7 @@ from recon_opt.formats.geojson import read_polygons
 from recon_opt.formats.globe import Globe
 from recon_opt.models import ReconInputError, Seabed
 from recon_opt.models.classes import MinedSeabed, SeabedClass
+from recon_opt.models.grid import cut_off
 
 __all__ = ["ZonesLaid", "lay_zones", "read_zones", "zone_cells", "zones_line"]
 
@@ -104,14 +105,11 @@ def lay_zones(seabed: Seabed | MinedSeabed, no_fly: NDArray[np.bool_]) -> ZonesL
     ReconInputError
         If the zones cover the launch cell (0, 0).
     """
-    from scipy.ndimage import label
-
     assert seabed.no_fly is not None
     zones = np.asarray(no_fly, dtype=bool) | seabed.no_fly
     if zones[0, 0]:
         raise ReconInputError("an exclusion zone covers the launch cell (0, 0)")
-    labels, _ = label(~zones)
-    cut = (labels != labels[0, 0]) & ~zones
+    cut = cut_off(zones)
     mask = zones | cut
     counts = int(zones.sum()), int(cut.sum())
     if isinstance(seabed, MinedSeabed):

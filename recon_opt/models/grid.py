@@ -20,6 +20,7 @@ __all__ = [
     "CellState",
     "Knowledge",
     "Seabed",
+    "cut_off",
     "frozen_array",
     "supercover",
 ]
@@ -154,17 +155,24 @@ class Seabed:
         return hash((self.side_m, self.flat.tobytes(), self.no_fly.tobytes(), self.n))
 
 
+def cut_off(no_fly: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """The free cells that ``no_fly`` cuts off from the launch cell (0, 0), which must be free:
+    those no 4-connected path of free cells joins to it."""
+    from scipy.ndimage import label
+
+    labels, _ = label(~no_fly)
+    cut: NDArray[np.bool_] = (labels != labels[0, 0]) & ~no_fly
+    return cut
+
+
 def _check_reachable(no_fly: NDArray[np.bool_]) -> None:
     """Refuse no-fly cells that cover the launch cell (0, 0) or cut free cells off from it: a
     vehicle could never reach them."""
-    from scipy.ndimage import label
-
     if no_fly[0, 0]:
         raise ReconInputError(
             "the launch cell (0, 0) is no-fly: a vehicle must start in free water"
         )
-    labels, _ = label(~no_fly)
-    cut = (labels != labels[0, 0]) & ~no_fly
+    cut = cut_off(no_fly)
     if cut.any():
         r, c = (int(v) for v in np.argwhere(cut)[0])
         raise ReconInputError(

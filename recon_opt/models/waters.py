@@ -124,14 +124,6 @@ class Waters:
                     out[i, j] = out[j, i] = self.length(cells[i], cells[j])
         return out
 
-    def reachable(self, cell: Cell) -> NDArray[np.bool_]:
-        """The free cells a vehicle at ``cell`` can reach (4-connected through free cells)."""
-        from scipy.ndimage import label
-
-        labels, _ = label(~self.no_fly)
-        found: NDArray[np.bool_] = (labels == labels[cell]) & ~self.no_fly
-        return found
-
     def _build_graph(self) -> Any:
         from scipy.sparse import coo_matrix
 

@@ -31,11 +31,11 @@ from recon_opt.formats.globe import Globe
 from recon_opt.mission.summaries import observed_by
 from recon_opt.models import MissionLog, Seabed
 from recon_opt.models.classes import MinedSeabed
-from recon_opt.models.fleet import FleetLog
+from recon_opt.models.fleet import DEFAULT_SPEED_MPS, FleetLog
 from recon_opt.models.grid import Knowledge
 from recon_opt.report.figures import PHASE_COLOURS
 from recon_opt.report.fleet_figures import FRAME_STEPS, VEHICLE_COLOURS, fleet_at
-from recon_opt.report.mission_files import mission_features, tracks
+from recon_opt.report.mission_files import mission_features
 
 __all__ = ["CELL_STATES", "map_page", "page_data"]
 
@@ -137,19 +137,18 @@ def _frame_times(log: MissionLog | FleetLog) -> list[tuple[float, str]]:
         )
         held = {s.time_s for s in log.surfacings}
         return [(t, f"{t / 60:.0f} min" + (", rendezvous" if t in held else "")) for t in times]
-    speed = tracks(log)[0].speed_mps
     out: dict[int, float] = {}
     clock = 0.0
     for leg in log.legs:
-        clock += leg.length_m / speed
+        clock += leg.length_m / DEFAULT_SPEED_MPS
         out[leg.round] = clock
     return [(t, f"round {r}: {t / 60:.0f} min") for r, t in out.items()] or [(0.0, "start")]
 
 
 def _single_at(log: MissionLog, t: float) -> MissionLog:
-    """The mission as it was at time ``t``: the legs finished by then."""
-    speed = tracks(log)[0].speed_mps
-    ends = np.cumsum([leg.length_m / speed for leg in log.legs])
+    """The mission as it was at time ``t``: the legs finished by then (one vehicle cruises
+    without waiting, as :func:`~recon_opt.report.mission_files.tracks` times it)."""
+    ends = np.cumsum([leg.length_m / DEFAULT_SPEED_MPS for leg in log.legs])
     upto = int(np.searchsorted(ends, t + 1e-6, side="right"))
     return dataclasses.replace(log, legs=log.legs[:upto])
 
