@@ -82,20 +82,25 @@ def test_readme_python_example() -> None:
     assert runner.failures == 0
 
 
+def _example_commands() -> list[str]:
+    """The README's commands that fly over the repository's example files."""
+    blocks = re.findall(r"```bash\n(.*?)\n```", README.read_text(encoding="utf-8"), re.S)
+    return [c for c in blocks if "--zones examples/" in c]
+
+
 @pytest.mark.slow
-def test_readme_zones_example(tmp_path: Path) -> None:
-    """The README's mission among exclusion zones runs from the repository and writes its map
-    page and GeoJSON."""
-    text = README.read_text(encoding="utf-8")
-    blocks = re.findall(r"```bash\n(.*?)\n```", text, re.S)
-    [command] = [c for c in blocks if "--zones examples/" in c]
+@pytest.mark.parametrize("command", _example_commands(), ids=["zones", "area"])
+def test_readme_examples_on_the_globe(command: str, tmp_path: Path) -> None:
+    """The README's missions among exclusion zones (in the default square and in an operating
+    area) run from the repository and write their map page (and GeoJSON where asked)."""
     argv = shlex.split(command)[1:]
     argv = [str(ROOT / a) if a.startswith("examples/") else a for a in argv]
     argv = [str(tmp_path / a) if a.startswith("mission.") else a for a in argv]
     assert main(argv) == 0
     assert (tmp_path / "mission.html").stat().st_size > 0
-    doc = json.loads((tmp_path / "mission.geojson").read_text())
-    assert any(f["properties"]["kind"] == "no_fly" for f in doc["features"])
+    if (tmp_path / "mission.geojson").exists():
+        doc = json.loads((tmp_path / "mission.geojson").read_text())
+        assert any(f["properties"]["kind"] == "no_fly" for f in doc["features"])
 
 
 def test_ci_runs_the_readme_test_command() -> None:

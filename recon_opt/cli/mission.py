@@ -84,16 +84,16 @@ def _check_mission_files(args: argparse.Namespace) -> None:
     placement with no file to place."""
     from recon_opt.formats.globe import Globe
     from recon_opt.formats.outputs import check_distinct, check_file
-    from recon_opt.options.seabed import placement_of
+    from recon_opt.options.seabed import area_of, placement_of
 
     asked = {f"--{k}": getattr(args, k) for k in MISSION_FILES}
     args.globe = None
     if all(path is None for path in asked.values()):
         placing = [f"--{k}" for k in ("origin", "heading", "crs") if getattr(args, k) is not None]
-        if placing and args.product is None and args.zones is None:
+        if placing and args.product is None and args.zones is None and args.area is None:
             raise ReconInputError(
-                f"{placing[0]} places the area: give --product, --zones, --geojson, --kml, "
-                "--csv or --html"
+                f"{placing[0]} places the area: give --area, --product, --zones, --geojson, "
+                "--kml, --csv or --html"
             )
         return
     for flag, path in asked.items():
@@ -102,7 +102,8 @@ def _check_mission_files(args: argparse.Namespace) -> None:
         check_file(path, args.force, flag)
     others = {"--log": args.log, "--figure": args.figure, "--save-map": args.save_map}
     check_distinct({**asked, **others, "--frames": args.frames}, stdout="--log")
-    args.globe = Globe.of(placement_of(args))
+    area = area_of(args)
+    args.globe = Globe.of(placement_of(args), None if area is None else area.polygon)
 
 
 def _write_mission_files(
@@ -124,8 +125,16 @@ def _write_mission_files(
                 text = map_page(log, spec.truth or spec.seabed, args.globe)
             else:
                 write = getattr(mission_files, f"mission_{key}")
-                text = write(log, args.globe, spec.seabed.no_fly_cells)
+                text = write(log, args.globe, _zone_cells(args, spec.seabed))
             say(f"{key:<11} written to {write_text_atomically(path, text)}")
+
+
+def _zone_cells(args: argparse.Namespace, seabed: Any) -> tuple[tuple[int, int], ...]:
+    """The no-fly cells of ``seabed`` inside the ``--area`` (every one without an area): the
+    zones' cells and those they cut off, not the cells outside the area's outline."""
+    area = getattr(args, "area_laid", None)
+    cells: tuple[tuple[int, int], ...] = seabed.no_fly_cells
+    return cells if area is None else tuple(c for c in cells if not area.outside[c])
 
 
 def _one_vehicle(log: Any) -> dict[str, Any]:
@@ -193,6 +202,10 @@ def run(args: argparse.Namespace) -> int:
         if not args.json:
             print(text, file=text_out)
 
+    if "area" in spec.source:
+        from recon_opt.formats.area import area_line
+
+        print(area_line(spec.source["area"]), file=sys.stderr)
     if "zones" in spec.source:
         from recon_opt.formats.zones import zones_line
 

@@ -27,6 +27,7 @@ FEATURES: dict[str, Feature] = {
     "studies": Feature("studies", ("dask.distributed", "pyarrow")),
     "mission files": Feature("geo", ("pyproj",)),
     "seabed products": Feature("geo", ("pyproj", "rasterio", "shapely")),
+    "operating areas": Feature("geo", ("pyproj", "shapely")),
 }
 """The optional features by name (the name is what the error message says needs them)."""
 

@@ -22,16 +22,19 @@ __all__ = ["Globe"]
 class Globe:
     """A :class:`~recon_opt.models.placement.Placement` made usable: its CRS and transforms.
 
-    Build it with :meth:`of`; ``crs`` is the projected CRS (a :class:`pyproj.CRS`).
+    Build it with :meth:`of`; ``crs`` is the projected CRS (a :class:`pyproj.CRS`), ``outline``
+    the operating area's polygon (shapely, longitude and latitude) when one was given, None when
+    the area is the grid's square.
     """
 
     placement: Placement
     crs: Any
     _to_wgs84: Any
     _corner: tuple[float, float]
+    outline: Any = None
 
     @classmethod
-    def of(cls, placement: Placement) -> Globe:
+    def of(cls, placement: Placement, outline: Any = None) -> Globe:
         """Resolve the placement's CRS (default its UTM zone) and the corner's position in it.
 
         Examples
@@ -64,7 +67,7 @@ class Globe:
                 f"crs {name!r} does not cover the corner {placement.lat}, {placement.lon}"
             )
         to_wgs84 = Transformer.from_crs(crs, "EPSG:4326", always_xy=True)
-        return cls(placement, crs, to_wgs84, (float(corner[0]), float(corner[1])))
+        return cls(placement, crs, to_wgs84, (float(corner[0]), float(corner[1])), outline)
 
     def projected(self, x: float, y: float) -> tuple[float, float]:
         """Easting and northing in :attr:`crs` of the grid point ``(x, y)``."""

@@ -5,8 +5,8 @@ A cell is no-fly when its square and a zone share area (shapely, in the grid's f
 pyproj and the area's :class:`~recon_opt.formats.globe.Globe` carry the zones): a leg that keeps
 out of every no-fly cell's closed square (:class:`~recon_opt.models.waters.Waters`) keeps out of
 every zone. A no-fly cell is complex, so no corridor passes it. Free cells the zones cut off from
-the launch cell (0, 0) are out of reach: they are made no-fly too, and said so
-(:class:`ZonesLaid`). A zone that shares no area with the grid is refused.
+the launch cell (:func:`~recon_opt.models.grid.launch_cell`) are out of reach: they are made
+no-fly too, and said so (:class:`ZonesLaid`). A zone that shares no area with the grid is refused.
 """
 
 from __future__ import annotations
@@ -67,9 +67,16 @@ def read_zones(path: str | Path) -> list[Any]:
         raise ReconInputError(f"zones file {str(p)!r}: {exc}") from None
 
 
-def zone_cells(zones: list[Any], n: int, side_m: float, globe: Globe) -> NDArray[np.bool_]:
+def zone_cells(
+    zones: list[Any],
+    n: int,
+    side_m: float,
+    globe: Globe,
+    outside: NDArray[np.bool_] | None = None,
+) -> NDArray[np.bool_]:
     """Which cells of the ``n × n`` grid of side ``side_m`` laid by ``globe`` share area with a
-    zone (longitude and latitude polygons); a zone that shares none is refused."""
+    zone (longitude and latitude polygons); a zone that shares none of the area's cells (those
+    not ``outside`` it; default every cell) is refused."""
     import shapely
     from shapely.ops import transform
 
@@ -84,6 +91,8 @@ def zone_cells(zones: list[Any], n: int, side_m: float, globe: Globe) -> NDArray
         local = transform(lambda lon, lat: globe.grid_point(*_inverse(to_crs, lon, lat)), zone)
         hit = tree.query(local, predicate="intersects")
         shared = shapely.area(shapely.intersection(boxes[hit], local)) > _SHARED * size**2
+        if outside is not None:
+            shared &= ~outside.ravel()[hit]
         if not shared.any():
             raise ReconInputError(f"zone {k} lies outside the area: it shares no cell with it")
         out[hit[shared]] = True
@@ -95,23 +104,27 @@ def _inverse(to_wgs84: Any, lon: Any, lat: Any) -> tuple[Any, Any]:
     return east, north
 
 
-def lay_zones(seabed: Seabed | MinedSeabed, no_fly: NDArray[np.bool_]) -> ZonesLaid:
-    """``seabed`` with the cells of ``no_fly`` (and any the seabed already had) no-fly, and the
-    free cells they cut off from the launch cell with them: complex, and in a general world's
-    truth free of mines.
+def lay_zones(
+    seabed: Seabed | MinedSeabed,
+    no_fly: NDArray[np.bool_],
+    outside: NDArray[np.bool_] | None = None,
+) -> ZonesLaid:
+    """``seabed`` with the cells of ``no_fly`` and those ``outside`` the area (and any the
+    seabed already had) no-fly, and the free cells they cut off from the launch cell with them:
+    complex, and in a general world's truth free of mines.  The zones' count is of the cells of
+    ``no_fly`` in the area.
 
     Raises
     ------
     ReconInputError
-        If the zones cover the launch cell (0, 0).
+        If the zones cover every cell of column 0, where a vehicle is launched.
     """
     assert seabed.no_fly is not None
+    area = np.ones_like(seabed.no_fly) if outside is None else ~np.asarray(outside, dtype=bool)
     zones = np.asarray(no_fly, dtype=bool) | seabed.no_fly
-    if zones[0, 0]:
-        raise ReconInputError("an exclusion zone covers the launch cell (0, 0)")
-    cut = cut_off(zones)
-    mask = zones | cut
-    counts = int(zones.sum()), int(cut.sum())
+    cut = cut_off(zones | ~area)
+    mask = zones | ~area | cut
+    counts = int((zones & area).sum()), int(cut.sum())
     if isinstance(seabed, MinedSeabed):
         classes = np.where(mask, int(SeabedClass.COMPLEX), seabed.classes).astype(np.int8)
         truth = MinedSeabed(classes, seabed.mines & ~mask, seabed.side_m, mask)

@@ -91,9 +91,7 @@ def fly_pattern(v: AUV, kind: str) -> None:
     """What the baseline ``kind`` flies before its corridor: every row a swath apart (full),
     SeeByte's lanes then any cell left unseen (seebyte), or the lawnmower (oracle)."""
     if kind == "full":
-        route = boustrophedon_route(v.swath)
-        v.fly(route[0], Phase.COVERAGE)
-        v.fly_route(route[1:], Phase.COVERAGE)
+        v.fly_route(boustrophedon_route(v.swath), Phase.COVERAGE)
     elif kind == "seebyte":
         for lane in seebyte_lanes(v.swath):
             if not v.knowledge.unknown_mask.any():
@@ -109,7 +107,7 @@ def fly_pattern(v: AUV, kind: str) -> None:
             left = [(int(r), int(c)) for r, c in np.argwhere(v.knowledge.unknown_mask)]
             v.fly(min(left, key=lambda c: math.dist(c, v.pos)), Phase.COVERAGE)
     else:
-        v.fly_route(list(lawnmower_route(v.seabed.n))[1:], Phase.SURVEY)
+        v.fly_route(list(lawnmower_route(v.seabed.n, v.seabed.no_fly))[1:], Phase.SURVEY)
 
 
 def run_baseline(
@@ -191,7 +189,7 @@ def _certified(seabed: Seabed, endurance_m: float, sonar_range_m: float) -> Miss
     v = AUV(seabed, endurance_m, sonar_range_m=sonar_range_m)
     corridor = found.kind == "corridor"
     try:
-        v.fly_route(list(lawnmower_route(seabed.n))[1:], Phase.SURVEY)
+        v.fly_route(list(lawnmower_route(seabed.n, seabed.no_fly))[1:], Phase.SURVEY)
         v.fly_route(list(found.route[1:]), Phase.CONFIRM)
         outcome = Outcome.CORRIDOR if corridor else Outcome.NO_PASSAGE
     except EnduranceSpentError:

@@ -104,7 +104,7 @@ def run_general_phase1(
     ``seed``) and the first planning round on the view it leaves (cleared cells are its flat
     ones): :func:`~recon_opt.mission.loop.run_phase1` in the general world."""
     v = SensingAUV(truth, sensing, math.inf, sonar_range_m=sonar_range_m, seed=seed)
-    v.fly_route(list(lawnmower_route(truth.n))[1:], Phase.SURVEY)
+    v.fly_route(list(lawnmower_route(truth.n, truth.no_fly))[1:], Phase.SURVEY)
     return run_phase1(truth.seabed, lam, beta, sonar_range_m, anchor_spacing_m, v.knowledge)
 
 

@@ -174,7 +174,7 @@ def run_general_baseline(
     chain: tuple[Cell, ...] | None = None
     try:
         if kind == "oracle":
-            v.fly_route(list(lawnmower_route(truth.n))[1:], Phase.SURVEY)
+            v.fly_route(list(lawnmower_route(truth.n, truth.no_fly))[1:], Phase.SURVEY)
             clear = np.array(passes_to_clear(sensing, truth.n))
             outcome, chain = _oracle_flown(v, clear)
         else:

@@ -613,7 +613,7 @@ def run_phase1(
     (7600, 'wp_r19_c19')
     """
     n = seabed.n
-    route = lawnmower_route(n)
+    route = lawnmower_route(n, seabed.no_fly)
     swath = Swath.of(seabed, sonar_range_m)
     if seabed.no_fly_cells:  # the lawnmower as flown around the zones
         vehicle = AUV(seabed, math.inf, sonar_range_m=sonar_range_m)
@@ -743,7 +743,8 @@ class SingleFlight:
         self.vehicle = vehicle or AUV(
             seabed, cfg.endurance_m, stop=stop, sonar_range_m=cfg.sonar_range_m
         )
-        self.lawnmower = tuple(lawnmower_route(seabed.n)[1:] if lawnmower is None else lawnmower)
+        route = lawnmower_route(seabed.n, seabed.no_fly)[1:] if lawnmower is None else lawnmower
+        self.lawnmower = tuple(route)
         self.layers = AnchorLayers.initial(
             seabed.n, anchor_spacing(cfg.anchor_spacing_m, seabed.cell_m)
         )

@@ -64,7 +64,7 @@ class SensingAUV(AUV):
         truth: MinedSeabed,
         sensing: Sensing,
         endurance_m: float,
-        start: Cell = (0, 0),
+        start: Cell | None = None,
         stop: threading.Event | None = None,
         sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
         seed: int = 0,

@@ -24,7 +24,7 @@ from recon_opt.models import (
     ReconInputError,
     Seabed,
 )
-from recon_opt.models.grid import supercover
+from recon_opt.models.grid import launch_cell, supercover
 from recon_opt.models.waters import Waters
 from recon_opt.world.corridors import no_passage_proven
 from recon_opt.world.survey import cells_along, route_length_m
@@ -51,7 +51,8 @@ class AUV:
     endurance_m
         Distance it can travel.
     start
-        Its launch cell (observed with what is in view of it); default (0, 0).
+        Its launch cell (observed with what is in view of it); default the seabed's
+        :func:`~recon_opt.models.grid.launch_cell`, (0, 0) in open waters.
     stop
         The stop flag; default a new one.
     sonar_range_m
@@ -63,10 +64,12 @@ class AUV:
         self,
         seabed: Seabed,
         endurance_m: float,
-        start: Cell = (0, 0),
+        start: Cell | None = None,
         stop: threading.Event | None = None,
         sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
     ):
+        if start is None:
+            start = launch_cell(seabed.no_fly)
         self.seabed = seabed
         self.stop = stop or threading.Event()
         self.swath = Swath.of(seabed, sonar_range_m)

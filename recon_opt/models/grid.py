@@ -22,6 +22,7 @@ __all__ = [
     "Seabed",
     "cut_off",
     "frozen_array",
+    "launch_cell",
     "supercover",
 ]
 
@@ -155,29 +156,51 @@ class Seabed:
         return hash((self.side_m, self.flat.tobytes(), self.no_fly.tobytes(), self.n))
 
 
+def launch_cell(no_fly: NDArray[np.bool_] | None) -> Cell:
+    """Where a vehicle is launched: the first free cell of column 0 from the top (the phase-1
+    lawnmower's start), cell (0, 0) in open waters.
+
+    Raises
+    ------
+    ReconInputError
+        If every cell of column 0 is no-fly.
+
+    Examples
+    --------
+    >>> launch_cell(np.array([[True, False], [False, False]]))
+    (1, 0)
+    >>> launch_cell(None)
+    (0, 0)
+    """
+    if no_fly is None:
+        return (0, 0)
+    free = np.flatnonzero(~np.asarray(no_fly)[:, 0])
+    if free.size == 0:
+        raise ReconInputError(
+            "every cell of column 0 is no-fly: a vehicle is launched in free water there"
+        )
+    return (int(free[0]), 0)
+
+
 def cut_off(no_fly: NDArray[np.bool_]) -> NDArray[np.bool_]:
-    """The free cells that ``no_fly`` cuts off from the launch cell (0, 0), which must be free:
+    """The free cells that ``no_fly`` cuts off from the launch cell (:func:`launch_cell`):
     those no 4-connected path of free cells joins to it."""
     from scipy.ndimage import label
 
     labels, _ = label(~no_fly)
-    cut: NDArray[np.bool_] = (labels != labels[0, 0]) & ~no_fly
+    cut: NDArray[np.bool_] = (labels != labels[launch_cell(no_fly)]) & ~no_fly
     return cut
 
 
 def _check_reachable(no_fly: NDArray[np.bool_]) -> None:
-    """Refuse no-fly cells that cover the launch cell (0, 0) or cut free cells off from it: a
-    vehicle could never reach them."""
-    if no_fly[0, 0]:
-        raise ReconInputError(
-            "the launch cell (0, 0) is no-fly: a vehicle must start in free water"
-        )
+    """Refuse no-fly cells that cut free cells off from the launch cell: a vehicle could never
+    reach them."""
     cut = cut_off(no_fly)
     if cut.any():
         r, c = (int(v) for v in np.argwhere(cut)[0])
         raise ReconInputError(
             f"the no-fly cells cut the area in two: {int(cut.sum())} free cells, the first "
-            f"({r}, {c}), cannot be reached from the launch cell (0, 0)"
+            f"({r}, {c}), cannot be reached from the launch cell {launch_cell(no_fly)}"
         )
 
 

@@ -31,6 +31,8 @@ from recon_opt.options.arguments import (
     time_limit_arg,
 )
 from recon_opt.options.seabed import (
+    area_of,
+    edges_of,
     general_given,
     make_seabed,
     make_truth,
@@ -41,6 +43,7 @@ from recon_opt.options.solve import check_threads
 
 if TYPE_CHECKING:
     from recon_opt.fleet.flight import FleetConfig
+    from recon_opt.formats.area import AreaLaid
     from recon_opt.formats.zones import ZonesLaid
     from recon_opt.models.classes import MinedSeabed
     from recon_opt.models.sensor import Sensing
@@ -272,6 +275,20 @@ def _globe(p: argparse.ArgumentParser) -> None:
         "classified GeoJSON polygons (overrides the generator; --n and --side set the grid)",
     )
     g.add_argument(
+        "--area",
+        type=Path,
+        metavar="AREA.geojson",
+        help="the operating area: a GeoJSON polygon (WGS 84) laid under the --n grid, spanning "
+        "it from end to end; cells outside it are not flown (places the grid: no --origin, "
+        "--side or --map)",
+    )
+    g.add_argument(
+        "--edges",
+        metavar="START,END",
+        help="the area's two edges a corridor joins, by the names of its LineString features "
+        "(default: its west and east ends)",
+    )
+    g.add_argument(
         "--zones",
         type=Path,
         metavar="ZONES.geojson",
@@ -375,11 +392,16 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         raise ReconInputError("--planner and --baseline exclude each other: baselines do not plan")
     if args.endurance <= 0:
         raise ReconInputError(f"endurance must be a positive distance, got {args.endurance}")
+    area = area_of(args)
     seabed, truth, sensing = _world_of(args)
     source = seabed_source(args)
-    if getattr(args, "zones", None) is not None:
-        laid = _zoned(args, truth or seabed)
-        seabed, truth, source["zones"] = laid.seabed, laid.truth, laid.record(args.zones)
+    if area is not None or getattr(args, "zones", None) is not None:
+        laid = _no_fly(args, truth or seabed, area)
+        seabed, truth = laid.seabed, laid.truth
+        if area is not None:
+            source["area"] = area.record(args.area, edges_of(args))
+        if args.zones is not None:
+            source["zones"] = laid.record(args.zones)
     sonar = sonar_range_of(args, seabed.side_m)
     fleet = fleet_of(args, sonar)
     if fleet is not None:
@@ -452,9 +474,14 @@ def _replayed(args: argparse.Namespace) -> MissionSpec:
     return spec_from_dict(args.recorded)
 
 
-def _zoned(args: argparse.Namespace, seabed: Seabed | MinedSeabed) -> ZonesLaid:
-    """``seabed`` (a general world's truth) with the ``--zones`` laid where ``--origin``,
-    ``--heading`` and ``--crs`` place the grid."""
+def _no_fly(
+    args: argparse.Namespace, seabed: Seabed | MinedSeabed, area: AreaLaid | None
+) -> ZonesLaid:
+    """``seabed`` (a general world's truth) with the cells outside the ``--area`` and those of
+    the ``--zones`` no-fly, the zones laid where ``--area`` or ``--origin``, ``--heading`` and
+    ``--crs`` place the grid."""
+    import numpy as np
+
     from recon_opt.formats.globe import Globe
     from recon_opt.formats.zones import lay_zones, read_zones, zone_cells
     from recon_opt.options.seabed import placement_of
@@ -463,8 +490,12 @@ def _zoned(args: argparse.Namespace, seabed: Seabed | MinedSeabed) -> ZonesLaid:
         raise ReconInputError(
             "--baseline certify: the certifying oracle's bound is proved for open waters"
         )
-    globe = Globe.of(placement_of(args))
-    return lay_zones(seabed, zone_cells(read_zones(args.zones), seabed.n, seabed.side_m, globe))
+    outside = np.zeros((seabed.n, seabed.n), dtype=bool) if area is None else area.outside
+    zones = np.zeros_like(outside)
+    if args.zones is not None:
+        globe = Globe.of(placement_of(args))
+        zones = zone_cells(read_zones(args.zones), seabed.n, seabed.side_m, globe, outside)
+    return lay_zones(seabed, zones, outside)
 
 
 def _world_of(args: argparse.Namespace) -> tuple[Seabed, MinedSeabed | None, Sensing | None]:
@@ -505,7 +536,7 @@ def _check_endurance(endurance_m: float, seabed: Seabed) -> None:
     flies before it plans (a baseline flies as far as it can instead)."""
     from recon_opt.world.survey import lawnmower_route, route_length_m
 
-    lawnmower = route_length_m(lawnmower_route(seabed.n), seabed.cell_m)
+    lawnmower = route_length_m(lawnmower_route(seabed.n, seabed.no_fly), seabed.cell_m)
     if endurance_m < lawnmower:
         raise ReconInputError(
             f"endurance {endurance_m:g} m is shorter than the phase-1 lawnmower "

@@ -9,16 +9,19 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from recon_opt.models import ReconInputError, Seabed
+from recon_opt.models import DEFAULT_SIDE_M, ReconInputError, Seabed
 from recon_opt.models.classes import MinedSeabed, SeabedClass
 from recon_opt.models.sensor import Sensing
 from recon_opt.options.arguments import GENERAL_OPTIONS, GENERATOR_DEFAULTS
 
 if TYPE_CHECKING:
+    from recon_opt.formats.area import AreaLaid
     from recon_opt.formats.products import ProductCodes
     from recon_opt.models.placement import Placement
 
 __all__ = [
+    "area_of",
+    "edges_of",
     "general_given",
     "make_seabed",
     "make_truth",
@@ -213,10 +216,54 @@ def make_truth(args: argparse.Namespace, sensing: Sensing) -> MinedSeabed:
         ) from None
 
 
+def edges_of(args: argparse.Namespace) -> tuple[str, str] | None:
+    """The ``--edges START,END`` a corridor joins; None without them (west to east)."""
+    text = getattr(args, "edges", None)
+    if text is None:
+        return None
+    parts = [p.strip() for p in text.split(",")]
+    if len(parts) != 2 or not all(parts):
+        raise ReconInputError(f"--edges must be START,END (two edge names), got {text!r}")
+    return parts[0], parts[1]
+
+
+def area_of(args: argparse.Namespace) -> AreaLaid | None:
+    """The ``--area`` laid under the ``--n`` grid, once (it is kept on ``args``, and ``--side``
+    becomes the area's length); None without one. ``--origin``, ``--side`` and ``--map`` are
+    refused with it: the area places the grid and sets its side."""
+    from recon_opt.formats.area import lay_area, read_area
+    from recon_opt.models import DEFAULT_SONAR_RANGE_M
+
+    if getattr(args, "area", None) is None:
+        if getattr(args, "edges", None) is not None:
+            raise ReconInputError("--edges names edges of an area: give --area")
+        return None
+    laid: AreaLaid | None = getattr(args, "area_laid", None)
+    if laid is not None:
+        return laid
+    for flag, given in (
+        ("--origin", args.origin is not None),
+        ("--side", args.side != DEFAULT_SIDE_M),
+        ("--map", args.map is not None),
+    ):
+        if given:
+            raise ReconInputError(f"{flag} cannot be given with --area: the area places the grid")
+    if not isinstance(args.n, int) or args.n < 3:
+        raise ReconInputError(f"--n must be at least 3 cells, got {args.n!r}")
+    sonar = DEFAULT_SONAR_RANGE_M if args.sonar_range is None else args.sonar_range
+    laid = lay_area(read_area(args.area), args.n, sonar, edges_of(args), args.heading, args.crs)
+    args.area_laid, args.side = laid, laid.side_m
+    return laid
+
+
 def placement_of(args: argparse.Namespace) -> Placement:
-    """The area's placement the arguments give: ``--origin LAT,LON``, ``--heading``, ``--crs``."""
+    """The area's placement the arguments give: the ``--area``'s, or ``--origin LAT,LON``,
+    ``--heading``, ``--crs``."""
     from recon_opt.models.placement import DEFAULT_ORIGIN, Placement
 
+    area = area_of(args)
+    if area is not None:
+        return area.placement
     lat, lon = DEFAULT_ORIGIN
     if args.origin is not None:
         parts = args.origin.split(",")

@@ -96,8 +96,11 @@ def mission_features(
     corridor, as GeoJSON features (dictionaries); each one's ``kind`` property says which."""
     first = _first(log)
     n, side = first.n, first.side_m
-    ring = [(0.0, 0.0), (side, 0.0), (side, side), (0.0, side), (0.0, 0.0)]
-    area = [[round(v, _DIGITS) for v in globe.lonlat(x, y)] for x, y in ring]
+    if globe.outline is not None:
+        area = [[round(v, _DIGITS) for v in p] for p in globe.outline.exterior.coords]
+    else:
+        ring = [(0.0, 0.0), (side, 0.0), (side, side), (0.0, side), (0.0, 0.0)]
+        area = [[round(v, _DIGITS) for v in globe.lonlat(x, y)] for x, y in ring]
     out = [_feature("Polygon", [area], kind="area", n=n, side_m=side, crs=globe.crs.to_string())]
     out.extend(_no_fly_features(no_fly, n, side, globe))
     for t in tracks(log):

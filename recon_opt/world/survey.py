@@ -7,6 +7,9 @@ import itertools
 import math
 from collections.abc import Sequence
 
+import numpy as np
+from numpy.typing import NDArray
+
 from recon_opt.models import Cell, Knowledge, ReconInputError, Seabed
 from recon_opt.models.grid import supercover
 from recon_opt.world.swath import Swath
@@ -20,21 +23,33 @@ __all__ = [
 ]
 
 
-def lawnmower_route(n: int) -> tuple[Cell, ...]:
+def lawnmower_route(n: int, no_fly: NDArray[np.bool_] | None = None) -> tuple[Cell, ...]:
     """The turning points of the phase-1 lawnmower on an ``n × n`` grid.
 
     Down column 0, along row ``n − 1`` to column ``n // 2``, up column
-    ``n // 2``, along row 0 to column ``n − 1``, down column ``n − 1``.
+    ``n // 2``, along row 0 to column ``n − 1``, down column ``n − 1``.  With ``no_fly``
+    cells (an area's outside, exclusion zones) each column's lane runs from its first to its
+    last free cell, and the lanes are joined between those ends (the legs go around no-fly
+    cells as every leg does).
 
     Examples
     --------
     >>> lawnmower_route(20)
     ((0, 0), (19, 0), (19, 10), (0, 10), (0, 19), (19, 19))
+    >>> zones = np.zeros((5, 5), dtype=bool); zones[0, :2] = zones[4, 2] = True
+    >>> lawnmower_route(5, zones)
+    ((1, 0), (4, 0), (3, 2), (0, 2), (0, 4), (4, 4))
     """
     if isinstance(n, bool) or not isinstance(n, int) or n < 3:
         raise ReconInputError(f"n must be an integer of at least 3, got n={n!r}")
     mid, last = n // 2, n - 1
-    return ((0, 0), (last, 0), (last, mid), (0, mid), (0, last), (last, last))
+
+    def lane(col: int) -> tuple[int, int]:
+        free = np.flatnonzero(~no_fly[:, col]) if no_fly is not None else np.array([])
+        return (int(free[0]), int(free[-1])) if free.size else (0, last)
+
+    (t0, b0), (tm, bm), (tl, bl) = lane(0), lane(mid), lane(last)
+    return ((t0, 0), (b0, 0), (bm, mid), (tm, mid), (tl, last), (bl, last))
 
 
 def lawnmower_shares(n: int, weights: Sequence[float]) -> tuple[tuple[Cell, ...], ...]:

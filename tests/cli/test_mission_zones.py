@@ -86,9 +86,9 @@ BOW_TIE = shapely_geometry.Polygon(
             "feature 0 is not a valid polygon: Self-intersection",
         ),
         (
-            _collection(shapely_geometry.box(-1.1300, 50.7720, -1.1280, 50.7730)),
+            _collection(shapely_geometry.box(-1.1300, 50.7540, -1.1290, 50.7740)),
             [],
-            "covers the launch cell",
+            "every cell of column 0 is no-fly",
         ),
         (_collection(*ZONES), ["--baseline", "certify"], "proved for open waters"),
         ({"type": "Feature"}, [], "must be a GeoJSON FeatureCollection"),
@@ -97,7 +97,7 @@ BOW_TIE = shapely_geometry.Polygon(
     ids=[
         "outside",
         "self-intersecting",
-        "over the launch",
+        "over column 0",
         "certify",
         "not a collection",
         "longitude out of range",

@@ -164,14 +164,14 @@ def test_a_four_class_map_keeps_its_no_fly_cells(general_truth: MinedSeabed) -> 
     assert mined_seabed_from_ascii(text) == general_truth
 
 
-def test_a_zone_outside_the_area_or_over_the_launch() -> None:
+def test_a_zone_outside_the_area_or_over_column_0() -> None:
     globe = Globe.of(SOLENT)
     far = shapely_geometry.box(-1.0, 50.0, -0.99, 50.01)
     with pytest.raises(ReconInputError, match="zone 0 lies outside the area"):
         zone_cells([far], 20, 2000.0, globe)
-    launch = shapely_geometry.box(-1.1300, 50.7720, -1.1280, 50.7730)
-    with pytest.raises(ReconInputError, match="covers the launch cell"):
-        lay_zones(random_seabed(20, 0.6, 2.0, 1), zone_cells([launch], 20, 2000.0, globe))
+    column = shapely_geometry.box(-1.1300, 50.7540, -1.1290, 50.7740)
+    with pytest.raises(ReconInputError, match="every cell of column 0 is no-fly"):
+        lay_zones(random_seabed(20, 0.6, 2.0, 1), zone_cells([column], 20, 2000.0, globe))
 
 
 def test_a_zone_that_cuts_off_a_pocket_says_so() -> None:

@@ -90,14 +90,15 @@ def test_open_waters_are_straight() -> None:
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        ("X..\n...\n...", "the launch cell \\(0, 0\\) is no-fly"),
+        ("X..\nX..\nX..", "every cell of column 0 is no-fly"),
+        ("X..\n...\n...", ""),
         ("..X.\n..X.\n.XX.\n....", ""),
         ("...\n.XX\n.X.", "cut the area in two: 1 free cells, the first \\(2, 2\\)"),
         ("...\n.X.\n..#", ""),
     ],
-    ids=["launch", "an L", "a pocket", "one cell"],
+    ids=["column 0", "the launch moved", "an L", "a pocket", "one cell"],
 )
-def test_seabeds_refuse_zones_over_the_launch_or_cutting_cells_off(text: str, message: str) -> None:
+def test_seabeds_refuse_zones_over_column_0_or_cutting_cells_off(text: str, message: str) -> None:
     if not message:
         assert seabed_from_ascii(text).no_fly_cells
         return
