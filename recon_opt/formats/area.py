@@ -14,7 +14,6 @@ the area when its centre is (shapely); the others are no-fly.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,8 +22,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from recon_opt.formats.documents import read_text
 from recon_opt.formats.extras import require
+from recon_opt.formats.geojson import read_features
 from recon_opt.models import ReconInputError
 from recon_opt.models.placement import Placement
 
@@ -88,14 +87,8 @@ def _area(path: Path) -> Area:
     import shapely
     from shapely.validation import explain_validity
 
-    try:
-        doc = json.loads(read_text(path, "area file"))
-    except json.JSONDecodeError as exc:
-        raise ReconInputError(f"is not valid JSON: {exc.msg} at line {exc.lineno}") from None
-    if not isinstance(doc, dict) or doc.get("type") != "FeatureCollection":
-        raise ReconInputError("must be a GeoJSON FeatureCollection")
     polygons, edges = [], {}
-    for k, feature in enumerate(doc.get("features") or []):
+    for k, feature in enumerate(read_features(path, "area file")):
         try:
             geometry = shapely.geometry.shape(feature["geometry"])
         except (AttributeError, KeyError, TypeError, ValueError, shapely.errors.ShapelyError):

@@ -12,7 +12,7 @@ from recon_opt.formats.documents import read_text
 from recon_opt.formats.extras import require
 from recon_opt.models import ReconInputError
 
-__all__ = ["read_polygons"]
+__all__ = ["read_features", "read_polygons"]
 
 _UNREADABLE = (AttributeError, KeyError, TypeError, ValueError)
 """What shapely raises, besides its own errors, on a geometry it cannot read."""
@@ -34,7 +34,7 @@ def read_polygons(path: Path, what: str) -> list[tuple[Any, dict[str, Any]]]:
     from shapely.validation import explain_validity
 
     out = []
-    for k, feature in enumerate(_features(path, what)):
+    for k, feature in enumerate(read_features(path, what)):
         where = f"feature {k}"
         if not isinstance(feature, dict):
             raise ReconInputError(f"{where} is not a GeoJSON feature")
@@ -50,7 +50,7 @@ def read_polygons(path: Path, what: str) -> list[tuple[Any, dict[str, Any]]]:
     return out
 
 
-def _features(path: Path, what: str) -> list[Any]:
+def read_features(path: Path, what: str) -> list[Any]:
     """The features of a GeoJSON FeatureCollection in WGS 84 (a legacy ``crs`` member must
     say so)."""
     try:
