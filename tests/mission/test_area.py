@@ -3,7 +3,7 @@ open Solent, with two exclusion zones (a wreck and a spoil ground). Every leg of
 and of each baseline is re-read from the GeoJSON and checked by independent geometry (pyproj
 into UTM 30N, shapely): no leg meets a zone, every leg keeps within the area (within half a
 cell's diagonal of its outline: a cell is in the area when its centre is), the corridor joins
-the mouth to the sea and the audit holds; then the same from the command line."""
+the mouth to the sea and the audit holds; a fleet's too; then the same from the command line."""
 
 from __future__ import annotations
 
@@ -17,6 +17,8 @@ import shapely.geometry as shapely_geometry
 from shapely.ops import transform
 
 from recon_opt.cli import main
+from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
+from recon_opt.fleet.log import audit_fleet
 from recon_opt.formats.area import lay_area, read_area
 from recon_opt.formats.globe import Globe
 from recon_opt.formats.zones import lay_zones, read_zones, zone_cells
@@ -24,6 +26,7 @@ from recon_opt.mission.audit import audit
 from recon_opt.mission.baselines import run_baseline
 from recon_opt.mission.loop import MissionConfig, run_mission
 from recon_opt.models import MissionLog, Outcome, Seabed
+from recon_opt.models.fleet import FleetLog
 from recon_opt.report.mission_files import mission_geojson
 from recon_opt.world.seabed import random_seabed
 
@@ -42,7 +45,7 @@ def _laid(seed: int) -> tuple[Seabed, Globe]:
     return laid.seabed, globe
 
 
-def _check_flown(log: MissionLog, seabed: Seabed, globe: Globe) -> None:
+def _check_flown(log: MissionLog | FleetLog, seabed: Seabed, globe: Globe) -> None:
     doc = json.loads(mission_geojson(log, globe))
     zones = [transform(TO_UTM, z) for z in read_zones(ZONES)]
     outline = transform(TO_UTM, read_area(AREA).polygon)
@@ -56,7 +59,8 @@ def _check_flown(log: MissionLog, seabed: Seabed, globe: Globe) -> None:
     for props, line in lines:
         assert not any(line.intersects(z) for z in zones), props
         assert outline.buffer(margin).contains(line), props
-    assert not set(log.corridor_cells) & set(seabed.no_fly_cells)
+    first = log.vehicles[0] if isinstance(log, FleetLog) else log
+    assert not set(first.corridor_cells) & set(seabed.no_fly_cells)
 
 
 @pytest.mark.parametrize("seed", [13, 14, 15])
@@ -76,6 +80,18 @@ def test_the_baselines_over_the_harbour_approach(kind: str) -> None:
     log = run_baseline(seabed, kind)
     _check_flown(log, seabed, globe)
     assert log.outcome is Outcome.CORRIDOR
+
+
+def test_a_fleet_over_the_harbour_approach() -> None:
+    """Two vehicles launch, meet and fly in the area and out of the zones, and the fleet's
+    audit holds."""
+    seabed, globe = _laid(13)
+    log = run_fleet_mission(
+        seabed, FleetConfig.identical(2), MissionConfig(seed=13, time_limit=1.0)
+    )
+    _check_flown(log, seabed, globe)
+    audit_fleet(log, seabed)
+    assert not {s.place for s in log.surfacings} & set(seabed.no_fly_cells)
 
 
 def test_the_harbour_mission_from_the_command_line(
