@@ -214,7 +214,9 @@ def test_a_placement_needs_a_file_to_place(
 ) -> None:
     assert main(["mission", "--n", "8", *placing]) == 2
     err = capsys.readouterr().err
-    assert "places the area: give --area, --product, --zones, --geojson, --kml, --csv or --html" in err
+    assert (
+        "places the area: give --area, --product, --zones, --geojson, --kml, --csv or --html" in err
+    )
 
 
 def test_plans_and_the_corridor(mission: MissionLog, fleet: FleetLog) -> None:
