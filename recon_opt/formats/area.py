@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from recon_opt.formats.extras import require
-from recon_opt.formats.geojson import read_features
+from recon_opt.formats.geojson import check_polygon, read_geometries
 from recon_opt.models import ReconInputError
 from recon_opt.models.placement import Placement
 
@@ -84,23 +84,14 @@ def read_area(path: str | Path) -> Area:
 
 def _area(path: Path) -> Area:
     require("operating areas")
-    import shapely
-    from shapely.validation import explain_validity
-
     polygons, edges = [], {}
-    for k, feature in enumerate(read_features(path, "area file")):
-        try:
-            geometry = shapely.geometry.shape(feature["geometry"])
-        except (AttributeError, KeyError, TypeError, ValueError, shapely.errors.ShapelyError):
-            raise ReconInputError(f"feature {k} has no geometry shapely can read") from None
+    for k, (geometry, properties) in enumerate(read_geometries(path, "area file")):
         _check_degrees(geometry, k)
         if geometry.geom_type == "Polygon":
-            if not geometry.is_valid:
-                why = explain_validity(geometry)
-                raise ReconInputError(f"feature {k} is not a valid polygon: {why}")
+            check_polygon(geometry, k)
             polygons.append(geometry)
         elif geometry.geom_type == "LineString":
-            name = (feature.get("properties") or {}).get("name")
+            name = properties.get("name")
             if not isinstance(name, str) or not name.strip() or name in edges:
                 raise ReconInputError(f"feature {k}: an edge needs a name of its own")
             edges[name] = geometry
@@ -178,8 +169,8 @@ def lay_area(
     corner = (x0, y0 - (side - (y1 - y0)) / 2)  # the area centred across the grid
     local = [shapely.affinity.translate(g, -corner[0], -corner[1]) for g in frame]
     outside = _outside(local[0], n, cell)
-    if lines:
-        _check_ends(local[0], local[1:], edges or ("", ""), side, cell)
+    if edges is not None:
+        _check_ends(local[0], local[1:], edges, side, cell)
     for col, end in ((0, "first"), (n - 1, "last")):
         if outside[:, col].all():
             raise ReconInputError(
@@ -236,11 +227,10 @@ def _check_ends(
     for line, name, (low, high) in zip(
         lines, names, ((0.0, cell), (side - cell, side)), strict=True
     ):
-        points = shapely.points(shapely.get_coordinates(line))
-        if shapely.distance(polygon.exterior, points).max() > _ON_BOUNDARY_M:
+        vertices = shapely.get_coordinates(line)
+        if shapely.distance(polygon.exterior, shapely.points(vertices)).max() > _ON_BOUNDARY_M:
             raise ReconInputError(f"the edge {name!r} does not run along the area's boundary")
-        xs = shapely.get_coordinates(line)[:, 0]
-        if xs.min() < low - 1e-6 or xs.max() > high + 1e-6:
+        if vertices[:, 0].min() < low - 1e-6 or vertices[:, 0].max() > high + 1e-6:
             raise ReconInputError(
                 f"the edge {name!r} is not an end of the area: the grid runs from the start "
                 "edge to the end edge, and each must lie within a cell of its end"

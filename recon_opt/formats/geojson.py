@@ -12,7 +12,7 @@ from recon_opt.formats.documents import read_text
 from recon_opt.formats.extras import require
 from recon_opt.models import ReconInputError
 
-__all__ = ["read_features", "read_polygons"]
+__all__ = ["check_polygon", "read_features", "read_geometries", "read_polygons"]
 
 _UNREADABLE = (AttributeError, KeyError, TypeError, ValueError)
 """What shapely raises, besides its own errors, on a geometry it cannot read."""
@@ -30,8 +30,19 @@ def read_polygons(path: Path, what: str) -> list[tuple[Any, dict[str, Any]]]:
         What the file is, for the message if it cannot be read (``"seabed product"``).
     """
     require("seabed products")
+    out = read_geometries(path, what)
+    for k, (geometry, _) in enumerate(out):
+        if geometry.geom_type not in ("Polygon", "MultiPolygon"):
+            raise ReconInputError(f"feature {k} is a {geometry.geom_type}, not a polygon")
+        check_polygon(geometry, k)
+    return out
+
+
+def read_geometries(path: Path, what: str) -> list[tuple[Any, dict[str, Any]]]:
+    """Each feature's geometry (shapely, in longitude and latitude) and properties, as
+    :func:`read_polygons` reads them but of any type (shapely must be installed: the caller
+    asks for its feature)."""
     import shapely
-    from shapely.validation import explain_validity
 
     out = []
     for k, feature in enumerate(read_features(path, what)):
@@ -42,12 +53,16 @@ def read_polygons(path: Path, what: str) -> list[tuple[Any, dict[str, Any]]]:
             geometry = shapely.geometry.shape(feature.get("geometry"))
         except (*_UNREADABLE, shapely.errors.ShapelyError) as exc:
             raise ReconInputError(f"{where} has no geometry shapely can read ({exc})") from None
-        if geometry.geom_type not in ("Polygon", "MultiPolygon"):
-            raise ReconInputError(f"{where} is a {geometry.geom_type}, not a polygon")
-        if not geometry.is_valid:
-            raise ReconInputError(f"{where} is not a valid polygon: {explain_validity(geometry)}")
         out.append((geometry, feature.get("properties") or {}))
     return out
+
+
+def check_polygon(geometry: Any, k: int) -> None:
+    """Refuse feature ``k``'s polygon if it is not valid, saying why (shapely)."""
+    from shapely.validation import explain_validity
+
+    if not geometry.is_valid:
+        raise ReconInputError(f"feature {k} is not a valid polygon: {explain_validity(geometry)}")
 
 
 def read_features(path: Path, what: str) -> list[Any]:

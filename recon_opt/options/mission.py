@@ -490,8 +490,8 @@ def _no_fly(
         raise ReconInputError(
             "--baseline certify: the certifying oracle's bound is proved for open waters"
         )
-    outside = np.zeros((seabed.n, seabed.n), dtype=bool) if area is None else area.outside
-    zones = np.zeros_like(outside)
+    outside = None if area is None else area.outside
+    zones = np.zeros((seabed.n, seabed.n), dtype=bool)
     if args.zones is not None:
         globe = Globe.of(placement_of(args))
         zones = zone_cells(read_zones(args.zones), seabed.n, seabed.side_m, globe, outside)

@@ -45,7 +45,7 @@ def lawnmower_route(n: int, no_fly: NDArray[np.bool_] | None = None) -> tuple[Ce
     mid, last = n // 2, n - 1
 
     def lane(col: int) -> tuple[int, int]:
-        free = np.flatnonzero(~no_fly[:, col]) if no_fly is not None else np.array([])
+        free = np.arange(n) if no_fly is None else np.flatnonzero(~no_fly[:, col])
         return (int(free[0]), int(free[-1])) if free.size else (0, last)
 
     (t0, b0), (tm, bm), (tl, bl) = lane(0), lane(mid), lane(last)
