@@ -167,7 +167,7 @@ def _round_line(record: RoundRecord, label: str) -> str:
     """One progress line of a mission round."""
     from recon_opt.models import RoundStatus
 
-    if record.status is RoundStatus.BARRIER:
+    if record.status in (RoundStatus.BARRIER, RoundStatus.PATH):
         return f"{label}: {record.note}"
     gap = "" if record.gap is None else f", gap {record.gap:.1%}"
     return (

@@ -556,6 +556,10 @@ def fleet_config(config: MissionConfig | None) -> MissionConfig:
         raise ReconInputError(
             f"a fleet is planned on the coverage objective, got objective {cfg.objective!r}"
         )
+    if cfg.search != "plan":
+        raise ReconInputError(
+            f"a fleet plans its rounds on hypotheses as a team: search 'plan', got {cfg.search!r}"
+        )
     return cfg
 
 

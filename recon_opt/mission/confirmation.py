@@ -37,6 +37,8 @@ __all__ = [
     "end_first",
     "expected_attempt_m",
     "expected_end_first",
+    "failed",
+    "fly_along",
     "nearer_end_first",
     "traverse",
 ]
@@ -142,28 +144,35 @@ def end_first(
 def traverse(vehicle: AUV, corridor: Corridor, order: str) -> bool:
     """Phase 3: fly ``corridor`` in ``order`` (one of :data:`PHASE3_ORDERS`); False as soon as
     one of its cells is observed complex, True once it is flown whole."""
-    cells = set(corridor.cells)
-
-    def failed() -> bool:
-        complex_cells = vehicle.knowledge.known_complex
-        return any(complex_cells[c] for c in cells)
-
     if order in END_ORDERS:
         verts = end_first(corridor, vehicle.knowledge, vehicle.pos, order, vehicle.swath)
     elif order == "least-certain":
         chance = flat_chance(vehicle.knowledge)
+        cells = corridor.cells
         while doubtful := [c for c in cells if vehicle.knowledge.at(c) is CellState.UNKNOWN]:
             pos = vehicle.pos
             target = min(doubtful, key=lambda c: (chance[c], math.dist(c, pos), c))
             vehicle.fly(target, Phase.CONFIRM)
-            if failed():
+            if failed(vehicle, corridor):
                 return False
         verts = nearer_end_first(corridor, vehicle.pos)
     else:
         orders = ", ".join(PHASE3_ORDERS)
         raise ReconInputError(f"phase 3 order must be one of {orders}, got {order!r}")
+    return fly_along(vehicle, corridor, verts)
+
+
+def failed(vehicle: AUV, corridor: Corridor) -> bool:
+    """Whether a cell of ``corridor`` is known complex to ``vehicle``."""
+    complex_cells = vehicle.knowledge.known_complex
+    return any(complex_cells[c] for c in corridor.cells)
+
+
+def fly_along(vehicle: AUV, corridor: Corridor, verts: Sequence[Cell]) -> bool:
+    """Fly to ``corridor``'s vertices ``verts`` in turn (phase 3); False as soon as one of its
+    cells is observed complex, True once all are flown."""
     for v in verts:
         vehicle.fly(v, Phase.CONFIRM)
-        if failed():
+        if failed(vehicle, corridor):
             return False
     return True

@@ -14,7 +14,8 @@ failure: it becomes an anchor and the round is planned again.  Phase 3 flies fro
 the nearer end of the candidate and along it (or in another order, see
 :mod:`recon_opt.mission.confirmation`); all flat ends the mission,
 a complex cell sends it back to phase 2.  When no waypoint is left to
-check, one more column is surveyed.  The mission also ends when no passage
+check, one more column is surveyed.  With ``search="paths"`` the rounds attempt the likeliest
+paths instead of planning (:mod:`recon_opt.mission.paths`).  The mission also ends when no passage
 is proven or the endurance would run out.  Every mission is audited
 against the ground truth.
 """
@@ -34,6 +35,7 @@ from recon_opt.formats.tables import table
 from recon_opt.mission.audit import AuditError, audit
 from recon_opt.mission.baselines import BASELINES, run_baseline
 from recon_opt.mission.confirmation import PHASE3_ORDERS, corridor_index, traverse
+from recon_opt.mission.paths import SEARCHES, fly_attempt, path_step
 from recon_opt.mission.proofs import BARRIER_ROUTES, BARRIER_WEIGHS, ProofPlan, plan_proof
 from recon_opt.mission.summaries import final_knowledge, mission_summary
 from recon_opt.mission.vehicle import AUV, EnduranceSpentError, StoppedError
@@ -212,6 +214,12 @@ class MissionConfig:
         ``1 − (1 − confidence) · confidence_learning^k``: each failure takes this share of the
         doubt allowed so far.  In (0, 1]; default 0.5 (1: the confidence never changes, the
         loop of 0.2.0 and a fleet's rule).
+    search
+        How phase 2 looks for a corridor, one of :data:`~recon_opt.mission.paths.SEARCHES`:
+        ``"plan"`` (default: rounds planned on hypotheses by ``planner``, the paper's loop) or
+        ``"paths"`` (the likeliest paths attempted in turn, :mod:`recon_opt.mission.paths`;
+        the planner, objective, confidence and barrier rules then play no part, the barrier
+        check does).
     """
 
     planner: str = "auto"
@@ -235,6 +243,7 @@ class MissionConfig:
     barrier_route: str = "expected"
     barrier_weigh: str = "expected"
     confidence_learning: float = 0.5
+    search: str = "plan"
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -280,6 +289,10 @@ class MissionConfig:
                 f"got {self.barrier_weigh!r}"
             )
         check_confidence_learning(self.confidence_learning)
+        if self.search not in SEARCHES:
+            raise ReconInputError(
+                f"search must be one of {', '.join(SEARCHES)}, got {self.search!r}"
+            )
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
@@ -692,7 +705,7 @@ def flight_log(
     cfg, v = flight.cfg, flight.vehicle
     known = known_corridor(v.knowledge) if outcome is Outcome.CORRIDOR else None
     return MissionLog(
-        method=cfg.planner
+        method=("paths" if cfg.search == "paths" else cfg.planner)
         + ("+barrier" if cfg.barrier_check else "")
         + ("" if cfg.objective == "coverage" else f"+{cfg.objective}"),
         n=flight.seabed.n,
@@ -760,6 +773,10 @@ class SingleFlight:
         try:
             v.fly_route(list(self.lawnmower), Phase.SURVEY)
             while not self.proven():
+                if self.cfg.search == "paths":
+                    if (found := self._path_round()) is not None:
+                        return Outcome.CORRIDOR, found
+                    continue
                 hyps = generate_hypotheses(v.knowledge, self.layers, self.cfg.beta)
                 cand = candidate_corridor(v.knowledge, self.layers, hyps)
                 v.round += 1
@@ -814,6 +831,36 @@ class SingleFlight:
 
     def _replanned(self, replan: Replan) -> None:
         self.replans.append(replan)
+
+    def _path_round(self) -> Corridor | None:
+        """A round of the path search (:mod:`recon_opt.mission.paths`): fly a corridor known
+        flat whole, check a barrier, or fly an attempt; the corridor confirmed, if any."""
+        v = self.vehicle
+        known = known_corridor(v.knowledge)
+        if known is not None:
+            traverse(v, known, "nearer-end")
+            return known if self.certified(known) else None
+        v.round += 1
+        began = time.perf_counter()
+        step = path_step(v.knowledge, v.pos, v.swath, self.cfg.barrier_check)
+        if (proof := step.proof) is not None:
+            self._record(check_barrier(v, proof.barrier, time.perf_counter() - began, proof.route))
+            return None
+        attempt = step.attempt
+        assert attempt is not None  # no path open is no passage proven
+        corridor = attempt.corridor
+        unknown = sum(1 for c in corridor.cells if v.knowledge.unknown_mask[c])
+        way = f"{attempt.probes} probed" if attempt.probes else "flown along"
+        note = f"path attempt: {unknown} unknown cells, {way}, chance {attempt.chance:.2f}"
+        plan = (v.pos, *attempt.route)
+        elapsed = time.perf_counter() - began
+        self._record(
+            RoundRecord(v.round, 0, 0, RoundStatus.PATH, math.nan, None, None, elapsed, plan, note)
+        )
+        self.attempts += 1
+        if fly_attempt(v, attempt) and self.certified(corridor):
+            return corridor
+        return None
 
     def _plan_round(self, hyps: HypothesisSet) -> None:
         """Plan a round on its hypotheses ``hyps`` and fly it until a planned waypoint is

@@ -49,7 +49,8 @@ class Leg:
 
 
 class RoundStatus(Enum):
-    """How a phase-2 round ended: its solve's status, or a barrier check instead of a plan."""
+    """How a phase-2 round ended: its solve's status, or a barrier check or path attempt instead
+    of a plan."""
 
     OPTIMAL = "OPTIMAL"
     FEASIBLE = "FEASIBLE"
@@ -59,7 +60,9 @@ class RoundStatus(Enum):
     INFEASIBLE = "INFEASIBLE"
     ERROR = "ERROR"
     BARRIER = "BARRIER"
-    """The round checked the smallest barrier instead of planning."""
+    """The round checked a barrier instead of planning."""
+    PATH = "PATH"
+    """The round attempted the likeliest path instead of planning (the path search)."""
 
     @classmethod
     def of(cls, status: SolveStatus) -> RoundStatus:

@@ -75,6 +75,7 @@ FLIGHT_OPTIONS = (
     "barrier_route",
     "barrier_weigh",
     "confidence_learning",
+    "search",
     "lam",
     "beta",
     "planner_seed",
@@ -102,6 +103,7 @@ def add_mission_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--planner", choices=m.PLANNERS, help="the phase-2 planner (default auto)")
     p.add_argument("--baseline", choices=BASELINES, help="fly a baseline instead of a planner")
     _planner_limits(p)
+    _search_arg(p)
     _loop_rules(p)
     reward_args(p)
     objective_arg(p)
@@ -142,6 +144,21 @@ def _planner_limits(p: argparse.ArgumentParser) -> None:
         default=m.DEFAULT_ROUND_GAP,
         help="accept a round's plan once within this relative gap "
         f"(default {m.DEFAULT_ROUND_GAP:g})",
+    )
+
+
+def _search_arg(p: argparse.ArgumentParser) -> None:
+    """How phase 2 looks for a corridor: planned rounds, or the likeliest paths."""
+    from recon_opt.mission.loop import MissionConfig
+    from recon_opt.mission.paths import SEARCHES
+
+    p.add_argument(
+        "--search",
+        choices=SEARCHES,
+        default=MissionConfig().search,
+        help="how phase 2 looks for a corridor: rounds planned on hypotheses by --planner "
+        "(plan, the paper's loop; default), or the likeliest paths attempted in turn, each "
+        "chosen again after a failure (paths; one vehicle)",
     )
 
 
@@ -390,6 +407,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         return _replayed(args)
     if args.baseline is not None and args.planner is not None:
         raise ReconInputError("--planner and --baseline exclude each other: baselines do not plan")
+    _check_path_search(args)
     if args.endurance <= 0:
         raise ReconInputError(f"endurance must be a positive distance, got {args.endurance}")
     area = area_of(args)
@@ -448,6 +466,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         phase3_order=args.phase3_order,
         sonar_range_m=sonar,
         anchor_spacing_m=args.anchor_spacing,
+        search=args.search,
         **_barrier_rules(args, fleet is not None),
     )
     return MissionSpec(
@@ -510,6 +529,19 @@ def _world_of(args: argparse.Namespace) -> tuple[Seabed, MinedSeabed | None, Sen
     sensing = sensing_of(args)
     truth = make_truth(args, sensing)
     return truth.seabed, truth, sensing
+
+
+def _check_path_search(args: argparse.Namespace) -> None:
+    """With ``--search paths``, refuse what it cannot fly with: a baseline, a planner, a fleet."""
+    if args.search != "paths":
+        return
+    for given, what in (
+        (args.baseline is not None, "--baseline: baselines do not search"),
+        (args.planner is not None, "--planner: the path search plans no rounds"),
+        (args.vehicles != 1 or args.fleet is not None, "a fleet: it flies one vehicle"),
+    ):
+        if given:
+            raise ReconInputError(f"--search paths cannot be given with {what}")
 
 
 def _barrier_rules(args: argparse.Namespace, fleet: bool) -> dict[str, Any]:

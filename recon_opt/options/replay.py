@@ -67,6 +67,7 @@ PREDATED_SETTINGS: dict[str, Any] = {
     "barrier_route": "nearest",
     "barrier_weigh": "odds",
     "confidence_learning": 1.0,
+    "search": "plan",
 }
 """The settings a log written before they existed does not record, each with the value its
 mission flew: such a log is flown again with these (the barrier weighed after the candidate's

@@ -6,6 +6,7 @@ import heapq
 import itertools
 import math
 from collections import deque
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -30,6 +31,7 @@ __all__ = [
     "candidate_corridor",
     "connects_sides",
     "corners",
+    "corridor_through",
     "flat_corridor_exists",
     "known_corridor",
     "no_passage_proven",
@@ -142,13 +144,20 @@ def candidate_corridor(
         _, path = nx.multi_source_dijkstra(graph, sources, target=sink, weight="weight")
     except nx.NetworkXNoPath:
         return None
-    vertices = tuple(path[:-1])
+    return corridor_through(path[:-1], knowledge)
+
+
+def corridor_through(vertices: Sequence[Cell], knowledge: Knowledge) -> Corridor:
+    """The corridor through ``vertices``: every cell its legs touch, and the fraction of them
+    ``knowledge`` knows flat."""
     cells = sorted(
         {c for a, b in itertools.pairwise(vertices) for c in supercover(a, b)} | {vertices[0]}
     )
     flat = knowledge.known_flat
     fraction = sum(1 for c in cells if flat[c]) / len(cells)
-    return Corridor(vertices, tuple(cells), fraction, route_length_m(vertices, knowledge.cell_m))
+    return Corridor(
+        tuple(vertices), tuple(cells), fraction, route_length_m(vertices, knowledge.cell_m)
+    )
 
 
 def corners(cells: list[Cell]) -> list[Cell]:
@@ -186,8 +195,7 @@ def known_corridor(knowledge: Knowledge) -> Corridor | None:
         )
         legs.append(path[j])
         i = j
-    cells = sorted({c for a, b in itertools.pairwise(legs) for c in supercover(a, b)} | {legs[0]})
-    return Corridor(tuple(legs), tuple(cells), 1.0, route_length_m(legs, knowledge.cell_m))
+    return corridor_through(legs, knowledge)
 
 
 def _least_path(passable: NDArray[np.bool_]) -> list[Cell] | None:

@@ -32,9 +32,11 @@ __all__ = [
     "LENGTHS",
     "SCORE_CLIP",
     "ReliabilityBin",
+    "check_kernel",
     "fit_length",
     "flat_chance",
     "kernel_factor",
+    "kernel_sums",
     "reliability",
 ]
 
@@ -54,7 +56,7 @@ def kernel_factor(n: int, length: float) -> NDArray[np.float64]:
     return factor
 
 
-def _sums(
+def kernel_sums(
     knowledge: Knowledge, length: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
     """Kernel-weighted counts of observed flat and observed cells around every cell, and the
@@ -69,7 +71,8 @@ def _sums(
     return near_flat, near_seen, float(flat.sum() / seen.sum())
 
 
-def _check(length: float, prior_weight: float) -> None:
+def check_kernel(length: float, prior_weight: float) -> None:
+    """Refuse a correlation length or prior weight that is not a positive number."""
     if not (math.isfinite(length) and length > 0):
         raise ReconInputError(
             f"correlation length must be a positive number of cells, got {length}"
@@ -97,8 +100,8 @@ def flat_chance(
     """
     if length is None:
         length = fit_length(knowledge, prior_weight=prior_weight)
-    _check(length, prior_weight)
-    near_flat, near_seen, f = _sums(knowledge, length)
+    check_kernel(length, prior_weight)
+    near_flat, near_seen, f = kernel_sums(knowledge, length)
     p = (prior_weight * f + near_flat) / (prior_weight + near_seen)
     p[knowledge.known_flat] = 1.0
     p[knowledge.known_complex] = 0.0
@@ -107,7 +110,7 @@ def flat_chance(
 
 def _held_out_score(knowledge: Knowledge, length: float, prior_weight: float) -> float:
     """The mean log-likelihood of the observed cells, each predicted from the others."""
-    near_flat, near_seen, f = _sums(knowledge, length)
+    near_flat, near_seen, f = kernel_sums(knowledge, length)
     flat, cplx = knowledge.known_flat, knowledge.known_complex
     # leave the cell itself out: its own weight is k(0) = 1
     p_flat = (prior_weight * f + near_flat[flat] - 1.0) / (prior_weight + near_seen[flat] - 1.0)
@@ -129,7 +132,7 @@ def fit_length(
     if not lengths:
         raise ReconInputError("lengths must name at least one correlation length")
     for length in lengths:
-        _check(length, prior_weight)
+        check_kernel(length, prior_weight)
     scores = [_held_out_score(knowledge, length, prior_weight) for length in lengths]
     return lengths[int(np.argmax(scores))]
 
