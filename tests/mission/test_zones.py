@@ -93,9 +93,11 @@ def test_the_zones_cells_hold_the_zones(seabed: Seabed) -> None:
         assert cells.buffer(1e-6).contains(_utm(zone))
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3])
-def test_no_leg_of_the_mission_meets_a_zone(seabed: Seabed, seed: int) -> None:
-    log = run_mission(seabed, MissionConfig(seed=seed, time_limit=1.0))
+@pytest.mark.parametrize(
+    ("seed", "search"), [(1, "plan"), (2, "plan"), (3, "plan"), (1, "paths"), (2, "paths")]
+)
+def test_no_leg_of_the_mission_meets_a_zone(seabed: Seabed, seed: int, search: str) -> None:
+    log = run_mission(seabed, MissionConfig(seed=seed, time_limit=1.0, search=search))
     assert _legs_meeting_zones(log) == []
     audit(log, seabed)
     assert not set(log.corridor_cells) & set(seabed.no_fly_cells)
