@@ -293,6 +293,11 @@ class MissionConfig:
             raise ReconInputError(
                 f"search must be one of {', '.join(SEARCHES)}, got {self.search!r}"
             )
+        if self.search == "paths" and (self.planner, self.objective) != ("auto", "coverage"):
+            raise ReconInputError(
+                "the path search plans no rounds: planner 'auto' and objective 'coverage', got "
+                f"{self.planner!r} and {self.objective!r}"
+            )
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")

@@ -538,6 +538,7 @@ def _check_path_search(args: argparse.Namespace) -> None:
     for given, what in (
         (args.baseline is not None, "--baseline: baselines do not search"),
         (args.planner is not None, "--planner: the path search plans no rounds"),
+        (args.objective != "coverage", "--objective: the path search plans no rounds"),
         (args.vehicles != 1 or args.fleet is not None, "a fleet: it flies one vehicle"),
     ):
         if given:

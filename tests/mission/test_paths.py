@@ -137,6 +137,7 @@ BAD_ARGV = [
     (["--search", "dijkstra"], "invalid choice: 'dijkstra'"),
     (["--search", "paths", "--baseline", "full"], "--search paths cannot be given with --baseline"),
     (["--search", "paths", "--planner", "mip"], "--search paths cannot be given with --planner"),
+    (["--search", "paths", "--objective", "mf"], "--search paths cannot be given with --objective"),
     (["--search", "paths", "--vehicles", "2"], "--search paths cannot be given with a fleet"),
 ]
 
@@ -159,6 +160,8 @@ def test_bad_options_exit_2(
     [
         ({"search": "path"}, "search must be one of plan, paths, got 'path'"),
         ({"search": None}, "search must be one of plan, paths, got None"),
+        ({"search": "paths", "planner": "mip"}, "the path search plans no rounds: planner 'auto'"),
+        ({"search": "paths", "objective": "mf"}, "and objective 'coverage', got 'auto' and 'mf'"),
     ],
 )
 def test_bad_settings_are_refused(settings: dict[str, object], message: str) -> None:
