@@ -218,8 +218,9 @@ class MissionConfig:
         How phase 2 looks for a corridor, one of :data:`~recon_opt.mission.paths.SEARCHES`:
         ``"plan"`` (default: rounds planned on hypotheses by ``planner``, the paper's loop) or
         ``"paths"`` (the likeliest paths attempted in turn, :mod:`recon_opt.mission.paths`;
-        the planner, objective, confidence and barrier rules then play no part, the barrier
-        check does).
+        the planner and its limits, the objective and rewards, the confidence and its learning,
+        the horizon, the replanning rule, phase 3's order, the anchor spacing and the barrier
+        rules then play no part, the barrier check does).
     """
 
     planner: str = "auto"
