@@ -30,6 +30,7 @@ import math
 from collections.abc import Iterable, Sequence
 
 import numpy as np
+from numpy.typing import NDArray
 
 from recon_opt.models import Cell, Knowledge, ReconInputError
 from recon_opt.world.flat_chance import check_kernel, fit_length, kernel_factor, kernel_sums
@@ -54,7 +55,18 @@ def fit_chain_weight(
     observed flat cell (4-adjacent) from all the other observed cells, that neighbour counted
     ``c`` times (leave-one-out log-likelihood; ties go to the smaller); the smallest weight when
     no such pair is observed."""
-    near_flat, near_seen, f = kernel_sums(knowledge, length)
+    return _fitted_weight(knowledge, kernel_sums(knowledge, length), length, prior_weight, weights)
+
+
+def _fitted_weight(
+    knowledge: Knowledge,
+    sums: tuple[NDArray[np.float64], NDArray[np.float64], float],
+    length: float,
+    prior_weight: float,
+    weights: tuple[float, ...],
+) -> float:
+    """:func:`fit_chain_weight` from the knowledge's kernel ``sums`` at ``length``."""
+    near_flat, near_seen, f = sums
     flat, seen = knowledge.known_flat, knowledge.known_flat | knowledge.known_complex
     pair = math.exp(-1.0 / (2.0 * length * length))  # the kernel between 4-adjacent cells
     scores = np.zeros(len(weights))
@@ -115,10 +127,13 @@ class ChainedChance:
         check_kernel(self.length, prior_weight)
         if weight is not None and not (math.isfinite(weight) and weight >= 0):
             raise ReconInputError(f"chain weight must be a number >= 0, got {weight!r}")
+        sums = kernel_sums(knowledge, self.length)
         self.weight = (
-            fit_chain_weight(knowledge, self.length, prior_weight) if weight is None else weight
+            _fitted_weight(knowledge, sums, self.length, prior_weight, CHAIN_WEIGHTS)
+            if weight is None
+            else weight
         )
-        self.near_flat, self.near_seen, self.flat_fraction = kernel_sums(knowledge, self.length)
+        self.near_flat, self.near_seen, self.flat_fraction = sums
         self.prior_weight = prior_weight
         self._g = kernel_factor(knowledge.n, self.length)
 
