@@ -29,6 +29,7 @@ from recon_opt.fleet.vehicle import FleetVehicle
 from recon_opt.mission.general import audit_risk, risk_report
 from recon_opt.mission.loop import MissionConfig
 from recon_opt.mission.sensing import LOOK_STREAM, SensingAUV
+from recon_opt.mission.vehicle import Decided
 from recon_opt.models import Cell, Corridor, Knowledge, Phase, RoundRecord
 from recon_opt.models.classes import MinedSeabed
 from recon_opt.models.evidence import Look
@@ -77,11 +78,11 @@ class SensingFleetVehicle(SensingAUV, FleetVehicle):
         super()._look(cells)
         self.own.extend(self.looks[known:])
 
-    def fly(self, target: Cell, phase: Phase) -> None:
+    def fly(self, target: Cell, phase: Phase, until: Decided | None = None) -> None:
         """Fly to ``target`` as a fleet's routes were timed: flying to the cell it is over is
         no leg (a pass over it again is flown only to certify a corridor, where the time
         allows)."""
-        FleetVehicle.fly(self, target, phase)
+        FleetVehicle.fly(self, target, phase, until)
 
     def seen_corridor(self) -> Corridor | None:
         """A corridor through cells it has cleared whose risk is within ``r*``, which decides

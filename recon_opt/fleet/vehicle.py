@@ -14,7 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from recon_opt.mission.loop import MissionConfig
-from recon_opt.mission.vehicle import AUV
+from recon_opt.mission.vehicle import AUV, Decided
 from recon_opt.models import (
     AnchorLayers,
     Cell,
@@ -85,11 +85,11 @@ class FleetVehicle(AUV):
         """The waypoints of the other vehicles' plans since the last exchange, assumed complex
         when it replans alone (plans assume every search fails)."""
 
-    def fly(self, target: Cell, phase: Phase) -> None:
+    def fly(self, target: Cell, phase: Phase, until: Decided | None = None) -> None:
         """Fly a leg and advance the clock; raise :class:`DecidedError` once what it knows
         proves no passage or holds a corridor of cells seen flat."""
         flown = len(self.legs)
-        super().fly(target, phase)
+        super().fly(target, phase, until)
         if len(self.legs) == flown:
             return
         for leg in self.legs[flown:]:

@@ -1,7 +1,8 @@
 """Phase 3: confirming a candidate corridor by flying it, in one of three orders.
 
-An attempt fails at the first corridor cell observed complex, so the order decides how far
-a failing attempt flies; a confirmed corridor is flown whole in every order.
+An attempt fails at the first corridor cell observed complex (the vehicle stops where it sees
+it, with its ``leg_stop`` ``"find"``), so the order decides how far a failing attempt flies; a
+confirmed corridor is flown whole in every order.
 
 - ``nearer-end``: fly to the corridor's end nearer the vehicle and along it.
 - ``expected`` (the default): fly along it from the end whose attempt is shorter in
@@ -24,7 +25,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from recon_opt.mission.vehicle import AUV
+from recon_opt.mission.vehicle import AUV, Decided
 from recon_opt.models import Cell, CellState, Corridor, Knowledge, Phase, ReconInputError
 from recon_opt.world.flat_chance import flat_chance
 from recon_opt.world.survey import cells_along
@@ -33,6 +34,7 @@ from recon_opt.world.swath import Swath
 __all__ = [
     "END_ORDERS",
     "PHASE3_ORDERS",
+    "broken",
     "corridor_index",
     "end_first",
     "expected_attempt_m",
@@ -152,7 +154,7 @@ def traverse(vehicle: AUV, corridor: Corridor, order: str) -> bool:
         while doubtful := [c for c in cells if vehicle.knowledge.at(c) is CellState.UNKNOWN]:
             pos = vehicle.pos
             target = min(doubtful, key=lambda c: (chance[c], math.dist(c, pos), c))
-            vehicle.fly(target, Phase.CONFIRM)
+            vehicle.fly(target, Phase.CONFIRM, broken(corridor))
             if failed(vehicle, corridor):
                 return False
         verts = nearer_end_first(corridor, vehicle.pos)
@@ -162,17 +164,30 @@ def traverse(vehicle: AUV, corridor: Corridor, order: str) -> bool:
     return fly_along(vehicle, corridor, verts)
 
 
+def broken(corridor: Corridor) -> Decided:
+    """The test of whether what a vehicle knows holds a cell of ``corridor`` complex: the
+    decision of a flight that attempts it."""
+    cells = corridor.cells
+
+    def test(knowledge: Knowledge) -> bool:
+        complex_cells = knowledge.known_complex
+        return any(complex_cells[c] for c in cells)
+
+    return test
+
+
 def failed(vehicle: AUV, corridor: Corridor) -> bool:
     """Whether a cell of ``corridor`` is known complex to ``vehicle``."""
-    complex_cells = vehicle.knowledge.known_complex
-    return any(complex_cells[c] for c in corridor.cells)
+    return broken(corridor)(vehicle.knowledge)
 
 
 def fly_along(vehicle: AUV, corridor: Corridor, verts: Sequence[Cell]) -> bool:
     """Fly to ``corridor``'s vertices ``verts`` in turn (phase 3); False as soon as one of its
-    cells is observed complex, True once all are flown."""
+    cells is observed complex (where it is seen, with the vehicle's ``leg_stop`` ``"find"``),
+    True once all are flown."""
+    test = broken(corridor)
     for v in verts:
-        vehicle.fly(v, Phase.CONFIRM)
-        if failed(vehicle, corridor):
+        vehicle.fly(v, Phase.CONFIRM, test)
+        if test(vehicle.knowledge):
             return False
     return True

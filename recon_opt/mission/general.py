@@ -74,6 +74,7 @@ class GeneralFlight(SingleFlight):
             stop=stop,
             sonar_range_m=cfg.sonar_range_m,
             seed=cfg.seed,
+            leg_stop=cfg.leg_stop,
         )
         super().__init__(truth.seabed, cfg, on_round, stop, vehicle=vehicle)
         self.truth, self.sensing = truth, sensing

@@ -38,7 +38,7 @@ from recon_opt.mission.confirmation import PHASE3_ORDERS, corridor_index, traver
 from recon_opt.mission.paths import SEARCHES, fly_attempt, path_step
 from recon_opt.mission.proofs import BARRIER_ROUTES, BARRIER_WEIGHS, ProofPlan, plan_proof
 from recon_opt.mission.summaries import final_knowledge, mission_summary
-from recon_opt.mission.vehicle import AUV, EnduranceSpentError, StoppedError
+from recon_opt.mission.vehicle import AUV, LEG_STOPS, EnduranceSpentError, StoppedError
 from recon_opt.models import (
     DEFAULT_SONAR_RANGE_M,
     AnchorLayers,
@@ -221,6 +221,12 @@ class MissionConfig:
         the planner and its limits, the objective and rewards, the confidence and its learning,
         the horizon, the replanning rule, phase 3's order, the anchor spacing and the barrier
         rules then play no part, the barrier check does).
+    leg_stop
+        Where a leg that makes its flight's decision ends, one of
+        :data:`~recon_opt.mission.vehicle.LEG_STOPS`: ``"find"`` (default: where the decision
+        is seen, a barrier check's flat cell or an attempt's complex one, the flight's later
+        legs not flown) or ``"end"`` (every leg to its end: the loop before this setting).
+        A fleet, whose legs are timed for its rendezvous, flies every leg to its end.
     """
 
     planner: str = "auto"
@@ -245,6 +251,7 @@ class MissionConfig:
     barrier_weigh: str = "expected"
     confidence_learning: float = 0.5
     search: str = "plan"
+    leg_stop: str = "find"
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -298,6 +305,10 @@ class MissionConfig:
             raise ReconInputError(
                 "the path search plans no rounds: planner 'auto' and objective 'coverage', got "
                 f"{self.planner!r} and {self.objective!r}"
+            )
+        if self.leg_stop not in LEG_STOPS:
+            raise ReconInputError(
+                f"leg_stop must be one of {', '.join(LEG_STOPS)}, got {self.leg_stop!r}"
             )
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
@@ -387,11 +398,17 @@ def check_barrier(
     route: Sequence[Cell] | None = None,
 ) -> RoundRecord:
     """Fly to the barrier's cells, nearest first (or in the order of ``route``, skipping cells
-    already known), until one is found flat or all are known; the round's record has status
-    :attr:`RoundStatus.BARRIER` and ``elapsed`` as planning time."""
+    already known), until one is found flat (where it is seen, with the vehicle's ``leg_stop``
+    ``"find"``) or all are known; the round's record has status :attr:`RoundStatus.BARRIER`,
+    the cells flown to (the last where the vehicle stopped) and ``elapsed`` as planning
+    time."""
     left = set(barrier)
     flown: list[Cell] = [vehicle.pos]
     queue = list(route) if route is not None else None
+
+    def holes(known: Knowledge) -> bool:
+        return any(known.at(c) is CellState.FLAT for c in barrier)
+
     while left:
         if queue is None:
             target = min(left, key=lambda c: (math.dist(c, vehicle.pos), c))
@@ -400,10 +417,10 @@ def check_barrier(
             if not queue:
                 break
             target = queue.pop(0)
-        vehicle.fly(target, Phase.PLAN)
-        flown.append(target)
+        vehicle.fly(target, Phase.PLAN, holes)
+        flown.append(vehicle.pos)
         known = vehicle.knowledge
-        if any(known.at(c) is CellState.FLAT for c in barrier):
+        if holes(known):
             break
         left = {c for c in left if known.at(c) is CellState.UNKNOWN}
     note = f"barrier check of {len(barrier)} cells, {len(flown) - 1} flown to"
@@ -760,7 +777,11 @@ class SingleFlight:
     ):
         self.seabed, self.cfg, self.on_round, self.stop = seabed, cfg, on_round, stop
         self.vehicle = vehicle or AUV(
-            seabed, cfg.endurance_m, stop=stop, sonar_range_m=cfg.sonar_range_m
+            seabed,
+            cfg.endurance_m,
+            stop=stop,
+            sonar_range_m=cfg.sonar_range_m,
+            leg_stop=cfg.leg_stop,
         )
         route = lawnmower_route(seabed.n, seabed.no_fly)[1:] if lawnmower is None else lawnmower
         self.lawnmower = tuple(route)
@@ -842,7 +863,7 @@ class SingleFlight:
         """A round of the path search (:mod:`recon_opt.mission.paths`): fly a corridor known
         flat whole, check a barrier, or fly an attempt; the corridor confirmed, if any."""
         v = self.vehicle
-        known = known_corridor(v.knowledge)
+        known = known_corridor(v.knowledge, v.pos)
         if known is not None:
             traverse(v, known, "nearer-end")
             return known if self.certified(known) else None

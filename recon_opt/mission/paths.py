@@ -8,13 +8,15 @@ most of the area before a candidate is.  The path search (``search="paths"``) re
 rounds.  Each round:
 
 - a corridor of cells known flat, if one joins the sides, is flown whole from its nearer end
-  (phase 3), which confirms it;
+  (phase 3), which confirms it: the one of least approach plus length
+  (:func:`~recon_opt.world.corridors.known_corridor` from the vehicle);
 - else the candidates are the likeliest paths (:func:`~recon_opt.world.likeliest.likeliest_path`)
   for every weight of :data:`WEIGHTS` and pull of :data:`~recon_opt.mission.proofs.PULLS`.  A
   candidate can be attempted three ways: flown along from either end (phase 3: a success is
   the corridor flown whole), or *probed*: its unknown cells flown to nearest first, a cell seen
-  on the way not flown to (phase 2), and when all are flat the corridor flown whole from the end
-  nearer the last of them (phase 3).  Each way is valued by the expected metres
+  on the way not flown to (phase 2); when all are flat the next round flies the corridor known
+  flat of least approach plus length (valued as the candidate flown from the end nearer the
+  last probe).  Each way is valued by the expected metres
   of its route up to the first complex cell of the corridor, and the chance that none is, with
   the chances chained (:class:`~recon_opt.world.chained_chance.ChainedChance`); a candidate's
   attempt is its way of fewest expected metres.  The attempt flown is the one of least
@@ -36,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from recon_opt.mission.confirmation import failed, fly_along, nearer_end_first
+from recon_opt.mission.confirmation import broken, fly_along, nearer_end_first
 from recon_opt.mission.proofs import PULLS, ProofPlan, plan_proof
 from recon_opt.mission.vehicle import AUV
 from recon_opt.models import Cell, Corridor, Knowledge, Phase
@@ -79,12 +81,13 @@ class PathAttempt:
         The candidate.
     route
         The cells to fly to in turn from the vehicle: the corridor's vertices from one end, or
-        (probed) its unknown cells nearest first, then its vertices from the nearer end.
+        (probed) its unknown cells nearest first.
     probes
-        How many cells at the start of ``route`` are probes of unknown cells (0: the corridor is
-        flown along from an end).
+        How many cells of ``route`` are probes of unknown cells (0: the corridor is flown
+        along from an end).
     expected_m
-        The expected metres of ``route`` up to the first complex cell of the corridor.
+        The expected metres of the attempt up to the first complex cell of the corridor:
+        ``route``, and (probed) then the corridor from the end nearer the last probe.
     chance
         The chance that every unknown cell of the corridor is flat (chained).
     """
@@ -141,11 +144,12 @@ def attempts_of(
     unknown = [c for c in corridor.cells if knowledge.unknown_mask[c]]
     tour = probe_tour(unknown, pos, swath)
     last = tour[-1] if tour else pos
-    routes = [(tuple(first), 0), (tuple(first[::-1]), 0)]
-    routes.append(((*tour, *nearer_end_first(corridor, last)), len(tour)))
+    along, back = tuple(first), tuple(first[::-1])
+    ways = [(along, along, 0), (back, back, 0)]
+    ways.append((tuple(tour), (*tour, *nearer_end_first(corridor, last)), len(tour)))
     out = []
-    for route, probes in routes:
-        expected, chance = chained.along([pos, *route], corridor.cells, True, swath)
+    for route, valued, probes in ways:
+        expected, chance = chained.along([pos, *valued], corridor.cells, True, swath)
         out.append(PathAttempt(corridor, route, probes, expected, chance))
     return out
 
@@ -207,11 +211,16 @@ def path_step(
 
 
 def fly_attempt(vehicle: AUV, attempt: PathAttempt) -> bool:
-    """Fly ``attempt``'s route, its probes in phase 2 and the corridor in phase 3: False as soon
-    as a cell of the corridor is observed complex, True once the corridor is flown whole."""
-    probes, verts = attempt.route[: attempt.probes], attempt.route[attempt.probes :]
-    for target in probes:
-        vehicle.fly(target, Phase.PLAN)
-        if failed(vehicle, attempt.corridor):
-            return False
-    return fly_along(vehicle, attempt.corridor, verts)
+    """Fly ``attempt``: one along its corridor in phase 3, True once the corridor is flown
+    whole; a probed one its probes in phase 2, then nothing more (False: its corridor, if no
+    probe failed, is known flat, and the next round flies the corridor known flat of least
+    approach plus length). Either stops as soon as a cell of the corridor is observed
+    complex (where it is seen, with the vehicle's ``leg_stop`` ``"find"``)."""
+    if not attempt.probes:
+        return fly_along(vehicle, attempt.corridor, attempt.route)
+    test = broken(attempt.corridor)
+    for target in attempt.route:
+        vehicle.fly(target, Phase.PLAN, test)
+        if test(vehicle.knowledge):
+            break
+    return False

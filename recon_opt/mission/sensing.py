@@ -20,7 +20,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from recon_opt.mission.vehicle import AUV
+from recon_opt.mission.vehicle import AUV, Decided
 from recon_opt.models import DEFAULT_SONAR_RANGE_M, Cell, CellState, Knowledge, Phase
 from recon_opt.models.checks import check_seed
 from recon_opt.models.classes import MinedSeabed
@@ -57,6 +57,10 @@ class SensingAUV(AUV):
         As :class:`~recon_opt.mission.vehicle.AUV`'s.
     seed
         Seed of the looks' random stream.
+    leg_stop
+        As :class:`~recon_opt.mission.vehicle.AUV`'s: with ``"find"`` a leg that decides is
+        flown and looked along a step at a time, so its looks come in the order they are in
+        view.
     """
 
     def __init__(
@@ -68,9 +72,10 @@ class SensingAUV(AUV):
         stop: threading.Event | None = None,
         sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
         seed: int = 0,
+        leg_stop: str = "end",
     ):
         self.start_sensing(truth, sensing, (check_seed(seed), LOOK_STREAM))
-        super().__init__(truth.seabed, endurance_m, start, stop, sonar_range_m)
+        super().__init__(truth.seabed, endurance_m, start, stop, sonar_range_m, leg_stop)
 
     def start_sensing(self, truth: MinedSeabed, sensing: Sensing, stream: Sequence[int]) -> None:
         """Know nothing yet, the looks to come drawn from the seed sequence ``stream``; runs
@@ -199,16 +204,17 @@ class SensingAUV(AUV):
         self.held.add(cell)
         self._show((cell,))
 
-    def fly(self, target: Cell, phase: Phase) -> None:
+    def fly(self, target: Cell, phase: Phase, until: Decided | None = None) -> None:
         """Fly to ``target``, a pass over it (:meth:`pass_over`)."""
-        self.pass_over(target, phase)
+        self.pass_over(target, phase, until)
 
-    def pass_over(self, target: Cell, phase: Phase) -> None:
-        """Fly to ``target``; where the vehicle already is over an undecided ``target``, fly out
-        to a neighbour and back, another pass over it."""
+    def pass_over(self, target: Cell, phase: Phase, until: Decided | None = None) -> None:
+        """Fly to ``target`` (until ``until`` holds, as :meth:`AUV.fly`); where the vehicle
+        already is over an undecided ``target``, fly out to a neighbour and back, another pass
+        over it."""
         if target == self.pos and self.undecided(target):
             super().fly(self._neighbour(target), phase)
-        super().fly(target, phase)
+        super().fly(target, phase, until)
 
     def _neighbour(self, cell: Cell) -> Cell:
         """A neighbour of ``cell`` to fly out to and back from: east, west, south or north,

@@ -6,11 +6,18 @@ within the sonar's range of it); it refuses a leg past its endurance, and any le
 is set. Where exclusion zones make cells no-fly it knows them complex from the launch, and a
 leg whose straight line would meet one is flown as the path around them
 (:class:`~recon_opt.models.waters.Waters`), one straight leg per segment.
+
+A flight made for a decision (a barrier check until one of its cells is flat, a corridor's
+attempt until one of its cells is complex) passes the test of it to :meth:`AUV.fly`.  With
+``leg_stop="find"`` the vehicle stops where the decision is seen: a leg is flown a cell at a
+time (:meth:`AUV.fly_until`), ends at the first cell centre on its line by which it is made,
+and no further leg of the flight is flown; with ``"end"`` every leg is flown to its end.
 """
 
 from __future__ import annotations
 
 import itertools
+import math
 import threading
 from collections.abc import Callable, Sequence
 
@@ -30,7 +37,13 @@ from recon_opt.world.corridors import no_passage_proven
 from recon_opt.world.survey import cells_along, route_length_m
 from recon_opt.world.swath import Swath
 
-__all__ = ["AUV", "EnduranceSpentError", "StoppedError"]
+__all__ = ["AUV", "LEG_STOPS", "Decided", "EnduranceSpentError", "StoppedError"]
+
+LEG_STOPS = ("find", "end")
+"""Where a leg that makes its flight's decision ends: where it is seen, or at the leg's end."""
+
+Decided = Callable[[Knowledge], bool]
+"""The test of whether what a vehicle knows has made the decision a flight is for."""
 
 
 class EnduranceSpentError(Exception):
@@ -58,6 +71,8 @@ class AUV:
     sonar_range_m
         Metres each side of its track its sonar observes; default
         :data:`~recon_opt.models.DEFAULT_SONAR_RANGE_M`.
+    leg_stop
+        One of :data:`LEG_STOPS` (the module's notes); default ``"end"``.
     """
 
     def __init__(
@@ -67,7 +82,13 @@ class AUV:
         start: Cell | None = None,
         stop: threading.Event | None = None,
         sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
+        leg_stop: str = "end",
     ):
+        if leg_stop not in LEG_STOPS:
+            raise ReconInputError(
+                f"leg_stop must be one of {', '.join(LEG_STOPS)}, got {leg_stop!r}"
+            )
+        self.leg_stop = leg_stop
         if start is None:
             start = launch_cell(seabed.no_fly)
         self.seabed = seabed
@@ -85,9 +106,10 @@ class AUV:
         self.legs: list[Leg] = []
         self.distance = 0.0
 
-    def fly(self, target: Cell, phase: Phase) -> None:
+    def fly(self, target: Cell, phase: Phase, until: Decided | None = None) -> None:
         """Fly to ``target``, straight or around the no-fly cells, observing what the swath
-        covers."""
+        covers; with ``until`` and :attr:`leg_stop` ``"find"``, only until ``until`` holds
+        (:meth:`fly_until`)."""
         if self.stop.is_set():
             raise StoppedError
         if target == self.pos:
@@ -95,12 +117,38 @@ class AUV:
         route = self.waters.path(self.pos, target)
         if self.distance + route_length_m(route, self.seabed.cell_m) > self.endurance_m + 1e-9:
             raise EnduranceSpentError
+        stops = until if self.leg_stop == "find" else None
         for a, b in itertools.pairwise(route):
-            length = route_length_m([a, b], self.seabed.cell_m)
-            new = self.observe(cells_along([a, b], self.swath), a)
-            self.legs.append(Leg(a, b, length, phase, self.round, new))
+            if stops is None:
+                end, new = b, self.observe(cells_along([a, b], self.swath), a)
+            else:
+                end, new = self.fly_until(a, b, stops)
+            length = route_length_m([a, end], self.seabed.cell_m)
+            self.legs.append(Leg(a, end, length, phase, self.round, new))
             self.distance += length
-            self.pos = b
+            self.pos = end
+            if stops is not None and stops(self.knowledge):
+                return
+
+    def fly_until(self, a: Cell, b: Cell, until: Decided) -> tuple[Cell, tuple[Cell, ...]]:
+        """Fly the leg from ``a`` towards ``b`` a step at a time, each step to the cell
+        centre nearest its line at the next value of the coordinate that changes most,
+        observing the cells of the leg's view that have come in view, until ``until`` holds;
+        returns where it stopped and the cells it observed for the first time.  A leg flown
+        whole observes what it observes at once."""
+        view = cells_along([a, b], self.swath)
+        passed: set[Cell] = set()
+        new: list[Cell] = []
+        steps = max(abs(b[0] - a[0]), abs(b[1] - a[1]))
+        for k in range(1, steps + 1):
+            here = (_nearest(a[0], b[0], k / steps), _nearest(a[1], b[1], k / steps))
+            near = set(cells_along([a, here], self.swath)) if k < steps else set(view)
+            ahead = [c for c in view if c in near and c not in passed]
+            passed.update(ahead)
+            new.extend(self.observe(ahead, a))
+            if until(self.knowledge):
+                return here, tuple(new)
+        return b, tuple(new)
 
     def observe(self, cells: Sequence[Cell], leg_start: Cell | None = None) -> tuple[Cell, ...]:
         """Observe ``cells`` (in view of the vehicle; ``leg_start`` the cell of the leg's start,
@@ -157,3 +205,8 @@ class AUV:
             if self.knowledge.at(cell) is CellState.FLAT:
                 return cell, seen_before
         return None
+
+
+def _nearest(start: int, end: int, t: float) -> int:
+    """The integer nearest the point ``t`` of the way from ``start`` to ``end`` (halves up)."""
+    return math.floor(start + (end - start) * t + 0.5)

@@ -76,6 +76,7 @@ FLIGHT_OPTIONS = (
     "barrier_weigh",
     "confidence_learning",
     "search",
+    "leg_stop",
     "lam",
     "beta",
     "planner_seed",
@@ -148,9 +149,11 @@ def _planner_limits(p: argparse.ArgumentParser) -> None:
 
 
 def _search_arg(p: argparse.ArgumentParser) -> None:
-    """How phase 2 looks for a corridor: planned rounds, or the likeliest paths."""
+    """How phase 2 looks for a corridor (planned rounds, or the likeliest paths), and where a
+    leg that decides ends."""
     from recon_opt.mission.loop import MissionConfig
     from recon_opt.mission.paths import SEARCHES
+    from recon_opt.mission.vehicle import LEG_STOPS
 
     p.add_argument(
         "--search",
@@ -159,6 +162,14 @@ def _search_arg(p: argparse.ArgumentParser) -> None:
         help="how phase 2 looks for a corridor: rounds planned on hypotheses by --planner "
         "(plan, the paper's loop; default), or the likeliest paths attempted in turn, each "
         "chosen again after a failure (paths; one vehicle)",
+    )
+    p.add_argument(
+        "--leg-stop",
+        choices=LEG_STOPS,
+        default=MissionConfig().leg_stop,
+        help="where a leg that decides a barrier check or a corridor's attempt ends: where the "
+        "deciding cell is seen (find, default) or at the leg's end (end); a fleet flies every "
+        "leg to its end",
     )
 
 
@@ -398,6 +409,16 @@ def fleet_of(args: argparse.Namespace, sonar_range_m: float) -> FleetConfig | No
     return FleetConfig.identical(args.vehicles, args.endurance, sonar_range_m, **settings)
 
 
+def _narrowest_sonar(args: argparse.Namespace, fleet: FleetConfig, side_m: float) -> float:
+    """The fleet's vehicles' sonar ranges checked; the narrowest, which the baselines a fleet
+    is compared with fly."""
+    for a in fleet.assets:
+        if a.sonar_range_m != DEFAULT_SONAR_RANGE_M:
+            what = f"{args.fleet}: vehicle {a.name!r}: sonar range"
+            check_sonar_range(a.sonar_range_m, side_m, what)
+    return min(a.sonar_range_m for a in fleet.assets)
+
+
 def spec_of(args: argparse.Namespace) -> MissionSpec:
     """What to fly: the arguments' mission, or a log's with ``--replay``."""
     from recon_opt.mission.loop import MissionConfig, check_confidence_learning
@@ -423,12 +444,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
     sonar = sonar_range_of(args, seabed.side_m)
     fleet = fleet_of(args, sonar)
     if fleet is not None:
-        for a in fleet.assets:
-            if a.sonar_range_m != DEFAULT_SONAR_RANGE_M:
-                what = f"{args.fleet}: vehicle {a.name!r}: sonar range"
-                check_sonar_range(a.sonar_range_m, seabed.side_m, what)
-        # the baselines a fleet is compared with fly its narrowest sonar
-        sonar = min(a.sonar_range_m for a in fleet.assets)
+        sonar = _narrowest_sonar(args, fleet, seabed.side_m)
     anchor_spacing(args.anchor_spacing, seabed.cell_m)
     if args.confidence_learning is not None:
         check_confidence_learning(args.confidence_learning)
@@ -467,6 +483,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         sonar_range_m=sonar,
         anchor_spacing_m=args.anchor_spacing,
         search=args.search,
+        leg_stop=args.leg_stop,
         **_barrier_rules(args, fleet is not None),
     )
     return MissionSpec(

@@ -68,11 +68,12 @@ PREDATED_SETTINGS: dict[str, Any] = {
     "barrier_weigh": "odds",
     "confidence_learning": 1.0,
     "search": "plan",
+    "leg_stop": "end",
 }
 """The settings a log written before they existed does not record, each with the value its
 mission flew: such a log is flown again with these (the barrier weighed after the candidate's
 confidence, phase 3 from the nearer end, barriers of the fewest cells nearest first, a fixed
-confidence), not with the settings' defaults."""
+confidence, every leg flown to its end), not with the settings' defaults."""
 
 
 @dataclass(frozen=True)

@@ -172,7 +172,7 @@ def corners(cells: list[Cell]) -> list[Cell]:
     return out
 
 
-def known_corridor(knowledge: Knowledge) -> Corridor | None:
+def known_corridor(knowledge: Knowledge, pos: Cell | None = None) -> Corridor | None:
     """A short corridor through cells known flat, or None if they do not join the sides.
 
     The least-length path over the cells known flat, moving to the 8 neighbours (a diagonal
@@ -180,11 +180,38 @@ def known_corridor(knowledge: Knowledge) -> Corridor | None:
     then straightened: from each turning point the leg goes to the farthest later point of
     the path whose segment touches known-flat cells only.  Its cells are every cell its legs
     touch.
+
+    With a vehicle's position ``pos``, the corridor to fly from there: of that one and the
+    least-length paths from either side that start at the straight distance of their first
+    cell from ``pos`` (straightened alike), the one of least approach (the straight line
+    from ``pos`` to its nearer end) plus length; ties to the first.
     """
     flat = knowledge.known_flat
     path = _least_path(flat)
     if path is None:
         return None
+    if pos is None:
+        return _straightened(path, knowledge)
+    n = knowledge.n
+    rows = np.arange(n)
+    west = _least_path(flat, np.hypot(rows - pos[0], pos[1]))
+    east = _least_path(flat[:, ::-1], np.hypot(rows - pos[0], n - 1 - pos[1]))
+    assert west is not None  # a path joins the sides, so one from each side does
+    assert east is not None
+    paths = (path, west, [(r, n - 1 - c) for r, c in reversed(east)])
+    cell_m = knowledge.side_m / n
+
+    def flown_m(corridor: Corridor) -> float:
+        ends = corridor.vertices[0], corridor.vertices[-1]
+        return min(math.dist(pos, e) for e in ends) * cell_m + corridor.length_m
+
+    return min((_straightened(p, knowledge) for p in paths), key=flown_m)
+
+
+def _straightened(path: list[Cell], knowledge: Knowledge) -> Corridor:
+    """The corridor along ``path`` of cells known flat: from each turning point the leg goes
+    to the farthest later point whose segment touches known-flat cells only."""
+    flat = knowledge.known_flat
     legs = [path[0]]
     i = 0
     while i < len(path) - 1:
@@ -198,17 +225,21 @@ def known_corridor(knowledge: Knowledge) -> Corridor | None:
     return corridor_through(legs, knowledge)
 
 
-def _least_path(passable: NDArray[np.bool_]) -> list[Cell] | None:
+def _least_path(
+    passable: NDArray[np.bool_], start: NDArray[np.float64] | None = None
+) -> list[Cell] | None:
     """The least-length 8-connected path of passable cells from column 0 to the last column
-    (a diagonal step needs both cells beside it passable), by Dijkstra from every start."""
+    (a diagonal step needs both cells beside it passable), by Dijkstra from every start; with
+    ``start``, a path from row ``r`` of column 0 begins at length ``start[r]``."""
     n = passable.shape[0]
     dist: dict[Cell, float] = {}
     prev: dict[Cell, Cell | None] = {}
     heap: list[tuple[float, Cell]] = []
     for r in range(n):
         if passable[r, 0]:
-            dist[(r, 0)], prev[(r, 0)] = 0.0, None
-            heap.append((0.0, (r, 0)))
+            begin = 0.0 if start is None else float(start[r])
+            dist[(r, 0)], prev[(r, 0)] = begin, None
+            heap.append((begin, (r, 0)))
     heapq.heapify(heap)
     steps = [(dr, dc) for dr in (-1, 0, 1) for dc in (-1, 0, 1) if (dr, dc) != (0, 0)]
     while heap:

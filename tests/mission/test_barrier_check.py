@@ -56,10 +56,11 @@ def test_barrier_check_on_the_default_seabed() -> None:
 def test_barrier_first_weighs_the_barrier_before_a_confident_corridor() -> None:
     """At confidence 0 every candidate corridor is confident enough for phase 3: without
     ``barrier_first`` the mission tries it (and fails: this seabed has no corridor), with it
-    the likelier barrier at fixed odds is checked first; both are right."""
+    the likelier barrier at fixed odds is checked first; both are right (the loop of 0.2.0,
+    legs flown to their ends)."""
     sb = random_seabed(10, 0.4, 1.5, 0)
     barrier = RoundStatus.BARRIER
-    rules = {"planner": "greedy", "confidence": 0.0, **FIXED_BARRIER_RULES}
+    rules = {"planner": "greedy", "confidence": 0.0, "leg_stop": "end", **FIXED_BARRIER_RULES}
     late = run_mission(sb, MissionConfig(barrier_first=False, **rules))
     first = run_mission(sb, MissionConfig(barrier_first=True, **rules))
     assert late.phase3_attempts == 1

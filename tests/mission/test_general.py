@@ -37,10 +37,10 @@ def _committed_rows() -> list[dict]:  # type: ignore[type-arg]
 @pytest.mark.parametrize("k", fast_first(range(12), 4))
 def test_the_two_class_world_flies_as_before(k: int) -> None:
     """``(f, 0, 0, 1 − f)``, a perfect sensor and today's mines fly the committed proofs-study
-    rows again, leg for leg the two-class mission."""
+    rows again (legs flown to their ends, as they were), leg for leg the two-class mission."""
     row = _committed_rows()[k]
     rules = {key: row[key] for key in FIXED_BARRIER_RULES}
-    cfg = MissionConfig(seed=row["seed"], **rules)
+    cfg = MissionConfig(seed=row["seed"], leg_stop="end", **rules)
     f, corr, seed = row["flat"], row["corr"], row["seed"]
     truth = random_mined_seabed(20, (f, 0.0, 0.0, 1.0 - f), corr, seed)
     log = run_general_mission(truth, Sensing(), cfg)
@@ -51,6 +51,19 @@ def test_the_two_class_world_flies_as_before(k: int) -> None:
     assert log.corridor == today.corridor
     assert log.risk is not None
     assert log.risk.risk == (0.0 if log.outcome is Outcome.CORRIDOR else None)
+
+
+@pytest.mark.parametrize(("seed", "search"), [(1, "plan"), (3, "plan"), (1, "paths"), (5, "paths")])
+def test_the_two_class_world_stops_at_a_find_as_before(seed: int, search: str) -> None:
+    """With the default settings (legs that decide stop where the find is seen) the special
+    case flies the two-class mission leg for leg, legs cut at a find included."""
+    cfg = MissionConfig(seed=seed, search=search)
+    truth = random_mined_seabed(20, (0.55, 0.0, 0.0, 0.45), 1.0, seed)
+    log = run_general_mission(truth, Sensing(), cfg)
+    today = run_mission(random_seabed(20, 0.55, 1.0, seed), cfg)
+    assert log.legs == today.legs
+    assert log.corridor == today.corridor
+    assert log.outcome is today.outcome
 
 
 @pytest.mark.parametrize("seed", range(6))

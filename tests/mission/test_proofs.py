@@ -250,8 +250,8 @@ def test_corridor_index_by_hand() -> None:
 def test_committed_mission_study_rows_fly_again(
     seed: int, flat: float, corr: float, planner: str, barrier_check: bool
 ) -> None:
-    """With the fixed barrier rules (the loop of 0.2.0) the loop flies the mission study's
-    committed rows again: the same distance to the micrometre."""
+    """With the fixed barrier rules and legs flown to their ends (the loop of 0.2.0) the loop
+    flies the mission study's committed rows again: the same distance to the micrometre."""
     pq = pytest.importorskip("pyarrow.parquet")
     path = Path(__file__).resolve().parents[2] / "experiments/results/mission_study/results.parquet"
     rows = [
@@ -263,7 +263,11 @@ def test_committed_mission_study_rows_fly_again(
     ]
     assert len(rows) == 1
     cfg = MissionConfig(
-        planner=planner, barrier_check=barrier_check, seed=seed, **FIXED_BARRIER_RULES
+        planner=planner,
+        barrier_check=barrier_check,
+        seed=seed,
+        leg_stop="end",
+        **FIXED_BARRIER_RULES,
     )
     log = run_mission(random_seabed(20, flat, corr, seed), cfg)
     assert log.distance_m == pytest.approx(rows[0]["distance_m"], abs=1e-6)
