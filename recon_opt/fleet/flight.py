@@ -536,9 +536,10 @@ def run_fleet_mission(
 
 def fleet_config(config: MissionConfig | None) -> MissionConfig:
     """The config a fleet flies: ``config`` (default :class:`MissionConfig()`) at the fixed
-    confidence; a rule a fleet cannot take is a :class:`ReconInputError`."""
+    confidence, every leg flown to its end (its legs are timed for its rendezvous); a rule a
+    fleet cannot take is a :class:`ReconInputError`."""
     fixed = FIXED_BARRIER_RULES["confidence_learning"]
-    cfg = replace(config or MissionConfig(), confidence_learning=fixed)
+    cfg = replace(config or MissionConfig(), confidence_learning=fixed, leg_stop="end")
     if cfg.planner == "greedy":
         raise ReconInputError("a fleet is planned as a team: planner auto, mip or heuristic")
     if cfg.horizon_m is not None:

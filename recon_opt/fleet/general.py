@@ -73,9 +73,9 @@ class SensingFleetVehicle(SensingAUV, FleetVehicle):
         """How many of each other vehicle's own looks it has heard."""
         FleetVehicle.__init__(self, truth.seabed, asset, start, stop, spacing)
 
-    def _look(self, cells: Sequence[Cell]) -> None:
+    def _look(self, cells: Sequence[Cell], decide: Sequence[Cell] | None = None) -> None:
         known = len(self.looks)
-        super()._look(cells)
+        super()._look(cells, decide)
         self.own.extend(self.looks[known:])
 
     def fly(self, target: Cell, phase: Phase, until: Decided | None = None) -> None:

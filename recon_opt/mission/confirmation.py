@@ -39,7 +39,6 @@ __all__ = [
     "end_first",
     "expected_attempt_m",
     "expected_end_first",
-    "failed",
     "fly_along",
     "nearer_end_first",
     "traverse",
@@ -150,12 +149,12 @@ def traverse(vehicle: AUV, corridor: Corridor, order: str) -> bool:
         verts = end_first(corridor, vehicle.knowledge, vehicle.pos, order, vehicle.swath)
     elif order == "least-certain":
         chance = flat_chance(vehicle.knowledge)
-        cells = corridor.cells
+        cells, test = corridor.cells, broken(corridor)
         while doubtful := [c for c in cells if vehicle.knowledge.at(c) is CellState.UNKNOWN]:
             pos = vehicle.pos
             target = min(doubtful, key=lambda c: (chance[c], math.dist(c, pos), c))
-            vehicle.fly(target, Phase.CONFIRM, broken(corridor))
-            if failed(vehicle, corridor):
+            vehicle.fly(target, Phase.CONFIRM, test)
+            if test(vehicle.knowledge):
                 return False
         verts = nearer_end_first(corridor, vehicle.pos)
     else:
@@ -174,11 +173,6 @@ def broken(corridor: Corridor) -> Decided:
         return any(complex_cells[c] for c in cells)
 
     return test
-
-
-def failed(vehicle: AUV, corridor: Corridor) -> bool:
-    """Whether a cell of ``corridor`` is known complex to ``vehicle``."""
-    return broken(corridor)(vehicle.knowledge)
 
 
 def fly_along(vehicle: AUV, corridor: Corridor, verts: Sequence[Cell]) -> bool:

@@ -38,7 +38,7 @@ from recon_opt.mission.confirmation import PHASE3_ORDERS, corridor_index, traver
 from recon_opt.mission.paths import SEARCHES, fly_attempt, path_step
 from recon_opt.mission.proofs import BARRIER_ROUTES, BARRIER_WEIGHS, ProofPlan, plan_proof
 from recon_opt.mission.summaries import final_knowledge, mission_summary
-from recon_opt.mission.vehicle import AUV, LEG_STOPS, EnduranceSpentError, StoppedError
+from recon_opt.mission.vehicle import AUV, EnduranceSpentError, StoppedError, check_leg_stop
 from recon_opt.models import (
     DEFAULT_SONAR_RANGE_M,
     AnchorLayers,
@@ -225,7 +225,7 @@ class MissionConfig:
         Where a leg that makes its flight's decision ends, one of
         :data:`~recon_opt.mission.vehicle.LEG_STOPS`: ``"find"`` (default: where the decision
         is seen, a barrier check's flat cell or an attempt's complex one, the flight's later
-        legs not flown) or ``"end"`` (every leg to its end: the loop before this setting).
+        legs not flown) or ``"end"`` (every leg to its end, the loop of 0.2.0).
         A fleet, whose legs are timed for its rendezvous, flies every leg to its end.
     """
 
@@ -306,10 +306,7 @@ class MissionConfig:
                 "the path search plans no rounds: planner 'auto' and objective 'coverage', got "
                 f"{self.planner!r} and {self.objective!r}"
             )
-        if self.leg_stop not in LEG_STOPS:
-            raise ReconInputError(
-                f"leg_stop must be one of {', '.join(LEG_STOPS)}, got {self.leg_stop!r}"
-            )
+        check_leg_stop(self.leg_stop)
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")

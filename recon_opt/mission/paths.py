@@ -212,9 +212,11 @@ def path_step(
 
 def fly_attempt(vehicle: AUV, attempt: PathAttempt) -> bool:
     """Fly ``attempt``: one along its corridor in phase 3, True once the corridor is flown
-    whole; a probed one its probes in phase 2, then nothing more (False: its corridor, if no
-    probe failed, is known flat, and the next round flies the corridor known flat of least
-    approach plus length). Either stops as soon as a cell of the corridor is observed
+    whole; a probed one its probes in phase 2, then nothing more (False: if no probe failed
+    its corridor is in general known flat, and the next round then flies the corridor known
+    flat of least approach plus length; a cell left unknown, seen on no leg of a detour round
+    a zone or undecided by its look, leaves the next round to choose again). Either stops as
+    soon as a cell of the corridor is observed
     complex (where it is seen, with the vehicle's ``leg_stop`` ``"find"``)."""
     if not attempt.probes:
         return fly_along(vehicle, attempt.corridor, attempt.route)

@@ -91,6 +91,9 @@ class SensingAUV(AUV):
         for cell in self.held:
             self.verdicts[cell] = CellState.COMPLEX
         self.looks: list[Look] = []
+        self.leg_looked: list[Cell] | None = None
+        """The cells looked at so far on a leg flown a step at a time (None between such
+        legs)."""
 
     def posterior(self) -> Posterior:
         """The exact posterior of every cell on every pass so far."""
@@ -104,14 +107,31 @@ class SensingAUV(AUV):
         """Look at the undecided cells of ``cells`` (not ``leg_start``) and decide what the
         looks allow; returns the cells looked at."""
         new = tuple(c for c in cells if self.undecided(c) and c != leg_start)
-        self._look(new)
+        if self.leg_looked is None:
+            self._look(new)
+        else:
+            self.leg_looked.extend(new)
+            self._look(new, self.leg_looked)
         return new
+
+    def fly_until(self, a: Cell, b: Cell, until: Decided) -> tuple[Cell, tuple[Cell, ...]]:
+        """As :meth:`AUV.fly_until`, each step's looks deciding afresh every cell looked at on
+        the leg so far, so that a leg flown whole decides as one looked along at once (the
+        same looks, drawn in the same order)."""
+        self.leg_looked = []
+        try:
+            return super().fly_until(a, b, until)
+        finally:
+            self.leg_looked = None
 
     def proves_no_passage(self) -> bool:
         """Whether the blocked cells separate the sides, every one of them still blocked on
-        what is known now (a cell the neighbours' prior has since made clearable is undecided
-        again, and the mission goes on)."""
-        return super().proves_no_passage() and not self.reopen()
+        what is known now: a cell the neighbours' prior has since made clearable is undecided
+        again first (:meth:`reopen`), and the cells still blocked must separate the sides
+        without it (else the mission goes on)."""
+        if not super().proves_no_passage():
+            return False
+        return not self.reopen() or super().proves_no_passage()
 
     def certifies(self, cells: Sequence[Cell], fits: Callable[[Cell], bool] | None = None) -> bool:
         """Look again at a corridor's ``cells`` until its risk is within ``r*`` (True) or
@@ -224,17 +244,18 @@ class SensingAUV(AUV):
         around = [(r, c + 1), (r, c - 1), (r + 1, c), (r - 1, c)]
         return next(q for q in around if 0 <= q[0] < n and 0 <= q[1] < n and self.waters.flyable(q))
 
-    def _look(self, cells: Sequence[Cell]) -> None:
+    def _look(self, cells: Sequence[Cell], decide: Sequence[Cell] | None = None) -> None:
         if not cells:
             return
-        self.learn([look_at(c, self.truth, self.sensing.sensor, self.rng) for c in cells])
+        looks = [look_at(c, self.truth, self.sensing.sensor, self.rng) for c in cells]
+        self.learn(looks, decide)
 
-    def learn(self, looks: Sequence[Look]) -> None:
-        """Take ``looks`` into what it knows and decide their cells afresh (those
-        :meth:`block` holds stay blocked)."""
+    def learn(self, looks: Sequence[Look], decide: Sequence[Cell] | None = None) -> None:
+        """Take ``looks`` into what it knows and decide their cells (or the cells ``decide``)
+        afresh (those :meth:`block` holds stay blocked)."""
         if not looks:
             return
-        cells = tuple(dict.fromkeys(look.cell for look in looks))
+        cells = tuple(dict.fromkeys(look.cell for look in looks) if decide is None else decide)
         self.looks.extend(looks)
         self.evidence = self.evidence.with_looks(looks)
         post = self.posterior()

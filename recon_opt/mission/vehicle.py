@@ -9,9 +9,10 @@ leg whose straight line would meet one is flown as the path around them
 
 A flight made for a decision (a barrier check until one of its cells is flat, a corridor's
 attempt until one of its cells is complex) passes the test of it to :meth:`AUV.fly`.  With
-``leg_stop="find"`` the vehicle stops where the decision is seen: a leg is flown a cell at a
-time (:meth:`AUV.fly_until`), ends at the first cell centre on its line by which it is made,
-and no further leg of the flight is flown; with ``"end"`` every leg is flown to its end.
+``leg_stop="find"`` the vehicle stops where the decision is seen: a leg is flown a step at a
+time (:meth:`AUV.fly_until`), ends at the first step's cell centre (the one nearest its line) by
+which it is made, and no further leg of the flight is flown; with ``"end"`` every leg is flown
+to its end.
 """
 
 from __future__ import annotations
@@ -37,13 +38,20 @@ from recon_opt.world.corridors import no_passage_proven
 from recon_opt.world.survey import cells_along, route_length_m
 from recon_opt.world.swath import Swath
 
-__all__ = ["AUV", "LEG_STOPS", "Decided", "EnduranceSpentError", "StoppedError"]
+__all__ = ["AUV", "LEG_STOPS", "Decided", "EnduranceSpentError", "StoppedError", "check_leg_stop"]
 
 LEG_STOPS = ("find", "end")
 """Where a leg that makes its flight's decision ends: where it is seen, or at the leg's end."""
 
 Decided = Callable[[Knowledge], bool]
 """The test of whether what a vehicle knows has made the decision a flight is for."""
+
+
+def check_leg_stop(leg_stop: object) -> str:
+    """``leg_stop`` if it is one of :data:`LEG_STOPS`; else a :class:`ReconInputError`."""
+    if leg_stop not in LEG_STOPS:
+        raise ReconInputError(f"leg_stop must be one of {', '.join(LEG_STOPS)}, got {leg_stop!r}")
+    return str(leg_stop)
 
 
 class EnduranceSpentError(Exception):
@@ -84,11 +92,7 @@ class AUV:
         sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
         leg_stop: str = "end",
     ):
-        if leg_stop not in LEG_STOPS:
-            raise ReconInputError(
-                f"leg_stop must be one of {', '.join(LEG_STOPS)}, got {leg_stop!r}"
-            )
-        self.leg_stop = leg_stop
+        self.leg_stop = check_leg_stop(leg_stop)
         if start is None:
             start = launch_cell(seabed.no_fly)
         self.seabed = seabed
@@ -131,23 +135,30 @@ class AUV:
                 return
 
     def fly_until(self, a: Cell, b: Cell, until: Decided) -> tuple[Cell, tuple[Cell, ...]]:
-        """Fly the leg from ``a`` towards ``b`` a step at a time, each step to the cell
-        centre nearest its line at the next value of the coordinate that changes most,
-        observing the cells of the leg's view that have come in view, until ``until`` holds;
-        returns where it stopped and the cells it observed for the first time.  A leg flown
-        whole observes what it observes at once."""
+        """Fly the leg from ``a`` towards ``b`` (a segment clear of the no-fly cells) a step
+        at a time until ``until`` holds; returns where it stopped and the cells it observed
+        for the first time.
+
+        Each step goes to the cell centre nearest the leg's line at the next value of the
+        coordinate that changes most, and observes the cells of the leg's swath, in the
+        order the whole leg would, up to the first that has not yet come in view; so a leg
+        flown to ``b`` observes what :meth:`fly` without ``until`` does, in the same order.
+        The vehicle stops at the first step after which ``until`` holds whose segment from
+        ``a`` is clear of the no-fly cells too (a step's centre can lie off the line)."""
         view = cells_along([a, b], self.swath)
-        passed: set[Cell] = set()
+        seen = 0
         new: list[Cell] = []
         steps = max(abs(b[0] - a[0]), abs(b[1] - a[1]))
-        for k in range(1, steps + 1):
+        for k in range(1, steps):
             here = (_nearest(a[0], b[0], k / steps), _nearest(a[1], b[1], k / steps))
-            near = set(cells_along([a, here], self.swath)) if k < steps else set(view)
-            ahead = [c for c in view if c in near and c not in passed]
-            passed.update(ahead)
-            new.extend(self.observe(ahead, a))
-            if until(self.knowledge):
+            near = set(cells_along([a, here], self.swath))
+            first = seen
+            while seen < len(view) and view[seen] in near:
+                seen += 1
+            new.extend(self.observe(view[first:seen], a))
+            if until(self.knowledge) and self.waters.clear(a, here):
                 return here, tuple(new)
+        new.extend(self.observe(view[seen:], a))
         return b, tuple(new)
 
     def observe(self, cells: Sequence[Cell], leg_start: Cell | None = None) -> tuple[Cell, ...]:

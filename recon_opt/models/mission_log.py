@@ -123,7 +123,9 @@ class MissionLog:
     observed_fraction
         Fraction of the area observed at the end.
     phase3_attempts
-        How many candidate corridors were traversed (the last one confirmed).
+        How many candidate corridors were attempted: traversed in phase 3 (the last one
+        confirmed), or with the path search its rounds of status ``PATH`` (a probed attempt
+        among them; the corridor known flat that confirms one is not counted again).
     known_corridor
         After a confirmed corridor: the turning points of the shortest corridor (fewest
         cells, 4-connected) through cells known flat at the end — what a ship would take,

@@ -35,9 +35,10 @@ def _committed_rows() -> list[dict]:  # type: ignore[type-arg]
 
 
 @pytest.mark.parametrize("k", fast_first(range(12), 4))
-def test_the_two_class_world_flies_as_before(k: int) -> None:
+def test_the_two_class_world_flies_the_committed_rows(k: int) -> None:
     """``(f, 0, 0, 1 − f)``, a perfect sensor and today's mines fly the committed proofs-study
-    rows again (legs flown to their ends, as they were), leg for leg the two-class mission."""
+    rows again (legs flown to their ends, the setting those rows were flown with), leg for leg the
+    two-class mission."""
     row = _committed_rows()[k]
     rules = {key: row[key] for key in FIXED_BARRIER_RULES}
     cfg = MissionConfig(seed=row["seed"], leg_stop="end", **rules)
@@ -54,7 +55,7 @@ def test_the_two_class_world_flies_as_before(k: int) -> None:
 
 
 @pytest.mark.parametrize(("seed", "search"), [(1, "plan"), (3, "plan"), (1, "paths"), (5, "paths")])
-def test_the_two_class_world_stops_at_a_find_as_before(seed: int, search: str) -> None:
+def test_the_two_class_world_stops_at_a_find_in_the_special_case(seed: int, search: str) -> None:
     """With the default settings (legs that decide stop where the find is seen) the special
     case flies the two-class mission leg for leg, legs cut at a find included."""
     cfg = MissionConfig(seed=seed, search=search)

@@ -3,9 +3,11 @@ or at its end; the missions stay right, and what a leg flown whole observes is t
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
 
+import numpy as np
 import pytest
 
 from recon_opt.cli import main
@@ -13,6 +15,7 @@ from recon_opt.mission.confirmation import broken
 from recon_opt.mission.loop import MissionConfig, check_barrier, run_mission
 from recon_opt.mission.vehicle import AUV, Decided
 from recon_opt.models import Cell, CellState, Knowledge, Outcome, Phase, ReconInputError
+from recon_opt.models.grid import supercover
 from recon_opt.world.corridors import corridor_through, flat_corridor_exists
 from recon_opt.world.seabed import random_seabed, seabed_from_ascii
 from recon_opt.world.survey import cells_along
@@ -98,7 +101,7 @@ def test_an_attempt_stops_at_its_complex_cell() -> None:
 
 
 @pytest.mark.parametrize(("search", "seed"), [("plan", 2), ("plan", 5), ("paths", 2), ("paths", 7)])
-def test_missions_stopping_at_finds_are_right_and_no_longer(search: str, seed: int) -> None:
+def test_missions_stopping_at_finds_are_right(search: str, seed: int) -> None:
     """Right outcome (the mission's audit) with either stop; the two fly the same survey."""
     sb = random_seabed(16, 0.55, 1.0, seed)
     logs = {s: run_mission(sb, MissionConfig(search=search, leg_stop=s)) for s in ("find", "end")}
@@ -139,3 +142,49 @@ def test_a_bad_leg_stop_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
     err = capsys.readouterr().err
     assert "invalid choice: 'middle'" in err
     assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_leg_cut_short_keeps_out_of_the_zones(seed: int) -> None:
+    """The cell nearest the line at a step can put the segment from the leg's start across a
+    no-fly cell's corner: a leg stops only where that segment is clear, on a cell its line
+    meets, and having observed only cells of its swath."""
+    rng = np.random.default_rng(seed)
+    rows = ["".join("X" if rng.random() < 0.08 else "." for _ in range(14)) for _ in range(14)]
+    sb = seabed_from_ascii("\n".join(rows))
+    v = AUV(sb, math.inf, start=next(c for c in np.ndindex(14, 14) if rows[c[0]][c[1]] == "."))
+    v.leg_stop = "find"
+    free = [c for c in np.ndindex(14, 14) if rows[c[0]][c[1]] == "."]
+    for _ in range(25):
+        target = free[int(rng.integers(len(free)))]
+        route = v.waters.path(v.pos, target)
+        view = {c for a, b in itertools.pairwise(route) for c in cells_along([a, b])}
+        find = sorted(view)[int(rng.integers(len(view)))] if view else target
+        legs = len(v.legs)
+        v.fly(target, Phase.PLAN, _flat_at(find))
+        for leg, (a, b) in zip(v.legs[legs:], itertools.pairwise(route), strict=False):
+            assert leg.start == a
+            assert v.waters.clear(leg.start, leg.end)
+            assert leg.end in supercover(a, b)
+            assert set(leg.observed) <= set(cells_along([a, b]))
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_general_leg_flown_whole_looks_as_at_once(seed: int) -> None:
+    """The general world's vehicle, a sonar that errs: with a decision that no leg makes,
+    ``find`` draws the same looks in the same order and decides the same verdicts as
+    ``end``."""
+    from recon_opt.mission.sensing import SensingAUV
+    from recon_opt.models.sensor import Sensing, Sensor
+    from recon_opt.world.terrain import random_mined_seabed
+
+    rho = (0.02, 0.02, 0.02, 0.02)
+    truth = random_mined_seabed(12, (0.45, 0.25, 0.15, 0.15), 2.0, seed, mine_density=rho)
+    sensing = Sensing(Sensor.default(), rho, 0.08)
+    flights = []
+    for stop in ("find", "end"):
+        v = SensingAUV(truth, sensing, math.inf, seed=seed, leg_stop=stop)
+        for target in [(11, 3), (2, 9), (7, 0), (0, 11)]:
+            v.fly(target, Phase.PLAN, lambda known: False)
+        flights.append((v.legs, v.looks, v.verdicts.tolist(), v.knowledge))
+    assert flights[0] == flights[1]

@@ -194,3 +194,20 @@ def test_the_general_world_flies_the_path_search(seed: int) -> None:
     if log.outcome is Outcome.CORRIDOR:
         assert log.risk.risk is not None
         assert log.risk.risk <= sensing.max_risk
+
+
+@pytest.mark.parametrize(("seed", "leg_stop"), [(2, "end"), (3, "find")])
+def test_a_proof_stands_when_cells_off_the_barrier_reopen(seed: int, leg_stop: str) -> None:
+    """Blocked cells the neighbours' prior has made clearable are undecided again before a
+    proof; where the cells still blocked separate the sides, no passage is proven (the path
+    search has no path to attempt there) and the mission ends right."""
+    from recon_opt.mission.general import run_general_mission
+    from recon_opt.models.sensor import Sensing, Sensor
+    from recon_opt.world.terrain import random_mined_seabed
+
+    rho = (0.02, 0.02, 0.02, 0.02)
+    truth = random_mined_seabed(20, (0.3, 0.2, 0.2, 0.3), 2.0, seed, mine_density=rho)
+    sensing = Sensing(Sensor.default(), rho, 0.05)
+    cfg = MissionConfig(seed=seed, search="paths", leg_stop=leg_stop)
+    log = run_general_mission(truth, sensing, cfg)
+    assert log.outcome is Outcome.NO_PASSAGE
