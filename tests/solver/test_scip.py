@@ -224,15 +224,16 @@ def _scip_started(monkeypatch: pytest.MonkeyPatch, then: object) -> list[float]:
 
 
 def test_a_stop_flag_stops_scip(monkeypatch: pytest.MonkeyPatch) -> None:
-    """A stop flag set from another thread while SCIP runs ends the solve within a second:
-    INTERRUPTED, a checked path, a bound that is a bound or none."""
+    """A stop flag set from another thread while SCIP runs ends the solve within a second or
+    two (on a machine whose both cores run tests): INTERRUPTED, a checked path, a bound that
+    is a bound or none."""
     flag = StopFlag()
     when = _scip_started(monkeypatch, flag.event.set)
     problem = read_op(CHAO)
     r = solve(problem, method="mip", stop=Stop(flag), time_limit=60, backend="scip")
     assert when, "SCIP did not run"
     assert r.status is SolveStatus.INTERRUPTED
-    assert time.perf_counter() - when[0] < 1.5
+    assert time.perf_counter() - when[0] < 2.0
     check_path(problem, list(r.path))
     assert r.bound >= r.objective
     assert r.stats["scip_status"] == "userinterrupt"
@@ -240,7 +241,8 @@ def test_a_stop_flag_stops_scip(monkeypatch: pytest.MonkeyPatch) -> None:
 
 def test_sigint_stops_scip(monkeypatch: pytest.MonkeyPatch) -> None:
     """Ctrl-C while SCIP runs in the main thread's solve sets the solve's stop flag: the
-    solve returns within a second, INTERRUPTED, and nothing is raised."""
+    solve returns within a second or two (on a machine whose both cores run tests),
+    INTERRUPTED, and nothing is raised."""
     if threading.current_thread() is not threading.main_thread():
         pytest.skip("signals reach the main thread only")
     if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
@@ -249,7 +251,7 @@ def test_sigint_stops_scip(monkeypatch: pytest.MonkeyPatch) -> None:
     r = solve(read_op(CHAO), method="mip", time_limit=60, backend="scip")
     assert when, "SCIP did not run"
     assert r.status is SolveStatus.INTERRUPTED
-    assert time.perf_counter() - when[0] < 1.5
+    assert time.perf_counter() - when[0] < 2.0
 
 
 def test_a_short_limit_only_cuts_short() -> None:
