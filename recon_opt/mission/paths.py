@@ -138,15 +138,16 @@ def attempts_of(
     chained: ChainedChance,
     swath: Swath | None = None,
 ) -> list[PathAttempt]:
-    """The three ways to attempt ``corridor`` from ``pos``: along from the nearer end, along
-    from the other, and probed (the module's notes)."""
+    """The ways to attempt ``corridor`` from ``pos``: along from the nearer end, along from
+    the other, and probed (the module's notes) when it has unknown cells."""
     first = nearer_end_first(corridor, pos)
     unknown = [c for c in corridor.cells if knowledge.unknown_mask[c]]
     tour = probe_tour(unknown, pos, swath)
     last = tour[-1] if tour else pos
     along, back = tuple(first), tuple(first[::-1])
     ways = [(along, along, 0), (back, back, 0)]
-    ways.append((tuple(tour), (*tour, *nearer_end_first(corridor, last)), len(tour)))
+    if tour:
+        ways.append((tuple(tour), (*tour, *nearer_end_first(corridor, last)), len(tour)))
     out = []
     for route, valued, probes in ways:
         expected, chance = chained.along([pos, *valued], corridor.cells, True, swath)

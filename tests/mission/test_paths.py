@@ -211,3 +211,12 @@ def test_a_proof_stands_when_cells_off_the_barrier_reopen(seed: int, leg_stop: s
     cfg = MissionConfig(seed=seed, search="paths", leg_stop=leg_stop)
     log = run_general_mission(truth, sensing, cfg)
     assert log.outcome is Outcome.NO_PASSAGE
+
+
+def test_a_corridor_without_unknown_cells_is_not_probed() -> None:
+    """With nothing to probe, only the two ways along are offered."""
+    k = knowledge_from_text("....\n####\n????\n????")
+    corridor = path_corridor([(0, c) for c in range(4)], k)
+    ways = attempts_of(corridor, k, (3, 0), ChainedChance(k))
+    assert len(ways) == 2
+    assert all(w.probes == 0 and w.route for w in ways)
