@@ -404,7 +404,8 @@ def check_barrier(
     queue = list(route) if route is not None else None
 
     def holes(known: Knowledge) -> bool:
-        return any(known.at(c) is CellState.FLAT for c in barrier)
+        flat = known.known_flat
+        return any(flat[c] for c in barrier)
 
     while left:
         if queue is None:

@@ -217,8 +217,8 @@ def fly_attempt(vehicle: AUV, attempt: PathAttempt) -> bool:
     its corridor is in general known flat, and the next round then flies the corridor known
     flat of least approach plus length; a cell left unknown, seen on no leg of a detour round
     a zone or undecided by its look, leaves the next round to choose again). Either stops as
-    soon as a cell of the corridor is observed
-    complex (where it is seen, with the vehicle's ``leg_stop`` ``"find"``)."""
+    soon as a cell of the corridor is observed complex (where it is seen, with the vehicle's
+    ``leg_stop`` ``"find"``)."""
     if not attempt.probes:
         return fly_along(vehicle, attempt.corridor, attempt.route)
     test = broken(attempt.corridor)
