@@ -557,9 +557,10 @@ def fleet_config(config: MissionConfig | None) -> MissionConfig:
         raise ReconInputError(
             f"a fleet is planned on the coverage objective, got objective {cfg.objective!r}"
         )
-    if cfg.search != "plan":
+    if cfg.search == "paths":
         raise ReconInputError(
-            f"a fleet plans its rounds on hypotheses as a team: search 'plan', got {cfg.search!r}"
+            "a fleet plans its rounds on hypotheses as a team: search 'plan' or 'auto', got "
+            f"{cfg.search!r}"
         )
     return cfg
 

@@ -76,7 +76,14 @@ class GeneralFlight(SingleFlight):
             seed=cfg.seed,
             leg_stop=cfg.leg_stop,
         )
-        super().__init__(truth.seabed, cfg, on_round, stop, vehicle=vehicle)
+        super().__init__(
+            truth.seabed,
+            cfg,
+            on_round,
+            stop,
+            vehicle=vehicle,
+            one_look_decides=sensing.sensor.is_perfect,
+        )
         self.truth, self.sensing = truth, sensing
 
 

@@ -27,7 +27,7 @@ import math
 import threading
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -86,6 +86,7 @@ from recon_opt.world.swath import Swath
 
 __all__ = [
     "BASELINES",
+    "PATH_SEARCH_SETTINGS",
     "PLANNERS",
     "AuditError",
     "MissionConfig",
@@ -102,6 +103,11 @@ __all__ = [
 ]
 
 PLANNERS = ("auto", "mip", "heuristic", "greedy")
+PATH_SEARCH_SETTINGS = frozenset(
+    {"endurance_m", "seed", "barrier_check", "search", "sonar_range_m", "leg_stop"}
+)
+"""The :class:`MissionConfig` fields the path search flies with: every other is the planned
+rounds' only."""
 REPLAN_RULES = ("always", "better")
 """When a plan abandoned at a flat waypoint gives way to a new one: ``always``, or only when
 the new one is ``better`` than the rest of the old one by more than the round's gap."""
@@ -216,11 +222,13 @@ class MissionConfig:
         loop of 0.2.0 and a fleet's rule).
     search
         How phase 2 looks for a corridor, one of :data:`~recon_opt.mission.paths.SEARCHES`:
-        ``"plan"`` (default: rounds planned on hypotheses by ``planner``, the paper's loop) or
+        ``"plan"`` (rounds planned on hypotheses by ``planner``, the paper's loop),
         ``"paths"`` (the likeliest paths attempted in turn, :mod:`recon_opt.mission.paths`;
         the planner and its limits, the objective and rewards, the confidence and its learning,
         the horizon, the replanning rule, phase 3's order, the anchor spacing and the barrier
-        rules then play no part, the barrier check does).
+        rules then play no part, the barrier check does) or ``"auto"`` (default: the path
+        search where it is the shorter, planned rounds where it is not or where a setting
+        asks for them; :meth:`flies_paths`).
     leg_stop
         Where a leg that makes its flight's decision ends, one of
         :data:`~recon_opt.mission.vehicle.LEG_STOPS`: ``"find"`` (default: where the decision
@@ -250,7 +258,7 @@ class MissionConfig:
     barrier_route: str = "expected"
     barrier_weigh: str = "expected"
     confidence_learning: float = 0.5
-    search: str = "plan"
+    search: str = "auto"
     leg_stop: str = "find"
 
     def __post_init__(self) -> None:
@@ -310,6 +318,23 @@ class MissionConfig:
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
+
+    def flies_paths(self, one_look_decides: bool = True) -> bool:
+        """Whether phase 2 of one vehicle is the path search: with ``search="paths"``, and with
+        ``"auto"`` when one look decides a cell (``one_look_decides``: the two-class world, or
+        a general one whose sensor is perfect) and every setting only planned rounds use is at
+        its default (any other asks for them: the planner, its limits, the objective, ...; not
+        :data:`PATH_SEARCH_SETTINGS`).  The path search is the shorter of the two on every block
+        of two-class seabeds studied (docs/studies/legs.md); with a sonar that errs it
+        certifies less often than planned rounds do (docs/studies/paths.md)."""
+        if self.search != "auto":
+            return self.search == "paths"
+        default = MissionConfig()
+        return one_look_decides and all(
+            getattr(self, f.name) == getattr(default, f.name)
+            for f in fields(self)
+            if f.name not in PATH_SEARCH_SETTINGS
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -726,7 +751,7 @@ def flight_log(
     cfg, v = flight.cfg, flight.vehicle
     known = known_corridor(v.knowledge) if outcome is Outcome.CORRIDOR else None
     return MissionLog(
-        method=("paths" if cfg.search == "paths" else cfg.planner)
+        method=("paths" if flight.paths else cfg.planner)
         + ("+barrier" if cfg.barrier_check else "")
         + ("" if cfg.objective == "coverage" else f"+{cfg.objective}"),
         n=flight.seabed.n,
@@ -762,6 +787,10 @@ class SingleFlight:
     lawnmower
         The turning points of phase 1 from the vehicle (every survey column of
         :meth:`AnchorLayers.initial` flown whole); default the lawnmower from its start.
+    one_look_decides
+        Whether one look decides a cell (the two-class world's vehicle, and a perfect sensor's
+        in the general world): with ``search="auto"``, whether the path search may fly
+        (:meth:`MissionConfig.flies_paths`).
     """
 
     def __init__(
@@ -772,8 +801,11 @@ class SingleFlight:
         stop: threading.Event,
         vehicle: AUV | None = None,
         lawnmower: Sequence[Cell] | None = None,
+        one_look_decides: bool = True,
     ):
         self.seabed, self.cfg, self.on_round, self.stop = seabed, cfg, on_round, stop
+        self.paths = cfg.flies_paths(one_look_decides)
+        """Whether phase 2 is the path search, else planned rounds."""
         self.vehicle = vehicle or AUV(
             seabed,
             cfg.endurance_m,
@@ -798,7 +830,7 @@ class SingleFlight:
         try:
             v.fly_route(list(self.lawnmower), Phase.SURVEY)
             while not self.proven():
-                if self.cfg.search == "paths":
+                if self.paths:
                     if (found := self._path_round()) is not None:
                         return Outcome.CORRIDOR, found
                     continue

@@ -63,9 +63,11 @@ __all__ = [
     "proof_cost_per_chance",
 ]
 
-SEARCHES = ("plan", "paths")
-"""How phase 2 looks for a corridor: rounds planned on hypotheses (``plan``, the paper's), or
-the likeliest paths attempted in turn (``paths``, this module)."""
+SEARCHES = ("auto", "plan", "paths")
+"""How phase 2 looks for a corridor: rounds planned on hypotheses (``plan``, the paper's), the
+likeliest paths attempted in turn (``paths``, this module), or the path search where it is the
+shorter and no setting asks for planned rounds (``auto``,
+:meth:`~recon_opt.mission.loop.MissionConfig.flies_paths`)."""
 
 WEIGHTS: tuple[float, ...] = (1.0, 4.0)
 """Weights of a cell's doubt ``−log p`` against its length in the likeliest paths' costs."""

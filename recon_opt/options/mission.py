@@ -160,8 +160,10 @@ def _search_arg(p: argparse.ArgumentParser) -> None:
         choices=SEARCHES,
         default=MissionConfig().search,
         help="how phase 2 looks for a corridor: rounds planned on hypotheses by --planner "
-        "(plan, the paper's loop; default), or the likeliest paths attempted in turn, each "
-        "chosen again after a failure (paths; one vehicle)",
+        "(plan, the paper's loop), the likeliest paths attempted in turn, each chosen again "
+        "after a failure (paths; one vehicle), or auto (default): the paths for one vehicle "
+        "when one look decides a cell and no option only planned rounds take is given "
+        "(--planner, --objective, --confidence, --time-limit, ...), planned rounds otherwise",
     )
     p.add_argument(
         "--leg-stop",
@@ -482,7 +484,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         phase3_order=args.phase3_order,
         sonar_range_m=sonar,
         anchor_spacing_m=args.anchor_spacing,
-        search=args.search,
+        search="plan" if args.search == "auto" and args.planner is not None else args.search,
         leg_stop=args.leg_stop,
         **_barrier_rules(args, fleet is not None),
     )

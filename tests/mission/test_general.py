@@ -37,11 +37,11 @@ def _committed_rows() -> list[dict]:  # type: ignore[type-arg]
 @pytest.mark.parametrize("k", fast_first(range(12), 4))
 def test_the_two_class_world_flies_the_committed_rows(k: int) -> None:
     """``(f, 0, 0, 1 − f)``, a perfect sensor and today's mines fly the committed proofs-study
-    rows again (legs flown to their ends, the setting those rows were flown with), leg for leg the
-    two-class mission."""
+    rows again (planned rounds, legs flown to their ends: the settings those rows were flown
+    with), leg for leg the two-class mission."""
     row = _committed_rows()[k]
     rules = {key: row[key] for key in FIXED_BARRIER_RULES}
-    cfg = MissionConfig(seed=row["seed"], leg_stop="end", **rules)
+    cfg = MissionConfig(seed=row["seed"], leg_stop="end", search="plan", **rules)
     f, corr, seed = row["flat"], row["corr"], row["seed"]
     truth = random_mined_seabed(20, (f, 0.0, 0.0, 1.0 - f), corr, seed)
     log = run_general_mission(truth, Sensing(), cfg)

@@ -158,8 +158,8 @@ def test_bad_options_exit_2(
 @pytest.mark.parametrize(
     ("settings", "message"),
     [
-        ({"search": "path"}, "search must be one of plan, paths, got 'path'"),
-        ({"search": None}, "search must be one of plan, paths, got None"),
+        ({"search": "path"}, "search must be one of auto, plan, paths, got 'path'"),
+        ({"search": None}, "search must be one of auto, plan, paths, got None"),
         ({"search": "paths", "planner": "mip"}, "the path search plans no rounds: planner 'auto'"),
         ({"search": "paths", "objective": "mf"}, "and objective 'coverage', got 'auto' and 'mf'"),
     ],
