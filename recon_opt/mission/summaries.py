@@ -7,7 +7,7 @@ from collections.abc import Sequence
 
 from recon_opt.formats.tables import table
 from recon_opt.mission.certify import Certificate
-from recon_opt.models import Cell, Knowledge, MissionLog, Outcome, Seabed
+from recon_opt.models import Cell, Knowledge, MissionLog, Outcome, RoundStatus, Seabed
 from recon_opt.models.fleet import FleetLog
 from recon_opt.models.risk_report import RiskReport
 from recon_opt.world.swath import Swath
@@ -35,6 +35,19 @@ def observed_by(
         cells.extend(Swath.of(seabed, log.sonar_range_m).view(start))
         cells.extend(c for leg in log.legs for c in leg.observed)
     return Knowledge.unknown(seabed.n, seabed.side_m).observe(cells, seabed)
+
+
+def _rounds(log: MissionLog) -> str:
+    """How many rounds, and what the path search's were: ``7 planned``, or
+    ``7 (6 barrier checks, 1 path attempt)``."""
+    paths = sum(r.status is RoundStatus.PATH for r in log.rounds)
+    if not paths:
+        return f"{len(log.rounds)} planned"
+    checks = sum(r.status is RoundStatus.BARRIER for r in log.rounds)
+    return (
+        f"{len(log.rounds)} ({checks} barrier check{'s' * (checks != 1)}, "
+        f"{paths} path attempt{'s' * (paths != 1)})"
+    )
 
 
 def mission_summary(
@@ -69,7 +82,7 @@ def mission_summary(
     if times:
         median = statistics.median(times)
         lines.append(
-            f"rounds      {len(log.rounds)} planned, {len(log.replans)} replans, "
+            f"rounds      {_rounds(log)}, {len(log.replans)} replans, "
             f"{log.phase3_attempts} corridor attempts; planning {log.planning_time_s:.1f} s "
             f"(median {median:.2f} s, max {times[-1]:.2f} s per round)"
         )
