@@ -906,7 +906,8 @@ class SingleFlight:
         attempt = step.attempt
         assert attempt is not None  # no path open is no passage proven
         corridor = attempt.corridor
-        unknown = sum(1 for c in corridor.cells if v.knowledge.unknown_mask[c])
+        mask = v.knowledge.unknown_mask
+        unknown = sum(1 for c in corridor.cells if mask[c])
         way = f"{attempt.probes} probed" if attempt.probes else "flown along"
         note = f"path attempt: {unknown} unknown cells, {way}, chance {attempt.chance:.2f}"
         plan = (v.pos, *attempt.route)

@@ -143,7 +143,8 @@ def attempts_of(
     """The ways to attempt ``corridor`` from ``pos``: along from the nearer end, along from
     the other, and probed (the module's notes) when it has unknown cells."""
     first = nearer_end_first(corridor, pos)
-    unknown = [c for c in corridor.cells if knowledge.unknown_mask[c]]
+    mask = knowledge.unknown_mask
+    unknown = [c for c in corridor.cells if mask[c]]
     tour = probe_tour(unknown, pos, swath)
     last = tour[-1] if tour else pos
     along, back = tuple(first), tuple(first[::-1])

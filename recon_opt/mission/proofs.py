@@ -31,11 +31,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from recon_opt.mission.proof_kernel import improve_route, route_cost
 from recon_opt.models import Cell, Knowledge
 from recon_opt.world.barrier import minimum_barrier
 from recon_opt.world.flat_chance import flat_chance
-from recon_opt.world.survey import cells_along
-from recon_opt.world.swath import Swath
+from recon_opt.world.swath import Swath, legs_observe
 
 __all__ = [
     "BARRIER_ROUTES",
@@ -110,7 +110,8 @@ class ProofPlan:
 
 class _Legs:
     """The legs between the vehicle and a barrier's cells: their lengths and which of the
-    barrier's cells each observes (bit ``i`` for ``cells[i]``), for fast route costs."""
+    barrier's cells each observes, for the compiled route costs
+    (:mod:`recon_opt.mission.proof_kernel`)."""
 
     def __init__(
         self,
@@ -120,36 +121,40 @@ class _Legs:
         cell_m: float,
         swath: Swath | None,
     ):
-        self.nodes = [pos, *cells]
-        index = {c: i for i, c in enumerate(cells)}
-        self.stay = [1.0 - float(chance[c]) for c in cells]
-        k = len(self.nodes)
-        self.length = [[math.dist(a, b) * cell_m for b in self.nodes] for a in self.nodes]
-        self.seen = [[0] * k for _ in range(k)]
-        for i in range(k):
-            for j in range(k):
-                if i != j:
-                    mask = 0
-                    for c in cells_along([self.nodes[i], self.nodes[j]], swath):
-                        if c in index:
-                            mask |= 1 << index[c]
-                    self.seen[i][j] = mask
+        nodes = [pos, *cells]
+        self.stay = np.array([1.0 - float(chance[c]) for c in cells])
+        self.length = np.array([[math.dist(a, b) * cell_m for b in nodes] for a in nodes])
+        at = np.array(nodes, dtype=np.int64)
+        reach = 0.0 if swath is None else swath.reach
+        seen = np.stack([legs_observe(a, at, at[1:], reach) for a in nodes])
+        seen[np.arange(len(nodes)), np.arange(len(nodes))] = False
+        pairs, self.seen_cells = np.nonzero(seen.reshape(len(nodes) ** 2, len(cells)))
+        self.seen_start = np.searchsorted(pairs, np.arange(len(nodes) ** 2 + 1))
 
     def cost(self, order: Sequence[int]) -> float:
         """Expected metres of flying to ``cells[i]`` for ``i`` in ``order`` in turn."""
-        at, mask, running, total = 0, 0, 1.0, 0.0
-        for i in order:
-            if mask >> i & 1:
-                continue
-            total += running * self.length[at][i + 1]
-            new = self.seen[at][i + 1] & ~mask
-            mask |= new
-            while new:
-                bit = new & -new
-                running *= self.stay[bit.bit_length() - 1]
-                new ^= bit
-            at = i + 1
-        return total
+        return float(
+            route_cost(
+                np.asarray(order, dtype=np.int64),
+                self.length,
+                self.seen_start,
+                self.seen_cells,
+                self.stay,
+            )
+        )
+
+    def improve(self, order: Sequence[int]) -> tuple[list[int], float]:
+        """``order`` improved by local search (at most :data:`_MOVES` routes;
+        :func:`~recon_opt.mission.proof_kernel.improve_route`), and its cost."""
+        found, cost = improve_route(
+            np.asarray(order, dtype=np.int64),
+            self.length,
+            self.seen_start,
+            self.seen_cells,
+            self.stay,
+            _MOVES,
+        )
+        return [int(i) for i in found], float(cost)
 
 
 def _greedy(legs: _Legs, m: int, key: str) -> list[int]:
@@ -168,38 +173,6 @@ def _greedy(legs: _Legs, m: int, key: str) -> list[int]:
     return order
 
 
-def _neighbours(order: list[int]) -> list[list[int]]:
-    """The orders one move away: a stretch reversed, or one cell moved elsewhere."""
-    m, out = len(order), []
-    for i in range(m):
-        for j in range(m):
-            if i < j:
-                out.append(order[:i] + order[i : j + 1][::-1] + order[j + 1 :])
-            if i != j:
-                moved = order[:i] + order[i + 1 :]
-                moved.insert(j, order[i])
-                out.append(moved)
-    return out
-
-
-def _improve(legs: _Legs, order: list[int]) -> tuple[list[int], float]:
-    """Local search on ``order`` by :func:`_neighbours`, first improvement, until none improves
-    or :data:`_MOVES` routes are tried."""
-    best, tried = legs.cost(order), 0
-    while tried < _MOVES:
-        for trial in _neighbours(order):
-            tried += 1
-            cost = legs.cost(trial)
-            if cost < best - 1e-9:
-                order, best = trial, cost
-                break
-            if tried >= _MOVES:
-                return order, best
-        else:
-            return order, best
-    return order, best
-
-
 def proof_route(
     barrier: Sequence[Cell],
     knowledge: Knowledge,
@@ -210,13 +183,14 @@ def proof_route(
     """The route through ``barrier``'s unknown cells from ``pos`` of least expected distance
     to a decision found (nearest first, least distance per chance of a flat find, each
     improved by local search), and that distance in metres."""
-    cells = sorted(c for c in barrier if knowledge.unknown_mask[c])
+    mask = knowledge.unknown_mask
+    cells = sorted(c for c in barrier if mask[c])
     if not cells:
         return (), 0.0
     legs = _Legs(pos, cells, chance, knowledge.cell_m, swath)
     best: tuple[list[int], float] | None = None
     for key in ("distance", "ratio"):
-        found = _improve(legs, _greedy(legs, len(cells), key))
+        found = legs.improve(_greedy(legs, len(cells), key))
         if best is None or found[1] < best[1] - 1e-9:
             best = found
     assert best is not None
@@ -276,10 +250,10 @@ def plan_proof(
     """
     if chance is None:
         chance = flat_chance(knowledge)
-    plans = []
+    plans, mask = [], knowledge.unknown_mask
     for barrier in barrier_candidates(knowledge, chance, pos):
         route, expected = proof_route(barrier, knowledge, pos, chance, swath)
-        holds = math.prod(1.0 - float(chance[c]) for c in barrier if knowledge.unknown_mask[c])
+        holds = math.prod(1.0 - float(chance[c]) for c in barrier if mask[c])
         plans.append(ProofPlan(barrier, route, expected, holds))
     if not plans:
         return None

@@ -14,9 +14,13 @@ one against the other.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from scipy.sparse import csr_matrix
 
 from recon_opt.models import Cell, Corridor, Knowledge, ReconInputError
 
@@ -59,38 +63,9 @@ def minimum_barrier(
         capacity = np.ones((n, n), dtype=np.int64)
     else:
         big = _infinite(capacity, knowledge)
-    flat = knowledge.known_flat
-    # node 2k is cell k's entry, 2k + 1 its exit; the source is 2n², the sink 2n² + 1
-    source, sink = 2 * n * n, 2 * n * n + 1
-    tails: list[int] = []
-    heads: list[int] = []
-    caps: list[int] = []
-
-    def arc(a: int, b: int, cap: int) -> None:
-        tails.append(a)
-        heads.append(b)
-        caps.append(cap)
-
-    for r in range(n):
-        for c in range(n):
-            if not open_cells[r, c]:
-                continue
-            k = r * n + c
-            arc(2 * k, 2 * k + 1, big if flat[r, c] else int(capacity[r, c]))
-            for rr, cc in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
-                if 0 <= rr < n and 0 <= cc < n and open_cells[rr, cc]:
-                    arc(2 * k + 1, 2 * (rr * n + cc), big)
-            if c == 0:
-                arc(source, 2 * k, big)
-            if c == n - 1:
-                arc(2 * k + 1, sink, big)
-    from scipy.sparse import csr_matrix  # imported when first needed: commands start faster
+    graph, source, sink = _split_graph(open_cells, knowledge.known_flat, capacity, big)
     from scipy.sparse.csgraph import breadth_first_order, maximum_flow
 
-    size = 2 * n * n + 2
-    graph = csr_matrix(
-        (np.array(caps, dtype=np.int32), (np.array(tails), np.array(heads))), shape=(size, size)
-    )
     flow = maximum_flow(graph, source, sink)
     if flow.flow_value >= big:  # every cut crosses a known flat cell
         return None
@@ -99,15 +74,57 @@ def minimum_barrier(
     residual = graph - flow.flow
     residual.data[residual.data < 0] = 0
     residual.eliminate_zeros()
-    reach = np.zeros(size, dtype=bool)
+    reach = np.zeros(graph.shape[0], dtype=bool)
     reach[breadth_first_order(residual, source, directed=True, return_predecessors=False)] = True
-    cells = [
-        (r, c)
-        for r in range(n)
-        for c in range(n)
-        if open_cells[r, c] and reach[2 * (r * n + c)] and not reach[2 * (r * n + c) + 1]
-    ]
-    return tuple(cells)
+    entry, exit_ = reach[0 : 2 * n * n : 2], reach[1 : 2 * n * n : 2]
+    cut = (open_cells.ravel() & entry & ~exit_).reshape(n, n)
+    return tuple((int(r), int(c)) for r, c in zip(*np.nonzero(cut), strict=True))
+
+
+def _split_graph(
+    open_cells: NDArray[np.bool_],
+    flat: NDArray[np.bool_],
+    capacity: NDArray[np.int64],
+    big: int,
+) -> tuple[csr_matrix, int, int]:
+    """The flow network of the cells not known complex, each split in two: node ``2k`` is cell
+    ``k``'s entry and ``2k + 1`` its exit, joined by the cell's capacity (``big`` for a known
+    flat cell, which no cut may take); exits join the entries of open 4-neighbours, the source
+    ``2n²`` the entries of column 0, the exits of column ``n − 1`` the sink ``2n² + 1``.  The
+    cut found from it does not depend on the order of its arcs (the cells reachable from the
+    source after a maximum flow are the same for every maximum flow)."""
+    from scipy.sparse import csr_matrix  # imported when first needed: commands start faster
+
+    n = open_cells.shape[0]
+    source, sink = 2 * n * n, 2 * n * n + 1
+    index = np.arange(n * n).reshape(n, n)
+    cells = index[open_cells]
+    tails = [2 * cells]
+    heads = [2 * cells + 1]
+    caps = [np.where(flat[open_cells], big, capacity[open_cells])]
+    for a, b in (
+        (index[1:, :], index[:-1, :]),
+        (index[:-1, :], index[1:, :]),
+        (index[:, 1:], index[:, :-1]),
+        (index[:, :-1], index[:, 1:]),
+    ):
+        both = open_cells.ravel()[a] & open_cells.ravel()[b]
+        tails.append(2 * a[both] + 1)
+        heads.append(2 * b[both])
+        caps.append(np.full(int(both.sum()), big))
+    left, right = index[:, 0][open_cells[:, 0]], index[:, -1][open_cells[:, -1]]
+    tails += [np.full(len(left), source), 2 * right + 1]
+    heads += [2 * left, np.full(len(right), sink)]
+    caps += [np.full(len(left), big), np.full(len(right), big)]
+    size = 2 * n * n + 2
+    graph = csr_matrix(
+        (
+            np.concatenate(caps).astype(np.int32),
+            (np.concatenate(tails), np.concatenate(heads)),
+        ),
+        shape=(size, size),
+    )
+    return graph, source, sink
 
 
 def _infinite(capacity: NDArray[np.int64], knowledge: Knowledge) -> int:

@@ -136,15 +136,17 @@ class ChainedChance:
         self.near_flat, self.near_seen, self.flat_fraction = sums
         self.prior_weight = prior_weight
         self._g = kernel_factor(knowledge.n, self.length)
+        self._rows: list[list[float]] = self._g.tolist()
+        self._flat, self._complex = knowledge.known_flat, knowledge.known_complex
+        self._unknown = knowledge.unknown_mask
 
     def conditional(self, cell: Cell, earlier: Iterable[Cell], flat: bool) -> float:
         """The chance that ``cell`` is flat (``flat``) or complex, given that every cell of
         ``earlier`` is; 1 or 0 for an observed cell."""
-        known = self.knowledge
-        if known.known_flat[cell] or known.known_complex[cell]:
-            return float(known.known_flat[cell] == flat)
-        g = self._g
-        near = self.weight * sum(float(g[cell[0], e[0]] * g[cell[1], e[1]]) for e in earlier)
+        if self._flat[cell] or self._complex[cell]:
+            return float(self._flat[cell] == flat)
+        rows, cols = self._rows[cell[0]], self._rows[cell[1]]
+        near = self.weight * sum(rows[r] * cols[c] for r, c in earlier)
         prior = self.prior_weight * self.flat_fraction + float(self.near_flat[cell])
         seen = self.prior_weight + float(self.near_seen[cell]) + near
         return (prior + near) / seen if flat else 1.0 - prior / seen
@@ -155,7 +157,7 @@ class ChainedChance:
         total, earlier = 1.0, list[Cell]()
         for cell in cells:
             total *= self.conditional(cell, earlier, flat)
-            if self.knowledge.unknown_mask[cell]:
+            if self._unknown[cell]:
                 earlier.append(cell)
         return total
 
@@ -166,8 +168,7 @@ class ChainedChance:
         flat (``flat``) or complex, and the chance that all of them are; a leg observes what
         ``swath`` says (default: the cells it touches).  Cells the route does not observe count
         in the chance after those it does."""
-        unknown = self.knowledge.unknown_mask
-        pending = {c for c in cells if unknown[c]}
+        pending = {c for c in cells if self._unknown[c]}
         earlier: list[Cell] = []
         running, expected = 1.0, 0.0
         for a, b in itertools.pairwise(route):

@@ -6,6 +6,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -102,6 +103,20 @@ def cells_along(route: Sequence[Cell], swath: Swath | None = None) -> tuple[Cell
     """
     if not route:
         return ()
+    if len(route) == 2:
+        return _leg_seen(route[0], route[1], swath)
+    return _seen(route, swath)
+
+
+@lru_cache(maxsize=1 << 14)
+def _leg_seen(a: Cell, b: Cell, swath: Swath | None) -> tuple[Cell, ...]:
+    """:func:`cells_along` of the one leg ``a``–``b``: a round weighs its attempts and barriers
+    by legs that recur within it and from round to round."""
+    return _seen((a, b), swath)
+
+
+def _seen(route: Sequence[Cell], swath: Swath | None) -> tuple[Cell, ...]:
+    """:func:`cells_along` of a route of at least one cell."""
     first = swath.view(route[0]) if swath is not None else (route[0],)
     seen: dict[Cell, None] = dict.fromkeys(first)
     for a, b in itertools.pairwise(route):

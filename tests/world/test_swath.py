@@ -1,17 +1,19 @@
 """The sonar's swath: the cells a leg observes at 25, 40, 50 and 100 m cells, worked by hand;
-the paper's sonar over 100 m cells is the supercover exactly; an exact rational reference."""
+the paper's sonar over 100 m cells is the supercover exactly; an exact rational reference;
+many legs at once as each alone."""
 
 from __future__ import annotations
 
 import random
 from fractions import Fraction
 
+import numpy as np
 import pytest
 
 from recon_opt.models import ReconInputError, check_sonar_range
 from recon_opt.models.grid import supercover
 from recon_opt.world.survey import cells_along
-from recon_opt.world.swath import Swath, _band
+from recon_opt.world.swath import Swath, _band, _leg_cells, legs_observe
 
 AREA_M = 2000.0
 
@@ -158,3 +160,21 @@ def test_a_swath_as_wide_as_the_area_is_allowed() -> None:
     narrower than its swath observes the whole width (nothing to refuse)."""
     assert check_sonar_range(1000, AREA_M) == 1000.0
     assert len(Swath(8, 10.0).leg((4, 0), (4, 7))) == 64
+
+
+@pytest.mark.parametrize("reach", [0.0, 0.5, 0.75, 1.0, 1.25, 2.6])
+def test_legs_at_once_observe_what_each_leg_does(reach: float) -> None:
+    """:func:`legs_observe` names, for many legs from one cell at once, exactly the cells each
+    leg's own :meth:`Swath.leg` does (a leg to its own start: the start's view)."""
+    rng = random.Random(int(reach * 100))
+    n = 14
+    cells = np.array([(r, c) for r in range(n) for c in range(n)], dtype=np.int64)
+    for _ in range(20):
+        a = (rng.randrange(n), rng.randrange(n))
+        ends = np.array(
+            [a, *((rng.randrange(n), rng.randrange(n)) for _ in range(6))], dtype=np.int64
+        )
+        seen = legs_observe(a, ends, cells, reach)
+        for row, (br, bc) in zip(seen, ends.tolist(), strict=True):
+            want = set(_leg_cells(a, (br, bc), n, reach))
+            assert {tuple(cells[i].tolist()) for i in np.flatnonzero(row)} == want, (a, br, bc)
