@@ -234,8 +234,8 @@ def run(args: argparse.Namespace) -> int:
     elif isinstance(log, FleetLog):
         say(fleet_summary(log, oracle) + "\n")
     else:
-        open_waters = not spec.seabed.no_fly_cells
-        certified = certify(spec.seabed, spec.sonar_range_m) if two_class and open_waters else None
+        bound = two_class and not spec.seabed.no_fly_cells
+        certified = certify(spec.seabed, spec.sonar_range_m, spec.phase1) if bound else None
         say(mission_summary(log, oracle, certified) + "\n")
     if args.replay is not None:
         same = "the same outcome, distance and corridor"
@@ -267,10 +267,13 @@ def _oracle_of(spec: Any) -> tuple[Any, bool]:
 
     truth, sensing = spec.truth, spec.sensing
     if truth is None or sensing is None or is_two_class(truth, sensing):
-        return run_baseline(spec.seabed, "oracle", spec.endurance_m, spec.sonar_range_m), True
+        oracle = run_baseline(
+            spec.seabed, "oracle", spec.endurance_m, spec.sonar_range_m, spec.phase1
+        )
+        return oracle, True
     seed = spec.config.seed if spec.config is not None else spec.seed
     oracle = run_general_baseline(
-        truth, sensing, "oracle", spec.endurance_m, spec.sonar_range_m, seed
+        truth, sensing, "oracle", spec.endurance_m, spec.sonar_range_m, seed, spec.phase1
     )
     return oracle, False
 

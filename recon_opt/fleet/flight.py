@@ -557,6 +557,10 @@ def fleet_config(config: MissionConfig | None) -> MissionConfig:
         raise ReconInputError(
             f"a fleet is planned on the coverage objective, got objective {cfg.objective!r}"
         )
+    if cfg.phase1 != "lawnmower":
+        raise ReconInputError(
+            f"a fleet flies the lawnmower first (its rounds are planned): phase 1 {cfg.phase1!r}"
+        )
     if cfg.search == "paths":
         raise ReconInputError(
             "a fleet plans its rounds on hypotheses as a team: search 'plan' or 'auto', got "

@@ -22,7 +22,7 @@ from recon_opt.models import (
 )
 from recon_opt.models.fleet import DEFAULT_ENDURANCE_M
 from recon_opt.world.corridors import corners, known_corridor, shortest_corridor
-from recon_opt.world.survey import cells_along, lawnmower_route, route_length_m
+from recon_opt.world.survey import cells_along, check_phase1, phase1_route, route_length_m
 from recon_opt.world.swath import Swath
 
 __all__ = [
@@ -87,9 +87,10 @@ def seebyte_lanes(swath: Swath) -> list[list[Cell]]:
     return lanes
 
 
-def fly_pattern(v: AUV, kind: str) -> None:
+def fly_pattern(v: AUV, kind: str, phase1: str = "lawnmower") -> None:
     """What the baseline ``kind`` flies before its corridor: every row a swath apart (full),
-    SeeByte's lanes then any cell left unseen (seebyte), or the lawnmower (oracle)."""
+    SeeByte's lanes then any cell left unseen (seebyte), or ``phase1`` (oracle: the lawnmower,
+    or nothing)."""
     if kind == "full":
         v.fly_route(boustrophedon_route(v.swath), Phase.COVERAGE)
     elif kind == "seebyte":
@@ -107,7 +108,7 @@ def fly_pattern(v: AUV, kind: str) -> None:
             left = [(int(r), int(c)) for r, c in np.argwhere(v.knowledge.unknown_mask)]
             v.fly(min(left, key=lambda c: math.dist(c, v.pos)), Phase.COVERAGE)
     else:
-        v.fly_route(list(lawnmower_route(v.seabed.n, v.seabed.no_fly))[1:], Phase.SURVEY)
+        v.fly_route(list(phase1_route(v.seabed.n, v.seabed.no_fly, phase1))[1:], Phase.SURVEY)
 
 
 def run_baseline(
@@ -115,11 +116,13 @@ def run_baseline(
     kind: str,
     endurance_m: float = DEFAULT_ENDURANCE_M,
     sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
+    phase1: str = "lawnmower",
 ) -> MissionLog:
     """A baseline mission: ``full`` (boustrophedon), ``seebyte`` (diagonal / side / diagonal)
     or ``oracle`` (knows the seabed), each followed by the shortest flat corridor, or
     ``certify`` (knows the seabed, observes a proof), with a sonar of ``sonar_range_m``
-    metres each side.
+    metres each side; the two oracles fly ``phase1`` first (the lawnmower, or nothing: the
+    limits of a mission that flies the same, :class:`~recon_opt.mission.loop.MissionConfig`).
 
     Full coverage flies rows a swath apart (:func:`coverage_rows`; every row with 100 m
     cells).  SeeByte's scheme (paper §1, Figure 2) is
@@ -139,15 +142,16 @@ def run_baseline(
     """
     if kind not in BASELINES:
         raise ReconInputError(f"baseline must be one of {', '.join(BASELINES)}, got {kind!r}")
+    check_phase1(phase1)
     if kind == "certify":
-        return _certified(seabed, endurance_m, sonar_range_m)
+        return _certified(seabed, endurance_m, sonar_range_m, phase1)
     t0 = time.perf_counter()
     n = seabed.n
     v = AUV(seabed, endurance_m, sonar_range_m=sonar_range_m)
     outcome = Outcome.ENDURANCE
     corridor = shortest_corridor(seabed.flat, seabed.cell_m)
     try:
-        fly_pattern(v, kind)
+        fly_pattern(v, kind, phase1)
         if corridor is None:
             outcome = Outcome.NO_PASSAGE
         else:
@@ -181,15 +185,15 @@ def run_baseline(
     return log
 
 
-def _certified(seabed: Seabed, endurance_m: float, sonar_range_m: float) -> MissionLog:
-    """The certifying oracle's mission: the lawnmower, then the route that observes a
+def _certified(seabed: Seabed, endurance_m: float, sonar_range_m: float, phase1: str) -> MissionLog:
+    """The certifying oracle's mission: ``phase1``, then the route that observes a
     certificate (:func:`~recon_opt.mission.certify.certify`), audited."""
     t0 = time.perf_counter()
-    found = certify(seabed, sonar_range_m)
+    found = certify(seabed, sonar_range_m, phase1)
     v = AUV(seabed, endurance_m, sonar_range_m=sonar_range_m)
     corridor = found.kind == "corridor"
     try:
-        v.fly_route(list(lawnmower_route(seabed.n, seabed.no_fly))[1:], Phase.SURVEY)
+        v.fly_route(list(phase1_route(seabed.n, seabed.no_fly, phase1))[1:], Phase.SURVEY)
         v.fly_route(list(found.route[1:]), Phase.CONFIRM)
         outcome = Outcome.CORRIDOR if corridor else Outcome.NO_PASSAGE
     except EnduranceSpentError:

@@ -61,6 +61,11 @@ cell up to it; the route is then shortened by dropping turning points and moving
 neighbouring centres while it still observes them all.  The shortest route of the
 candidates is kept, and checked: what its legs observe, added to what the lawnmower
 observed, must prove the outcome (:func:`~recon_opt.world.corridors.connects_sides`).
+
+Phase 1 is the lawnmower unless the mission flies none (``phase1="none"``,
+:data:`~recon_opt.world.survey.PHASE1S`); read "the lawnmower" above as that phase 1: the
+proof uses nothing of it but its end ``p0`` and what it observed, which are then the launch
+cell and what is in view of it.
 """
 
 from __future__ import annotations
@@ -83,7 +88,7 @@ from recon_opt.models import (
     Seabed,
 )
 from recon_opt.world.corridors import connects_sides
-from recon_opt.world.survey import cells_along, lawnmower_route, route_length_m
+from recon_opt.world.survey import cells_along, phase1_route, route_length_m
 from recon_opt.world.swath import Swath
 
 __all__ = ["PAIR_BUDGET", "Certificate", "certificate_holds", "certify"]
@@ -101,7 +106,7 @@ _EIGHT = tuple((dr, dc) for dr in (-1, 0, 1) for dc in (-1, 0, 1) if (dr, dc) !=
 
 @dataclass(frozen=True, slots=True)
 class Certificate:
-    """What the certifying oracle flies after the lawnmower, and the bound it proves.
+    """What the certifying oracle flies after phase 1, and the bound it proves.
 
     Parameters
     ----------
@@ -112,16 +117,17 @@ class Certificate:
         The certificate path whose unknown cells the route observes: a flat corridor's cells
         from column 0 to column n − 1, or a barrier's complex cells from row 0 to row n − 1.
     route
-        The route's turning points, from the lawnmower's end (its first point) on; the
-        lawnmower's end alone when the lawnmower observed a certificate already.
+        The route's turning points, from phase 1's end (its first point) on; that end alone
+        when phase 1 observed a certificate already.
     route_m
         The route's length in metres: an upper bound on the shortest route that observes a
         certificate.
     bound_m
-        A lower bound in metres on the length of any route from the lawnmower's end that
+        A lower bound in metres on the length of any route from phase 1's end that
         observes a certificate.
-    lawnmower_m
-        The lawnmower's length in metres, flown first by every mission.
+    phase1_m
+        Phase 1's length in metres (the lawnmower's, or 0), flown first by every mission it
+        bounds.
     """
 
     kind: str
@@ -129,18 +135,18 @@ class Certificate:
     route: tuple[Cell, ...]
     route_m: float
     bound_m: float
-    lawnmower_m: float
+    phase1_m: float
 
     @property
     def distance_m(self) -> float:
-        """The certifying oracle's mission: the lawnmower and the route."""
-        return self.lawnmower_m + self.route_m
+        """The certifying oracle's mission: phase 1 and the route."""
+        return self.phase1_m + self.route_m
 
     @property
     def bound_distance_m(self) -> float:
-        """A lower bound on any mission that observes a certificate: the lawnmower and the
-        bound."""
-        return self.lawnmower_m + self.bound_m
+        """A lower bound on any mission that flies the same phase 1 and observes a certificate:
+        phase 1 and the bound."""
+        return self.phase1_m + self.bound_m
 
     @property
     def exact(self) -> bool:
@@ -200,12 +206,11 @@ class _Problem:
         return np.asarray(np.maximum(np.minimum(np.minimum(squares, square_disc), discs), 0.0))
 
 
-def _problem(seabed: Seabed, swath: Swath, knowledge: Knowledge) -> _Problem:
-    """The certificate graph of ``seabed``'s outcome and the distances from the lawnmower's
-    end."""
+def _problem(seabed: Seabed, swath: Swath, knowledge: Knowledge, start: Cell) -> _Problem:
+    """The certificate graph of ``seabed``'s outcome and the distances from phase 1's end,
+    ``start``."""
     n = seabed.n
     corridor = connects_sides(seabed.flat)
-    start = lawnmower_route(n)[-1]
     rows, cols = np.indices((n, n))
     dr, dc = np.abs(rows - start[0]), np.abs(cols - start[1])
     square = np.hypot(np.maximum(dr - 0.5, 0), np.maximum(dc - 0.5, 0))
@@ -229,8 +234,10 @@ def certificate_holds(knowledge: Knowledge, kind: str) -> bool:
     return not connects_sides(~knowledge.known_complex)
 
 
-def certify(seabed: Seabed, sonar_range_m: float = DEFAULT_SONAR_RANGE_M) -> Certificate:
-    """The certifying oracle on ``seabed``: after the lawnmower, a route that observes a
+def certify(
+    seabed: Seabed, sonar_range_m: float = DEFAULT_SONAR_RANGE_M, phase1: str = "lawnmower"
+) -> Certificate:
+    """The certifying oracle on ``seabed``: after phase 1, a route that observes a
     certificate of the truth, and a lower bound on every such route (the module's docstring
     proves it).
 
@@ -240,11 +247,14 @@ def certify(seabed: Seabed, sonar_range_m: float = DEFAULT_SONAR_RANGE_M) -> Cer
         The truth.
     sonar_range_m
         Metres each side of the track the sonar observes.
+    phase1
+        What is flown first (:data:`~recon_opt.world.survey.PHASE1S`): the lawnmower (default),
+        or nothing, the route then starting at the launch cell with what is in view of it.
 
     Returns
     -------
     Certificate
-        The route, its length, the bound and the lawnmower's length.
+        The route, its length, the bound and phase 1's length.
 
     Examples
     --------
@@ -259,14 +269,14 @@ def certify(seabed: Seabed, sonar_range_m: float = DEFAULT_SONAR_RANGE_M) -> Cer
             "area with exclusion zones"
         )
     v = AUV(seabed, math.inf, sonar_range_m=sonar_range_m)
-    lawnmower = list(lawnmower_route(seabed.n))
-    v.fly_route(lawnmower[1:], Phase.SURVEY)
-    problem = _problem(seabed, v.swath, v.knowledge)
+    first = list(phase1_route(seabed.n, phase1=phase1))
+    v.fly_route(first[1:], Phase.SURVEY)
+    problem = _problem(seabed, v.swath, v.knowledge, v.pos)
     kind = "barrier" if problem.eight else "corridor"
-    lawnmower_m = route_length_m(lawnmower, seabed.cell_m)
+    phase1_m = route_length_m(first, seabed.cell_m)
     if certificate_holds(v.knowledge, kind):
         path = _cheapest_path(problem, lambda c: 1.0)
-        return Certificate(kind, tuple(path), (problem.start,), 0.0, 0.0, lawnmower_m)
+        return Certificate(kind, tuple(path), (problem.start,), 0.0, 0.0, phase1_m)
     bound, pair_path = _lower_bound(problem)
     route, path = _best_route(problem, pair_path)
     observed = v.knowledge.observe(cells_along(route, v.swath), seabed)
@@ -277,7 +287,7 @@ def certify(seabed: Seabed, sonar_range_m: float = DEFAULT_SONAR_RANGE_M) -> Cer
         raise AssertionError(f"the bound {bound} exceeds the route's {length}")
     cell_m = seabed.cell_m
     return Certificate(
-        kind, tuple(path), tuple(route), length * cell_m, min(bound, length) * cell_m, lawnmower_m
+        kind, tuple(path), tuple(route), length * cell_m, min(bound, length) * cell_m, phase1_m
     )
 
 

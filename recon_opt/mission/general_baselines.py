@@ -45,7 +45,7 @@ from recon_opt.models.sensor import Sensing
 from recon_opt.world.corridors import corners
 from recon_opt.world.posterior import posterior
 from recon_opt.world.risk import cheapest_chain, safest_corridor
-from recon_opt.world.survey import lawnmower_route, route_length_m
+from recon_opt.world.survey import phase1_route, route_length_m
 
 __all__ = ["GENERAL_BASELINES", "passes_to_clear", "run_general_baseline"]
 
@@ -152,9 +152,11 @@ def run_general_baseline(
     endurance_m: float = DEFAULT_ENDURANCE_M,
     sonar_range_m: float = DEFAULT_SONAR_RANGE_M,
     seed: int = 0,
+    phase1: str = "lawnmower",
 ) -> MissionLog:
     """The baseline ``kind`` (one of :data:`GENERAL_BASELINES`) over a general seabed; its
-    looks drawn from the stream of ``seed``. Full coverage and SeeByte are audited as a
+    looks drawn from the stream of ``seed``; the oracle flies ``phase1`` first
+    (:data:`~recon_opt.world.survey.PHASE1S`). Full coverage and SeeByte are audited as a
     mission is.
 
     Examples
@@ -174,7 +176,7 @@ def run_general_baseline(
     chain: tuple[Cell, ...] | None = None
     try:
         if kind == "oracle":
-            v.fly_route(list(lawnmower_route(truth.n, truth.no_fly))[1:], Phase.SURVEY)
+            v.fly_route(list(phase1_route(truth.n, truth.no_fly, phase1))[1:], Phase.SURVEY)
             clear = np.array(passes_to_clear(sensing, truth.n))
             outcome, chain = _oracle_flown(v, clear)
         else:

@@ -81,7 +81,13 @@ from recon_opt.world.hypotheses import (
     build_instance,
     generate_hypotheses,
 )
-from recon_opt.world.survey import lawnmower_route, observe_route, route_length_m
+from recon_opt.world.survey import (
+    check_phase1,
+    lawnmower_route,
+    observe_route,
+    phase1_route,
+    route_length_m,
+)
 from recon_opt.world.swath import Swath
 
 __all__ = [
@@ -104,7 +110,7 @@ __all__ = [
 
 PLANNERS = ("auto", "mip", "heuristic", "greedy")
 PATH_SEARCH_SETTINGS = frozenset(
-    {"endurance_m", "seed", "barrier_check", "search", "sonar_range_m", "leg_stop"}
+    {"endurance_m", "seed", "barrier_check", "search", "sonar_range_m", "leg_stop", "phase1"}
 )
 """The :class:`MissionConfig` fields the path search flies with: every other is the planned
 rounds' only."""
@@ -235,6 +241,11 @@ class MissionConfig:
         is seen, a barrier check's flat cell or an attempt's complex one, the flight's later
         legs not flown) or ``"end"`` (every leg to its end, the loop of 0.2.0).
         A fleet, whose legs are timed for its rendezvous, flies every leg to its end.
+    phase1
+        What phase 1 flies, one of :data:`~recon_opt.world.survey.PHASE1S`: ``"lawnmower"``
+        (default: the coarse lawnmower of SPEC §2) or ``"none"`` (the rounds start at the launch
+        cell; the path search only, which needs no survey columns).  The oracles a mission is
+        compared with fly the same phase 1.
     """
 
     planner: str = "auto"
@@ -260,6 +271,7 @@ class MissionConfig:
     confidence_learning: float = 0.5
     search: str = "auto"
     leg_stop: str = "find"
+    phase1: str = "lawnmower"
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -315,6 +327,12 @@ class MissionConfig:
                 f"{self.planner!r} and {self.objective!r}"
             )
         check_leg_stop(self.leg_stop)
+        check_phase1(self.phase1)
+        if self.phase1 == "none" and self.search == "plan":
+            raise ReconInputError(
+                "phase 1 'none' is flown by the path search (planned rounds need the survey "
+                "columns): search 'paths' or 'auto', got 'plan'"
+            )
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
@@ -786,7 +804,8 @@ class SingleFlight:
         configuration's endurance.
     lawnmower
         The turning points of phase 1 from the vehicle (every survey column of
-        :meth:`AnchorLayers.initial` flown whole); default the lawnmower from its start.
+        :meth:`AnchorLayers.initial` flown whole); default the configuration's phase 1 from its
+        start (:func:`~recon_opt.world.survey.phase1_route`).
     one_look_decides
         Whether one look decides a cell (the two-class world's vehicle, and a perfect sensor's
         in the general world): with ``search="auto"``, whether the path search may fly
@@ -806,6 +825,11 @@ class SingleFlight:
         self.seabed, self.cfg, self.on_round, self.stop = seabed, cfg, on_round, stop
         self.paths = cfg.flies_paths(one_look_decides)
         """Whether phase 2 is the path search, else planned rounds."""
+        if cfg.phase1 == "none" and not self.paths:
+            raise ReconInputError(
+                "phase 1 'none' is flown by the path search, and these settings ask for planned "
+                "rounds (a planned-round setting away from its default, or a sonar that errs)"
+            )
         self.vehicle = vehicle or AUV(
             seabed,
             cfg.endurance_m,
@@ -813,7 +837,11 @@ class SingleFlight:
             sonar_range_m=cfg.sonar_range_m,
             leg_stop=cfg.leg_stop,
         )
-        route = lawnmower_route(seabed.n, seabed.no_fly)[1:] if lawnmower is None else lawnmower
+        route = (
+            phase1_route(seabed.n, seabed.no_fly, cfg.phase1)[1:]
+            if lawnmower is None
+            else lawnmower
+        )
         self.lawnmower = tuple(route)
         self.layers = AnchorLayers.initial(
             seabed.n, anchor_spacing(cfg.anchor_spacing_m, seabed.cell_m)

@@ -77,6 +77,7 @@ FLIGHT_OPTIONS = (
     "confidence_learning",
     "search",
     "leg_stop",
+    "phase1",
     "lam",
     "beta",
     "planner_seed",
@@ -154,6 +155,7 @@ def _search_arg(p: argparse.ArgumentParser) -> None:
     from recon_opt.mission.loop import MissionConfig
     from recon_opt.mission.paths import SEARCHES
     from recon_opt.mission.vehicle import LEG_STOPS
+    from recon_opt.world.survey import PHASE1S
 
     p.add_argument(
         "--search",
@@ -172,6 +174,14 @@ def _search_arg(p: argparse.ArgumentParser) -> None:
         help="where a leg that decides a barrier check or a corridor's attempt ends: where the "
         "deciding cell is seen (find, default) or at the leg's end (end); a fleet flies every "
         "leg to its end",
+    )
+    p.add_argument(
+        "--phase1",
+        choices=PHASE1S,
+        default=MissionConfig().phase1,
+        help="what phase 1 flies: the coarse lawnmower (lawnmower, default) or nothing (none: "
+        "the rounds start at the launch; the path search only, one vehicle); the oracles the "
+        "mission is compared with fly the same",
     )
 
 
@@ -431,6 +441,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
     if args.baseline is not None and args.planner is not None:
         raise ReconInputError("--planner and --baseline exclude each other: baselines do not plan")
     _check_path_search(args)
+    _check_phase1(args)
     if args.endurance <= 0:
         raise ReconInputError(f"endurance must be a positive distance, got {args.endurance}")
     area = area_of(args)
@@ -461,10 +472,11 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
             truth=truth,
             sensing=sensing,
             seed=seed,
+            phase1=args.phase1,
         )
     check_threads(args.threads)
     if fleet is None:
-        _check_endurance(args.endurance, seabed)
+        _check_endurance(args.endurance, seabed, args.phase1)
     config = MissionConfig(
         planner=args.planner or "auto",
         time_limit=args.time_limit,
@@ -486,6 +498,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         anchor_spacing_m=args.anchor_spacing,
         search="plan" if args.search == "auto" and args.planner is not None else args.search,
         leg_stop=args.leg_stop,
+        phase1=args.phase1,
         **_barrier_rules(args, fleet is not None),
     )
     return MissionSpec(
@@ -496,6 +509,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         sonar_range_m=sonar,
         truth=truth,
         sensing=sensing,
+        phase1=args.phase1,
     )
 
 
@@ -564,6 +578,21 @@ def _check_path_search(args: argparse.Namespace) -> None:
             raise ReconInputError(f"--search paths cannot be given with {what}")
 
 
+def _check_phase1(args: argparse.Namespace) -> None:
+    """With ``--phase1 none``, refuse what flies planned rounds (which need the survey
+    columns): ``--search plan``, a planner named, another objective, a fleet."""
+    if args.phase1 != "none":
+        return
+    for given, what in (
+        (args.search == "plan", "--search plan: planned rounds need the survey columns"),
+        (args.planner is not None, "--planner: it asks for planned rounds"),
+        (args.objective != "coverage", "--objective: it asks for planned rounds"),
+        (args.vehicles != 1 or args.fleet is not None, "a fleet: it plans its rounds as a team"),
+    ):
+        if given:
+            raise ReconInputError(f"--phase1 none cannot be given with {what}")
+
+
 def _barrier_rules(args: argparse.Namespace, fleet: bool) -> dict[str, Any]:
     """The barrier route, weigh and confidence learning the arguments give (those not given are
     the planner's defaults); a fleet weighs every candidate at the fixed confidence, and
@@ -583,12 +612,13 @@ def _barrier_rules(args: argparse.Namespace, fleet: bool) -> dict[str, Any]:
     return {**given, "confidence_learning": fixed}
 
 
-def _check_endurance(endurance_m: float, seabed: Seabed) -> None:
+def _check_endurance(endurance_m: float, seabed: Seabed, phase1: str) -> None:
     """Refuse an endurance too short for the phase-1 lawnmower, which a planner's mission
-    flies before it plans (a baseline flies as far as it can instead)."""
-    from recon_opt.world.survey import lawnmower_route, route_length_m
+    flies before it plans (a baseline flies as far as it can instead; a mission that flies
+    no phase 1 plans at once)."""
+    from recon_opt.world.survey import phase1_route, route_length_m
 
-    lawnmower = route_length_m(lawnmower_route(seabed.n, seabed.no_fly), seabed.cell_m)
+    lawnmower = route_length_m(phase1_route(seabed.n, seabed.no_fly, phase1), seabed.cell_m)
     if endurance_m < lawnmower:
         raise ReconInputError(
             f"endurance {endurance_m:g} m is shorter than the phase-1 lawnmower "

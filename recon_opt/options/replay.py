@@ -50,6 +50,7 @@ from recon_opt.models.checks import check_seed
 from recon_opt.models.classes import MinedSeabed
 from recon_opt.models.fleet import DEFAULT_ENDURANCE_M, Asset, FleetLog
 from recon_opt.models.sensor import Sensing
+from recon_opt.world.survey import check_phase1
 
 __all__ = [
     "PREDATED_SETTINGS",
@@ -69,11 +70,12 @@ PREDATED_SETTINGS: dict[str, Any] = {
     "confidence_learning": 1.0,
     "search": "plan",
     "leg_stop": "end",
+    "phase1": "lawnmower",
 }
 """The settings a log written before they existed does not record, each with the value its
 mission flew: such a log is flown again with these (the barrier weighed after the candidate's
 confidence, phase 3 from the nearer end, barriers of the fewest cells nearest first, a fixed
-confidence, every leg flown to its end), not with the settings' defaults."""
+confidence, every leg flown to its end, the lawnmower first), not with the settings' defaults."""
 
 
 @dataclass(frozen=True)
@@ -103,6 +105,10 @@ class MissionSpec:
         its flat cells) and the sensing to fly with; both None in the two-class world.
     seed
         The seed of a general-world baseline's looks (a planner mission's is its config's).
+    phase1
+        What phase 1 flies (:data:`~recon_opt.world.survey.PHASE1S`): a baseline oracle's, and
+        the one the oracles a mission is compared with fly; a planner mission's config says the
+        same.
     """
 
     seabed: Seabed
@@ -115,6 +121,7 @@ class MissionSpec:
     truth: MinedSeabed | None = None
     sensing: Sensing | None = None
     seed: int = 0
+    phase1: str = "lawnmower"
 
     def __post_init__(self) -> None:
         if (self.truth is None) != (self.sensing is None):
@@ -140,6 +147,12 @@ class MissionSpec:
                 f"the mission's sonar range {self.sonar_range_m:g} m differs from its "
                 f"config's {self.config.sonar_range_m:g} m"
             )
+        check_phase1(self.phase1)
+        if self.config is not None and self.config.phase1 != self.phase1:
+            raise ReconInputError(
+                f"the mission's phase 1 {self.phase1!r} differs from its config's "
+                f"{self.config.phase1!r}"
+            )
 
 
 def fly(
@@ -156,9 +169,12 @@ def fly(
             spec.endurance_m,
             spec.sonar_range_m,
             spec.seed,
+            spec.phase1,
         )
     if spec.baseline is not None:
-        return run_baseline(spec.seabed, spec.baseline, spec.endurance_m, spec.sonar_range_m)
+        return run_baseline(
+            spec.seabed, spec.baseline, spec.endurance_m, spec.sonar_range_m, spec.phase1
+        )
     if spec.fleet is not None and spec.truth is not None and spec.sensing is not None:
         return run_general_fleet_mission(
             spec.truth, spec.sensing, spec.fleet, spec.config, on_round, stop
@@ -183,6 +199,7 @@ def spec_to_dict(spec: MissionSpec) -> Document:
         "baseline": spec.baseline,
         "endurance_m": spec.endurance_m,
         "sonar_range_m": spec.sonar_range_m,
+        "phase1": spec.phase1,
         "fleet": _fleet_to_dict(spec.fleet) if spec.fleet is not None else None,
         **({} if spec.sensing is None else {"sensing": sensing_to_dict(spec.sensing)}),
         **({"seed": spec.seed} if spec.sensing is not None and spec.baseline else {}),
@@ -266,7 +283,16 @@ def spec_from_dict(doc: object) -> MissionSpec:
         truth,
         sensing,
         check_seed(d.get("seed", 0), "field 'replay.seed'"),
+        _phase1(d.get("phase1", "lawnmower")),
     )
+
+
+def _phase1(value: object) -> str:
+    """``replay.phase1`` checked (a log written before the setting flew the lawnmower)."""
+    try:
+        return check_phase1(value)
+    except ReconInputError as exc:
+        raise ReconInputError(f"field 'replay.phase1': {exc}") from None
 
 
 def _config_from_dict(config: object, predated_sonar_m: float) -> MissionConfig:

@@ -55,7 +55,7 @@ def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
         return _general_row(spec, doc)
     times = [r.planning_time_s for r in log.rounds]
     meetings = doc.get("rendezvous", [])
-    certified = certify(spec.seabed, spec.sonar_range_m)
+    certified = certify(spec.seabed, spec.sonar_range_m, spec.phase1)
     return {
         **{k: doc[k] for k in MISSION_FIELDS},
         # one vehicle flies without stopping, at the fleet's default speed
@@ -89,7 +89,9 @@ def _general_row(spec: MissionSpec, doc: dict[str, Any]) -> dict[str, Any]:
         raise ValueError("a general row needs the mission's truth and sensing")
     baselines: dict[str, Any] = {}
     for kind in ("full", "seebyte", "oracle"):
-        log = run_general_baseline(truth, sensing, kind, spec.endurance_m, spec.sonar_range_m, seed)
+        log = run_general_baseline(
+            truth, sensing, kind, spec.endurance_m, spec.sonar_range_m, seed, spec.phase1
+        )
         baselines[f"{kind}_distance_m"] = log.distance_m
         baselines[f"{kind}_outcome"] = log.outcome.value
         baselines[f"{kind}_risk"] = log.risk.risk if log.risk is not None else None
@@ -113,7 +115,9 @@ def _baseline_m(spec: MissionSpec, kind: str) -> float:
     """The distance the baseline ``kind`` flies on the seabed of ``spec`` with its sonar."""
     from recon_opt.mission.baselines import run_baseline
 
-    return run_baseline(spec.seabed, kind, spec.endurance_m, spec.sonar_range_m).distance_m
+    return run_baseline(
+        spec.seabed, kind, spec.endurance_m, spec.sonar_range_m, spec.phase1
+    ).distance_m
 
 
 def _solve_row(problem: Any, args: argparse.Namespace) -> dict[str, Any]:

@@ -16,10 +16,13 @@ from recon_opt.models.grid import supercover
 from recon_opt.world.swath import Swath
 
 __all__ = [
+    "PHASE1S",
     "cells_along",
+    "check_phase1",
     "lawnmower_route",
     "lawnmower_shares",
     "observe_route",
+    "phase1_route",
     "route_length_m",
 ]
 
@@ -51,6 +54,33 @@ def lawnmower_route(n: int, no_fly: NDArray[np.bool_] | None = None) -> tuple[Ce
 
     (t0, b0), (tm, bm), (tl, bl) = lane(0), lane(mid), lane(last)
     return ((t0, 0), (b0, 0), (bm, mid), (tm, mid), (tl, last), (bl, last))
+
+
+PHASE1S = ("lawnmower", "none")
+"""What phase 1 flies: the coarse lawnmower (``lawnmower``, SPEC §2, the paper's) or nothing
+(``none``: the mission's rounds start at the launch cell)."""
+
+
+def check_phase1(phase1: object) -> str:
+    """Refuse a phase 1 not in :data:`PHASE1S`."""
+    if phase1 not in PHASE1S:
+        raise ReconInputError(f"phase1 must be one of {', '.join(PHASE1S)}, got {phase1!r}")
+    return str(phase1)
+
+
+def phase1_route(
+    n: int, no_fly: NDArray[np.bool_] | None = None, phase1: str = "lawnmower"
+) -> tuple[Cell, ...]:
+    """The turning points of phase 1 from the launch: :func:`lawnmower_route`, or the launch
+    cell alone (``phase1="none"``).
+
+    Examples
+    --------
+    >>> phase1_route(20, phase1="none")
+    ((0, 0),)
+    """
+    route = lawnmower_route(n, no_fly)
+    return route if check_phase1(phase1) == "lawnmower" else route[:1]
 
 
 def lawnmower_shares(n: int, weights: Sequence[float]) -> tuple[tuple[Cell, ...], ...]:
