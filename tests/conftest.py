@@ -19,6 +19,16 @@ def knowledge_from_text(text: str, side_m: float = 2000.0) -> Knowledge:
     return Knowledge(state, side_m)
 
 
+def mission_refusal(argv: list[str], capsys: pytest.CaptureFixture[str]) -> str:
+    """``recon-opt mission --n 8 ARGV`` exits 2 without a traceback; what it says."""
+    from recon_opt.cli import main
+
+    assert main(["mission", "--n", "8", *argv]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    return err
+
+
 @pytest.fixture
 def rng() -> np.random.Generator:
     """A seeded generator, the same in every test."""

@@ -10,7 +10,6 @@ from collections.abc import Callable
 import numpy as np
 import pytest
 
-from recon_opt.cli import main
 from recon_opt.mission.confirmation import broken
 from recon_opt.mission.loop import MissionConfig, check_barrier, run_mission
 from recon_opt.mission.vehicle import AUV, Decided
@@ -19,6 +18,7 @@ from recon_opt.models.grid import supercover
 from recon_opt.world.corridors import corridor_through, flat_corridor_exists
 from recon_opt.world.seabed import random_seabed, seabed_from_ascii
 from recon_opt.world.survey import cells_along
+from tests.conftest import mission_refusal
 
 ROW = seabed_from_ascii("\n".join("####.####" if r == 2 else "#" * 9 for r in range(9)))
 """Complex but for cell (2, 4)."""
@@ -138,10 +138,7 @@ def test_bad_leg_stops_are_refused(make: Callable[[], object], message: str) -> 
 
 
 def test_a_bad_leg_stop_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["mission", "--n", "8", "--leg-stop", "middle"]) == 2
-    err = capsys.readouterr().err
-    assert "invalid choice: 'middle'" in err
-    assert "Traceback" not in err
+    assert "invalid choice: 'middle'" in mission_refusal(["--leg-stop", "middle"], capsys)
 
 
 @pytest.mark.parametrize("seed", range(6))

@@ -19,7 +19,7 @@ from recon_opt.world.corridors import flat_corridor_exists
 from recon_opt.world.flat_chance import flat_chance
 from recon_opt.world.seabed import random_seabed
 from recon_opt.world.survey import cells_along, lawnmower_route
-from tests.conftest import knowledge_from_text
+from tests.conftest import knowledge_from_text, mission_refusal
 from tests.marks import fast_first
 
 PATHS = MissionConfig(search="paths")
@@ -148,10 +148,8 @@ def test_bad_options_exit_2(
 ) -> None:
     """A search not in the list, or the path search with what it does not fly: exit 2, one
     line, no traceback."""
-    assert main(["mission", "--n", "8", *argv]) == 2
-    err = capsys.readouterr().err
+    err = mission_refusal(argv, capsys)
     assert message in err
-    assert "Traceback" not in err
     assert len(err.strip().splitlines()) == 1 or "usage:" in err
 
 

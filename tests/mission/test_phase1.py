@@ -18,6 +18,7 @@ from recon_opt.models import Outcome, Phase, ReconInputError
 from recon_opt.world.corridors import flat_corridor_exists
 from recon_opt.world.seabed import random_seabed
 from recon_opt.world.survey import phase1_route
+from tests.conftest import mission_refusal
 from tests.marks import fast_first
 
 NONE = MissionConfig(phase1="none")
@@ -117,10 +118,7 @@ BAD_ARGV = [
 def test_bad_options_exit_2(
     argv: list[str], message: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    assert main(["mission", "--n", "8", *argv]) == 2
-    err = capsys.readouterr().err
-    assert message in err
-    assert "Traceback" not in err
+    assert message in mission_refusal(argv, capsys)
 
 
 def test_the_command_line_compares_with_the_oracles_of_its_phase1(

@@ -9,7 +9,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from recon_opt.cli import main
 from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
 from recon_opt.mission.confirmation import corridor_index
 from recon_opt.mission.loop import MissionConfig, audit, confidence_needed, run_mission
@@ -32,6 +31,7 @@ from recon_opt.models import (
 from recon_opt.world.barrier import minimum_barrier
 from recon_opt.world.corridors import flat_corridor_exists
 from recon_opt.world.seabed import random_seabed
+from tests.conftest import mission_refusal
 
 BAD_CONFIG = [
     ({"barrier_route": "shortest"}, "barrier_route must be one of nearest, expected"),
@@ -71,10 +71,8 @@ def test_bad_options_exit_2(
     argv: list[str], message: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """The options' bad values: exit 2 with a one-line message and no traceback."""
-    assert main(["mission", "--n", "8", *argv]) == 2
-    err = capsys.readouterr().err
+    err = mission_refusal(argv, capsys)
     assert message in err
-    assert "Traceback" not in err
 
 
 def test_a_fleet_flies_the_fixed_barrier_rules() -> None:
