@@ -539,6 +539,10 @@ def fleet_config(config: MissionConfig | None) -> MissionConfig:
     confidence, every leg flown to its end (its legs are timed for its rendezvous); a rule a
     fleet cannot take is a :class:`ReconInputError`."""
     fixed = FIXED_BARRIER_RULES["confidence_learning"]
+    if config is not None and config.phase1 != "lawnmower":
+        raise ReconInputError(
+            f"a fleet flies the lawnmower first (its rounds are planned): phase 1 {config.phase1!r}"
+        )
     cfg = replace(config or MissionConfig(), confidence_learning=fixed, leg_stop="end")
     if cfg.planner == "greedy":
         raise ReconInputError("a fleet is planned as a team: planner auto, mip or heuristic")
@@ -556,10 +560,6 @@ def fleet_config(config: MissionConfig | None) -> MissionConfig:
     if cfg.objective != "coverage":
         raise ReconInputError(
             f"a fleet is planned on the coverage objective, got objective {cfg.objective!r}"
-        )
-    if cfg.phase1 != "lawnmower":
-        raise ReconInputError(
-            f"a fleet flies the lawnmower first (its rounds are planned): phase 1 {cfg.phase1!r}"
         )
     if cfg.search == "paths":
         raise ReconInputError(

@@ -45,7 +45,7 @@ from recon_opt.models.sensor import Sensing
 from recon_opt.world.corridors import corners
 from recon_opt.world.posterior import posterior
 from recon_opt.world.risk import cheapest_chain, safest_corridor
-from recon_opt.world.survey import phase1_route, route_length_m
+from recon_opt.world.survey import check_phase1, phase1_route, route_length_m
 
 __all__ = ["GENERAL_BASELINES", "passes_to_clear", "run_general_baseline"]
 
@@ -168,6 +168,7 @@ def run_general_baseline(
     >>> [run_general_baseline(truth, sensing, k).outcome.value for k in GENERAL_BASELINES]
     ['corridor', 'corridor', 'corridor']
     """
+    check_phase1(phase1)
     if kind not in GENERAL_BASELINES:
         names = ", ".join(GENERAL_BASELINES)
         raise ReconInputError(f"baseline must be one of {names} in the general world, got {kind!r}")

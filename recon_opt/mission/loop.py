@@ -110,10 +110,11 @@ __all__ = [
 
 PLANNERS = ("auto", "mip", "heuristic", "greedy")
 PATH_SEARCH_SETTINGS = frozenset(
-    {"endurance_m", "seed", "barrier_check", "search", "sonar_range_m", "leg_stop", "phase1"}
+    {"endurance_m", "seed", "search", "sonar_range_m", "leg_stop", "phase1"}
 )
-"""The :class:`MissionConfig` fields the path search flies with: every other is the planned
-rounds' only."""
+"""The :class:`MissionConfig` fields that leave ``search="auto"`` on the path search whatever
+their values: every other, away from its default, asks for planned rounds (their own settings,
+and the barrier check turned off, the paper's literal loop)."""
 REPLAN_RULES = ("always", "better")
 """When a plan abandoned at a flat waypoint gives way to a new one: ``always``, or only when
 the new one is ``better`` than the rest of the old one by more than the round's gap."""
@@ -333,6 +334,11 @@ class MissionConfig:
                 "phase 1 'none' is flown by the path search (planned rounds need the survey "
                 "columns): search 'paths' or 'auto', got 'plan'"
             )
+        if self.phase1 == "none" and self.search == "auto" and self.planned_round_settings():
+            raise ReconInputError(
+                "phase 1 'none' is flown by the path search, and these settings ask for planned "
+                f"rounds: {', '.join(self.planned_round_settings())}"
+            )
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):
             raise ReconInputError(f"iterations must be a whole number >= 1, got {it!r}")
@@ -340,19 +346,24 @@ class MissionConfig:
     def flies_paths(self, one_look_decides: bool = True) -> bool:
         """Whether phase 2 of one vehicle is the path search: with ``search="paths"``, and with
         ``"auto"`` when one look decides a cell (``one_look_decides``: the two-class world, or
-        a general one whose sensor is perfect) and every setting only planned rounds use is at
-        its default (any other asks for them: the planner, its limits, the objective, ...; not
-        :data:`PATH_SEARCH_SETTINGS`).  The path search is the shorter of the two on every block
-        of two-class seabeds studied (docs/studies/legs.md); with a sonar that errs it
+        a general one whose sensor is perfect) and no setting asks for planned rounds
+        (:meth:`planned_round_settings`).  The path search is the shorter of the two on every
+        block of two-class seabeds studied (docs/studies/legs.md); with a sonar that errs it
         certifies less often than planned rounds do (docs/studies/paths.md)."""
         if self.search != "auto":
             return self.search == "paths"
+        return one_look_decides and not self.planned_round_settings()
+
+    def planned_round_settings(self) -> list[str]:
+        """The settings that ask for planned rounds: every field away from its default (its
+        value as given) but those of :data:`PATH_SEARCH_SETTINGS`, each as ``name=value``."""
         default = MissionConfig()
-        return one_look_decides and all(
-            getattr(self, f.name) == getattr(default, f.name)
+        return [
+            f"{f.name}={getattr(self, f.name)!r}"
             for f in fields(self)
             if f.name not in PATH_SEARCH_SETTINGS
-        )
+            and getattr(self, f.name) != getattr(default, f.name)
+        ]
 
 
 @dataclass(frozen=True, slots=True)
@@ -827,8 +838,8 @@ class SingleFlight:
         """Whether phase 2 is the path search, else planned rounds."""
         if cfg.phase1 == "none" and not self.paths:
             raise ReconInputError(
-                "phase 1 'none' is flown by the path search, and these settings ask for planned "
-                "rounds (a planned-round setting away from its default, or a sonar that errs)"
+                "phase 1 'none' is flown by the path search, and a sonar that errs flies planned "
+                "rounds: search 'paths' flies it"
             )
         self.vehicle = vehicle or AUV(
             seabed,

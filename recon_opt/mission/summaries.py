@@ -40,9 +40,9 @@ def observed_by(
 def _rounds(log: MissionLog) -> str:
     """How many rounds, and what the path search's were: ``7 planned``, or
     ``7 (6 barrier checks, 1 path attempt)``."""
-    paths = sum(r.status is RoundStatus.PATH for r in log.rounds)
-    if not paths:
+    if not log.method.startswith("paths"):
         return f"{len(log.rounds)} planned"
+    paths = sum(r.status is RoundStatus.PATH for r in log.rounds)
     checks = sum(r.status is RoundStatus.BARRIER for r in log.rounds)
     return (
         f"{len(log.rounds)} ({checks} barrier check{'s' * (checks != 1)}, "

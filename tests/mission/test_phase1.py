@@ -87,17 +87,34 @@ def test_bad_settings_are_refused(settings: dict[str, object], message: str) -> 
 
 
 @pytest.mark.parametrize(
-    ("settings", "message"),
+    ("settings", "named"),
     [
-        ({"planner": "heuristic"}, "phase 1 'none' is flown by the path search, and these"),
-        ({"confidence": 0.5}, "phase 1 'none' is flown by the path search, and these"),
+        ({"planner": "heuristic"}, "planner='heuristic'"),
+        ({"confidence": 0.5}, "confidence=0.5"),
+        ({"threads": 2, "time_limit": 5.0}, "time_limit=5.0, threads=2"),
+        ({"barrier_check": False}, "barrier_check=False"),
     ],
 )
 def test_settings_that_ask_for_planned_rounds_refuse_it(
-    settings: dict[str, object], message: str
+    settings: dict[str, object], named: str
 ) -> None:
-    with pytest.raises(ReconInputError, match=message):
-        run_mission(random_seabed(10, seed=1), MissionConfig(phase1="none", **settings))  # type: ignore[arg-type]
+    """Refused as the config is made, the settings named."""
+    with pytest.raises(ReconInputError) as info:
+        MissionConfig(phase1="none", **settings)  # type: ignore[arg-type]
+    assert "phase 1 'none' is flown by the path search, and these settings ask" in str(info.value)
+    assert named in str(info.value)
+
+
+def test_a_sonar_that_errs_refuses_it() -> None:
+    """In the general world with an imperfect sensor, planned rounds: refused as it flies."""
+    from recon_opt.mission.general import run_general_mission
+    from recon_opt.models.sensor import Sensing, Sensor
+    from recon_opt.world.terrain import random_mined_seabed
+
+    rho = (0.02,) * 4
+    truth = random_mined_seabed(12, (0.5, 0.2, 0.1, 0.2), 2.0, 3, mine_density=rho)
+    with pytest.raises(ReconInputError, match="a sonar that errs flies planned rounds"):
+        run_general_mission(truth, Sensing(Sensor.default(), rho), NONE)
 
 
 def test_a_fleet_refuses_it() -> None:
@@ -111,6 +128,11 @@ BAD_ARGV = [
     (["--phase1", "none", "--planner", "auto"], "--phase1 none cannot be given with --planner"),
     (["--phase1", "none", "--objective", "mf"], "--phase1 none cannot be given with --objective"),
     (["--phase1", "none", "--vehicles", "2"], "--phase1 none cannot be given with a fleet"),
+    (
+        ["--phase1", "none", "--time-limit", "5"],
+        "these settings ask for planned rounds: time_limit",
+    ),
+    (["--phase1", "none", "--sensor", "default"], "a sonar that errs flies planned rounds"),
 ]
 
 

@@ -34,20 +34,25 @@ PLANNED_ROUNDS_ONLY: list[tuple[str, Any]] = [
     ("barrier_route", "nearest"),
     ("barrier_weigh", "odds"),
     ("confidence_learning", 1.0),
+    ("barrier_check", False),
 ]
 
 
-def test_every_setting_is_the_path_search_s_or_the_planned_rounds_only() -> None:
-    """The table below names every setting the path search does not fly with."""
+def test_every_setting_keeps_the_path_search_or_asks_for_planned_rounds() -> None:
+    """The table below names every setting that, away from its default, asks for planned
+    rounds."""
     names = {f.name for f in fields(MissionConfig)}
     assert names == PATH_SEARCH_SETTINGS | {name for name, _ in PLANNED_ROUNDS_ONLY}
 
 
 @pytest.mark.parametrize(("name", "value"), PLANNED_ROUNDS_ONLY)
 def test_a_setting_of_the_planned_rounds_asks_for_them(name: str, value: Any) -> None:
-    """A setting only planned rounds use, away from its default, flies them."""
+    """A setting of the planned rounds (or the barrier check off, the paper's literal loop),
+    away from its default, flies them, and is named as what asks for them."""
     assert MissionConfig().flies_paths()
-    assert not MissionConfig(**{name: value}).flies_paths()
+    config = MissionConfig(**{name: value})
+    assert not config.flies_paths()
+    assert config.planned_round_settings() == [f"{name}={value!r}"]
 
 
 @pytest.mark.parametrize(
@@ -58,7 +63,7 @@ def test_a_setting_of_the_planned_rounds_asks_for_them(name: str, value: Any) ->
         ({"search": "plan"}, True, False),
         ({"search": "paths"}, False, True),
         ({"endurance_m": 30_000.0, "seed": 4, "leg_stop": "end"}, True, True),
-        ({"barrier_check": False, "sonar_range_m": 100.0}, True, True),
+        ({"sonar_range_m": 100.0, "phase1": "none"}, True, True),
     ],
 )
 def test_what_auto_flies(settings: dict[str, Any], one_look_decides: bool, paths: bool) -> None:
@@ -96,6 +101,7 @@ def test_a_fleet_flies_planned_rounds_by_default() -> None:
         (["--planner", "auto"], "(auto+barrier)"),
         (["--confidence", "0.5"], "(auto+barrier)"),
         (["--search", "plan"], "(auto+barrier)"),
+        (["--no-barrier-check"], "(auto)"),
     ],
 )
 def test_the_command_line_names_the_search_flown(
@@ -105,3 +111,11 @@ def test_the_command_line_names_the_search_flown(
     summary names what flew."""
     assert main(["mission", "--n", "12", "--seed", "2", *argv]) == 0
     assert method in capsys.readouterr().out
+
+
+def test_a_path_search_of_checks_alone_counts_them(capsys: pytest.CaptureFixture[str]) -> None:
+    """A path-search mission decided by barrier checks alone says so, not "planned"."""
+    assert main(["mission", "--seed", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "(paths+barrier)" in out
+    assert "planned" not in out.split("rounds", 1)[1].splitlines()[0]
