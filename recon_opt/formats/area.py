@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from recon_opt.formats.extras import require
 from recon_opt.formats.geojson import check_polygon, read_geometries
+from recon_opt.formats.globe import transformed
 from recon_opt.models import ReconInputError
 from recon_opt.models.placement import Placement
 
@@ -141,7 +142,6 @@ def lay_area(
     """
     import shapely
     from pyproj import Transformer
-    from shapely.ops import transform
 
     if edges is not None and heading_deg is not None:
         raise ReconInputError("--heading cannot be given with --edges: the edges set it")
@@ -149,7 +149,7 @@ def lay_area(
     crs = crs or f"EPSG:{Placement(lat=centre.y, lon=centre.x).utm_epsg}"
     to_crs = Transformer.from_crs("EPSG:4326", crs, always_xy=True).transform
     lines = _named(area, edges)
-    projected = [transform(to_crs, g) for g in (area.polygon, *lines)]
+    projected = [transformed(g, to_crs) for g in (area.polygon, *lines)]
     heading = _heading(projected[1:]) if lines else heading_deg or 0.0
     frame = [shapely.affinity.rotate(g, heading, origin=(0, 0)) for g in projected]
     x0, y0, x1, y1 = frame[0].bounds

@@ -15,7 +15,17 @@ from typing import Any
 from recon_opt.models import ReconInputError
 from recon_opt.models.placement import Placement
 
-__all__ = ["Globe"]
+__all__ = ["Globe", "transformed"]
+
+
+def transformed(geometry: Any, func: Any) -> Any:
+    """``geometry`` (shapely) with ``func(xs, ys) -> (xs, ys)`` applied to its coordinates, as
+    arrays (a pyproj transform, :meth:`Globe.grid_point`): :func:`shapely.transform` with the
+    coordinates split into their columns."""
+    import numpy as np
+    import shapely
+
+    return shapely.transform(geometry, lambda xy: np.column_stack(func(xy[:, 0], xy[:, 1])))
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from recon_opt.formats.geojson import read_polygons
-from recon_opt.formats.globe import Globe
+from recon_opt.formats.globe import Globe, transformed
 from recon_opt.models import ReconInputError, Seabed
 from recon_opt.models.classes import MinedSeabed, SeabedClass
 from recon_opt.models.grid import cut_off
@@ -78,7 +78,6 @@ def zone_cells(
     zone (longitude and latitude polygons); a zone that shares none of the area's cells (those
     not ``outside`` it; default every cell) is refused."""
     import shapely
-    from shapely.ops import transform
 
     to_crs = globe.transformer_to("EPSG:4326")
     size = side_m / n
@@ -88,7 +87,7 @@ def zone_cells(
     tree = shapely.STRtree(boxes)
     out = np.zeros(n * n, dtype=bool)
     for k, zone in enumerate(zones):
-        local = transform(lambda lon, lat: globe.grid_point(*_inverse(to_crs, lon, lat)), zone)
+        local = transformed(zone, lambda lon, lat: globe.grid_point(*_inverse(to_crs, lon, lat)))
         hit = tree.query(local, predicate="intersects")
         shared = shapely.area(shapely.intersection(boxes[hit], local)) > _SHARED * size**2
         if outside is not None:

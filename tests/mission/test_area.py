@@ -11,10 +11,11 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pyproj
 import pytest
+import shapely
 import shapely.geometry as shapely_geometry
-from shapely.ops import transform
 
 from recon_opt.cli import main
 from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
@@ -36,6 +37,11 @@ EDGES = ("harbour mouth", "open sea")
 TO_UTM = pyproj.Transformer.from_crs("EPSG:4326", "EPSG:32630", always_xy=True).transform
 
 
+def _utm(geometry: shapely.Geometry) -> shapely.Geometry:
+    """``geometry`` (longitude, latitude) in UTM zone 30N metres."""
+    return shapely.transform(geometry, lambda xy: np.column_stack(TO_UTM(xy[:, 0], xy[:, 1])))
+
+
 def _laid(seed: int) -> tuple[Seabed, Globe]:
     area = lay_area(read_area(AREA), 20, 50.0, EDGES)
     globe = Globe.of(area.placement, area.polygon)
@@ -47,11 +53,11 @@ def _laid(seed: int) -> tuple[Seabed, Globe]:
 
 def _check_flown(log: MissionLog | FleetLog, seabed: Seabed, globe: Globe) -> None:
     doc = json.loads(mission_geojson(log, globe))
-    zones = [transform(TO_UTM, z) for z in read_zones(ZONES)]
-    outline = transform(TO_UTM, read_area(AREA).polygon)
+    zones = [_utm(z) for z in read_zones(ZONES)]
+    outline = _utm(read_area(AREA).polygon)
     margin = seabed.cell_m * math.sqrt(2) / 2 + 1e-6
     lines = [
-        (f["properties"], transform(TO_UTM, shapely_geometry.shape(f["geometry"])))
+        (f["properties"], _utm(shapely_geometry.shape(f["geometry"])))
         for f in doc["features"]
         if f["properties"]["kind"] in ("leg", "corridor")
     ]
