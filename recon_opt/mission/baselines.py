@@ -193,7 +193,7 @@ def _certified(seabed: Seabed, endurance_m: float, sonar_range_m: float, phase1:
     v = AUV(seabed, endurance_m, sonar_range_m=sonar_range_m)
     corridor = found.kind == "corridor"
     try:
-        v.fly_route(list(phase1_route(seabed.n, seabed.no_fly, phase1))[1:], Phase.SURVEY)
+        fly_pattern(v, "oracle", phase1)
         v.fly_route(list(found.route[1:]), Phase.CONFIRM)
         outcome = Outcome.CORRIDOR if corridor else Outcome.NO_PASSAGE
     except EnduranceSpentError:

@@ -334,10 +334,11 @@ class MissionConfig:
                 "phase 1 'none' is flown by the path search (planned rounds need the survey "
                 "columns): search 'paths' or 'auto', got 'plan'"
             )
-        if self.phase1 == "none" and self.search == "auto" and self.planned_round_settings():
+        asking = self.planned_round_settings() if self.phase1 == "none" else []
+        if self.search == "auto" and asking:
             raise ReconInputError(
                 "phase 1 'none' is flown by the path search, and these settings ask for planned "
-                f"rounds: {', '.join(self.planned_round_settings())}"
+                f"rounds: {', '.join(asking)}"
             )
         it = self.iterations
         if it is not None and not (isinstance(it, int) and not isinstance(it, bool) and it >= 1):

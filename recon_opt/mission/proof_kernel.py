@@ -4,8 +4,8 @@ the local search that improves it (:func:`recon_opt.mission.proofs.proof_route`)
 A check flies to the barrier's unknown cells in turn, skipping a cell already seen, until one is
 found flat; with ``stay[i]`` the chance that cell ``i`` is complex, the leg to a cell is flown
 with the chance that every cell seen before it was complex.  On a 50 × 50 grid a barrier has
-some fifty unknown cells and a round weighs several barriers with thousands of routes each: in
-Python that was most of a round's planning.  The arithmetic is the same, operation for
+some fifty unknown cells and a round weighs several barriers with thousands of routes each,
+most of a round's planning in Python.  The arithmetic is the same, operation for
 operation, in the same order, so the routes and their costs are the same to the last bit.
 """
 

@@ -128,32 +128,19 @@ class _Legs:
         reach = 0.0 if swath is None else swath.reach
         seen = np.stack([legs_observe(a, at, at[1:], reach) for a in nodes])
         seen[np.arange(len(nodes)), np.arange(len(nodes))] = False
-        pairs, self.seen_cells = np.nonzero(seen.reshape(len(nodes) ** 2, len(cells)))
-        self.seen_start = np.searchsorted(pairs, np.arange(len(nodes) ** 2 + 1))
+        pairs, seen_cells = np.nonzero(seen.reshape(len(nodes) ** 2, len(cells)))
+        seen_start = np.searchsorted(pairs, np.arange(len(nodes) ** 2 + 1))
+        self.arrays = (self.length, seen_start, seen_cells, self.stay)
+        """The kernel's arguments after the order: lengths, each leg's cells seen, chances."""
 
     def cost(self, order: Sequence[int]) -> float:
         """Expected metres of flying to ``cells[i]`` for ``i`` in ``order`` in turn."""
-        return float(
-            route_cost(
-                np.asarray(order, dtype=np.int64),
-                self.length,
-                self.seen_start,
-                self.seen_cells,
-                self.stay,
-            )
-        )
+        return float(route_cost(np.asarray(order, dtype=np.int64), *self.arrays))
 
     def improve(self, order: Sequence[int]) -> tuple[list[int], float]:
         """``order`` improved by local search (at most :data:`_MOVES` routes;
         :func:`~recon_opt.mission.proof_kernel.improve_route`), and its cost."""
-        found, cost = improve_route(
-            np.asarray(order, dtype=np.int64),
-            self.length,
-            self.seen_start,
-            self.seen_cells,
-            self.stay,
-            _MOVES,
-        )
+        found, cost = improve_route(np.asarray(order, dtype=np.int64), *self.arrays, _MOVES)
         return [int(i) for i in found], float(cost)
 
 

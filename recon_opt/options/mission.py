@@ -568,14 +568,13 @@ def _check_path_search(args: argparse.Namespace) -> None:
     """With ``--search paths``, refuse what it cannot fly with: a baseline, a planner, a fleet."""
     if args.search != "paths":
         return
-    for given, what in (
+    _refuse(
+        "--search paths",
         (args.baseline is not None, "--baseline: baselines do not search"),
         (args.planner is not None, "--planner: the path search plans no rounds"),
         (args.objective != "coverage", "--objective: the path search plans no rounds"),
         (args.vehicles != 1 or args.fleet is not None, "a fleet: it flies one vehicle"),
-    ):
-        if given:
-            raise ReconInputError(f"--search paths cannot be given with {what}")
+    )
 
 
 def _check_phase1(args: argparse.Namespace) -> None:
@@ -583,14 +582,20 @@ def _check_phase1(args: argparse.Namespace) -> None:
     columns): ``--search plan``, a planner named, another objective, a fleet."""
     if args.phase1 != "none":
         return
-    for given, what in (
+    _refuse(
+        "--phase1 none",
         (args.search == "plan", "--search plan: planned rounds need the survey columns"),
         (args.planner is not None, "--planner: it asks for planned rounds"),
         (args.objective != "coverage", "--objective: it asks for planned rounds"),
         (args.vehicles != 1 or args.fleet is not None, "a fleet: it plans its rounds as a team"),
-    ):
+    )
+
+
+def _refuse(option: str, *clashes: tuple[bool, str]) -> None:
+    """Refuse ``option`` with the first of ``clashes`` given: each whether it is, and what."""
+    for given, what in clashes:
         if given:
-            raise ReconInputError(f"--phase1 none cannot be given with {what}")
+            raise ReconInputError(f"{option} cannot be given with {what}")
 
 
 def _barrier_rules(args: argparse.Namespace, fleet: bool) -> dict[str, Any]:

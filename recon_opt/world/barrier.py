@@ -19,10 +19,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from recon_opt.models import Cell, Corridor, Knowledge, ReconInputError
+
 if TYPE_CHECKING:
     from scipy.sparse import csr_matrix
-
-from recon_opt.models import Cell, Corridor, Knowledge, ReconInputError
 
 __all__ = ["BARRIER_ODDS", "barrier_is_likelier", "minimum_barrier"]
 
