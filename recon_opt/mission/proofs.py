@@ -35,7 +35,7 @@ from recon_opt.mission.proof_kernel import improve_route, route_cost
 from recon_opt.models import Cell, Knowledge
 from recon_opt.world.barrier import minimum_barrier
 from recon_opt.world.flat_chance import flat_chance
-from recon_opt.world.swath import Swath, legs_observe
+from recon_opt.world.swath import Swath, leg_sightings
 
 __all__ = [
     "BARRIER_ROUTES",
@@ -126,10 +126,8 @@ class _Legs:
         self.length = np.array([[math.dist(a, b) * cell_m for b in nodes] for a in nodes])
         at = np.array(nodes, dtype=np.int64)
         reach = 0.0 if swath is None else swath.reach
-        seen = np.stack([legs_observe(a, at, at[1:], reach) for a in nodes])
-        seen[np.arange(len(nodes)), np.arange(len(nodes))] = False
-        pairs, seen_cells = np.nonzero(seen.reshape(len(nodes) ** 2, len(cells)))
-        seen_start = np.searchsorted(pairs, np.arange(len(nodes) ** 2 + 1))
+        # a route never flies from a node to itself: the diagonal's sightings go unread
+        seen_start, seen_cells = leg_sightings(at, at[1:], reach)
         self.arrays = (self.length, seen_start, seen_cells, self.stay)
         """The kernel's arguments after the order: lengths, each leg's cells seen, chances."""
 

@@ -15,12 +15,13 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from recon_opt.models import DEFAULT_SONAR_RANGE_M, Cell, Knowledge, Seabed, check_sonar_range
 from recon_opt.models.grid import supercover
 
-__all__ = ["Swath", "legs_observe"]
+__all__ = ["Swath", "leg_sightings"]
 
 _HALF_CELL = 0.5
 _TOLERANCE = 1e-9
@@ -116,74 +117,82 @@ def _band(a: Cell, b: Cell, n: int, reach: float) -> list[Cell]:
     return list(zip(r[keep].tolist(), c[keep].tolist(), strict=True))
 
 
-def legs_observe(
-    a: Cell, ends: NDArray[np.int64], cells: NDArray[np.int64], reach: float
-) -> NDArray[np.bool_]:
-    """Which of ``cells`` (``m × 2``) the legs from ``a`` to each of ``ends`` (``k × 2``) observe,
-    for a sonar of ``reach`` cells (0: the track alone): ``out[j, i]`` is whether ``cells[i]`` is
-    one of ``_leg_cells(a, ends[j], n, reach)``, the cells :meth:`Swath.leg` names, for every
-    leg at once.  A leg's track is tested exactly, in integers, as :func:`supercover` finds
-    it (the segment meets the cell's closed square: their boxes overlap and the square's
-    corners are not all strictly on one side of the segment's line), and the band by the same
-    arithmetic as the leg's own, so the two agree cell for cell."""
-    ar, ac = a
-    br, bc = ends[:, 0:1], ends[:, 1:2]
-    r, c = cells[None, :, 0], cells[None, :, 1]
-    seen = _on_track(ar, ac, br, bc, r, c)
-    if reach > _HALF_CELL:
-        seen |= _in_band(ar, ac, br, bc, r, c, reach)
-    return seen
+def leg_sightings(
+    nodes: NDArray[np.int64], cells: NDArray[np.int64], reach: float
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Which of ``cells`` (``m × 2``) every leg between two of ``nodes`` (``k × 2``) observes,
+    for a sonar of ``reach`` cells (0: the track alone), compiled: the leg from ``nodes[a]`` to
+    ``nodes[b]`` observes ``cells[i]`` for ``i`` in ``seen[starts[a * k + b] : starts[a * k +
+    b + 1]]``, in increasing order (a leg from a node to itself: the node's own view).
+
+    The cells are those of ``_leg_cells(nodes[a], nodes[b], n, reach)``, the ones
+    :meth:`Swath.leg` names: a leg's track is tested exactly, in integers, as
+    :func:`~recon_opt.models.grid.supercover` finds it (the segment meets the cell's closed
+    square: their boxes overlap and the square's corners are not all strictly on one side of
+    the segment's line), and the band by the same arithmetic as the leg's own, so the two
+    agree cell for cell.  A barrier check weighs thousands of routes through some fifty
+    cells on a 50 × 50 grid, each leg's cells needed (:mod:`recon_opt.mission.proofs`)."""
+    return _sightings(nodes, cells, float(reach), reach > _HALF_CELL, _TOLERANCE)
 
 
-def _on_track(
-    ar: int,
-    ac: int,
-    br: NDArray[np.int64],
-    bc: NDArray[np.int64],
-    r: NDArray[np.int64],
-    c: NDArray[np.int64],
-) -> NDArray[np.bool_]:
-    """Whether each segment from ``(ar, ac)`` to ``(br, bc)`` meets each cell's closed square,
-    in half cells (centres at odd coordinates, a cell's square from ``2c`` to ``2c + 2``)."""
+@njit(cache=True)
+def _sightings(
+    nodes: NDArray[np.int64], cells: NDArray[np.int64], reach: float, band: bool, tol: float
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    k, m = nodes.shape[0], cells.shape[0]
+    starts = np.zeros(k * k + 1, dtype=np.int64)
+    seen = np.empty(k * k * m, dtype=np.int64)
+    w = 0
+    for a in range(k):
+        for b in range(k):
+            starts[a * k + b] = w
+            for i in range(m):
+                r, c = cells[i, 0], cells[i, 1]
+                if _on_track(nodes[a, 0], nodes[a, 1], nodes[b, 0], nodes[b, 1], r, c) or (
+                    band
+                    and _in_band(
+                        nodes[a, 0], nodes[a, 1], nodes[b, 0], nodes[b, 1], r, c, reach, tol
+                    )
+                ):
+                    seen[w] = i
+                    w += 1
+    starts[k * k] = w
+    return starts, seen[:w].copy()
+
+
+@njit(cache=True)
+def _on_track(ar: int, ac: int, br: int, bc: int, r: int, c: int) -> bool:
+    """Whether the segment from ``(ar, ac)`` to ``(br, bc)`` meets cell ``(r, c)``'s closed
+    square, in half cells (centres at odd coordinates, a cell's square from ``2c`` to
+    ``2c + 2``)."""
     x0, y0, x1, y1 = 2 * ac + 1, 2 * ar + 1, 2 * bc + 1, 2 * br + 1
     lo_x, hi_x, lo_y, hi_y = 2 * c, 2 * c + 2, 2 * r, 2 * r + 2
-    boxes = (
-        (np.minimum(x0, x1) <= hi_x)
-        & (np.maximum(x0, x1) >= lo_x)
-        & (np.minimum(y0, y1) <= hi_y)
-        & (np.maximum(y0, y1) >= lo_y)
-    )
+    if min(x0, x1) > hi_x or max(x0, x1) < lo_x or min(y0, y1) > hi_y or max(y0, y1) < lo_y:
+        return False
     dx, dy = x1 - x0, y1 - y0
-    sides = [dx * (y - y0) - dy * (x - x0) for x in (lo_x, hi_x) for y in (lo_y, hi_y)]
-    low = np.minimum(np.minimum(sides[0], sides[1]), np.minimum(sides[2], sides[3]))
-    high = np.maximum(np.maximum(sides[0], sides[1]), np.maximum(sides[2], sides[3]))
-    return boxes & (low <= 0) & (high >= 0)
+    s0 = dx * (lo_y - y0) - dy * (lo_x - x0)
+    s1 = dx * (hi_y - y0) - dy * (lo_x - x0)
+    s2 = dx * (lo_y - y0) - dy * (hi_x - x0)
+    s3 = dx * (hi_y - y0) - dy * (hi_x - x0)
+    return min(min(s0, s1), min(s2, s3)) <= 0 and max(max(s0, s1), max(s2, s3)) >= 0
 
 
-def _in_band(
-    ar: int,
-    ac: int,
-    br: NDArray[np.int64],
-    bc: NDArray[np.int64],
-    r: NDArray[np.int64],
-    c: NDArray[np.int64],
-    reach: float,
-) -> NDArray[np.bool_]:
-    """:func:`_band`'s test for every segment and cell at once: the centre within ``reach``
-    of the segment and in the segment's box widened by ``floor(reach)``."""
+@njit(cache=True)
+def _in_band(ar: int, ac: int, br: int, bc: int, r: int, c: int, reach: float, tol: float) -> bool:
+    """:func:`_band`'s test of one cell: its centre within ``reach`` of the segment and in the
+    segment's box widened by ``floor(reach)``, in the same arithmetic."""
+    wide = math.floor(reach)
+    if r < min(ar, br) - wide or r > max(ar, br) + wide:
+        return False
+    if c < min(ac, bc) - wide or c > max(ac, bc) + wide:
+        return False
     dr, dc = br - ar, bc - ac
     length2 = dr * dr + dc * dc
-    wide = math.floor(reach)
-    boxed = (
-        (r >= np.minimum(ar, br) - wide)
-        & (r <= np.maximum(ar, br) + wide)
-        & (c >= np.minimum(ac, bc) - wide)
-        & (c <= np.maximum(ac, bc) + wide)
-    )
     pr, pc = r - ar, c - ac
-    d2 = (pr * pr + pc * pc).astype(float)
+    d2 = float(pr * pr + pc * pc)
     along = pr * dr + pc * dc
-    d2 = np.where((along >= length2) & (length2 > 0), (r - br) ** 2 + (c - bc) ** 2, d2)
-    inside = (along > 0) & (along < length2)
-    d2 = np.where(inside, d2 - along * along / np.maximum(length2, 1), d2)
-    return boxed & (d2 <= reach * reach * (1 + _TOLERANCE))
+    if length2 > 0 and along >= length2:
+        d2 = float((r - br) ** 2 + (c - bc) ** 2)
+    elif 0 < along < length2:
+        d2 = d2 - along * along / length2
+    return d2 <= reach * reach * (1 + tol)

@@ -13,7 +13,7 @@ import pytest
 from recon_opt.models import ReconInputError, check_sonar_range
 from recon_opt.models.grid import supercover
 from recon_opt.world.survey import cells_along
-from recon_opt.world.swath import Swath, _band, _leg_cells, legs_observe
+from recon_opt.world.swath import Swath, _band, _leg_cells, leg_sightings
 
 AREA_M = 2000.0
 
@@ -164,17 +164,18 @@ def test_a_swath_as_wide_as_the_area_is_allowed() -> None:
 
 @pytest.mark.parametrize("reach", [0.0, 0.5, 0.75, 1.0, 1.25, 2.6])
 def test_legs_at_once_observe_what_each_leg_does(reach: float) -> None:
-    """:func:`legs_observe` names, for many legs from one cell at once, exactly the cells each
-    leg's own :meth:`Swath.leg` does (a leg to its own start: the start's view)."""
+    """:func:`leg_sightings` names, for every leg between some cells at once, exactly the cells
+    each leg's own :meth:`Swath.leg` does (a leg to its own start: the start's view)."""
     rng = random.Random(int(reach * 100))
     n = 14
     cells = np.array([(r, c) for r in range(n) for c in range(n)], dtype=np.int64)
-    for _ in range(20):
-        a = (rng.randrange(n), rng.randrange(n))
-        ends = np.array(
-            [a, *((rng.randrange(n), rng.randrange(n)) for _ in range(6))], dtype=np.int64
-        )
-        seen = legs_observe(a, ends, cells, reach)
-        for row, (br, bc) in zip(seen, ends.tolist(), strict=True):
-            want = set(_leg_cells(a, (br, bc), n, reach))
-            assert {tuple(cells[i].tolist()) for i in np.flatnonzero(row)} == want, (a, br, bc)
+    for _ in range(6):
+        nodes = np.array([(rng.randrange(n), rng.randrange(n)) for _ in range(6)], dtype=np.int64)
+        starts, seen = leg_sightings(nodes, cells, reach)
+        k = len(nodes)
+        for a in range(k):
+            for b in range(k):
+                pair = a * k + b
+                got = {tuple(cells[i].tolist()) for i in seen[starts[pair] : starts[pair + 1]]}
+                want = set(_leg_cells(tuple(nodes[a]), tuple(nodes[b]), n, reach))
+                assert got == want, (nodes[a], nodes[b])
