@@ -235,7 +235,7 @@ def run(args: argparse.Namespace) -> int:
         say(fleet_summary(log, oracle) + "\n")
     else:
         bound = two_class and not spec.seabed.no_fly_cells
-        certified = certify(spec.seabed, spec.sonar_range_m, spec.phase1) if bound else None
+        certified = certify(spec.seabed, spec.sonar_range_m, spec.flown_phase1) if bound else None
         say(mission_summary(log, oracle, certified) + "\n")
     if args.replay is not None:
         same = "the same outcome, distance and corridor"
@@ -268,12 +268,12 @@ def _oracle_of(spec: Any) -> tuple[Any, bool]:
     truth, sensing = spec.truth, spec.sensing
     if truth is None or sensing is None or is_two_class(truth, sensing):
         oracle = run_baseline(
-            spec.seabed, "oracle", spec.endurance_m, spec.sonar_range_m, spec.phase1
+            spec.seabed, "oracle", spec.endurance_m, spec.sonar_range_m, spec.flown_phase1
         )
         return oracle, True
     seed = spec.config.seed if spec.config is not None else spec.seed
     oracle = run_general_baseline(
-        truth, sensing, "oracle", spec.endurance_m, spec.sonar_range_m, seed, spec.phase1
+        truth, sensing, "oracle", spec.endurance_m, spec.sonar_range_m, seed, spec.flown_phase1
     )
     return oracle, False
 

@@ -539,11 +539,13 @@ def fleet_config(config: MissionConfig | None) -> MissionConfig:
     confidence, every leg flown to its end (its legs are timed for its rendezvous); a rule a
     fleet cannot take is a :class:`ReconInputError`."""
     fixed = FIXED_BARRIER_RULES["confidence_learning"]
-    if config is not None and config.phase1 != "lawnmower":
+    if config is not None and config.phase1 == "none":
         raise ReconInputError(
             f"a fleet flies the lawnmower first (its rounds are planned): phase 1 {config.phase1!r}"
         )
-    cfg = replace(config or MissionConfig(), confidence_learning=fixed, leg_stop="end")
+    cfg = replace(
+        config or MissionConfig(), confidence_learning=fixed, leg_stop="end", phase1="lawnmower"
+    )
     if cfg.planner == "greedy":
         raise ReconInputError("a fleet is planned as a team: planner auto, mip or heuristic")
     if cfg.horizon_m is not None:

@@ -243,9 +243,10 @@ class MissionConfig:
         legs not flown) or ``"end"`` (every leg to its end, the loop of 0.2.0).
         A fleet, whose legs are timed for its rendezvous, flies every leg to its end.
     phase1
-        What phase 1 flies, one of :data:`~recon_opt.world.survey.PHASE1S`: ``"lawnmower"``
-        (default: the coarse lawnmower of SPEC §2) or ``"none"`` (the rounds start at the launch
-        cell; the path search only, which needs no survey columns).  The oracles a mission is
+        What phase 1 flies, one of :data:`~recon_opt.world.survey.PHASE1_SETTINGS`:
+        ``"lawnmower"`` (the coarse lawnmower of SPEC §2), ``"none"`` (the rounds start at the
+        launch cell; the path search only, which needs no survey columns) or ``"auto"``
+        (default: the phase 1 phase 2 needs, :meth:`flown_phase1`).  The oracles a mission is
         compared with fly the same phase 1.
     """
 
@@ -272,7 +273,7 @@ class MissionConfig:
     confidence_learning: float = 0.5
     search: str = "auto"
     leg_stop: str = "find"
-    phase1: str = "lawnmower"
+    phase1: str = "auto"
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -328,7 +329,7 @@ class MissionConfig:
                 f"{self.planner!r} and {self.objective!r}"
             )
         check_leg_stop(self.leg_stop)
-        check_phase1(self.phase1)
+        check_phase1(self.phase1, setting=True)
         if self.phase1 == "none" and self.search == "plan":
             raise ReconInputError(
                 "phase 1 'none' is flown by the path search (planned rounds need the survey "
@@ -354,6 +355,18 @@ class MissionConfig:
         if self.search != "auto":
             return self.search == "paths"
         return one_look_decides and not self.planned_round_settings()
+
+    def flown_phase1(self, one_look_decides: bool = True) -> str:
+        """What phase 1 flies (one of :data:`~recon_opt.world.survey.PHASE1S`): the setting,
+        and with ``phase1="auto"`` the lawnmower before planned rounds, whose hypotheses join
+        its columns' flat cells, and nothing before the path search where one look decides a
+        cell (``one_look_decides``, as for :meth:`flies_paths`), which needs no columns and
+        flies half the distance without them on every block of seabeds studied
+        (docs/studies/phase1.md); a sonar that errs starts from the columns' looks."""
+        if self.phase1 != "auto":
+            return self.phase1
+        paths = one_look_decides and self.flies_paths(one_look_decides)
+        return "none" if paths else "lawnmower"
 
     def planned_round_settings(self) -> list[str]:
         """The settings that ask for planned rounds: every field away from its default (its
@@ -837,10 +850,12 @@ class SingleFlight:
         self.seabed, self.cfg, self.on_round, self.stop = seabed, cfg, on_round, stop
         self.paths = cfg.flies_paths(one_look_decides)
         """Whether phase 2 is the path search, else planned rounds."""
-        if cfg.phase1 == "none" and not self.paths:
+        self.phase1 = cfg.flown_phase1(one_look_decides)
+        """What phase 1 flies (:meth:`MissionConfig.flown_phase1`)."""
+        if self.phase1 == "none" and not (self.paths and one_look_decides):
             raise ReconInputError(
-                "phase 1 'none' is flown by the path search, and a sonar that errs flies planned "
-                "rounds: search 'paths' flies it"
+                "phase 1 'none' is flown by the path search where one look decides a cell: a "
+                "sonar that errs flies the lawnmower first"
             )
         self.vehicle = vehicle or AUV(
             seabed,
@@ -850,7 +865,7 @@ class SingleFlight:
             leg_stop=cfg.leg_stop,
         )
         route = (
-            phase1_route(seabed.n, seabed.no_fly, cfg.phase1)[1:]
+            phase1_route(seabed.n, seabed.no_fly, self.phase1)[1:]
             if lawnmower is None
             else lawnmower
         )

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 
 from recon_opt.formats.tables import table
 from recon_opt.mission.certify import Certificate
-from recon_opt.models import Cell, Knowledge, MissionLog, Outcome, RoundStatus, Seabed
+from recon_opt.models import Cell, Knowledge, MissionLog, Outcome, Phase, RoundStatus, Seabed
 from recon_opt.models.fleet import FleetLog
 from recon_opt.models.risk_report import RiskReport
 from recon_opt.world.swath import Swath
@@ -63,6 +63,8 @@ def mission_summary(
     if oracle is not None and oracle.distance_m > 0 and decided:
         times_oracle = log.distance_m / oracle.distance_m
         ratio = f", {times_oracle:.2f} × the oracle's {oracle.distance_m / 1000:.1f} km"
+        if Phase.SURVEY.value not in oracle.distance_by_phase():
+            ratio += " (no phase 1, as the mission)"
     if certified is not None and decided:
         bound = certified.bound_distance_m
         ratio += f", {log.distance_m / bound:.2f} × the certified bound's {bound / 1000:.1f} km"

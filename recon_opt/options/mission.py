@@ -45,6 +45,7 @@ if TYPE_CHECKING:
     from recon_opt.fleet.flight import FleetConfig
     from recon_opt.formats.area import AreaLaid
     from recon_opt.formats.zones import ZonesLaid
+    from recon_opt.mission.loop import MissionConfig
     from recon_opt.models.classes import MinedSeabed
     from recon_opt.models.sensor import Sensing
     from recon_opt.options.replay import MissionSpec
@@ -155,7 +156,7 @@ def _search_arg(p: argparse.ArgumentParser) -> None:
     from recon_opt.mission.loop import MissionConfig
     from recon_opt.mission.paths import SEARCHES
     from recon_opt.mission.vehicle import LEG_STOPS
-    from recon_opt.world.survey import PHASE1S
+    from recon_opt.world.survey import PHASE1_SETTINGS
 
     p.add_argument(
         "--search",
@@ -177,11 +178,12 @@ def _search_arg(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--phase1",
-        choices=PHASE1S,
+        choices=PHASE1_SETTINGS,
         default=MissionConfig().phase1,
-        help="what phase 1 flies: the coarse lawnmower (lawnmower, default) or nothing (none: "
-        "the rounds start at the launch; the path search only, one vehicle); the oracles the "
-        "mission is compared with fly the same",
+        help="what phase 1 flies: the coarse lawnmower (lawnmower), nothing (none: the rounds "
+        "start at the launch; the path search only, one vehicle) or auto (default): nothing "
+        "before the path search, the lawnmower before planned rounds; the oracles the mission "
+        "is compared with fly the same",
     )
 
 
@@ -433,7 +435,7 @@ def _narrowest_sonar(args: argparse.Namespace, fleet: FleetConfig, side_m: float
 
 def spec_of(args: argparse.Namespace) -> MissionSpec:
     """What to fly: the arguments' mission, or a log's with ``--replay``."""
-    from recon_opt.mission.loop import MissionConfig, check_confidence_learning
+    from recon_opt.mission.loop import check_confidence_learning
     from recon_opt.options.replay import MissionSpec
 
     if args.replay is not None:
@@ -475,9 +477,28 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
             phase1=args.phase1,
         )
     check_threads(args.threads)
+    config = _config_of(args, sonar, seed, fleet is not None)
+    spec = MissionSpec(
+        seabed,
+        config,
+        source=source,
+        fleet=fleet,
+        sonar_range_m=sonar,
+        truth=truth,
+        sensing=sensing,
+        phase1=args.phase1,
+    )
     if fleet is None:
-        _check_endurance(args.endurance, seabed, args.phase1)
-    config = MissionConfig(
+        _check_endurance(args.endurance, seabed, spec.flown_phase1)
+    return spec
+
+
+def _config_of(args: argparse.Namespace, sonar: float, seed: int, fleet: bool) -> MissionConfig:
+    """The planner's settings the arguments give, with the sonar's range and the planner's
+    seed (``fleet``: for a fleet's mission)."""
+    from recon_opt.mission.loop import MissionConfig
+
+    return MissionConfig(
         planner=args.planner or "auto",
         time_limit=args.time_limit,
         iterations=args.iterations,
@@ -499,17 +520,7 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
         search="plan" if args.search == "auto" and args.planner is not None else args.search,
         leg_stop=args.leg_stop,
         phase1=args.phase1,
-        **_barrier_rules(args, fleet is not None),
-    )
-    return MissionSpec(
-        seabed,
-        config,
-        source=source,
-        fleet=fleet,
-        sonar_range_m=sonar,
-        truth=truth,
-        sensing=sensing,
-        phase1=args.phase1,
+        **_barrier_rules(args, fleet),
     )
 
 

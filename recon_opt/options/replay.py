@@ -106,9 +106,9 @@ class MissionSpec:
     seed
         The seed of a general-world baseline's looks (a planner mission's is its config's).
     phase1
-        What phase 1 flies (:data:`~recon_opt.world.survey.PHASE1S`): a baseline oracle's, and
-        the one the oracles a mission is compared with fly; a planner mission's config says the
-        same.
+        What phase 1 flies (:data:`~recon_opt.world.survey.PHASE1_SETTINGS`): a baseline
+        oracle's, and the one the oracles a mission is compared with fly; a planner mission's
+        config says the same.  ``auto`` (default) is :attr:`flown_phase1`.
     """
 
     seabed: Seabed
@@ -121,7 +121,7 @@ class MissionSpec:
     truth: MinedSeabed | None = None
     sensing: Sensing | None = None
     seed: int = 0
-    phase1: str = "lawnmower"
+    phase1: str = "auto"
 
     def __post_init__(self) -> None:
         if (self.truth is None) != (self.sensing is None):
@@ -147,12 +147,23 @@ class MissionSpec:
                 f"the mission's sonar range {self.sonar_range_m:g} m differs from its "
                 f"config's {self.config.sonar_range_m:g} m"
             )
-        check_phase1(self.phase1)
+        check_phase1(self.phase1, setting=True)
         if self.config is not None and self.config.phase1 != self.phase1:
             raise ReconInputError(
                 f"the mission's phase 1 {self.phase1!r} differs from its config's "
                 f"{self.config.phase1!r}"
             )
+
+    @property
+    def flown_phase1(self) -> str:
+        """What phase 1 the mission and the oracles it is compared with fly
+        (:data:`~recon_opt.world.survey.PHASE1S`): ``phase1`` resolved, ``auto`` the lawnmower
+        for a baseline and a fleet and
+        :meth:`~recon_opt.mission.loop.MissionConfig.flown_phase1` for one vehicle."""
+        if self.phase1 != "auto" or self.config is None or self.fleet is not None:
+            return "lawnmower" if self.phase1 == "auto" else self.phase1
+        perfect = self.sensing is None or self.sensing.sensor.is_perfect
+        return self.config.flown_phase1(one_look_decides=perfect)
 
 
 def fly(
@@ -169,11 +180,11 @@ def fly(
             spec.endurance_m,
             spec.sonar_range_m,
             spec.seed,
-            spec.phase1,
+            spec.flown_phase1,
         )
     if spec.baseline is not None:
         return run_baseline(
-            spec.seabed, spec.baseline, spec.endurance_m, spec.sonar_range_m, spec.phase1
+            spec.seabed, spec.baseline, spec.endurance_m, spec.sonar_range_m, spec.flown_phase1
         )
     if spec.fleet is not None and spec.truth is not None and spec.sensing is not None:
         return run_general_fleet_mission(
@@ -290,7 +301,7 @@ def spec_from_dict(doc: object) -> MissionSpec:
 def _phase1(value: object) -> str:
     """``replay.phase1`` checked (a log written before the setting flew the lawnmower)."""
     try:
-        return check_phase1(value)
+        return check_phase1(value, setting=True)
     except ReconInputError as exc:
         raise ReconInputError(f"field 'replay.phase1': {exc}") from None
 

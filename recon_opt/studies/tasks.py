@@ -55,7 +55,8 @@ def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
         return _general_row(spec, doc)
     times = [r.planning_time_s for r in log.rounds]
     meetings = doc.get("rendezvous", [])
-    certified = certify(spec.seabed, spec.sonar_range_m, spec.phase1)
+    certified = certify(spec.seabed, spec.sonar_range_m, spec.flown_phase1)
+    oracle_m = _baseline_m(spec, "oracle")
     return {
         **{k: doc[k] for k in MISSION_FIELDS},
         # one vehicle flies without stopping, at the fleet's default speed
@@ -64,7 +65,11 @@ def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
         "rendezvous": len(meetings),
         "exchanges_lost": sum(not m["exchanged"] for m in meetings),
         "corridor_exists": flat_corridor_exists(spec.seabed),
-        "oracle_distance_m": _baseline_m(spec, "oracle"),
+        "oracle_distance_m": oracle_m,
+        # SPEC §7's oracle, the lawnmower first whatever the mission's phase 1
+        "lawnmower_oracle_distance_m": oracle_m
+        if spec.flown_phase1 == "lawnmower"
+        else _baseline_m(spec, "oracle", "lawnmower"),
         "full_distance_m": _baseline_m(spec, "full"),
         # the certifying oracle: the lawnmower and a route that observes a certificate, and
         # the lawnmower and a lower bound on any such route
@@ -90,7 +95,7 @@ def _general_row(spec: MissionSpec, doc: dict[str, Any]) -> dict[str, Any]:
     baselines: dict[str, Any] = {}
     for kind in ("full", "seebyte", "oracle"):
         log = run_general_baseline(
-            truth, sensing, kind, spec.endurance_m, spec.sonar_range_m, seed, spec.phase1
+            truth, sensing, kind, spec.endurance_m, spec.sonar_range_m, seed, spec.flown_phase1
         )
         baselines[f"{kind}_distance_m"] = log.distance_m
         baselines[f"{kind}_outcome"] = log.outcome.value
@@ -111,13 +116,13 @@ def _general_row(spec: MissionSpec, doc: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def _baseline_m(spec: MissionSpec, kind: str) -> float:
-    """The distance the baseline ``kind`` flies on the seabed of ``spec`` with its sonar."""
+def _baseline_m(spec: MissionSpec, kind: str, phase1: str | None = None) -> float:
+    """The distance the baseline ``kind`` flies on the seabed of ``spec`` with its sonar, after
+    ``phase1`` (default the mission's)."""
     from recon_opt.mission.baselines import run_baseline
 
-    return run_baseline(
-        spec.seabed, kind, spec.endurance_m, spec.sonar_range_m, spec.phase1
-    ).distance_m
+    first = spec.flown_phase1 if phase1 is None else phase1
+    return run_baseline(spec.seabed, kind, spec.endurance_m, spec.sonar_range_m, first).distance_m
 
 
 def _solve_row(problem: Any, args: argparse.Namespace) -> dict[str, Any]:

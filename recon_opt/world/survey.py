@@ -17,6 +17,7 @@ from recon_opt.world.swath import Swath
 
 __all__ = [
     "PHASE1S",
+    "PHASE1_SETTINGS",
     "cells_along",
     "check_phase1",
     "lawnmower_route",
@@ -60,11 +61,17 @@ PHASE1S = ("lawnmower", "none")
 """What phase 1 flies: the coarse lawnmower (``lawnmower``, SPEC §2, the paper's) or nothing
 (``none``: the mission's rounds start at the launch cell)."""
 
+PHASE1_SETTINGS = ("auto", *PHASE1S)
+"""What a mission may ask of phase 1: one of :data:`PHASE1S`, or ``auto`` (the phase 1 its
+phase 2 needs, :meth:`~recon_opt.mission.loop.MissionConfig.flown_phase1`)."""
 
-def check_phase1(phase1: object) -> str:
-    """Refuse a phase 1 not in :data:`PHASE1S`."""
-    if phase1 not in PHASE1S:
-        raise ReconInputError(f"phase1 must be one of {', '.join(PHASE1S)}, got {phase1!r}")
+
+def check_phase1(phase1: object, setting: bool = False) -> str:
+    """Refuse a phase 1 not in :data:`PHASE1S` (with ``setting``, not in
+    :data:`PHASE1_SETTINGS`)."""
+    choices = PHASE1_SETTINGS if setting else PHASE1S
+    if phase1 not in choices:
+        raise ReconInputError(f"phase1 must be one of {', '.join(choices)}, got {phase1!r}")
     return str(phase1)
 
 

@@ -218,10 +218,10 @@ def test_a_survey_stopped_by_a_signal_writes_nothing(tmp_path: Path) -> None:
 def test_a_frames_folder_shows_one_mission(here: Path) -> None:
     """Frames of a shorter mission into a folder of a longer one's: the longer one's extra
     frames are removed, a user's file beside them is kept."""
-    assert main(["mission", "--seed", "1", "--frames", "D"]) == 0
+    assert main(["mission", "--seed", "4", "--frames", "D"]) == 0
     first = sorted(p.name for p in (here / "D").iterdir())
     (here / "D" / "notes.txt").write_text("mine")
-    assert main(["mission", "--seed", "4", "--frames", "D"]) == 0
+    assert main(["mission", "--seed", "1", "--frames", "D"]) == 0
     second = sorted(p.name for p in (here / "D").iterdir())
     assert len(first) > len(second) - 1
     frames = [n for n in second if n.startswith("round_")]
@@ -294,7 +294,10 @@ def _overflowing_op(here: Path) -> str:
 REFUSED = [
     (["mission", "--map", _map, "--n", "30"], "--n cannot be given with --map"),
     (["mission", "--map", _map, "--flat", "0.7"], "--flat cannot be given with --map"),
-    (["mission", "--endurance", "100"], "endurance 100 m is shorter than the phase-1 lawnmower"),
+    (
+        ["mission", "--endurance", "100", "--phase1", "lawnmower"],
+        "endurance 100 m is shorter than the phase-1 lawnmower",
+    ),
     (["solve", _overflowing_op], "big.txt line 4: coordinates 1e+308, 4 are too large"),
     (["solve", str(_benchmark()), "--objective", "expected"], "use --objective coverage or mf"),
     (["survey", "--n", "10000"], "about 25,000,000 hypotheses in each of its 2 gaps"),

@@ -1,7 +1,8 @@
 """The fleet study's tail: seabeds where a fleet was slower than one vehicle (seed 11 and 12,
 flat 0.55, correlation 2, no passage), now flown with the single vehicle's barrier rules
 (weighed and routed by expected distance). Their numbers are fixed: a change that moves them
-shows here."""
+shows here. The one vehicle flies the lawnmower first, as the fleet does (a fleet plans its
+rounds on the survey's hypotheses); without phase 1 it is faster than these fleets."""
 
 from __future__ import annotations
 
@@ -25,7 +26,7 @@ TAIL = {
 def test_a_fleet_is_faster_than_one_vehicle_on_the_tail(seed: int) -> None:
     seabed = random_seabed(20, 0.55, 2.0, seed)
     alone, fleets = TAIL[seed]
-    one = run_mission(seabed, MissionConfig(seed=seed))
+    one = run_mission(seabed, MissionConfig(seed=seed, phase1="lawnmower"))
     assert one.outcome is Outcome.NO_PASSAGE
     assert one.distance_m / DEFAULT_SPEED_MPS == pytest.approx(alone, abs=0.1)
     for k, makespan in fleets.items():

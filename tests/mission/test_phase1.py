@@ -1,6 +1,7 @@
 """Phase 1 as a setting (``phase1``): with ``none`` the path search starts at the launch, its
 missions are right and repeat, the oracles fly the same (the certified bound stays a bound),
-logs replay it, and what flies planned rounds refuses it."""
+logs replay it, and what flies planned rounds refuses it; ``auto`` (the default) flies none
+before the path search and the lawnmower before planned rounds."""
 
 from __future__ import annotations
 
@@ -75,8 +76,8 @@ def test_phase1_route() -> None:
 @pytest.mark.parametrize(
     ("settings", "message"),
     [
-        ({"phase1": "grid"}, "phase1 must be one of lawnmower, none, got 'grid'"),
-        ({"phase1": None}, "phase1 must be one of lawnmower, none, got None"),
+        ({"phase1": "grid"}, "phase1 must be one of auto, lawnmower, none, got 'grid'"),
+        ({"phase1": None}, "phase1 must be one of auto, lawnmower, none, got None"),
         ({"phase1": "none", "search": "plan"}, "phase 1 'none' is flown by the path search"),
     ],
 )
@@ -113,8 +114,9 @@ def test_a_sonar_that_errs_refuses_it() -> None:
 
     rho = (0.02,) * 4
     truth = random_mined_seabed(12, (0.5, 0.2, 0.1, 0.2), 2.0, 3, mine_density=rho)
-    with pytest.raises(ReconInputError, match="a sonar that errs flies planned rounds"):
-        run_general_mission(truth, Sensing(Sensor.default(), rho), NONE)
+    for cfg in (NONE, MissionConfig(phase1="none", search="paths")):
+        with pytest.raises(ReconInputError, match="a sonar that errs flies the lawnmower first"):
+            run_general_mission(truth, Sensing(Sensor.default(), rho), cfg)
 
 
 def test_a_fleet_refuses_it() -> None:
@@ -132,7 +134,7 @@ BAD_ARGV = [
         ["--phase1", "none", "--time-limit", "5"],
         "these settings ask for planned rounds: time_limit",
     ),
-    (["--phase1", "none", "--sensor", "default"], "a sonar that errs flies planned rounds"),
+    (["--phase1", "none", "--sensor", "default"], "a sonar that errs flies the lawnmower first"),
 ]
 
 
@@ -180,3 +182,52 @@ def test_the_general_world_special_case_flies_it_leg_for_leg() -> None:
     cfg = MissionConfig(seed=4, phase1="none")
     general = run_general_mission(truth, Sensing(), cfg)
     assert general.legs == run_mission(random_seabed(16, 0.55, 1.0, 4), cfg).legs
+
+
+@pytest.mark.parametrize(
+    ("settings", "one_look_decides", "flown"),
+    [
+        ({}, True, "none"),
+        ({"search": "paths"}, True, "none"),
+        ({}, False, "lawnmower"),
+        ({"search": "paths"}, False, "lawnmower"),
+        ({"search": "plan"}, True, "lawnmower"),
+        ({"planner": "heuristic"}, True, "lawnmower"),
+        ({"barrier_check": False}, True, "lawnmower"),
+        ({"phase1": "lawnmower"}, True, "lawnmower"),
+        ({"phase1": "none"}, True, "none"),
+    ],
+)
+def test_auto_flies_the_phase1_its_search_needs(
+    settings: dict[str, object], one_look_decides: bool, flown: str
+) -> None:
+    """Nothing before the path search where one look decides a cell; the lawnmower before
+    planned rounds and before a sonar that errs."""
+    cfg = MissionConfig(**settings)  # type: ignore[arg-type]
+    assert cfg.flown_phase1(one_look_decides) == flown
+
+
+def test_the_default_mission_flies_no_phase1_and_its_oracle_neither() -> None:
+    """The default mission starts at the launch; its spec's oracles fly no lawnmower, a
+    baseline's and a fleet's do."""
+    from recon_opt.options.replay import MissionSpec
+
+    sb = random_seabed(12, 0.55, 2.0, 5)
+    log = run_mission(sb, MissionConfig(seed=5))
+    assert log.legs == run_mission(sb, MissionConfig(seed=5, phase1="none")).legs
+    assert MissionSpec(sb, MissionConfig()).flown_phase1 == "none"
+    assert MissionSpec(sb, MissionConfig(search="plan")).flown_phase1 == "lawnmower"
+    assert MissionSpec(sb, baseline="oracle").flown_phase1 == "lawnmower"
+    fleet = MissionSpec(sb, MissionConfig(), fleet=FleetConfig.identical(2))
+    assert fleet.flown_phase1 == "lawnmower"
+
+
+def test_a_general_sonar_that_errs_flies_the_lawnmower_by_default() -> None:
+    from recon_opt.mission.general import run_general_mission
+    from recon_opt.models.sensor import Sensing, Sensor
+    from recon_opt.world.terrain import random_mined_seabed
+
+    rho = (0.02,) * 4
+    truth = random_mined_seabed(12, (0.5, 0.2, 0.1, 0.2), 2.0, 3, mine_density=rho)
+    log = run_general_mission(truth, Sensing(Sensor.default(), rho), MissionConfig(search="paths"))
+    assert log.legs[0].phase is Phase.SURVEY
