@@ -9,7 +9,8 @@ the longest mission's wall seconds, and, for each method, the geometric mean of 
 distance over the first method's on the same seabed ("paired"; the first is the one of the
 shortest name, the default's when the study flew it: no option named).  A block is the study's 270
 (seeds below 1000 on 20 × 20), a block of 60 seeds (``seeds 7000–7059``) or a fine grid
-(``40 × 40``).
+(``40 × 40``).  Rows of the general world (which have no ``corridor_exists``) and of fleets are
+left out: the targets are one vehicle's in the two-class world.
 
 Run: ``.venv/bin/python experiments/shorter_missions_targets.py STORE [--markdown]``.
 """
@@ -39,6 +40,7 @@ def block_of(row: dict[str, Any]) -> str:
 
 
 def _spread(values: list[float], digits: int) -> str:
+    """``median / p90`` of ``values`` to ``digits`` places (a dash for none)."""
     if not values:
         return "–"
     return f"{median(values):.{digits}f} / {p90(values):.{digits}f}"
@@ -51,6 +53,7 @@ def _paired(rows: list[dict[str, Any]], first: dict[tuple[Any, ...], float]) -> 
 
 
 def _line(block: str, method: str, rows: list[dict[str, Any]], paired: str) -> list[str]:
+    """The table's line of ``method`` on ``block``."""
     corridor = [r for r in rows if r["corridor_exists"]]
     spec_oracle = [
         r["distance_m"] / (r.get("lawnmower_oracle_distance_m") or r["oracle_distance_m"])
@@ -75,13 +78,15 @@ def _line(block: str, method: str, rows: list[dict[str, Any]], paired: str) -> l
 
 
 def main() -> None:
+    """Print the table of the store named on the command line."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("store", help="the study folder")
     parser.add_argument("--markdown", action="store_true", help="the table in Markdown")
     args = parser.parse_args()
     groups: dict[str, dict[str, list[dict[str, Any]]]] = defaultdict(lambda: defaultdict(list))
     for r in ResultStore(args.store).rows():
-        if r.get("kind") == "mission" and r.get("error") is None:
+        one_vehicle = (r.get("fleet_size") or 1) == 1 and "corridor_exists" in r
+        if r.get("kind") == "mission" and r.get("error") is None and one_vehicle:
             groups[block_of(r)][method_of(r)].append(r)
     body = []
     for block in sorted(groups):

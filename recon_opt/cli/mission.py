@@ -138,8 +138,8 @@ def _zone_cells(args: argparse.Namespace, seabed: Any) -> tuple[tuple[int, int],
 
 
 def _one_vehicle(log: Any) -> dict[str, Any]:
-    """A single vehicle's :data:`FLEET_JSON_KEYS`: it cruises without waiting, so its makespan
-    is its distance over the cruise speed."""
+    """A single vehicle's :data:`FLEET_JSON_KEYS` (it cruises without waiting, so its makespan
+    is its distance over the cruise speed) and the phase 1 it flew."""
     from recon_opt.models.fleet import DEFAULT_SPEED_MPS
 
     vehicle = {"name": "auv", "distance_m": log.distance_m, "legs": len(log.legs)}
@@ -147,6 +147,7 @@ def _one_vehicle(log: Any) -> dict[str, Any]:
         "makespan_s": log.distance_m / DEFAULT_SPEED_MPS,
         "vehicles": [{**vehicle, "replans": len(log.replans)}],
         "rendezvous": [],
+        "flown_phase1": log.flown_phase1,
     }
 
 

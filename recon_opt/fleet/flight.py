@@ -536,8 +536,9 @@ def run_fleet_mission(
 
 def fleet_config(config: MissionConfig | None) -> MissionConfig:
     """The config a fleet flies: ``config`` (default :class:`MissionConfig()`) at the fixed
-    confidence, every leg flown to its end (its legs are timed for its rendezvous); a rule a
-    fleet cannot take is a :class:`ReconInputError`."""
+    confidence, every leg flown to its end (its legs are timed for its rendezvous), the
+    lawnmower first (its rounds are planned on the survey's hypotheses); a rule a fleet cannot
+    take, phase 1 ``none`` among them, is a :class:`ReconInputError`."""
     fixed = FIXED_BARRIER_RULES["confidence_learning"]
     if config is not None and config.phase1 == "none":
         raise ReconInputError(

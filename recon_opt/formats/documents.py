@@ -354,6 +354,7 @@ def mission_log_to_dict(log: MissionLog, replay: Document | None = None) -> Docu
     return {
         **header("mission"),
         "method": log.method,
+        "flown_phase1": log.flown_phase1,
         "n": log.n,
         "side_m": log.side_m,
         "sonar_range_m": log.sonar_range_m,

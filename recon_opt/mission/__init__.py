@@ -1,5 +1,5 @@
-"""One vehicle's mission: the phase-1 lawnmower, rounds of planning, execution and replanning,
-phase 3's confirmation, the baselines, and the audit of a flight against the truth.
+"""One vehicle's mission: phase 1 (the lawnmower, or none), rounds of planning, execution and
+replanning, phase 3's confirmation, the baselines, and the audit of a flight against the truth.
 
 ``loop`` (the mission and its rounds) · ``vehicle`` (the simulated AUV) · ``confirmation``
 (phase 3) · ``baselines`` (full coverage, SeeByte's lanes, the oracle) · ``audit`` (a log

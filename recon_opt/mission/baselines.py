@@ -179,6 +179,7 @@ def run_baseline(
         known_corridor_length_m=known.length_m if known else 0.0,
         sonar_range_m=v.swath.range_m,
         wall_time_s=time.perf_counter() - t0,
+        flown_phase1=phase1 if kind == "oracle" else None,
     )
     if kind != "oracle":
         audit(log, seabed)
@@ -202,6 +203,7 @@ def _certified(seabed: Seabed, endurance_m: float, sonar_range_m: float, phase1:
     known = known_corridor(v.knowledge) if cells else None
     log = MissionLog(
         method="certify",
+        flown_phase1=phase1,
         n=seabed.n,
         side_m=seabed.side_m,
         legs=tuple(v.legs),

@@ -188,6 +188,7 @@ def run_general_baseline(
     corridor = None if chain is None else _corridor(chain, v)
     log = MissionLog(
         method=kind,
+        flown_phase1=phase1 if kind == "oracle" else None,
         n=truth.n,
         side_m=truth.side_m,
         legs=tuple(v.legs),

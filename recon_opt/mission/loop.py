@@ -1,7 +1,8 @@
 """The three-phase mission (SPEC §6); the baselines it is compared with are in
 :mod:`recon_opt.mission.baselines`.
 
-Phase 1 flies the coarse lawnmower.  Phase 2 repeats rounds: hypotheses and
+Phase 1 flies the coarse lawnmower, or nothing before the path search
+(:meth:`MissionConfig.flown_phase1`).  Phase 2 repeats rounds: hypotheses and
 waypoints from what is known; if a candidate corridor is confident enough
 (at least ``confidence`` of its cells known flat) go to phase 3, else check
 a barrier if it is the quicker decision (the barrier check: by default the
@@ -356,7 +357,7 @@ class MissionConfig:
             return self.search == "paths"
         return one_look_decides and not self.planned_round_settings()
 
-    def flown_phase1(self, one_look_decides: bool = True) -> str:
+    def flown_phase1(self, one_look_decides: bool) -> str:
         """What phase 1 flies (one of :data:`~recon_opt.world.survey.PHASE1S`): the setting,
         and with ``phase1="auto"`` the lawnmower before planned rounds, whose hypotheses join
         its columns' flat cells, and nothing before the path search where one look decides a
@@ -808,6 +809,7 @@ def flight_log(
         corridor_length_m=confirmed.length_m if confirmed else 0.0,
         observed_fraction=v.knowledge.observed_fraction,
         phase3_attempts=flight.attempts,
+        flown_phase1=flight.phase1,
         known_corridor=known.vertices if known else (),
         known_corridor_length_m=known.length_m if known else 0.0,
         sonar_range_m=v.swath.range_m,

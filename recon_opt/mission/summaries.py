@@ -54,7 +54,8 @@ def mission_summary(
     log: MissionLog, oracle: MissionLog | None = None, certified: Certificate | None = None
 ) -> str:
     """A readable account of a mission: outcome, distance (after a decision, its ratio to the
-    oracle and, given ``certified``, to the certified lower bound), rounds, replans, planning
+    oracle, said to be without phase 1 when it flew none, and, given ``certified``, to the
+    certified lower bound), rounds, replans, planning
     time."""
     km = log.distance_m / 1000
     lines = [f"outcome     {log.outcome.value.replace('_', ' ')} ({log.method})"]
@@ -64,7 +65,7 @@ def mission_summary(
         times_oracle = log.distance_m / oracle.distance_m
         ratio = f", {times_oracle:.2f} × the oracle's {oracle.distance_m / 1000:.1f} km"
         if Phase.SURVEY.value not in oracle.distance_by_phase():
-            ratio += " (no phase 1, as the mission)"
+            ratio += " without phase 1"
     if certified is not None and decided:
         bound = certified.bound_distance_m
         ratio += f", {log.distance_m / bound:.2f} × the certified bound's {bound / 1000:.1f} km"

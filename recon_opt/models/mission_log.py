@@ -138,6 +138,9 @@ class MissionLog:
         Seconds from start to end.
     risk
         In the general world (SPEC §9), its risk account; None in the two-class world.
+    flown_phase1
+        What phase 1 flew, ``lawnmower`` or ``none``: a planner's mission's and an oracle's
+        (None: a coverage baseline's pattern, a fleet's vehicle's share of the lawnmower).
     """
 
     method: str
@@ -157,6 +160,7 @@ class MissionLog:
     sonar_range_m: float = DEFAULT_SONAR_RANGE_M
     wall_time_s: float = field(default=0.0, compare=False)
     risk: RiskReport | None = None
+    flown_phase1: str | None = None
 
     @property
     def distance_m(self) -> float:

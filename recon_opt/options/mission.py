@@ -182,8 +182,9 @@ def _search_arg(p: argparse.ArgumentParser) -> None:
         default=MissionConfig().phase1,
         help="what phase 1 flies: the coarse lawnmower (lawnmower), nothing (none: the rounds "
         "start at the launch; the path search only, one vehicle) or auto (default): nothing "
-        "before the path search, the lawnmower before planned rounds; the oracles the mission "
-        "is compared with fly the same",
+        "before the path search where one look decides a cell, the lawnmower before planned "
+        "rounds, a sensor that errs, a fleet and a baseline; the oracles the mission is "
+        "compared with fly the same",
     )
 
 

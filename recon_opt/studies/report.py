@@ -1,7 +1,8 @@
 """A study's tables and figures, from its store: missions by seabed kind and method, solver
 runs by set, method and time limit.
 
-Mission rows: distance to a decision (median and 90th percentile), its ratio to the oracle, to
+Mission rows: distance to a decision (median and 90th percentile), its ratio to the oracle of the
+mission's phase 1 (on a seabed without a corridor an oracle without phase 1 flies nothing), to
 the certified bound (:mod:`recon_opt.mission.certify`; rows of older studies have none) and to
 full coverage on the same seabed (each computed by each task), rounds, replans, planning time
 per round, and how often the outcome is the truth's.  Solver rows: how often a run proves the
@@ -113,7 +114,7 @@ def mission_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str
         "method",
         "n",
         "distance km (median / p90)",
-        "× oracle (median)",
+        "× oracle of its phase 1 (median)",
         "× certified bound (median)",
         "× full (median)",
         "rounds",
@@ -124,10 +125,9 @@ def mission_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str
     body = []
     for (exists, method), rs in sorted(groups.items(), key=lambda kv: (not kv[0][0], kv[0][1])):
         km = [_num(r, "distance_m") / 1000 for r in rs]
-        oracle = [_num(r, "distance_m") / _num(r, "oracle_distance_m") for r in rs]
-        full = [_num(r, "distance_m") / _num(r, "full_distance_m") for r in rs]
-        bound = [_num(r, "distance_m") / _num(r, "certified_bound_m") for r in rs]
-        bound = [b for b in bound if math.isfinite(b)]  # rows of older studies have none
+        oracle = _ratios(rs, "oracle_distance_m")  # none where the oracle flew nothing
+        full = _ratios(rs, "full_distance_m")
+        bound = _ratios(rs, "certified_bound_m")  # rows of older studies have none
         right = sum(map(right_outcome, rs))
         planned = [_num(r, "planning_median_s") for r in rs if _num(r, "rounds") > 0]
         body.append(
@@ -136,9 +136,9 @@ def mission_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str
                 method,
                 len(rs),
                 f"{median(km):.1f} / {p90(km):.1f}",
-                f"{median(oracle):.2f}",
+                f"{median(oracle):.2f}" if oracle else "–",
                 f"{median(bound):.2f}" if bound else "–",
-                f"{median(full):.2f}",
+                f"{median(full):.2f}" if full else "–",
                 f"{median(_num(r, 'rounds') for r in rs):.0f}",
                 f"{median(_num(r, 'replans') for r in rs):.0f}",
                 f"{median(planned) if planned else 0:.2f}",
@@ -146,6 +146,13 @@ def mission_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str
             ]
         )
     return (markdown_table if markdown else table)(head, body)
+
+
+def _ratios(rows: list[dict[str, Any]], key: str) -> list[float]:
+    """Each row's distance over its ``key`` distance, where that is a positive number (an
+    oracle without phase 1 flies nothing on a seabed without a corridor)."""
+    over = [(_num(r, "distance_m"), _num(r, key)) for r in rows]
+    return [d / o for d, o in over if math.isfinite(o) and o > 0]
 
 
 def _gap(value: float, bound: float) -> float:
@@ -258,8 +265,8 @@ def write_figures(rows: list[dict[str, Any]], directory: Path) -> list[Path]:
             by: dict[str, list[float]] = defaultdict(list)
             for r in missions:
                 if bool(r["corridor_exists"]) is exists:
-                    by[method_of(r)].append(_num(r, "distance_m") / _num(r, "oracle_distance_m"))
-            names = sorted(by)
+                    by[method_of(r)] += _ratios([r], "oracle_distance_m")
+            names = sorted(n for n in by if by[n])
             if names:
                 ax.boxplot([by[m] for m in names], tick_labels=names, showfliers=False)
             ax.set_title(("with" if exists else "without") + " a corridor")

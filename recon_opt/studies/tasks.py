@@ -76,6 +76,7 @@ def _mission_row(args: argparse.Namespace) -> dict[str, Any]:
         "certified_distance_m": certified.distance_m,
         "certified_bound_m": certified.bound_distance_m,
         "planning_median_s": statistics.median(times) if times else 0.0,
+        "flown_phase1": doc.get("flown_phase1"),
     }
 
 
@@ -100,6 +101,10 @@ def _general_row(spec: MissionSpec, doc: dict[str, Any]) -> dict[str, Any]:
         baselines[f"{kind}_distance_m"] = log.distance_m
         baselines[f"{kind}_outcome"] = log.outcome.value
         baselines[f"{kind}_risk"] = log.risk.risk if log.risk is not None else None
+    lawnmower = baselines["oracle_distance_m"]
+    if spec.flown_phase1 != "lawnmower":
+        args = (truth, sensing, "oracle", spec.endurance_m, spec.sonar_range_m, seed, "lawnmower")
+        lawnmower = run_general_baseline(*args).distance_m
     return {
         **{k: doc[k] for k in MISSION_FIELDS + GENERAL_FIELDS},
         "corridor_cells": len(doc["corridor_cells"]),
@@ -112,7 +117,10 @@ def _general_row(spec: MissionSpec, doc: dict[str, Any]) -> dict[str, Any]:
         "fleet_size": len(doc.get("vehicles", [None])),
         "rendezvous": len(doc.get("rendezvous", [])),
         "planning_median_s": statistics.median(times) if times else 0.0,
+        "flown_phase1": doc.get("flown_phase1"),
         **baselines,
+        # SPEC §7's oracle, the lawnmower first whatever the mission's phase 1
+        "lawnmower_oracle_distance_m": lawnmower,
     }
 
 

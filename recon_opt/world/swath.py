@@ -139,6 +139,8 @@ def leg_sightings(
 def _sightings(
     nodes: NDArray[np.int64], cells: NDArray[np.int64], reach: float, band: bool, tol: float
 ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """:func:`leg_sightings`'s loops over every pair of nodes and every cell, ``band`` whether
+    the range reaches past the track's own cells, ``tol`` the range test's slack."""
     k, m = nodes.shape[0], cells.shape[0]
     starts = np.zeros(k * k + 1, dtype=np.int64)
     seen = np.empty(k * k * m, dtype=np.int64)

@@ -2,7 +2,8 @@
 flat 0.55, correlation 2, no passage), now flown with the single vehicle's barrier rules
 (weighed and routed by expected distance). Their numbers are fixed: a change that moves them
 shows here. The one vehicle flies the lawnmower first, as the fleet does (a fleet plans its
-rounds on the survey's hypotheses); without phase 1 it is faster than these fleets."""
+rounds on the survey's hypotheses); without phase 1 it is faster than two vehicles on both
+seabeds and than three on seed 11."""
 
 from __future__ import annotations
 

@@ -231,3 +231,16 @@ def test_a_general_sonar_that_errs_flies_the_lawnmower_by_default() -> None:
     truth = random_mined_seabed(12, (0.5, 0.2, 0.1, 0.2), 2.0, 3, mine_density=rho)
     log = run_general_mission(truth, Sensing(Sensor.default(), rho), MissionConfig(search="paths"))
     assert log.legs[0].phase is Phase.SURVEY
+
+
+@pytest.mark.parametrize(
+    ("argv", "flown"),
+    [([], "none"), (["--search", "plan"], "lawnmower"), (["--phase1", "lawnmower"], "lawnmower")],
+)
+def test_the_json_and_the_log_say_which_phase1_flew(
+    argv: list[str], flown: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    log = tmp_path / "m.json"
+    assert main(["mission", "--n", "12", "--seed", "2", *argv, "--json", "--log", str(log)]) == 0
+    assert json.loads(capsys.readouterr().out)["flown_phase1"] == flown
+    assert json.loads(log.read_text())["flown_phase1"] == flown

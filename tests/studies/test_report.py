@@ -82,3 +82,29 @@ def test_the_mission_table_has_the_ratio_to_the_certified_bound() -> None:
     assert "1.20" in with_bound.split()
     without = mission_table([base]).splitlines()[2]
     assert "–" in without.split()
+
+
+def test_an_oracle_that_flew_nothing_is_no_ratio(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Without phase 1 the oracle of a seabed without a corridor flies nothing: the table and
+    the figure leave its ratio out, and show the others."""
+    from recon_opt.studies.report import mission_table, write_figures
+
+    row = {
+        "kind": "mission",
+        "error": None,
+        "corridor_exists": False,
+        "outcome": "no_passage",
+        "distance_m": 6000.0,
+        "oracle_distance_m": 0.0,
+        "full_distance_m": 40000.0,
+        "certified_bound_m": 3000.0,
+        "rounds": 3,
+        "replans": 0,
+        "planning_median_s": 0.01,
+        "seed": 0,
+        "method": "paths+barrier",
+    }
+    line = mission_table([row]).splitlines()[2]
+    cells = [c.strip() for c in line.split("  ") if c.strip()]
+    assert cells[4:7] == ["–", "2.00", "0.15"]
+    assert [p.name for p in write_figures([row], tmp_path)] == ["missions.png"]

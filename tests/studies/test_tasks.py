@@ -42,3 +42,45 @@ time_limit = [0.5]
     assert two["rendezvous"] >= 1
     assert two["makespan_s"] < two["distance_m"] / DEFAULT_SPEED_MPS
     assert lost["exchanges_lost"] == lost["rendezvous"] >= 1
+
+
+def test_rows_say_which_phase_1_flew_and_keep_specs_oracle(tmp_path: Path) -> None:
+    """A default mission's row: no phase 1 flown, its oracle without one either, SPEC §7's
+    oracle (the lawnmower first) beside it; a planned mission's row: the lawnmower, the two
+    oracles the same; a general row of a sonar that errs likewise; a fleet's: no phase 1 of
+    its own recorded."""
+    text = """
+[[grid]]
+seed = [2]
+n = [12]
+flat = [0.55]
+
+[[grid]]
+seed = [2]
+n = [12]
+flat = [0.55]
+search = ["plan"]
+
+[[grid]]
+seed = [2]
+n = [12]
+fractions = ["0.5,0.2,0.1,0.2"]
+mines = ["0.02"]
+sensor = ["default"]
+
+[[grid]]
+seed = [2]
+n = [12]
+flat = [0.55]
+vehicles = [2]
+"""
+    paths, plan, general, fleet = (run_task(t) for t in read_spec(spec(tmp_path, text)))
+    assert [r["error"] for r in (paths, plan, general, fleet)] == [None] * 4
+    assert paths["flown_phase1"] == "none"
+    assert paths["lawnmower_oracle_distance_m"] > paths["oracle_distance_m"]
+    assert paths["lawnmower_oracle_distance_m"] == plan["oracle_distance_m"]
+    assert plan["flown_phase1"] == "lawnmower"
+    assert plan["lawnmower_oracle_distance_m"] == plan["oracle_distance_m"]
+    assert general["flown_phase1"] == "lawnmower"
+    assert general["lawnmower_oracle_distance_m"] == general["oracle_distance_m"]
+    assert fleet["flown_phase1"] is None
