@@ -465,30 +465,15 @@ def spec_of(args: argparse.Namespace) -> MissionSpec:
     if args.confidence_learning is not None:
         check_confidence_learning(args.confidence_learning)
     seed = args.seed if args.planner_seed is None else args.planner_seed
+    world: dict[str, Any] = {"source": source, "sonar_range_m": sonar, "truth": truth}
+    world |= {"sensing": sensing, "phase1": args.phase1}
     if args.baseline is not None:
         return MissionSpec(
-            seabed,
-            baseline=args.baseline,
-            endurance_m=args.endurance,
-            source=source,
-            sonar_range_m=sonar,
-            truth=truth,
-            sensing=sensing,
-            seed=seed,
-            phase1=args.phase1,
+            seabed, baseline=args.baseline, endurance_m=args.endurance, seed=seed, **world
         )
     check_threads(args.threads)
     config = _config_of(args, sonar, seed, fleet is not None)
-    spec = MissionSpec(
-        seabed,
-        config,
-        source=source,
-        fleet=fleet,
-        sonar_range_m=sonar,
-        truth=truth,
-        sensing=sensing,
-        phase1=args.phase1,
-    )
+    spec = MissionSpec(seabed, config, fleet=fleet, **world)
     if fleet is None:
         _check_endurance(args.endurance, seabed, spec.flown_phase1)
     return spec

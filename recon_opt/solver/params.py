@@ -137,7 +137,14 @@ class SolveParams:
         paths it beat strict descent at 1 s).
     restart_after
         After this many perturbations without a better current path the walk
-        returns to the best path; default 50.
+        restarts; default 50.
+    population
+        How many good paths of different regions the search keeps
+        (:mod:`recon_opt.solver.elites`), its restarts taking turns from a fresh
+        path, from a child of two kept ones and from the best; 1 restarts from
+        the best path alone. Default 8 (one vehicle; a team's search restarts
+        from its best): at 1000 perturbations on Chao's 40 instances, 40 at the
+        best value known against 36 restarting from the best alone.
     small_problem_arcs
         Up to this many candidate arcs a problem is small: its MIP keeps
         HiGHS's defaults (presolve, reliability branching, sub-MIP heuristics
@@ -201,6 +208,7 @@ class SolveParams:
     min_stall_s: float = 0.1
     record_slack: float = 0.01
     restart_after: int = 50
+    population: int = 8
     small_problem_arcs: int = 1500
     flow_rows_gap: float = 0.02
     flow_rows_min_s: float = 3.0

@@ -169,7 +169,9 @@ class Run:
         else:
             routes = Routes(problem, params.dense_incidence)
             space1 = RouteNeighbourhood(routes)
-            search = IteratedLocalSearch(space1, rng, progress, incumbents.offer, slack, restart)
+            search = IteratedLocalSearch(
+                space1, rng, progress, incumbents.offer, slack, restart, space1, params.population
+            )
         stats: dict[str, Any] = {"nodes": problem.n_nodes, "sets": problem.n_sets}
         stats["phase_end_s"], stats["stages"] = {}, []
         parts = (problem, params, stop, progress, incumbents, routes, search, team)

@@ -3,7 +3,13 @@
 A perturbed path becomes the current one when it improves on it or lies
 within ``record_slack`` of the best value (record-to-record travel); after
 ``restart_after`` perturbations without a better current path the walk
-returns to the best path.  The search runs in slices (:meth:`run`), between
+restarts.  With a population (:class:`Breeding`, :mod:`recon_opt.solver.elites`)
+the restarts take turns: from a fresh path (a random node, then the best
+insertions), from a child of two kept paths of different regions, from the
+best path; without one, from the best path.  A walk that returns to the best
+path only cannot leave the best path's region: on Chao's instance 66_1_015
+(budget 15) it keeps a path of 95 where the optimum, 120, runs the other
+way round from the start to the end.  The search runs in slices (:meth:`run`), between
 which the solve may do other work; it keeps its own clock, the time spent
 in it, so that its stall rules do not count the other stages.  What it
 walks over is a :class:`Neighbourhood`: one vehicle's routes
@@ -19,11 +25,18 @@ from typing import Any, Generic, Protocol, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
+from recon_opt.solver.elites import Elites
 from recon_opt.solver.moves import best_insert, descend
 from recon_opt.solver.route import Route, Routes
 from recon_opt.solver.stop import Progress
 
-__all__ = ["IteratedLocalSearch", "Neighbourhood", "RouteNeighbourhood", "remove_stretch"]
+__all__ = [
+    "Breeding",
+    "IteratedLocalSearch",
+    "Neighbourhood",
+    "RouteNeighbourhood",
+    "remove_stretch",
+]
 
 S = TypeVar("S")
 
@@ -53,6 +66,22 @@ class Neighbourhood(Protocol[S]):
 
     def plan(self, state: S) -> Any:
         """The state as the solve's incumbents take it (a path, or one per vehicle)."""
+        ...
+
+
+class Breeding(Protocol[S]):
+    """What a population needs of the states: their nodes, new states, and children."""
+
+    def nodes(self, state: S) -> frozenset[int]:
+        """The nodes the state visits (what two states' difference is measured on)."""
+        ...
+
+    def fresh(self, rng: np.random.Generator) -> S:
+        """A new state, repaired (not yet descended)."""
+        ...
+
+    def recombine(self, a: S, b: S, rng: np.random.Generator) -> S:
+        """A child of two states, repaired (not yet descended)."""
         ...
 
 
@@ -117,7 +146,7 @@ class RouteNeighbourhood:
         random place (within the budget)."""
         out = state.copy()
         remove_stretch(self.routes, out, rng)
-        if self.routes.discount is not None or self.routes.decay is not None:
+        if self.routes.ordered is not None:
             insert_at_random(self.routes, out, rng)
         while best_insert(self.routes, out, ratio=bool(rng.random() < 0.5)):
             pass
@@ -126,6 +155,34 @@ class RouteNeighbourhood:
     def plan(self, state: Route) -> list[int]:
         """The route as a path."""
         return self.routes.path(state)
+
+    def nodes(self, state: Route) -> frozenset[int]:
+        """The nodes the route visits."""
+        return frozenset(state.nodes)
+
+    def fresh(self, rng: np.random.Generator) -> Route:
+        """A new path: a random node that fits the budget, then the best insertions."""
+        route = self.routes.route(self.routes.empty_path())
+        insert_at_random(self.routes, route, rng)
+        return self._repaired(route, rng)
+
+    def recombine(self, a: Route, b: Route, rng: np.random.Generator) -> Route:
+        """``a``'s nodes that ``b`` visits too, in ``a``'s order, then repaired by insertion
+        (the common core of two good paths, filled again)."""
+        child, keep = a.copy(), set(b.nodes)
+        for pos in reversed(self.routes.removable(child)):
+            if child.nodes[pos] not in keep:
+                self.routes.remove(child, pos)
+        if self.routes.ordered is not None:
+            insert_at_random(self.routes, child, rng)
+        return self._repaired(child, rng)
+
+    def _repaired(self, route: Route, rng: np.random.Generator) -> Route:
+        """``route`` with the best insertions while one adds value (by value or by value per
+        length, drawn once)."""
+        while best_insert(self.routes, route, ratio=bool(rng.random() < 0.5)):
+            pass
+        return route
 
 
 class IteratedLocalSearch(Generic[S]):
@@ -143,6 +200,10 @@ class IteratedLocalSearch(Generic[S]):
         Called with each plan better than the search's best so far.
     record_slack, restart_after
         See :class:`~recon_opt.solver.params.SolveParams`.
+    breeding, population
+        The states' nodes, fresh states and children, and how many states the population
+        keeps (:attr:`~recon_opt.solver.params.SolveParams.population`); without ``breeding``,
+        or with a population below 2, the walk restarts from the best state alone.
     """
 
     def __init__(
@@ -153,9 +214,14 @@ class IteratedLocalSearch(Generic[S]):
         on_best: Callable[[Any], object],
         record_slack: float = 0.01,
         restart_after: int = 50,
+        breeding: Breeding[S] | None = None,
+        population: int = 1,
     ):
         self.space, self.rng, self.progress, self.on_best = space, rng, progress, on_best
         self.record_slack, self.restart_after = record_slack, restart_after
+        self.breeding = breeding if population >= 2 else None
+        self.elites: Elites[S] = Elites(max(population, 2))
+        self.restarts = 0
         self.best: S | None = None
         self.best_value = -np.inf
         self.current: S | None = None
@@ -212,10 +278,29 @@ class IteratedLocalSearch(Generic[S]):
         else:
             self.stale += 1
         improved = self.consider(cand)
+        if self.breeding is not None:
+            self.elites.admit(val, self.breeding.nodes(cand), cand, space.copy)
         self.progress.perturbations += 1
         self.progress.since_improvement = 0 if improved else self.progress.since_improvement + 1
         if self.stale > self.restart_after:
-            self.current, self.stale = space.copy(self.best), 0
+            self.current, self.stale = self._restart(should_stop), 0
+
+    def _restart(self, should_stop: Callable[[], bool]) -> S:
+        """Where the walk goes on after a stale stretch: in turn a fresh state, a child of two
+        kept ones (each descended and considered) and the best state; the best state alone
+        without a population (or while it keeps fewer than two)."""
+        assert self.best is not None
+        turn, self.restarts = self.restarts % 3, self.restarts + 1
+        pair = self.elites.pair(self.rng) if self.breeding is not None and turn == 1 else None
+        if self.breeding is None or turn == 2 or (turn == 1 and pair is None):
+            return self.space.copy(self.best)
+        if pair is None:
+            child = self.breeding.fresh(self.rng)
+        else:
+            child = self.breeding.recombine(*pair, self.rng)
+        child = self.space.descend(child, should_stop)
+        self.consider(child)
+        return child
 
     def run(self, until: Callable[[], bool], should_stop: Callable[[], bool]) -> None:
         """Perturb until ``until()`` holds (asked before each perturbation); ``should_stop``
