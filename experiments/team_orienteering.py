@@ -1,14 +1,17 @@
 """The team solver on Chao, Golden & Wasil's TOP sets against their best-known values.
 
 Run:  python experiments/team_orienteering.py [--sets 1 2 3] [--every 1] [--time-limit 10]
-          [--method auto] [--csv OUT.csv]
+          [--method auto] [--iterations N] [--population K] [--csv OUT.csv]
 
 Solves every ``--every``-th instance of each set (file order) one at a time with one HiGHS
 thread, and prints, per set, how many reach the best-known value
 (``experiments/data/top_best_known.csv``, sources in its header), how many are proven
 optimal (an instance without any path from the first point to the last within the budget is
 INFEASIBLE here, 0 in the literature: a match, proven), the median and largest shortfall, and
-how many have a finite bound.  Every
+how many have a finite bound, and the mean shortfall over the instances with a best-known
+value above 0.  ``--iterations`` bounds the search by perturbations instead (the time limit
+then only caps it) and ``--population`` sets the search's population
+(:attr:`~recon_opt.solver.params.SolveParams.population`).  Every
 plan is checked again here (``check_plan``, ``plan_value``) and every bound is checked
 against the best-known value (a bound below it would be wrong).
 """
@@ -26,6 +29,7 @@ from pathlib import Path
 from recon_opt.formats.benchmarks import read_top
 from recon_opt.solver.objectives import check_plan, plan_value
 from recon_opt.solver.orienteering import solve
+from recon_opt.solver.params import SolveParams
 
 ROOT = Path(__file__).resolve().parents[1]
 TOP = ROOT.parent / "shared" / "benchmarks" / "team_orienteering"
@@ -45,15 +49,25 @@ def main() -> int:
     ap.add_argument("--every", type=int, default=1)
     ap.add_argument("--time-limit", type=float, default=10.0)
     ap.add_argument("--method", default="auto")
+    ap.add_argument("--iterations", type=int)
+    ap.add_argument("--population", type=int, default=SolveParams().population)
     ap.add_argument("--csv", type=Path)
     args = ap.parse_args()
+    params = SolveParams(population=args.population)
     best = best_known()
     rows = []
     for s in args.sets:
         files = sorted((TOP / f"set{s}").glob("*.txt"))[:: args.every]
         for f in files:
             problem = read_top(f)
-            r = solve(problem, args.method, time_limit=args.time_limit)
+            r = solve(
+                problem,
+                args.method,
+                params,
+                time_limit=args.time_limit,
+                iterations=args.iterations,
+                seed=0,
+            )
             b = best[f.stem]
             if r.status.value == "INFEASIBLE":  # no path from the first point to the last
                 assert b == 0, f"{f.stem}: infeasible here, {b} published"
@@ -80,8 +94,8 @@ def main() -> int:
                 f"bound {r.bound:8.1f} {r.runtime:6.2f} s",
                 flush=True,
             )
-    print("\n| set | instances | at best known | proven | median shortfall | max | bound |")
-    print("| --- | --- | --- | --- | --- | --- | --- |")
+    print("\n| set | instances | at best known | proven | median shortfall | max | bound | mean* |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for s in args.sets:
         part = [r for r in rows if r["set"] == s]
         if not part:
@@ -90,9 +104,11 @@ def main() -> int:
         at = sum(x <= 1e-9 for x in short)
         proven = sum(r["status"] in ("OPTIMAL", "INFEASIBLE") for r in part)
         bounded = sum(math.isfinite(float(r["bound"])) for r in part)
+        valued = [float(r["shortfall"]) for r in part if float(r["best_known"]) > 0]
+        mean = statistics.mean(valued) if valued else 0.0
         print(
             f"| {s} | {len(part)} | {at} | {proven} | {statistics.median(short):.2%} | "
-            f"{max(short):.2%} | {bounded} |"
+            f"{max(short):.2%} | {bounded} | {mean:.2%} |"
         )
     if args.csv:
         with args.csv.open("w", newline="") as f:

@@ -13,6 +13,7 @@ import os
 import sys
 import threading
 from collections.abc import Sequence
+from typing import NoReturn
 
 from recon_opt import __version__
 from recon_opt.cli import export, mission, solve, study, survey
@@ -23,9 +24,17 @@ from recon_opt.models import ReconInputError
 __all__ = ["INTERRUPTED_EXIT", "parser", "run"]
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser with its complaints in one line, as the commands' own errors are
+    (the usage is one ``--help`` away)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"recon-opt: error: {message} (see {self.prog} --help)\n")
+
+
 def parser() -> argparse.ArgumentParser:
     """The command line's parser."""
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="recon-opt",
         description="Plan autonomous underwater reconnaissance: find a safe corridor.",
     )

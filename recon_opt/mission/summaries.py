@@ -145,7 +145,10 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
     ]
     ratio = ""
     if oracle is not None and oracle.distance_m > 0 and log.outcome in _DECIDED:
-        ratio = f", {log.distance_m / oracle.distance_m:.2f} × the oracle's"
+        ratio = (
+            f", {log.distance_m / oracle.distance_m:.2f} × the oracle's "
+            f"{oracle.distance_m / 1000:.1f} km"
+        )
     until = (
         "to the decision" if log.outcome in _DECIDED else f"until it ended ({log.outcome.value})"
     )

@@ -142,9 +142,11 @@ class SolveParams:
         How many good paths of different regions the search keeps
         (:mod:`recon_opt.solver.elites`), its restarts taking turns from a fresh
         path, from a child of two kept ones and from the best; 1 restarts from
-        the best path alone. Default 8 (one vehicle; a team's search restarts
-        from its best): at 1000 perturbations on Chao's 40 instances, 40 at the
-        best value known against 36 restarting from the best alone.
+        the best path alone. Default 8: at 1000 perturbations on Chao's 40
+        instances, 40 at the best value known against 36 restarting from the
+        best alone (a team's, on every 10th instance of TOP sets 4, 5 and 7:
+        3.10 / 0.72 / 0.31 % short of the best known on average against 4.36 /
+        1.22 / 0.77 %).
     small_problem_arcs
         Up to this many candidate arcs a problem is small: its MIP keeps
         HiGHS's defaults (presolve, reliability branching, sub-MIP heuristics

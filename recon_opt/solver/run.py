@@ -164,7 +164,14 @@ class Run:
             routes = team.vehicles[0]
             space = TeamNeighbourhood(team)
             search = IteratedLocalSearch(
-                space, rng, progress, incumbents.offer_plan, slack, restart
+                space,
+                rng,
+                progress,
+                incumbents.offer_plan,
+                slack,
+                restart,
+                space,
+                params.population,
             )
         else:
             routes = Routes(problem, params.dense_incidence)

@@ -196,14 +196,40 @@ class TeamNeighbourhood:
             remove_stretch(rs.vehicles[v], out.routes[v], rng)
         for v in picked:
             insert_at_random(rs.vehicles[v], out.routes[v], rng, unvisited(rs, out))
-        ratio = bool(rng.random() < 0.5)
-        while insert_best(rs, out, ratio):
-            pass
-        return out
+        return self._repaired(out, rng)
 
     def plan(self, state: Team) -> list[list[int]]:
         """One path per vehicle."""
         return self.routes.plan(state)
+
+    def nodes(self, state: Team) -> frozenset[int]:
+        """The nodes any route of the team visits."""
+        return frozenset(v for route in state.routes for v in route.nodes)
+
+    def fresh(self, rng: np.random.Generator) -> Team:
+        """A new team: a random node that fits each vehicle's budget, then the best
+        insertions of any vehicle."""
+        rs = self.routes
+        team = rs.empty()
+        for vehicle, route in zip(rs.vehicles, team.routes, strict=True):
+            insert_at_random(vehicle, route, rng, unvisited(rs, team))
+        return self._repaired(team, rng)
+
+    def recombine(self, a: Team, b: Team, rng: np.random.Generator) -> Team:
+        """``a``'s routes less the nodes ``b`` does not visit, then repaired by insertion."""
+        child, keep = a.copy(), self.nodes(b)
+        for vehicle, route in zip(self.routes.vehicles, child.routes, strict=True):
+            for pos in reversed(vehicle.removable(route)):
+                if route.nodes[pos] not in keep:
+                    vehicle.remove(route, pos)
+        return self._repaired(child, rng)
+
+    def _repaired(self, team: Team, rng: np.random.Generator) -> Team:
+        """``team`` with the best insertion of any vehicle while one adds value."""
+        ratio = bool(rng.random() < 0.5)
+        while insert_best(self.routes, team, ratio):
+            pass
+        return team
 
 
 def unvisited(rs: TeamRoutes, team: Team) -> NDArray[np.int64]:

@@ -150,7 +150,7 @@ def test_bad_options_exit_2(
     line, no traceback."""
     err = mission_refusal(argv, capsys)
     assert message in err
-    assert len(err.strip().splitlines()) == 1 or "usage:" in err
+    assert len(err.strip().splitlines()) == 1
 
 
 @pytest.mark.parametrize(

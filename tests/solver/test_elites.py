@@ -59,3 +59,23 @@ def test_restarts_from_the_population_leave_the_best_paths_region() -> None:
     bred = solve(p, method="heuristic", iterations=1000, seed=0)
     assert (walk.objective, bred.objective) == (95.0, 120.0)
     assert len(set(walk.path) & set(bred.path)) == 2  # the start and the end alone
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_teams_fresh_states_and_children_keep_their_counts(seed: int) -> None:
+    """A team's fresh state and child are within every vehicle's budget, visit each node once
+    at most, and their shared set counts are the routes' own."""
+    from recon_opt.formats.benchmarks import read_top
+    from recon_opt.solver.team_moves import TeamNeighbourhood, TeamRoutes
+
+    rs = TeamRoutes(read_top(DATA / "team_orienteering" / "p2.2.a.txt"))
+    space, rng = TeamNeighbourhood(rs), np.random.default_rng(seed)
+    a, b = space.fresh(rng), space.fresh(rng)
+    for team in (a, b, space.recombine(a, b, rng)):
+        again = rs.team(rs.plan(team))
+        assert np.array_equal(team.counts, again.counts)
+        inner = [v for route in team.routes for v in route.nodes[1:-1]]
+        assert len(inner) == len(set(inner))
+        for vehicle, route in zip(rs.vehicles, team.routes, strict=True):
+            assert route.length <= vehicle.budget
+            assert route.length == pytest.approx(vehicle.length_of(route.nodes))
