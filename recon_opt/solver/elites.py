@@ -4,9 +4,9 @@ A restart of the iterated local search (:mod:`recon_opt.solver.search`) recombin
 them.  A state is measured by the nodes it visits: two states are alike when at most
 :data:`ALIKE` of the nodes either visits are not visited by both.  A new state joins while there
 is room and it is not alike any kept one; else it replaces the kept state it is alike, or
-failing one the worst, if it is better.  So the population keeps several regions of the
-problem's good states, each by its best state met so far, rather than the best state's
-neighbours alone.
+failing one the worst, if it is better; a state that visits the same nodes as a kept one is not
+kept (another order of them is the descent's to find).  So the population keeps several
+regions of the problem's good states rather than the best state's neighbours alone.
 """
 
 from __future__ import annotations
@@ -35,6 +35,8 @@ class Elites(Generic[S]):
     """
 
     def __init__(self, size: int):
+        if size < 2:
+            raise ValueError(f"a population keeps at least 2 states, got size {size}")
         self.size = size
         self.kept: list[tuple[float, frozenset[int], S]] = []
         """Each kept state with its value and nodes."""

@@ -170,14 +170,21 @@ class Run:
                 incumbents.offer_plan,
                 slack,
                 restart,
-                space,
-                params.population,
+                breeding=space,
+                population=params.population,
             )
         else:
             routes = Routes(problem, params.dense_incidence)
             space1 = RouteNeighbourhood(routes)
             search = IteratedLocalSearch(
-                space1, rng, progress, incumbents.offer, slack, restart, space1, params.population
+                space1,
+                rng,
+                progress,
+                incumbents.offer,
+                slack,
+                restart,
+                breeding=space1,
+                population=params.population,
             )
         stats: dict[str, Any] = {"nodes": problem.n_nodes, "sets": problem.n_sets}
         stats["phase_end_s"], stats["stages"] = {}, []

@@ -70,10 +70,16 @@ class Neighbourhood(Protocol[S]):
 
 
 class Breeding(Protocol[S]):
-    """What a population needs of the states: their nodes, new states, and children."""
+    """What a population needs of the states: their nodes, whether they fit the budgets, new
+    states, and children (which leave their parents as they were)."""
 
     def nodes(self, state: S) -> frozenset[int]:
         """The nodes the state visits (what two states' difference is measured on)."""
+        ...
+
+    def fits(self, state: S) -> bool:
+        """Whether the state is within its budgets (taking a node out of a route can lengthen
+        it where the distances break the triangle inequality)."""
         ...
 
     def fresh(self, rng: np.random.Generator) -> S:
@@ -148,9 +154,7 @@ class RouteNeighbourhood:
         remove_stretch(self.routes, out, rng)
         if self.routes.ordered is not None:
             insert_at_random(self.routes, out, rng)
-        while best_insert(self.routes, out, ratio=bool(rng.random() < 0.5)):
-            pass
-        return out
+        return self._repaired(out, rng)
 
     def plan(self, state: Route) -> list[int]:
         """The route as a path."""
@@ -159,6 +163,10 @@ class RouteNeighbourhood:
     def nodes(self, state: Route) -> frozenset[int]:
         """The nodes the route visits."""
         return frozenset(state.nodes)
+
+    def fits(self, state: Route) -> bool:
+        """Whether the route is within the budget."""
+        return state.length <= self.routes.budget
 
     def fresh(self, rng: np.random.Generator) -> Route:
         """A new path: a random node that fits the budget, then the best insertions."""
@@ -178,8 +186,8 @@ class RouteNeighbourhood:
         return self._repaired(child, rng)
 
     def _repaired(self, route: Route, rng: np.random.Generator) -> Route:
-        """``route`` with the best insertions while one adds value (by value or by value per
-        length, drawn once)."""
+        """``route`` with the best insertions while one adds value (each by value or by value
+        per length, drawn before it)."""
         while best_insert(self.routes, route, ratio=bool(rng.random() < 0.5)):
             pass
         return route
@@ -278,7 +286,7 @@ class IteratedLocalSearch(Generic[S]):
         else:
             self.stale += 1
         improved = self.consider(cand)
-        if self.breeding is not None:
+        if self.breeding is not None and self.breeding.fits(cand):
             self.elites.admit(val, self.breeding.nodes(cand), cand, space.copy)
         self.progress.perturbations += 1
         self.progress.since_improvement = 0 if improved else self.progress.since_improvement + 1
@@ -287,8 +295,9 @@ class IteratedLocalSearch(Generic[S]):
 
     def _restart(self, should_stop: Callable[[], bool]) -> S:
         """Where the walk goes on after a stale stretch: in turn a fresh state, a child of two
-        kept ones (each descended and considered) and the best state; the best state alone
-        without a population (or while it keeps fewer than two)."""
+        kept ones (each descended and considered; the best state instead if it does not fit
+        its budgets) and the best state; the best state alone without a population (or while
+        it keeps fewer than two)."""
         assert self.best is not None
         turn, self.restarts = self.restarts % 3, self.restarts + 1
         pair = self.elites.pair(self.rng) if self.breeding is not None and turn == 1 else None
@@ -299,7 +308,10 @@ class IteratedLocalSearch(Generic[S]):
         else:
             child = self.breeding.recombine(*pair, self.rng)
         child = self.space.descend(child, should_stop)
-        self.consider(child)
+        if not self.breeding.fits(child):
+            return self.space.copy(self.best)
+        if self.consider(child):
+            self.progress.since_improvement = 0
         return child
 
     def run(self, until: Callable[[], bool], should_stop: Callable[[], bool]) -> None:

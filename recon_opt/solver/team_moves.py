@@ -206,6 +206,11 @@ class TeamNeighbourhood:
         """The nodes any route of the team visits."""
         return frozenset(v for route in state.routes for v in route.nodes)
 
+    def fits(self, state: Team) -> bool:
+        """Whether every route is within its vehicle's budget."""
+        vehicles = self.routes.vehicles
+        return all(r.length <= v.budget for v, r in zip(vehicles, state.routes, strict=True))
+
     def fresh(self, rng: np.random.Generator) -> Team:
         """A new team: a random node that fits each vehicle's budget, then the best
         insertions of any vehicle."""

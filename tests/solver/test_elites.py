@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -79,3 +81,32 @@ def test_a_teams_fresh_states_and_children_keep_their_counts(seed: int) -> None:
         for vehicle, route in zip(rs.vehicles, team.routes, strict=True):
             assert route.length <= vehicle.budget
             assert route.length == pytest.approx(vehicle.length_of(route.nodes))
+
+
+@pytest.mark.parametrize("end", ["fixed", "free", "closed"])
+@pytest.mark.parametrize("seed", range(3))
+def test_fresh_paths_and_children_keep_their_counts(end: str, seed: int) -> None:
+    """A fresh path and a child are within the budget, visit each node once, keep the start
+    (and a fixed end), their counts and lengths are their nodes' own, and the parents are
+    left as they were."""
+    from recon_opt.models import EndRule
+    from recon_opt.solver.route import Routes
+    from recon_opt.solver.search import RouteNeighbourhood
+
+    p = read_op(DATA / "orienteering" / "chao" / "set66" / "chao_set_66_1_030.txt")
+    rule = {"fixed": EndRule.FIXED, "free": EndRule.FREE, "closed": EndRule.CLOSED}[end]
+    p = dataclasses.replace(p, end=rule, end_node=p.end_node if rule is EndRule.FIXED else None)
+    routes = Routes(p)
+    space, rng = RouteNeighbourhood(routes), np.random.default_rng(seed)
+    a, b = space.fresh(rng), space.fresh(rng)
+    before = (list(a.nodes), list(b.nodes))
+    child = space.recombine(a, b, rng)
+    assert (list(a.nodes), list(b.nodes)) == before
+    for route in (a, b, child):
+        again = routes.route(routes.path(route))
+        assert np.array_equal(route.counts, again.counts)
+        assert route.length == pytest.approx(routes.length_of(route.nodes))
+        assert space.fits(route)
+        assert route.nodes[0] == p.start
+        inner = route.nodes[1:-1]
+        assert len(inner) == len(set(inner))
