@@ -37,6 +37,11 @@ def observed_by(
     return Knowledge.unknown(seabed.n, seabed.side_m).observe(cells, seabed)
 
 
+def counted(n: int, thing: str) -> str:
+    """``n`` things, the word plural unless ``n`` is 1: ``1 replan``, ``7 corridor attempts``."""
+    return f"{n} {thing}{'s' * (n != 1)}"
+
+
 def _rounds(log: MissionLog) -> str:
     """How many rounds, and what the path search's were: ``7 planned``, or
     ``7 (6 barrier checks, 1 path attempt)``."""
@@ -45,8 +50,7 @@ def _rounds(log: MissionLog) -> str:
     paths = sum(r.status is RoundStatus.PATH for r in log.rounds)
     checks = sum(r.status is RoundStatus.BARRIER for r in log.rounds)
     return (
-        f"{len(log.rounds)} ({checks} barrier check{'s' * (checks != 1)}, "
-        f"{paths} path attempt{'s' * (paths != 1)})"
+        f"{len(log.rounds)} ({counted(checks, 'barrier check')}, {counted(paths, 'path attempt')})"
     )
 
 
@@ -85,8 +89,9 @@ def mission_summary(
     if times:
         median = statistics.median(times)
         lines.append(
-            f"rounds      {_rounds(log)}, {len(log.replans)} replans, "
-            f"{log.phase3_attempts} corridor attempts; planning {log.planning_time_s:.1f} s "
+            f"rounds      {_rounds(log)}, {counted(len(log.replans), 'replan')}, "
+            f"{counted(log.phase3_attempts, 'corridor attempt')}; "
+            f"planning {log.planning_time_s:.1f} s "
             f"(median {median:.2f} s, max {times[-1]:.2f} s per round)"
         )
     lines.append(
@@ -166,7 +171,7 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
         lines += risk_lines(log.risk, log.outcome)
     lost = sum(not s.exchanged for s in log.surfacings)
     lines.append(
-        f"rounds      {len(log.rounds)} planned, {log.replans} replans; planning "
+        f"rounds      {len(log.rounds)} planned, {counted(log.replans, 'replan')}; planning "
         f"{log.planning_time_s:.1f} s; {len(log.surfacings)} rendezvous ({lost} exchanges lost)"
     )
     lines.append(
