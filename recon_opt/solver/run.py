@@ -157,35 +157,19 @@ class Run:
         incumbents = Incumbents(problem, progress, on_best)
         rng = np.random.default_rng(seed)
         slack, restart = params.record_slack, params.restart_after
-        search: IteratedLocalSearch[Any]
+        space: TeamNeighbourhood | RouteNeighbourhood
+        offer: Callable[[Any], object]
         team = None
         if problem.n_vehicles > 1:
             team = TeamRoutes(problem, params.dense_incidence)
             routes = team.vehicles[0]
-            space = TeamNeighbourhood(team)
-            search = IteratedLocalSearch(
-                space,
-                rng,
-                progress,
-                incumbents.offer_plan,
-                slack,
-                restart,
-                breeding=space,
-                population=params.population,
-            )
+            space, offer = TeamNeighbourhood(team), incumbents.offer_plan
         else:
             routes = Routes(problem, params.dense_incidence)
-            space1 = RouteNeighbourhood(routes)
-            search = IteratedLocalSearch(
-                space1,
-                rng,
-                progress,
-                incumbents.offer,
-                slack,
-                restart,
-                breeding=space1,
-                population=params.population,
-            )
+            space, offer = RouteNeighbourhood(routes), incumbents.offer
+        search: IteratedLocalSearch[Any] = IteratedLocalSearch(
+            space, rng, progress, offer, slack, restart, space, params.population
+        )
         stats: dict[str, Any] = {"nodes": problem.n_nodes, "sets": problem.n_sets}
         stats["phase_end_s"], stats["stages"] = {}, []
         parts = (problem, params, stop, progress, incumbents, routes, search, team)

@@ -102,6 +102,13 @@ def remove_stretch(routes: Routes, route: Route, rng: np.random.Generator) -> No
             routes.remove(route, pos)
 
 
+def keep_only(routes: Routes, route: Route, keep: set[int] | frozenset[int]) -> None:
+    """Take out of ``route`` every removable node not in ``keep``."""
+    for pos in reversed(routes.removable(route)):
+        if route.nodes[pos] not in keep:
+            routes.remove(route, pos)
+
+
 def insert_at_random(
     routes: Routes,
     route: Route,
@@ -177,10 +184,8 @@ class RouteNeighbourhood:
     def recombine(self, a: Route, b: Route, rng: np.random.Generator) -> Route:
         """``a``'s nodes that ``b`` visits too, in ``a``'s order, then repaired by insertion
         (the common core of two good paths, filled again)."""
-        child, keep = a.copy(), set(b.nodes)
-        for pos in reversed(self.routes.removable(child)):
-            if child.nodes[pos] not in keep:
-                self.routes.remove(child, pos)
+        child = a.copy()
+        keep_only(self.routes, child, set(b.nodes))
         if self.routes.ordered is not None:
             insert_at_random(self.routes, child, rng)
         return self._repaired(child, rng)

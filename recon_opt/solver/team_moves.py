@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from recon_opt.models import OrienteeringProblem
 from recon_opt.solver.moves import MOVES, best_insertion
 from recon_opt.solver.route import Route, Routes
-from recon_opt.solver.search import insert_at_random, remove_stretch
+from recon_opt.solver.search import insert_at_random, keep_only, remove_stretch
 
 __all__ = [
     "Team",
@@ -224,9 +224,7 @@ class TeamNeighbourhood:
         """``a``'s routes less the nodes ``b`` does not visit, then repaired by insertion."""
         child, keep = a.copy(), self.nodes(b)
         for vehicle, route in zip(self.routes.vehicles, child.routes, strict=True):
-            for pos in reversed(vehicle.removable(route)):
-                if route.nodes[pos] not in keep:
-                    vehicle.remove(route, pos)
+            keep_only(vehicle, route, keep)
         return self._repaired(child, rng)
 
     def _repaired(self, team: Team, rng: np.random.Generator) -> Team:
