@@ -95,7 +95,10 @@ class SolveParams:
         rounds, 4,159 and 10,520 columns: the same time either way).
     search_share
         While the LP cut loop runs, the search gets this many seconds per
-        second of LP (``heuristic``); default 1.
+        second of LP (``heuristic``); default 3 (at 1 s, Chao's 40 instances within 1 % of
+        the best known on 40, 40 and 40 of three runs, against 39, 38 and 38 with 1: the
+        search's perturbations find more than the LP's guided starts; 20 × 20 first rounds at
+        the better value on 12 of 12 against 6).
     exact_search_share
         The same for ``auto`` and ``mip``, whose MIP needs the LP's bound and
         reduced costs early; default 0.25 (``auto`` gave the LP about 65 % and
@@ -198,7 +201,7 @@ class SolveParams:
     max_new_arcs: int = 2000
     max_idle_rounds: int = 2
     ipm_first_lp_columns: int = 15_000
-    search_share: float = 1.0
+    search_share: float = 3.0
     exact_search_share: float = 0.25
     slice_perturbations: int = 8
     first_guided_s: float = 0.05
