@@ -1,4 +1,4 @@
-"""Time and memory of a first planning round by the size of the area (issue 12, part 4).
+"""Time and memory of a first planning round by the size of the area.
 
 Run:  python experiments/area_sizes.py [--sizes 20 30 40 50] [--seeds 1 2 3] [--flat 0.5]
           [--time-limit 10] [--csv OUT.csv]

@@ -1,16 +1,20 @@
-"""The paper's planner against ours on the paper's own metric (issue 12, part 2).
+"""The paper's planner against ours on the paper's own metric.
 
 For each seabed (seed, n) the first round after the lawnmower is exported in the paper's domain
 (``export --domain recon --planner-goal``, the metric of its Figure 8: mf rewards less the
 distance) with our plan (``--objective mf --method auto --time-limit S``). POPF-TIF, the
 paper's planner, gets the same domain and problem (``popf3-clp -n -t30 domain problem``); VAL
 values both plans (``Validate -t 0.001``), and our own checker values POPF-TIF's plan too.
+With ``--vehicles K`` the round is a fleet's, in the paper's form (``export --vehicles K
+--domain recon``: domain ``recon-fleet-mf``, the window as timed initial literals, our plan the
+better on the mf metric of the team round and the best one-vehicle mf tour).
 
 POPF-TIF and VAL are built by hand outside the project (see the README) and named by path:
 
     python experiments/popf_comparison.py --popf PATH/popf3-clp --validate PATH/Validate \\
         [--seeds 1 2 3] [--sizes 10 12] [--flat 0.55] [--time-limit 1] \\
-        [--popf-seconds 30] [--out experiments/results/runs/popf_comparison.csv] [--files DIR]
+        [--popf-seconds 30] [--vehicles 1] [--rendezvous-every 1800]
+        [--out experiments/results/runs/popf_comparison.csv] [--files DIR]
 
 One CSV row per round: waypoints, our plan's VAL value and legs, POPF-TIF's VAL value, legs and
 seconds (empty when it found no plan or failed; its exit code is kept), and who wins. With
@@ -38,6 +42,7 @@ _WAYPOINTS = re.compile(r"\(notVisited (wp_r\d+_c\d+)\)")
 FIELDS = (
     "seed",
     "n",
+    "vehicles",
     "flat",
     "waypoints",
     "ours_value",
@@ -68,6 +73,11 @@ def popf_plan(output: str) -> list[str]:
     return plans[-1] if plans else []
 
 
+def _legs(lines: list[str]) -> int:
+    """The legs a plan flies (POPF-TIF writes its actions in lower case)."""
+    return sum("(doleg " in line.lower() for line in lines)
+
+
 def val_value(validate: str, files: tuple[Path, Path, Path]) -> float | None:
     """VAL's final value of a plan, or None when VAL does not say ``Plan valid``."""
     run = subprocess.run(
@@ -82,7 +92,7 @@ def val_value(validate: str, files: tuple[Path, Path, Path]) -> float | None:
 def own_check(files: tuple[Path, Path, Path]) -> str:
     """Our checker's verdict and metric, as it prints them."""
     run = subprocess.run(
-        [sys.executable, "-m", "recon_opt.cli", "check", *map(str, files), "--json"],
+        [sys.executable, "-m", "recon_opt", "check", *map(str, files), "--json"],
         capture_output=True,
         text=True,
         check=False,
@@ -92,20 +102,23 @@ def own_check(files: tuple[Path, Path, Path]) -> str:
 
 def one_round(args: argparse.Namespace, seed: int, n: int, work: Path) -> dict[str, object]:
     ours = work / f"s{seed}_n{n}"
+    form = ["--planner-goal", "--objective", "mf"]
+    if args.vehicles > 1:
+        form = ["--vehicles", str(args.vehicles), "--rendezvous-every", str(args.rendezvous_every)]
     subprocess.run(
         [
-            sys.executable, "-m", "recon_opt.cli", "export", "--seed", str(seed), "--n", str(n),
-            "--flat", str(args.flat), "--domain", "recon", "--planner-goal", "--objective", "mf",
+            sys.executable, "-m", "recon_opt", "export", "--seed", str(seed), "--n", str(n),
+            "--flat", str(args.flat), "--domain", "recon", *form,
             "--method", "auto", "--time-limit", str(args.time_limit), "--out", str(ours),
         ],
         check=True,
         capture_output=True,
     )  # fmt: skip
     domain, problem, plan = ours / "domain.pddl", ours / "problem.pddl", ours / "plan.pddl"
-    row: dict[str, object] = {"seed": seed, "n": n, "flat": args.flat}
+    row: dict[str, object] = {"seed": seed, "n": n, "vehicles": args.vehicles, "flat": args.flat}
     row["waypoints"] = len(set(_WAYPOINTS.findall(problem.read_text())))
     row["ours_value"] = val_value(args.validate, (domain, problem, plan))
-    row["ours_legs"] = plan.read_text().count("doLeg")
+    row["ours_legs"] = _legs(plan.read_text().splitlines())
     row["ours_check"] = own_check((domain, problem, plan))
     began = time.perf_counter()
     try:
@@ -128,7 +141,7 @@ def one_round(args: argparse.Namespace, seed: int, n: int, work: Path) -> dict[s
         theirs = ours / "popf_plan.pddl"
         theirs.write_text("\n".join(lines) + "\n")
         row["popf_value"] = val_value(args.validate, (domain, problem, theirs))
-        row["popf_legs"] = sum("doLeg" in ln for ln in lines)
+        row["popf_legs"] = _legs(lines)
         row["popf_check"] = own_check((domain, problem, theirs))
     mine, theirs_value = row["ours_value"], row["popf_value"]
     if not isinstance(theirs_value, float):
@@ -153,6 +166,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--flat", type=float, default=0.55)
     ap.add_argument("--time-limit", type=float, default=1.0, help="our seconds per round")
     ap.add_argument("--popf-seconds", type=float, default=30.0)
+    ap.add_argument(
+        "--vehicles",
+        type=int,
+        default=1,
+        help="K > 1: the fleet's round in the paper's form (export --vehicles K --domain recon)",
+    )
+    ap.add_argument(
+        "--rendezvous-every", type=float, default=1800.0, help="a fleet's window opens then (s)"
+    )
     ap.add_argument("--out", type=Path, default=OUT_DIR / "popf_comparison.csv")
     ap.add_argument("--files", type=Path, help="a new directory to keep every round's files in")
     args = ap.parse_args(argv)
@@ -173,7 +195,7 @@ def main(argv: list[str] | None = None) -> int:
                 rows.append(row)
                 print(
                     f"seed {seed:3d} n {n:3d}: {row['waypoints']:4} waypoints, ours "
-                    f"{row['ours_value']}, POPF-TIF {row['popf_value'] or 'none'} "
+                    f"{row['ours_value']}, POPF-TIF {_shown(row['popf_value'])} "
                     f"({row['popf_seconds']} s, exit {row['popf_exit']}): {row['winner']}",
                     flush=True,
                 )

@@ -160,41 +160,80 @@ def _check_fleet_args(args: argparse.Namespace) -> None:
         raise ReconInputError(f"--vehicles must be at least 1, got {args.vehicles}")
     if args.vehicles == 1:
         return
+    from recon_opt.pddl.fleet import fleet_kind
+
     for given, option in (
         (args.plan is not None, "--plan"),
-        (args.domain != "coverage", "--domain"),
         (args.planner_goal, "--planner-goal"),
         (args.objective != "coverage", "--objective"),
     ):
         if given:
             raise ReconInputError(
-                f"{option} is for one vehicle: a fleet exports domain recon-fleet"
+                f"{option} is for one vehicle: a fleet's plan is its team round on the "
+                "coverage objective, surfacing in its window"
             )
+    fleet_kind(args.domain)
     FleetConfig.identical(
         args.vehicles, rendezvous_every_s=args.rendezvous_every, window_s=args.window
     )
 
 
 def _export_fleet(args: argparse.Namespace, instance: Any) -> int:
-    """Solve the round for ``--vehicles`` AUVs back to its start by the window's close, write
-    the recon-fleet files, check them and print the metric beside our own evaluation."""
-    from recon_opt.fleet.rendezvous import rendezvous_problem
+    """Plan the round for ``--vehicles`` AUVs back to its start by the window's close, write
+    the fleet's files, check them and print the metric beside our own evaluation."""
     from recon_opt.models.fleet import DEFAULT_SPEED_MPS
-    from recon_opt.pddl.fleet import SURFACE_DURATION, expected_fleet_metric, write_fleet_export
+    from recon_opt.pddl.fleet import write_fleet_export
 
     window = (args.rendezvous_every, args.rendezvous_every + args.window)
-    names = [f"auv{k + 1}" for k in range(args.vehicles)]
-    budget = DEFAULT_SPEED_MPS * (window[1] - SURFACE_DURATION - 1.0)
-    problem, _ = rendezvous_problem(instance, instance.start.cell, [budget] * len(names), names)
-    result = solve_as_asked(problem, args)
-    if args.stop.is_set():
+    vehicles = [(f"auv{k + 1}", DEFAULT_SPEED_MPS) for k in range(args.vehicles)]
+    plan = _fleet_plan(args, instance, vehicles, window)
+    if plan is None:
         print("interrupted: nothing written", file=sys.stderr)
         return INTERRUPTED_EXIT
-    legs = ", ".join(f"{n} {len(p) - 1}" for n, p in zip(names, result.paths, strict=True))
-    print(f"plan        legs per vehicle: {legs} from {args.method} ({result.status.value})")
-    vehicles = [(n, DEFAULT_SPEED_MPS) for n in names]
-    files = write_fleet_export(args.out, instance, result.paths, vehicles, window, args.epsilon)
-    return _report(files, expected_fleet_metric(instance, result.paths), args.epsilon)
+    paths, how = plan
+    legs = ", ".join(f"{v} {len(p) - 1}" for (v, _), p in zip(vehicles, paths, strict=True))
+    print(f"plan        legs per vehicle: {legs} from {how}")
+    files, metric = write_fleet_export(
+        args.out, instance, paths, vehicles, window, args.epsilon, args.domain
+    )
+    return _report(files, metric, args.epsilon)
+
+
+def _fleet_plan(
+    args: argparse.Namespace,
+    instance: Any,
+    vehicles: list[tuple[str, float]],
+    window: tuple[float, float],
+) -> tuple[list[tuple[int, ...]], str] | None:
+    """The fleet's paths and where they came from, or None if stopped: the team round on
+    the coverage objective; for the paper's domain (``--domain recon``), whose mf rewards
+    the team search does not value, the better on that metric of it and of the best mf
+    tour of one vehicle (the others surfacing at the start), each given half the time."""
+    from recon_opt.fleet.rendezvous import rendezvous_problem
+    from recon_opt.pddl.export import DomainKind
+    from recon_opt.pddl.fleet import SURFACE_DURATION, fleet_metric
+
+    speed = vehicles[0][1]
+    budget = speed * (window[1] - SURFACE_DURATION - 1.0)
+    names = [v for v, _ in vehicles]
+    mf = DomainKind.of(args.domain) is DomainKind.RECON
+    share = argparse.Namespace(**{**vars(args), "time_limit": args.time_limit / 2}) if mf else args
+    team, _ = rendezvous_problem(instance, instance.start.cell, [budget] * len(names), names)
+    result = solve_as_asked(team, share)
+    if args.stop.is_set():
+        return None
+    plans = [([tuple(p) for p in result.paths], f"{args.method} ({result.status.value})")]
+    if mf:
+        alone, _ = rendezvous_problem(instance, instance.start.cell, [budget], names[:1])
+        tour = solve_as_asked(alone, argparse.Namespace(**{**vars(share), "objective": "mf"}))
+        if args.stop.is_set():
+            return None
+        paths = [tuple(tour.path), *[(0,)] * (len(names) - 1)]
+        plans.append((paths, f"{args.method} on mf, one vehicle ({tour.status.value})"))
+    worth = [
+        fleet_metric(instance, p, vehicles, window, args.epsilon, args.domain) for p, _ in plans
+    ]
+    return plans[worth.index(max(worth))]
 
 
 def _report(files: dict[str, Path], want: float, epsilon: float) -> int:

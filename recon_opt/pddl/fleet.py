@@ -1,7 +1,7 @@
 """PDDL 2.2 export of a fleet's round: vehicles as objects, the surfacing window as timed
 initial literals, and the team plan timed by the temporal LP.
 
-Domain ``recon-fleet``:
+Domain ``recon-fleet`` (the exact coverage metric):
 
 - ``doLeg ?v ?from ?to`` flies vehicle ``?v`` to a waypoint no vehicle has visited, taking
   its distance over the vehicle's speed; its end disproves every open hypothesis the waypoint
@@ -10,14 +10,23 @@ Domain ``recon-fleet``:
 - ``surface ?v ?p ?w`` keeps it at the place, on the surface, while the window is open (at
   its start, throughout and at its end); the window opens and closes by timed initial literals
   (PDDL 2.2's ``(at TIME (window-open w))``), so a vehicle that surfaces outside it fails.
+  Surfacing ends the vehicle's round (``underway`` is false after it): no leg after it counts.
+
+Domain ``recon-fleet-mf`` (``kind="recon"``, the paper's form, which POPF-TIF plans on): the
+same actions, with the single vehicle's ``recon`` rewards (Figure 8) instead of hypotheses: a
+leg's end adds the reward of its waypoint less the distance and multiplies every waypoint's
+reward by its factor ``mf`` — so a reward decays with every visit before it, whichever vehicle
+made it.  It has no conditional effect on changing facts, which POPF-TIF does not support.
 
 The goal is every vehicle surfaced in the window; the metric, ``maximize (reward)``, is the
 team plan's coverage value (each hypothesis counted once over the fleet, minus the distance
 flown), which :func:`expected_fleet_metric` computes with
-:func:`~recon_opt.solver.objectives.plan_value`.
+:func:`~recon_opt.solver.objectives.plan_value`, or its mf value over the team's visits in the
+order they happen (:func:`~recon_opt.solver.objectives.mf_rewards`).
 The plan's times come from :func:`~recon_opt.solver.temporal_lp.schedule`: each vehicle's legs in
 order ε apart, the surfacings inside the window at least ε from its literals and simultaneous,
-and the ends of legs of different vehicles (which touch the same hypotheses) ε apart.
+and the ends of legs of different vehicles (which touch the same hypotheses, or the same
+rewards) ε apart.
 """
 
 from __future__ import annotations
@@ -30,6 +39,7 @@ from recon_opt.fleet.rendezvous import rendezvous_problem
 from recon_opt.formats.outputs import write_texts_together
 from recon_opt.models import (
     Happening,
+    OrienteeringProblem,
     ReconInputError,
     ReconInstance,
     Rendezvous,
@@ -38,21 +48,29 @@ from recon_opt.models import (
     SolveStatus,
     Window,
 )
-from recon_opt.solver.objectives import plan_value
+from recon_opt.pddl.export import DomainKind
+from recon_opt.solver.objectives import mf_rewards, path_length, plan_value
 from recon_opt.solver.temporal_lp import DEFAULT_EPSILON, schedule
 
 __all__ = [
+    "FLEET_DOMAINS",
     "SURFACE_DURATION",
     "expected_fleet_metric",
+    "fleet_domain_name",
     "fleet_domain_text",
+    "fleet_kind",
+    "fleet_metric",
     "fleet_plan_text",
     "fleet_problem_text",
+    "fleet_visits",
     "write_fleet_export",
 ]
 
 SURFACE_DURATION = 1.0
 """Seconds a vehicle stays on the surface in the plan (a durative action needs a duration)."""
 WINDOW_NAME = "w1"
+FLEET_DOMAINS = (DomainKind.COVERAGE, DomainKind.RECON)
+"""The domains a fleet exports: the exact coverage metric, and the paper's mf rewards."""
 
 
 def _num(x: float) -> str:
@@ -63,35 +81,62 @@ def _fine(x: float) -> str:
     return f"{x:.9f}"
 
 
-def fleet_domain_text() -> str:
-    """The ``recon-fleet`` domain (the module docstring says what it is)."""
-    return f"""(define (domain recon-fleet)
+def fleet_kind(kind: DomainKind | str) -> DomainKind:
+    """The domain kind of a fleet's export: ``coverage`` (domain ``recon-fleet``) or
+    ``recon`` (``recon-fleet-mf``); a :class:`ReconInputError` for any other."""
+    kind = DomainKind.of(kind)
+    if kind not in FLEET_DOMAINS:
+        names = " or ".join(k.value for k in FLEET_DOMAINS)
+        raise ReconInputError(f"a fleet's domain is {names}, got {kind.value!r}")
+    return kind
+
+
+def fleet_domain_name(kind: DomainKind | str = DomainKind.COVERAGE) -> str:
+    """``recon-fleet`` (coverage) or ``recon-fleet-mf`` (the paper's mf rewards)."""
+    return "recon-fleet-mf" if fleet_kind(kind) is DomainKind.RECON else "recon-fleet"
+
+
+_COVERAGE_LEG = """      (at end (decrease (reward) (distance ?from ?to)))
+      (forall (?h - hypothesis)
+        (when (and (at end (covers ?to ?h)) (at end (open ?h)))
+              (and (at end (not (open ?h)))
+                   (at end (increase (reward) (value ?h))))))))"""
+_MF_LEG = """      (at end (increase (reward) (- (rewardof ?to) (distance ?from ?to))))
+      (forall (?p - waypoint) (at end (assign (rewardof ?p) (* (rewardof ?p) (mf ?to ?p)))))))"""
+
+
+def fleet_domain_text(kind: DomainKind | str = DomainKind.COVERAGE) -> str:
+    """The fleet's domain of ``kind`` (the module docstring says what it is)."""
+    mf = fleet_kind(kind) is DomainKind.RECON
+    types = "vehicle waypoint window" if mf else "vehicle waypoint hypothesis window"
+    facts = (
+        ""
+        if mf
+        else "\n               (covers ?w - waypoint ?h - hypothesis) (open ?h - hypothesis)"
+    )
+    values = "(rewardof ?p - waypoint) (mf ?p1 ?p2 - waypoint)" if mf else "(value ?h - hypothesis)"
+    return f"""(define (domain {fleet_domain_name(kind)})
   (:requirements :typing :durative-actions :fluents :timed-initial-literals
                  :conditional-effects :equality)
-  (:types vehicle waypoint hypothesis window)
-  (:predicates (at ?v - vehicle ?p - waypoint) (notVisited ?p - waypoint)
-               (covers ?w - waypoint ?h - hypothesis) (open ?h - hypothesis)
+  (:types {types})
+  (:predicates (at ?v - vehicle ?p - waypoint) (notVisited ?p - waypoint){facts}
                (rendezvous ?w - window ?p - waypoint) (window-open ?w - window)
-               (surfaced ?v - vehicle ?w - window))
-  (:functions (reward) (distance ?p1 ?p2 - waypoint) (value ?h - hypothesis)
+               (surfaced ?v - vehicle ?w - window) (underway ?v - vehicle))
+  (:functions (reward) (distance ?p1 ?p2 - waypoint) {values}
               (speed ?v - vehicle))
   (:durative-action doLeg
     :parameters (?v - vehicle ?from ?to - waypoint)
     :duration (= ?duration (/ (distance ?from ?to) (speed ?v)))
     :condition (and (at start (at ?v ?from)) (over all (not (= ?from ?to)))
-                    (at start (notVisited ?to)))
+                    (at start (notVisited ?to)) (at start (underway ?v)))
     :effect (and (at start (not (at ?v ?from))) (at start (not (notVisited ?to)))
       (at end (at ?v ?to))
-      (at end (decrease (reward) (distance ?from ?to)))
-      (forall (?h - hypothesis)
-        (when (and (at end (covers ?to ?h)) (at end (open ?h)))
-              (and (at end (not (open ?h)))
-                   (at end (increase (reward) (value ?h))))))))
+{_MF_LEG if mf else _COVERAGE_LEG}
   (:durative-action return
     :parameters (?v - vehicle ?from ?to - waypoint ?w - window)
     :duration (= ?duration (/ (distance ?from ?to) (speed ?v)))
     :condition (and (at start (at ?v ?from)) (over all (not (= ?from ?to)))
-                    (at start (rendezvous ?w ?to)))
+                    (at start (rendezvous ?w ?to)) (at start (underway ?v)))
     :effect (and (at start (not (at ?v ?from))) (at end (at ?v ?to))
       (at end (decrease (reward) (distance ?from ?to)))))
   (:durative-action surface
@@ -100,7 +145,7 @@ def fleet_domain_text() -> str:
     :condition (and (at start (at ?v ?p)) (over all (at ?v ?p)) (at start (rendezvous ?w ?p))
                     (at start (window-open ?w)) (over all (window-open ?w))
                     (at end (window-open ?w)))
-    :effect (at end (surfaced ?v ?w)))
+    :effect (and (at end (surfaced ?v ?w)) (at end (not (underway ?v)))))
 )
 """
 
@@ -109,23 +154,27 @@ def fleet_problem_text(
     instance: ReconInstance,
     vehicles: Sequence[tuple[str, float]],
     window: tuple[float, float],
+    kind: DomainKind | str = DomainKind.COVERAGE,
 ) -> str:
     """The problem: ``vehicles`` (name, speed) at the round's start, which is the window's
-    place, every hypothesis open, and the window as timed initial literals."""
+    place, the window as timed initial literals, and the rewards of ``kind``: every
+    hypothesis open with its value, or each waypoint's ``rewardof`` and the factors ``mf``."""
+    mf = fleet_kind(kind) is DomainKind.RECON
     names = [w.id for w in instance.nodes]
     d = instance.distances
     n = len(names)
     out = [
-        f"(define (problem recon-fleet-{names[0]})",
-        "  (:domain recon-fleet)",
+        f"(define (problem {fleet_domain_name(kind)}-{names[0]})",
+        f"  (:domain {fleet_domain_name(kind)})",
         "  (:objects",
         "    " + " ".join(v for v, _ in vehicles) + " - vehicle",
         "    " + " ".join(names) + " - waypoint",
     ]
-    if instance.hypotheses:
+    if instance.hypotheses and not mf:
         out.append("    " + " ".join(f"h{h.id}" for h in instance.hypotheses) + " - hypothesis")
     out += [f"    {WINDOW_NAME} - window", "  )", "  (:init"]
     out += [f"    (at {v} {names[0]})" for v, _ in vehicles]
+    out += [f"    (underway {v})" for v, _ in vehicles]
     out += [f"    (= (speed {v}) {_num(speed)})" for v, speed in vehicles]
     out += [f"    (notVisited {names[i]})" for i in range(1, n)]
     out.append(f"    (rendezvous {WINDOW_NAME} {names[0]})")
@@ -138,14 +187,34 @@ def fleet_problem_text(
         if i != j
     ]
     out.append("    (= (reward) 0)")
+    out += _mf_facts(instance, names) if mf else _coverage_facts(instance, names)
+    goal = " ".join(f"(surfaced {v} {WINDOW_NAME})" for v, _ in vehicles)
+    out += ["  )", f"  (:goal (and {goal}))", "  (:metric maximize (reward))", ")"]
+    return "\n".join(out) + "\n"
+
+
+def _coverage_facts(instance: ReconInstance, names: list[str]) -> list[str]:
+    """Every hypothesis open, its value, and what each waypoint covers."""
+    out = []
     for h in instance.hypotheses:
         out.append(f"    (open h{h.id})")
         out.append(f"    (= (value h{h.id}) {_fine(instance.lam * h.weight)})")
     for i, cov in enumerate(instance.coverage, start=1):
         out += [f"    (covers {names[i]} h{k})" for k in cov]
-    goal = " ".join(f"(surfaced {v} {WINDOW_NAME})" for v, _ in vehicles)
-    out += ["  )", f"  (:goal (and {goal}))", "  (:metric maximize (reward))", ")"]
-    return "\n".join(out) + "\n"
+    return out
+
+
+def _mf_facts(instance: ReconInstance, names: list[str]) -> list[str]:
+    """Each waypoint's reward and the factor by which a visit decays another's (the
+    single vehicle's ``recon`` domain's numbers)."""
+    n = len(names)
+    out = [f"    (= (rewardof {names[i]}) {_fine(instance.reward(i))})" for i in range(n)]
+    out += [
+        f"    (= (mf {names[i]} {names[j]}) {_fine(instance.mf(i, j))})"
+        for i in range(n)
+        for j in range(n)
+    ]
+    return out
 
 
 def fleet_plan_text(
@@ -224,11 +293,63 @@ def _clashes(
     ]
 
 
-def expected_fleet_metric(instance: ReconInstance, paths: Sequence[Sequence[int]]) -> float:
-    """The plan's coverage value by our own evaluation: what the PDDL metric must be."""
+def fleet_visits(
+    paths: Sequence[Sequence[int]], sched: Schedule, names: Sequence[str]
+) -> list[int]:
+    """The waypoints the team visits in the order its legs end in ``sched`` (the start
+    first), where the mf rewards decay whoever visited before."""
+    ends = sorted(
+        (sched.starts[v][k] + sched.durations[v][k], b)
+        for v, path in zip(names, paths, strict=True)
+        for k, (_, b) in enumerate(itertools.pairwise(path))
+        if b != 0
+    )
+    return [0, *(b for _, b in ends)]
+
+
+def expected_fleet_metric(
+    instance: ReconInstance,
+    paths: Sequence[Sequence[int]],
+    kind: DomainKind | str = DomainKind.COVERAGE,
+    visits: Sequence[int] | None = None,
+) -> float:
+    """The plan's metric by our own evaluation (what the PDDL metric must be): the team's
+    coverage value, or with ``recon`` the mf rewards of ``visits`` (the team's visits in
+    time order, :func:`fleet_visits`) less the distance every vehicle flies."""
     room = float(instance.distances.sum())
     problem, _ = rendezvous_problem(instance, instance.start.cell, [room] * len(paths))
-    return plan_value(problem, paths)
+    if fleet_kind(kind) is DomainKind.COVERAGE:
+        return plan_value(problem, paths)
+    if visits is None:
+        raise ReconInputError("the mf metric of a fleet's plan needs the order of its visits")
+    single = OrienteeringProblem.from_recon(instance)
+    length = sum(path_length(instance.distances, p) for p in paths)
+    return mf_rewards(single, visits) - single.alpha * length
+
+
+def fleet_metric(
+    instance: ReconInstance,
+    paths: Sequence[Sequence[int]],
+    vehicles: Sequence[tuple[str, float]],
+    window: tuple[float, float],
+    epsilon: float = DEFAULT_EPSILON,
+    kind: DomainKind | str = DomainKind.COVERAGE,
+) -> float:
+    """The metric of ``paths`` exported as :func:`write_fleet_export` writes them, by our own
+    evaluation (the order of the visits from the plan's schedule)."""
+    _, sched = fleet_plan_text(instance, paths, vehicles, window, epsilon)
+    return _scheduled_metric(instance, paths, vehicles, sched, kind)
+
+
+def _scheduled_metric(
+    instance: ReconInstance,
+    paths: Sequence[Sequence[int]],
+    vehicles: Sequence[tuple[str, float]],
+    sched: Schedule,
+    kind: DomainKind | str,
+) -> float:
+    visits = fleet_visits(paths, sched, [v for v, _ in vehicles])
+    return expected_fleet_metric(instance, paths, kind, visits)
 
 
 def write_fleet_export(
@@ -238,16 +359,18 @@ def write_fleet_export(
     vehicles: Sequence[tuple[str, float]],
     window: tuple[float, float],
     epsilon: float = DEFAULT_EPSILON,
-) -> dict[str, Path]:
-    """Write the fleet's ``domain.pddl``, ``problem.pddl`` and ``plan.pddl`` (the directory
-    is checked by the caller)."""
-    plan, _ = fleet_plan_text(instance, paths, vehicles, window, epsilon)
+    kind: DomainKind | str = DomainKind.COVERAGE,
+) -> tuple[dict[str, Path], float]:
+    """Write the fleet's ``domain.pddl``, ``problem.pddl`` and ``plan.pddl`` of ``kind`` (the
+    directory is checked by the caller); the files and the plan's metric by our own
+    evaluation."""
+    plan, sched = fleet_plan_text(instance, paths, vehicles, window, epsilon)
     out = Path(directory)
     files = {name: out / f"{name}.pddl" for name in ("domain", "problem", "plan")}
     texts = {
-        "domain": fleet_domain_text(),
-        "problem": fleet_problem_text(instance, vehicles, window),
+        "domain": fleet_domain_text(kind),
+        "problem": fleet_problem_text(instance, vehicles, window, kind),
         "plan": plan,
     }
     write_texts_together(out, {files[k].name: text for k, text in texts.items()})
-    return files
+    return files, _scheduled_metric(instance, paths, vehicles, sched, kind)

@@ -20,6 +20,7 @@ __all__ = [
     "coverage_value",
     "decay_factors",
     "expected_value",
+    "mf_rewards",
     "mf_value",
     "path_length",
     "path_value",
@@ -140,12 +141,29 @@ def mf_value(problem: OrienteeringProblem | ReconInstance, path: Sequence[int]) 
     """
     if isinstance(problem, ReconInstance):
         problem = OrienteeringProblem.from_recon(problem)
+    rewards = mf_rewards(problem, _visits(problem, path))
+    return rewards - problem.alpha * path_length(problem.distances, path)
+
+
+def mf_rewards(problem: OrienteeringProblem, visits: Sequence[int]) -> float:
+    """The mf metric's rewards ``Σ_k rewardof(w_k) · Π_{j<k} mf(w_j, w_k)`` of ``visits`` in
+    the order they happen: one path's nodes, or a team's visits merged by the time each
+    vehicle reaches them (the factors decay a reward whoever visited before).
+
+    Examples
+    --------
+    >>> p = OrienteeringProblem(np.zeros((3, 3)), 0, ((), (0, 1), (1,)), np.array([2.0, 4.0]))
+    >>> mf_rewards(p, [0, 2, 1])
+    6.0
+    """
     rewards, factors = decay_factors(problem)
-    nodes = _visits(problem, path)
-    total = 0.0
-    for k, w in enumerate(nodes):
-        total += float(rewards[w]) * math.prod(float(factors[nodes[j], w]) for j in range(k))
-    return total - problem.alpha * path_length(problem.distances, path)
+    nodes = list(visits)
+    return float(
+        sum(
+            float(rewards[w]) * math.prod(float(factors[nodes[j], w]) for j in range(k))
+            for k, w in enumerate(nodes)
+        )
+    )
 
 
 def expected_value(problem: OrienteeringProblem, path: Sequence[int]) -> float:

@@ -1,5 +1,6 @@
-"""The fleet's PDDL (domain recon-fleet): timed initial literals for the surfacing window,
-the own checker's reading of them, separations across vehicles, and ``export --vehicles``."""
+"""The fleet's PDDL (domains recon-fleet and recon-fleet-mf): timed initial literals for the
+surfacing window, the own checker's reading of them, separations across vehicles, the mf
+rewards of a team in the order of its visits, and ``export --vehicles``."""
 
 from __future__ import annotations
 
@@ -11,16 +12,19 @@ import pytest
 from recon_opt.cli import main
 from recon_opt.fleet.rendezvous import rendezvous_problem
 from recon_opt.mission.loop import run_phase1
-from recon_opt.models import ReconInputError
+from recon_opt.models import OrienteeringProblem, ReconInputError
 from recon_opt.pddl.check import check_files, check_texts
 from recon_opt.pddl.fleet import (
     SURFACE_DURATION,
     expected_fleet_metric,
     fleet_domain_text,
+    fleet_metric,
     fleet_plan_text,
     fleet_problem_text,
+    fleet_visits,
     write_fleet_export,
 )
+from recon_opt.solver.objectives import mf_rewards, mf_value
 from recon_opt.solver.orienteering import solve
 from recon_opt.world.seabed import random_seabed
 
@@ -43,10 +47,10 @@ def _twins(inst) -> tuple[int, int]:  # type: ignore[no-untyped-def]
     )
 
 
-def _check(inst, paths, plan: str | None = None):  # type: ignore[no-untyped-def]
+def _check(inst, paths, plan: str | None = None, kind: str = "coverage"):  # type: ignore[no-untyped-def]
     text, _ = fleet_plan_text(inst, paths, PAIR, WINDOW)
     return check_texts(
-        fleet_domain_text(), fleet_problem_text(inst, PAIR, WINDOW), plan or text, 0.001
+        fleet_domain_text(kind), fleet_problem_text(inst, PAIR, WINDOW, kind), plan or text, 0.001
     )
 
 
@@ -132,7 +136,7 @@ def test_export_vehicles_from_a_seabed(tmp_path: Path, capsys: pytest.CaptureFix
     [
         (["--vehicles", "0"], "--vehicles must be at least 1"),
         (["--vehicles", "2", "--plan", "x.json"], "--plan is for one vehicle"),
-        (["--vehicles", "2", "--domain", "recon"], "--domain is for one vehicle"),
+        (["--vehicles", "2", "--domain", "coverage-numeric"], "a fleet's domain is coverage or"),
         (["--vehicles", "2", "--planner-goal"], "--planner-goal is for one vehicle"),
         (["--vehicles", "2", "--objective", "mf"], "--objective is for one vehicle"),
         (["--vehicles", "2", "--window", "0"], "window must be"),
@@ -148,5 +152,67 @@ def test_bad_fleet_exports(
 def test_write_fleet_export_writes_three_files(tmp_path: Path) -> None:
     inst = _round(0)
     a, b = _twins(inst)
-    files = write_fleet_export(tmp_path, inst, [(0, a, 0), (0, b, 0)], PAIR, WINDOW)
+    files, _ = write_fleet_export(tmp_path, inst, [(0, a, 0), (0, b, 0)], PAIR, WINDOW)
     assert sorted(p.name for p in files.values()) == ["domain.pddl", "plan.pddl", "problem.pddl"]
+
+
+def test_a_solved_fleet_round_in_the_papers_form_is_valid_with_our_metric() -> None:
+    inst = _round(4)
+    budget = 1.5 * (WINDOW[1] - SURFACE_DURATION - 1.0)
+    problem, _ = rendezvous_problem(inst, inst.start.cell, [budget, budget])
+    paths = solve(problem, method="auto", time_limit=3).paths
+    verdict = _check(inst, paths, kind="recon")
+    assert verdict.valid, verdict.summary()
+    assert verdict.metric == pytest.approx(fleet_metric(inst, paths, PAIR, WINDOW, kind="recon"))
+    alone = [p for p in paths if len(p) > 1]
+    if len(alone) == 1:  # one vehicle flies: the mf value of its path
+        assert verdict.metric == pytest.approx(mf_value(inst, alone[0]), abs=1e-4)
+
+
+def test_a_teams_mf_rewards_decay_in_the_order_its_legs_end() -> None:
+    """Two vehicles to waypoints that share a hypothesis: the reward of the one reached
+    second decays by the first's factor, whichever vehicle reached it."""
+    inst = _round(0)
+    a, b = _twins(inst)
+    paths = [(0, a, 0), (0, b, 0)]
+    _, sched = fleet_plan_text(inst, paths, PAIR, WINDOW)
+    visits = fleet_visits(paths, sched, [v for v, _ in PAIR])
+    assert sorted(visits) == [0, a, b]
+    problem = OrienteeringProblem.from_recon(inst)
+    assert mf_rewards(problem, visits) < mf_rewards(problem, [0, a]) + mf_rewards(problem, [0, b])
+    verdict = _check(inst, paths, kind="recon")
+    assert verdict.valid, verdict.summary()
+    assert verdict.metric == pytest.approx(fleet_metric(inst, paths, PAIR, WINDOW, kind="recon"))
+
+
+@pytest.mark.parametrize("kind", ["coverage", "recon"])
+def test_no_leg_counts_after_a_vehicle_surfaced(kind: str) -> None:
+    """Surfacing ends a vehicle's round: a leg after it (worth more to a planner that need
+    not come back) is invalid."""
+    inst = _round(0)
+    a, _ = _twins(inst)
+    text, sched = fleet_plan_text(inst, [(0,), (0,)], PAIR, WINDOW)
+    start = inst.nodes[0].id
+    after = sched.starts["auv1"][0] + SURFACE_DURATION + 0.01
+    leg = inst.distances[0, a] / 1.5
+    late = f"{after:.6f}: (doLeg auv1 {start} {inst.nodes[a].id}) [{leg:.6f}]"
+    verdict = _check(inst, [(0,), (0,)], text + late + "\n", kind)
+    assert not verdict.valid
+    assert "(underway auv1)" in verdict.error
+
+
+def test_export_vehicles_in_the_papers_form(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "pddl"
+    argv = ["export", "--vehicles", "2", "--domain", "recon", "--out", str(out), "--n", "7"]
+    assert main([*argv, "--seed", "1", "--time-limit", "1"]) == 0
+    text = capsys.readouterr().out
+    assert "Plan valid" in text
+    files = {name: out / f"{name}.pddl" for name in ("domain", "problem", "plan")}
+    assert "(define (domain recon-fleet-mf)" in files["domain"].read_text()
+    assert "(= (mf " in files["problem"].read_text()
+    verdict = check_files(files["domain"], files["problem"], files["plan"])
+    assert verdict.valid
+    metric = float(text.split("(our evaluation: ")[1].split(")")[0])
+    assert verdict.metric == pytest.approx(metric, abs=1e-4)
