@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.sparse import csc_matrix, csr_matrix
 
-from recon_opt.solver.mip import MipOutcome, MipStatus
+from recon_opt.solver.mip import STEP_MARGIN, MipOutcome, MipStatus
 
 __all__ = ["SCIP_STATUS", "ScipModel"]
 
@@ -243,13 +243,18 @@ class ScipModel:
 
     def aim(self, incumbent: float, step: float, rel_gap: float) -> None:
         """Stop at the relative gap ``rel_gap`` or an absolute gap of one objective ``step``
-        (values are multiples of it when it is positive), and accept only points worth at
-        least the ``incumbent``'s value (a step more when there is a step)."""
+        (values are multiples of it when it is positive; :data:`STEP_MARGIN` of a step
+        short of it), and accept only points worth at least the ``incumbent``'s value, or
+        with a step more than half a step above it.
+
+        The limit stays half a step from the next value a path can have: with it a
+        thousandth of a step or less below that value, SCIP 10 declared Tsiligirides's set 1
+        budget 55 infeasible above 200 after a restart, where a path of 205 exists."""
         self.scip.setParam("limits/gap", max(1e-7, rel_gap))
-        self.scip.setParam("limits/absgap", max(1e-6, (1 - 1e-6) * step))
+        self.scip.setParam("limits/absgap", max(1e-6, (1 - STEP_MARGIN) * step))
         if math.isfinite(incumbent):
-            ahead = (1 - 1e-6) * step if step else 0.0
-            self.scip.setObjlimit(incumbent + ahead - 1e-6 * max(1.0, abs(incumbent)))
+            limit = incumbent + step / 2 if step else incumbent - 1e-6 * max(1.0, abs(incumbent))
+            self.scip.setObjlimit(limit)
 
     def outcome(self, status: str) -> MipOutcome:
         """The outcome of a run that ended with ``status``: its dual bound only if SCIP ran

@@ -191,6 +191,32 @@ def test_the_scip_backend_solves_tsiligirides(name: str, optimum: float) -> None
     assert (r.status, r.objective, r.bound) == (SolveStatus.OPTIMAL, optimum, optimum)
 
 
+@pytest.mark.parametrize("backend", ["scip", "highs"])
+@pytest.mark.parametrize("seed", [0, 5])
+def test_a_proof_from_a_worse_incumbent_finds_the_optimum(backend: str, seed: int) -> None:
+    """The search cut short at 3 perturbations leaves 200 on set 1 budget 55 (optimum 205),
+    and the MIP must find what is left: an objective limit a rounding error under the next
+    multiple of the step made SCIP declare nothing above 200 after a restart."""
+    name = "tsiligirides/set1/tsiligirides_problem_1_budget_55.txt"
+    problem = read_op(DATA / name)
+    r = solve(problem, method="auto", time_limit=30, iterations=3, backend=backend, seed=seed)
+    assert (r.status, r.objective) == (SolveStatus.OPTIMAL, OPTIMA[name])
+    assert r.bound >= OPTIMA[name] - 1e-9
+
+
+@pytest.mark.parametrize(
+    "name", fast_first(sorted(n for n in OPTIMA if n.startswith("tsiligirides/set1/")), 3)
+)
+def test_scip_claims_only_published_optima(name: str) -> None:
+    """Every optimum SCIP claims from a search cut short is the published one, and every
+    bound is at least it."""
+    problem = read_op(DATA / name)
+    r = solve(problem, method="auto", time_limit=30, iterations=3, backend="scip")
+    assert r.bound >= OPTIMA[name] - 1e-9
+    if r.status is SolveStatus.OPTIMAL:
+        assert r.objective == pytest.approx(OPTIMA[name])
+
+
 @pytest.mark.parametrize("limit", fast_first([0.3, 1.0, 3.0], 2))
 def test_bounds_are_bounds_when_cut_short(limit: float) -> None:
     """Cut short by the clock on a harder instance, the SCIP backend's bound is still a bound:
