@@ -10,8 +10,8 @@ every OPLib instance, in OPLib's own repository (GitHub ``bcamath-ds/OPLib``, co
 instance as the project reads it (feasibility, score, length), into
 ``experiments/data/oplib_ea4op.csv``; the routes themselves are not kept.
 
-``compare``: a study store's OPLib solves against those values, per set, method and time
-limit: how many runs are at or above the published value, above it, the largest shortfall,
+``compare``: a study store's OPLib solves against those values, per set, method (and engine)
+and time limit: how many runs are at or above the published value, above it, the largest shortfall,
 and whether any bound lies below a published (feasible) value, which would make it no bound.
 
 Run::
@@ -33,6 +33,7 @@ from pathlib import Path
 from recon_opt.formats.benchmarks import read_oplib
 from recon_opt.formats.tables import table
 from recon_opt.solver.objectives import PlanError, check_path, coverage_value, path_length
+from recon_opt.studies.report import solver_method
 from recon_opt.studies.store import ResultStore
 
 BENCH = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "orienteering"
@@ -126,9 +127,9 @@ def compare(directory: Path) -> int:
         bound = r.get("bound")
         if bound is not None and math.isfinite(bound) and bound < value - 1e-6:
             wrong.append(
-                f"{Path(str(r['file'])).name} {r['method']} {r['time_limit']:g} s: {bound}"
+                f"{Path(str(r['file'])).name} {solver_method(r)} {r['time_limit']:g} s: {bound}"
             )
-        groups[(str(r["set"]), str(r["method"]), float(r["time_limit"]))].append(
+        groups[(str(r["set"]), solver_method(r), float(r["time_limit"]))].append(
             (float(r["objective"]), value, math.nan if bound is None else float(bound))
         )
     body = []

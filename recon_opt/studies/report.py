@@ -31,6 +31,7 @@ __all__ = [
     "p90",
     "right_outcome",
     "seabed_of",
+    "solver_method",
     "solver_table",
     "write_figures",
 ]
@@ -181,9 +182,15 @@ def _solver_set(row: dict[str, Any]) -> str:
     return str(row.get("set")) + ("" if kind == "coverage" else f" ({kind})")
 
 
+def solver_method(row: dict[str, Any]) -> str:
+    """A solve's method, with its MIP's engine where that is not HiGHS: ``auto (scip)``."""
+    method, backend = str(row.get("method", "auto")), row.get("backend")
+    return method if not _set(backend) or backend == "highs" else f"{method} ({backend})"
+
+
 def solver_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:
-    """The solver runs table: one row per set, method and time limit (``markdown``: as the
-    README has it)."""
+    """The solver runs table: one row per set, method (and engine) and time limit
+    (``markdown``: as the README has it)."""
     runs = [r for r in rows if r.get("kind") in ("solve", "round") and r.get("error") is None]
     best_value: dict[str, float] = defaultdict(lambda: -math.inf)
     best_bound: dict[str, float] = defaultdict(lambda: math.inf)
@@ -194,7 +201,7 @@ def solver_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:
         best_bound[name(r)] = min(best_bound[name(r)], b if math.isfinite(b) else math.inf)
     groups: dict[tuple[str, str, float], list[dict[str, Any]]] = defaultdict(list)
     for r in runs:
-        groups[(_solver_set(r), str(r.get("method", "auto")), _num(r, "time_limit"))].append(r)
+        groups[(_solver_set(r), solver_method(r), _num(r, "time_limit"))].append(r)
     head = [
         "set",
         "method",
@@ -278,7 +285,7 @@ def write_figures(rows: list[dict[str, Any]], directory: Path) -> list[Path]:
         fig, ax = plt.subplots(figsize=(12, 6), layout="constrained")
         groups: dict[str, list[float]] = defaultdict(list)
         for r in runs:
-            label = f"{_solver_set(r)} {r.get('method', 'auto')} {_num(r, 'time_limit'):g}s"
+            label = f"{_solver_set(r)} {solver_method(r)} {_num(r, 'time_limit'):g}s"
             gap = _gap(_num(r, "objective"), _num(r, "bound"))
             groups[label].append(min(gap, 1.0) * 100)
         names = sorted(groups)
