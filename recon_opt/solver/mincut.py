@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["ResidualGraph"]
+__all__ = ["ResidualGraph", "load_kernel"]
 
 _EPS = 1e-9
 
@@ -157,3 +157,9 @@ class ResidualGraph:
             *self._in,
         )
         return inside if cut else None
+
+
+def load_kernel() -> None:
+    """Answer one query on a two-arc graph, so that numba has loaded (or compiled) the
+    kernel: most of a second the first time in a process, a cost of starting it."""
+    ResidualGraph(3, np.array([0, 1]), np.array([1, 2]), np.ones(2)).min_cut(0, [2], 2.0)

@@ -262,10 +262,15 @@ def solve(
 
 
 def _load_kernels(problem: OrienteeringProblem) -> None:
-    """Load the compiled arithmetic of an order-dependent objective before the clock starts:
-    the first compiled kernel of a process takes numba most of a second to load (once), a
-    cost of starting the process, not of the solve (inside it, a 1 s solve on the mf metric
-    would spend all its second there and return the empty plan)."""
+    """Load the compiled arithmetic before the clock starts: the minimum cuts of the
+    connectivity separation (every method's LP), and an order-dependent objective's
+    kernels.  The first compiled kernel of a process takes numba most of a second to load
+    (once), a cost of starting the process, not of the solve: inside it, a 1 s solve on the
+    mf metric would spend all its second there and return the empty plan, and a 1 s solve of
+    Tsiligirides's set 2 budget 35 spent 0.45 s of its LP stage there."""
+    from recon_opt.solver.mincut import load_kernel
+
+    load_kernel()
     if problem.objective is Objective.MF:
         from recon_opt.solver.mf_kernel import load_kernels
     elif problem.objective is Objective.EXPECTED:
