@@ -145,7 +145,7 @@ def one_round(args: argparse.Namespace, seed: int, n: int, work: Path) -> dict[s
         row["popf_check"] = own_check((domain, problem, theirs))
     mine, theirs_value = row["ours_value"], row["popf_value"]
     if not isinstance(theirs_value, float):
-        row["winner"] = "ours (POPF-TIF no plan)"
+        row["winner"] = "ours (POPF-TIF invalid)" if lines else "ours (POPF-TIF no plan)"
     elif not isinstance(mine, float):
         row["winner"] = "popf-tif (ours invalid)"
     else:

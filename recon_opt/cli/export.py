@@ -169,8 +169,8 @@ def _check_fleet_args(args: argparse.Namespace) -> None:
     ):
         if given:
             raise ReconInputError(
-                f"{option} is for one vehicle: a fleet's plan is its team round on the "
-                "coverage objective, surfacing in its window"
+                f"{option} is for one vehicle: a fleet exports its team round, surfacing in "
+                "its window (--domain coverage or recon)"
             )
     fleet_kind(args.domain)
     FleetConfig.identical(

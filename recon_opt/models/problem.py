@@ -16,7 +16,11 @@ from recon_opt.models.checks import check_choice
 from recon_opt.models.errors import ReconInputError
 from recon_opt.models.instance import ReconInstance
 
-__all__ = ["EndRule", "Objective", "OrienteeringProblem", "Vehicle"]
+__all__ = ["STEP_MARGIN", "EndRule", "Objective", "OrienteeringProblem", "Vehicle"]
+
+STEP_MARGIN = 1e-3
+"""The least share of an objective step that a MIP's proof keeps from the next multiple (see
+:attr:`OrienteeringProblem.step_margin`)."""
 
 
 class Objective(Enum):
@@ -286,17 +290,37 @@ class OrienteeringProblem:
             return self
         return self._as(team[k], ())
 
+    @property
+    def step_margin(self) -> float:
+        """Where values are multiples of the :attr:`objective_step`: how far short of a step
+        a MIP's bound may stop and prove that nothing beats its incumbent, and twice how far
+        under the next multiple a bound still counts as reaching it.  A thousandth of a
+        step (:data:`STEP_MARGIN`), or the engines' tolerance where that is more (1e-6 of
+        the sum of the prizes, which no value exceeds), at most half a step; 0 without a
+        step."""
+        step = self.objective_step
+        if step == 0:
+            return 0.0
+        scale = max(1.0, float(np.abs(self.set_values).sum()))
+        return min(step / 2, max(STEP_MARGIN * step, 1e-6 * scale))
+
+    @property
+    def step_gap(self) -> float:
+        """The absolute gap at which a MIP may stop: a step less its :attr:`step_margin`
+        (1e-6 without a step)."""
+        return max(1e-6, self.objective_step - self.step_margin)
+
     def round_down(self, bound: float) -> float:
         """The largest value a path may have that is at most ``bound``.
 
-        With an :attr:`objective_step` the bound is rounded down to a whole
-        multiple of it (a tolerance of 1e-6 steps absorbs the solver's own);
-        otherwise it is returned unchanged.
+        With an :attr:`objective_step` the bound is rounded down to a whole multiple of it,
+        a bound within half the :attr:`step_margin` under a multiple counting as that
+        multiple (the engines' rounding); otherwise it is returned unchanged.
         """
         step = self.objective_step
         if step == 0 or not math.isfinite(bound):
             return bound
-        return step * math.floor(bound / step + 1e-6)
+        return step * math.floor((bound + self.step_margin / 2) / step)
 
     @property
     def n_nodes(self) -> int:

@@ -33,10 +33,14 @@ from recon_opt.solver.objectives import mf_value, path_value
 from recon_opt.solver.temporal_lp import DEFAULT_EPSILON, schedule
 
 __all__ = [
+    "COVERAGE_LEG_REWARD",
     "DOMAINS",
+    "MF_LEG_REWARD",
     "DomainKind",
     "domain_text",
     "expected_metric",
+    "hypothesis_facts",
+    "mf_facts",
     "plan_text",
     "problem_text",
     "write_export",
@@ -95,6 +99,46 @@ _FINISH = f"""  (:durative-action finish
 """
 
 
+MF_LEG_REWARD = (
+    "      (at end (increase (reward) (- (rewardof ?to) (distance ?from ?to))))\n"
+    "      (forall (?w - waypoint) (at end (assign (rewardof ?w) (* (rewardof ?w) (mf ?to ?w)))))"
+)
+"""A leg's reward in the paper's form (Figure 8): the reward of its end waypoint less the
+distance, and every waypoint's reward decayed by its factor (the last effects of ``doLeg``)."""
+COVERAGE_LEG_REWARD = (
+    "      (at end (decrease (reward) (distance ?from ?to)))\n"
+    "      (forall (?h - hypothesis)\n"
+    "        (when (and (at end (covers ?to ?h)) (at end (open ?h)))\n"
+    "              (and (at end (not (open ?h)))\n"
+    "                   (at end (increase (reward) (value ?h))))))"
+)
+"""A leg's reward in the exact coverage form: less the distance, plus the value of every open
+hypothesis its waypoint covers, which it disproves (the last effects of ``doLeg``)."""
+
+
+def mf_facts(instance: ReconInstance, names: list[str]) -> list[str]:
+    """Each waypoint's reward ``rewardof`` and the factors ``mf`` of the paper's form."""
+    n = len(names)
+    out = [f"    (= (rewardof {names[i]}) {_fine(instance.reward(i))})" for i in range(n)]
+    out += [
+        f"    (= (mf {names[i]} {names[j]}) {_fine(instance.mf(i, j))})"
+        for i in range(n)
+        for j in range(n)
+    ]
+    return out
+
+
+def hypothesis_facts(instance: ReconInstance, names: list[str]) -> list[str]:
+    """Every hypothesis open with its value ``λ·weight``, and what each waypoint covers."""
+    out = []
+    for h in instance.hypotheses:
+        out.append(f"    (open {_hyp(h.id)})")
+        out.append(f"    (= (value {_hyp(h.id)}) {_fine(instance.lam * h.weight)})")
+    for i, cov in enumerate(instance.coverage, start=1):
+        out.extend(f"    (covers {names[i]} {_hyp(k)})" for k in cov)
+    return out
+
+
 def domain_text(kind: DomainKind | str = DomainKind.COVERAGE, planner_goal: bool = False) -> str:
     """The domain of ``kind``; with ``planner_goal``, a ``finish`` action making ``(done)``."""
     kind = DomainKind.of(kind)
@@ -111,10 +155,7 @@ def domain_text(kind: DomainKind | str = DomainKind.COVERAGE, planner_goal: bool
             "(mf ?w1 ?w2 - waypoint))\n"
             + _leg_head(planner_goal)
             + "    :effect (and (at end (at ?to)) (at start (not (at ?from))) "
-            "(at start (not (notVisited ?to)))\n"
-            "      (at end (increase (reward) (- (rewardof ?to) (distance ?from ?to))))\n"
-            "      (forall (?w - waypoint) (at end (assign (rewardof ?w) "
-            "(* (rewardof ?w) (mf ?to ?w)))))))\n" + finish + ")\n"
+            "(at start (not (notVisited ?to)))\n" + MF_LEG_REWARD + "))\n" + finish + ")\n"
         )
     if kind is DomainKind.COVERAGE:
         return (
@@ -126,12 +167,7 @@ def domain_text(kind: DomainKind | str = DomainKind.COVERAGE, planner_goal: bool
             "  (:functions (reward) (distance ?p1 ?p2 - waypoint) (value ?h - hypothesis))\n"
             + _leg_head(planner_goal)
             + "    :effect (and (at start (not (at ?from))) (at start (not (notVisited ?to))) "
-            "(at end (at ?to))\n"
-            "      (at end (decrease (reward) (distance ?from ?to)))\n"
-            "      (forall (?h - hypothesis)\n"
-            "        (when (and (at end (covers ?to ?h)) (at end (open ?h)))\n"
-            "              (and (at end (not (open ?h)))\n"
-            "                   (at end (increase (reward) (value ?h))))))))\n" + finish + ")\n"
+            "(at end (at ?to))\n" + COVERAGE_LEG_REWARD + "))\n" + finish + ")\n"
         )
     return (
         "(define (domain recon-coverage-numeric)\n"
@@ -183,20 +219,10 @@ def problem_text(
             if i != j:
                 out.append(f"    (= (distance {names[i]} {names[j]}) {_num(d[i, j])})")
     if kind is DomainKind.RECON:
-        out.append("    (= (reward) 0)")
-        for i in range(n):
-            out.append(f"    (= (rewardof {names[i]}) {_fine(instance.reward(i))})")
-        for i in range(n):
-            for j in range(n):
-                out.append(f"    (= (mf {names[i]} {names[j]}) {_fine(instance.mf(i, j))})")
+        out += ["    (= (reward) 0)", *mf_facts(instance, names)]
         metric = "(:metric maximize (reward))"
     elif kind is DomainKind.COVERAGE:
-        out.append("    (= (reward) 0)")
-        for h in instance.hypotheses:
-            out.append(f"    (open {_hyp(h.id)})")
-            out.append(f"    (= (value {_hyp(h.id)}) {_fine(instance.lam * h.weight)})")
-        for i, cov in enumerate(instance.coverage, start=1):
-            out.extend(f"    (covers {names[i]} {_hyp(k)})" for k in cov)
+        out += ["    (= (reward) 0)", *hypothesis_facts(instance, names)]
         metric = "(:metric maximize (reward))"
     else:
         out.append("    (= (dist) 0)")

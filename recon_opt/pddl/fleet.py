@@ -48,7 +48,13 @@ from recon_opt.models import (
     SolveStatus,
     Window,
 )
-from recon_opt.pddl.export import DomainKind
+from recon_opt.pddl.export import (
+    COVERAGE_LEG_REWARD,
+    MF_LEG_REWARD,
+    DomainKind,
+    hypothesis_facts,
+    mf_facts,
+)
 from recon_opt.solver.objectives import mf_rewards, path_length, plan_value
 from recon_opt.solver.temporal_lp import DEFAULT_EPSILON, schedule
 
@@ -96,15 +102,6 @@ def fleet_domain_name(kind: DomainKind | str = DomainKind.COVERAGE) -> str:
     return "recon-fleet-mf" if fleet_kind(kind) is DomainKind.RECON else "recon-fleet"
 
 
-_COVERAGE_LEG = """      (at end (decrease (reward) (distance ?from ?to)))
-      (forall (?h - hypothesis)
-        (when (and (at end (covers ?to ?h)) (at end (open ?h)))
-              (and (at end (not (open ?h)))
-                   (at end (increase (reward) (value ?h))))))))"""
-_MF_LEG = """      (at end (increase (reward) (- (rewardof ?to) (distance ?from ?to))))
-      (forall (?p - waypoint) (at end (assign (rewardof ?p) (* (rewardof ?p) (mf ?to ?p)))))))"""
-
-
 def fleet_domain_text(kind: DomainKind | str = DomainKind.COVERAGE) -> str:
     """The fleet's domain of ``kind`` (the module docstring says what it is)."""
     mf = fleet_kind(kind) is DomainKind.RECON
@@ -131,7 +128,7 @@ def fleet_domain_text(kind: DomainKind | str = DomainKind.COVERAGE) -> str:
                     (at start (notVisited ?to)) (at start (underway ?v)))
     :effect (and (at start (not (at ?v ?from))) (at start (not (notVisited ?to)))
       (at end (at ?v ?to))
-{_MF_LEG if mf else _COVERAGE_LEG}
+{MF_LEG_REWARD if mf else COVERAGE_LEG_REWARD}))
   (:durative-action return
     :parameters (?v - vehicle ?from ?to - waypoint ?w - window)
     :duration (= ?duration (/ (distance ?from ?to) (speed ?v)))
@@ -187,34 +184,10 @@ def fleet_problem_text(
         if i != j
     ]
     out.append("    (= (reward) 0)")
-    out += _mf_facts(instance, names) if mf else _coverage_facts(instance, names)
+    out += mf_facts(instance, names) if mf else hypothesis_facts(instance, names)
     goal = " ".join(f"(surfaced {v} {WINDOW_NAME})" for v, _ in vehicles)
     out += ["  )", f"  (:goal (and {goal}))", "  (:metric maximize (reward))", ")"]
     return "\n".join(out) + "\n"
-
-
-def _coverage_facts(instance: ReconInstance, names: list[str]) -> list[str]:
-    """Every hypothesis open, its value, and what each waypoint covers."""
-    out = []
-    for h in instance.hypotheses:
-        out.append(f"    (open h{h.id})")
-        out.append(f"    (= (value h{h.id}) {_fine(instance.lam * h.weight)})")
-    for i, cov in enumerate(instance.coverage, start=1):
-        out += [f"    (covers {names[i]} h{k})" for k in cov]
-    return out
-
-
-def _mf_facts(instance: ReconInstance, names: list[str]) -> list[str]:
-    """Each waypoint's reward and the factor by which a visit decays another's (the
-    single vehicle's ``recon`` domain's numbers)."""
-    n = len(names)
-    out = [f"    (= (rewardof {names[i]}) {_fine(instance.reward(i))})" for i in range(n)]
-    out += [
-        f"    (= (mf {names[i]} {names[j]}) {_fine(instance.mf(i, j))})"
-        for i in range(n)
-        for j in range(n)
-    ]
-    return out
 
 
 def fleet_plan_text(
@@ -316,9 +289,9 @@ def expected_fleet_metric(
     """The plan's metric by our own evaluation (what the PDDL metric must be): the team's
     coverage value, or with ``recon`` the mf rewards of ``visits`` (the team's visits in
     time order, :func:`fleet_visits`) less the distance every vehicle flies."""
-    room = float(instance.distances.sum())
-    problem, _ = rendezvous_problem(instance, instance.start.cell, [room] * len(paths))
     if fleet_kind(kind) is DomainKind.COVERAGE:
+        room = float(instance.distances.sum())
+        problem, _ = rendezvous_problem(instance, instance.start.cell, [room] * len(paths))
         return plan_value(problem, paths)
     if visits is None:
         raise ReconInputError("the mf metric of a fleet's plan needs the order of its visits")
@@ -348,6 +321,7 @@ def _scheduled_metric(
     sched: Schedule,
     kind: DomainKind | str,
 ) -> float:
+    """The metric of ``paths`` timed by ``sched``, by our own evaluation."""
     visits = fleet_visits(paths, sched, [v for v, _ in vehicles])
     return expected_fleet_metric(instance, paths, kind, visits)
 

@@ -15,7 +15,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from recon_opt.solver.lp import LpRelaxation
-from recon_opt.solver.mip import STEP_MARGIN
 from recon_opt.solver.model import ArcModel
 
 __all__ = ["Restriction", "restrict_for_mip"]
@@ -62,7 +61,7 @@ def restrict_for_mip(
     margin = 1e-6 * max(1.0, abs(incumbent))
     if model.problem.objective_step:
         # an improving path is worth at least the incumbent + a step
-        margin = -(1.0 - STEP_MARGIN) * model.problem.objective_step
+        margin = -model.problem.step_gap
     worth = np.where(lp.arc_values > 1e-9, np.inf, lp.bound + lp.arc_reduced_costs)
     useless = worth < incumbent - margin
     outside = -np.inf

@@ -23,13 +23,7 @@ from recon_opt.solver.order_rows import add_order_rows
 from recon_opt.solver.separation import cycle_cuts
 from recon_opt.solver.solutions import columns_of, path_from
 
-__all__ = ["STEP_MARGIN", "MipOutcome", "MipStatus", "solve_mip"]
-
-STEP_MARGIN = 1e-3
-"""Where values are multiples of an objective step, a MIP stops once its bound is within a
-step of its incumbent less this share of a step: far above the engines' tolerances (about
-1e-6 of the objective), so that a bound a rounding error under the next multiple proves
-nothing."""
+__all__ = ["MipOutcome", "MipStatus", "solve_mip"]
 
 
 class MipStatus(Enum):
@@ -73,7 +67,7 @@ def _configure(
     add_order_rows(model, flow=flow_rows)
     model.set_integrality(True)
     h.setOptionValue("mip_rel_gap", max(1e-7, rel_gap))
-    h.setOptionValue("mip_abs_gap", max(1e-6, (1 - STEP_MARGIN) * model.problem.objective_step))
+    h.setOptionValue("mip_abs_gap", model.problem.step_gap)
     # HiGHS does not poll its interrupt inside sub-MIPs or long strong branching (seconds
     # past the deadline on recon rounds of 5000 arcs): on large models, where our own search
     # supplies the incumbents, sub-MIP heuristics are off and pseudo-costs are trusted at

@@ -3,9 +3,9 @@
 Three methods, each a recipe of stages (:mod:`recon_opt.solver.stages`):
 
 - ``"heuristic"``: a quick path; the LP cut loop with the search between its
-  rounds (as much search time as LP time); the search until it meets the
-  bound or goes :attr:`~SolveParams.patience` perturbations without a better
-  path.
+  rounds (three times the LP's time, :attr:`~SolveParams.search_share`); the
+  search until it meets the bound or goes :attr:`~SolveParams.patience`
+  perturbations without a better path.
 - ``"auto"`` (default): the same start, with less search during the LP
   (:attr:`~SolveParams.exact_search_share`); the search until it stalls;
   then the MIP warm-started by it; then the search for whatever time the MIP

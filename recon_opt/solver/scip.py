@@ -29,7 +29,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.sparse import csc_matrix, csr_matrix
 
-from recon_opt.solver.mip import STEP_MARGIN, MipOutcome, MipStatus
+from recon_opt.models import OrienteeringProblem
+from recon_opt.solver.mip import MipOutcome, MipStatus
 
 __all__ = ["SCIP_STATUS", "ScipModel"]
 
@@ -45,8 +46,9 @@ SCIP_STATUS: dict[str, MipStatus] = {
     "memlimit": MipStatus.STOPPED,
 }
 """SCIP's statuses as the MIP stages read them; any other is :attr:`MipStatus.ERROR`.
-``infeasible`` means that no point reaches the objective limit (the incumbent's value):
-nothing in the model beats the incumbent."""
+``infeasible`` means that no point reaches the objective limit (the incumbent's value, or
+half a step above it where values are multiples of a step): nothing in the model beats the
+incumbent."""
 
 _POLL_S = 0.05
 """How often the watchdog asks whether to stop."""
@@ -241,18 +243,19 @@ class ScipModel:
         bound = float(self.scip.getDualbound())
         return bound if math.isfinite(bound) and abs(bound) < 1e19 else math.inf
 
-    def aim(self, incumbent: float, step: float, rel_gap: float) -> None:
-        """Stop at the relative gap ``rel_gap`` or an absolute gap of one objective ``step``
-        (values are multiples of it when it is positive; :data:`STEP_MARGIN` of a step
-        short of it), and accept only points worth at least the ``incumbent``'s value, or
-        with a step more than half a step above it.
+    def aim(self, incumbent: float, problem: OrienteeringProblem, rel_gap: float) -> None:
+        """Stop at the relative gap ``rel_gap`` or at the ``problem``'s
+        :attr:`~recon_opt.models.OrienteeringProblem.step_gap` (values are multiples of its
+        objective step when it has one), and accept only points worth at least the
+        ``incumbent``'s value or, with a step, more than half a step above it.
 
         The limit stays half a step from the next value a path can have: with it a
         thousandth of a step or less below that value, SCIP 10 declared Tsiligirides's set 1
         budget 55 infeasible above 200 after a restart, where a path of 205 exists."""
         self.scip.setParam("limits/gap", max(1e-7, rel_gap))
-        self.scip.setParam("limits/absgap", max(1e-6, (1 - STEP_MARGIN) * step))
+        self.scip.setParam("limits/absgap", problem.step_gap)
         if math.isfinite(incumbent):
+            step = problem.objective_step
             limit = incumbent + step / 2 if step else incumbent - 1e-6 * max(1.0, abs(incumbent))
             self.scip.setObjlimit(limit)
 

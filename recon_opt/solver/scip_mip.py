@@ -235,7 +235,7 @@ def _run(
     rel_gap: float,
 ) -> tuple[MipOutcome, dict[str, Any]]:
     """Limits, the start and the run; every path SCIP kept is offered."""
-    copy.aim(value, model.problem.objective_step, rel_gap)
+    copy.aim(value, model.problem, rel_gap)
     if warm is not None:
         copy.start_from(warm)
     copy.on_solution = lambda sol: offer(path_from(model, sol)[0])

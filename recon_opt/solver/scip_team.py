@@ -166,7 +166,7 @@ def _run(
 ) -> str:
     """Limits, the start and the run; every point SCIP kept is offered."""
     warm, value = incumbent
-    copy.aim(value, model.problem.objective_step, rel_gap)
+    copy.aim(value, model.problem, rel_gap)
     if warm is not None:
         copy.start_from(warm)
     copy.on_solution = offer

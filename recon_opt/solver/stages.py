@@ -23,7 +23,7 @@ from recon_opt.solver.construction import construct_from_visits, construct_greed
 from recon_opt.solver.fixing import restrict_for_mip
 from recon_opt.solver.highs import InterruptibleHighs
 from recon_opt.solver.lp import CutAndPrice
-from recon_opt.solver.mip import STEP_MARGIN, MipOutcome, MipStatus, solve_mip
+from recon_opt.solver.mip import MipOutcome, MipStatus, solve_mip
 from recon_opt.solver.model import ArcModel
 from recon_opt.solver.params import Backend, OrderRows
 from recon_opt.solver.run import Run
@@ -372,7 +372,7 @@ def _warm_mip(
     h, inc = model.highs, run.incumbents
     model.set_integrality(True)
     h.setOptionValue("mip_rel_gap", max(1e-7, run.stop.gap_tolerance))
-    h.setOptionValue("mip_abs_gap", max(1e-6, (1 - STEP_MARGIN) * run.problem.objective_step))
+    h.setOptionValue("mip_abs_gap", run.problem.step_gap)
     for name, value in (options or {}).items():
         h.setOptionValue(name, value)
     if warm is not None:

@@ -183,9 +183,12 @@ def _solver_set(row: dict[str, Any]) -> str:
 
 
 def solver_method(row: dict[str, Any]) -> str:
-    """A solve's method, with its MIP's engine where that is not HiGHS: ``auto (scip)``."""
+    """A solve's method, with its MIP's engine where it runs a MIP on one that is not HiGHS:
+    ``auto (scip)`` (the heuristic runs none)."""
     method, backend = str(row.get("method", "auto")), row.get("backend")
-    return method if not _set(backend) or backend == "highs" else f"{method} ({backend})"
+    if method == "heuristic" or not _set(backend) or backend == "highs":
+        return method
+    return f"{method} ({backend})"
 
 
 def solver_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:

@@ -164,9 +164,17 @@ def test_a_solved_fleet_round_in_the_papers_form_is_valid_with_our_metric() -> N
     verdict = _check(inst, paths, kind="recon")
     assert verdict.valid, verdict.summary()
     assert verdict.metric == pytest.approx(fleet_metric(inst, paths, PAIR, WINDOW, kind="recon"))
-    alone = [p for p in paths if len(p) > 1]
-    if len(alone) == 1:  # one vehicle flies: the mf value of its path
-        assert verdict.metric == pytest.approx(mf_value(inst, alone[0]), abs=1e-4)
+
+
+def test_one_vehicle_flying_is_worth_its_paths_mf_value() -> None:
+    inst = _round(4)
+    budget = 1.5 * (WINDOW[1] - SURFACE_DURATION - 1.0)
+    problem, _ = rendezvous_problem(inst, inst.start.cell, [budget])
+    tour = solve(problem, method="auto", time_limit=2, objective="mf").path
+    assert len(tour) > 2
+    verdict = _check(inst, [tour, (0,)], kind="recon")
+    assert verdict.valid, verdict.summary()
+    assert verdict.metric == pytest.approx(mf_value(inst, tour), abs=1e-4)
 
 
 def test_a_teams_mf_rewards_decay_in_the_order_its_legs_end() -> None:
@@ -183,6 +191,35 @@ def test_a_teams_mf_rewards_decay_in_the_order_its_legs_end() -> None:
     verdict = _check(inst, paths, kind="recon")
     assert verdict.valid, verdict.summary()
     assert verdict.metric == pytest.approx(fleet_metric(inst, paths, PAIR, WINDOW, kind="recon"))
+
+
+def _overlapping_triple(inst) -> tuple[int, int, int]:  # type: ignore[no-untyped-def]
+    """Three waypoints, the last sharing a hypothesis with each of the others."""
+    cov = [set(c) for c in inst.coverage]
+    return next(
+        (a, b, c)
+        for a, b, c in itertools.permutations(range(1, inst.n_waypoints + 1), 3)
+        if a < b and cov[c - 1] & cov[a - 1] and cov[c - 1] & cov[b - 1]
+    )
+
+
+def test_the_order_of_a_teams_visits_is_the_order_its_legs_end() -> None:
+    """Visits decay each other's rewards multiplicatively, so their order changes the mf
+    metric; the checker's metric is ours in the order the schedule ends the legs."""
+    inst = _round(4)
+    a, b, c = _overlapping_triple(inst)
+    paths = [(0, a, c, 0), (0, b, 0)]
+    _, sched = fleet_plan_text(inst, paths, PAIR, WINDOW)
+    visits = fleet_visits(paths, sched, [v for v, _ in PAIR])
+    ours = expected_fleet_metric(inst, paths, "recon", visits)
+    others = [
+        expected_fleet_metric(inst, paths, "recon", [0, *order])
+        for order in itertools.permutations(visits[1:])
+    ]
+    assert any(abs(ours - other) > 1e-6 for other in others)
+    verdict = _check(inst, paths, kind="recon")
+    assert verdict.valid, verdict.summary()
+    assert verdict.metric == pytest.approx(ours, abs=1e-4)
 
 
 @pytest.mark.parametrize("kind", ["coverage", "recon"])
