@@ -292,12 +292,10 @@ class OrienteeringProblem:
 
     @property
     def step_margin(self) -> float:
-        """Where values are multiples of the :attr:`objective_step`: how far short of a step
-        a MIP's bound may stop and prove that nothing beats its incumbent, and twice how far
-        under the next multiple a bound still counts as reaching it.  A thousandth of a
-        step (:data:`STEP_MARGIN`), or the engines' tolerance where that is more (1e-6 of
-        the sum of the prizes, which no value exceeds), at most half a step; 0 without a
-        step."""
+        """How far short of a step a MIP's bound may stop and prove nothing beats its
+        incumbent (twice how far under a multiple a bound still reaches it): a thousandth of
+        a step (:data:`STEP_MARGIN`), or 1e-6 of the prizes' sum (the engines' tolerance)
+        where that is more, at most half a step; 0 without an :attr:`objective_step`."""
         step = self.objective_step
         if step == 0:
             return 0.0

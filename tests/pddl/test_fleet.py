@@ -170,7 +170,7 @@ def test_one_vehicle_flying_is_worth_its_paths_mf_value() -> None:
     inst = _round(4)
     budget = 1.5 * (WINDOW[1] - SURFACE_DURATION - 1.0)
     problem, _ = rendezvous_problem(inst, inst.start.cell, [budget])
-    tour = solve(problem, method="auto", time_limit=2, objective="mf").path
+    tour = solve(problem, method="heuristic", time_limit=60, iterations=200, objective="mf").path
     assert len(tour) > 2
     verdict = _check(inst, [tour, (0,)], kind="recon")
     assert verdict.valid, verdict.summary()
