@@ -230,6 +230,8 @@ def _fleet_plan(
             return None
         paths = [tuple(tour.path), *[(0,)] * (len(names) - 1)]
         plans.append((paths, f"{args.method} on mf, one vehicle ({tour.status.value})"))
+    if len(plans) == 1:
+        return plans[0]
     worth = [
         fleet_metric(instance, p, vehicles, window, args.epsilon, args.domain) for p, _ in plans
     ]

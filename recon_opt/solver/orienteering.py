@@ -266,8 +266,8 @@ def _load_kernels(problem: OrienteeringProblem) -> None:
     connectivity separation (every method's LP), and an order-dependent objective's
     kernels.  The first compiled kernel of a process takes numba most of a second to load
     (once), a cost of starting the process, not of the solve: inside it, a 1 s solve on the
-    mf metric would spend all its second there and return the empty plan, and a 1 s solve of
-    Tsiligirides's set 2 budget 35 spent 0.45 s of its LP stage there."""
+    mf metric would spend all its second there and return the empty plan, and a fresh
+    process's 1 s solve of a 24 × 24 recon round lost an LP round of its second to it."""
     from recon_opt.solver.mincut import load_kernel
 
     load_kernel()
