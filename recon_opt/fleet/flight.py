@@ -46,6 +46,7 @@ import numpy as np
 
 from recon_opt.fleet.lawnmower import first_place, fleet_shares, whole_lawnmower
 from recon_opt.fleet.log import audit_fleet, fleet_log
+from recon_opt.fleet.path_search import fly_fleet_paths, launches
 from recon_opt.fleet.planning import team_round
 from recon_opt.fleet.rendezvous import next_window, rendezvous_place
 from recon_opt.fleet.tasks import Task, check_in_order, fleet_tasks, task_alone
@@ -190,7 +191,7 @@ class _Solo(SingleFlight):
         self.fleet, self.fleet_vehicle = fleet, v
 
     def _record(self, record: RoundRecord) -> None:
-        self.fleet._record(record, (self.fleet_vehicle,))
+        self.fleet.record(record, (self.fleet_vehicle,))
 
     def _replanned(self, replan: Replan) -> None:
         self.fleet_vehicle.replans.append((self.fleet_vehicle.clock, replan))
@@ -218,9 +219,14 @@ class FleetFlight:
                     f"vehicle {a.name!r}: start {list(a.start)} is outside the {n}x{n} grid"
                 )
         waters = Waters.of(seabed.no_fly, n)
+        self.paths = cfg.search == "paths"
+        """Whether the fleet flies the path search (:mod:`~recon_opt.fleet.path_search`), from
+        launches along row 0, else the lawnmower and team rounds from each piece's start."""
+        k_all = len(fleet.assets)
+        starts = launches(n, k_all) if self.paths else [share[0] for share in self.shares]
         self.vehicles = [
-            self._vehicle(a, a.start or waters.nearest_flyable(share[0]), k)
-            for k, (a, share) in enumerate(zip(fleet.assets, self.shares, strict=True))
+            self._vehicle(a, a.start or waters.nearest_flyable(start), k)
+            for k, (a, start) in enumerate(zip(fleet.assets, starts, strict=True))
         ]
         self.narrowest = min((v.swath for v in self.vehicles), key=lambda w: w.range_m)
         """The narrowest sonar of the fleet: a team round's waypoint covers what any vehicle
@@ -244,6 +250,10 @@ class FleetFlight:
         try:
             if not self.fleet.surfacing:
                 return self._never_surface()
+            if self.paths:
+                fly_fleet_paths(self)
+                assert self.decision is not None
+                return self.decision.outcome
             place, window = self._lawnmower()
             while self.decision is None:
                 self._meet(place, window)
@@ -272,8 +282,8 @@ class FleetFlight:
             self._search(v, None, place, window, "after the lawnmower")
 
         for v, share in zip(self.vehicles, self.shares, strict=True):
-            self._each(v, lawnmower, v, share)
-        self._settle()
+            self.each(v, lawnmower, v, share)
+        self.settle()
         return place, window
 
     def _never_surface(self) -> Outcome:
@@ -281,17 +291,17 @@ class FleetFlight:
         own, its lawnmower piece first; the first decision ends the fleet."""
 
         def solo(v: FleetVehicle, k: int) -> None:
-            flight = _Solo(self, v, whole_lawnmower(self.shares, k))
+            flight = _Solo(self, v, () if self.paths else whole_lawnmower(self.shares, k))
             outcome, corridor = flight.fly()
             v.attempts = flight.attempts
             if outcome is Outcome.INTERRUPTED:
                 raise StoppedError
             if outcome is not Outcome.ENDURANCE:
-                self._decide(Decision(v.clock, outcome, k, corridor))
+                self.decide(Decision(v.clock, outcome, k, corridor))
 
         for k, v in enumerate(self.vehicles):
-            self._each(v, solo, v, k)
-        self._settle()
+            self.each(v, solo, v, k)
+        self.settle()
         return Outcome.ENDURANCE if self.decision is None else self.decision.outcome
 
     def _window(
@@ -322,7 +332,7 @@ class FleetFlight:
         legs = tuple(len(v.legs) for v in self.vehicles)
         self.surfacings.append(Surfacing(t, place, window, names, exchanged, legs))
 
-    def _each(self, v: FleetVehicle, flight: Callable[..., None], *args: Any) -> None:
+    def each(self, v: FleetVehicle, flight: Callable[..., None], *args: Any) -> None:
         """Fly one vehicle, ``flight(*args)``, until the next rendezvous or until what it
         knows decides the mission."""
         v.scouted = False
@@ -330,13 +340,13 @@ class FleetFlight:
             flight(*args)
         except DecidedError as decided:
             k = self.vehicles.index(v)
-            self._decide(Decision(v.clock, decided.outcome, k, decided.corridor))
+            self.decide(Decision(v.clock, decided.outcome, k, decided.corridor))
 
-    def _decide(self, decision: Decision) -> None:
+    def decide(self, decision: Decision) -> None:
         if self.decision is None or decision.time_s < self.decision.time_s:
             self.decision = decision
 
-    def _settle(self) -> None:
+    def settle(self) -> None:
         """After every vehicle has flown: with a decision, the others stop at its time."""
         if self.decision is not None:
             for v in self.vehicles:
@@ -367,10 +377,10 @@ class FleetFlight:
                 c for w, plan in zip(planners, plans, strict=True) if w is not v for c in plan
             }
         for task in tasks:
-            self._each(task.vehicle, self._fly_task, task, place, window)
+            self.each(task.vehicle, self._fly_task, task, place, window)
         for v, plan in zip(planners, plans, strict=True):
-            self._each(v, self._search, v, plan, place, window, "")
-        self._settle()
+            self.each(v, self._search, v, plan, place, window, "")
+        self.settle()
         return place, window
 
     def _alone(self, here: Cell) -> tuple[Cell, tuple[float, float]]:
@@ -389,8 +399,8 @@ class FleetFlight:
             self._search(v, None, here, window, "alone, exchange lost")
 
         for v in self.vehicles:
-            self._each(v, alone, v)
-        self._settle()
+            self.each(v, alone, v)
+        self.settle()
         return here, window
 
     def _fly_task(self, task: Task, place: Cell, window: tuple[float, float]) -> None:
@@ -404,7 +414,7 @@ class FleetFlight:
         by ``deadline``."""
         v = task.vehicle
         if task.kind == "barrier":
-            self._record(check_in_order(v, task), (v,))
+            self.record(check_in_order(v, task), (v,))
         elif task.kind == "confirm" and task.whole:
             assert task.corridor is not None
             v.attempts += 1
@@ -412,7 +422,7 @@ class FleetFlight:
                 task.corridor.cells, lambda cell: v.can_look(cell, place, deadline)
             ):
                 k = self.vehicles.index(v)
-                self._decide(Decision(v.clock, Outcome.CORRIDOR, k, task.corridor))
+                self.decide(Decision(v.clock, Outcome.CORRIDOR, k, task.corridor))
                 return False
         elif task.kind == "confirm":
             v.fly_route(list(task.route), Phase.CONFIRM)
@@ -483,10 +493,10 @@ class FleetFlight:
         plans, record = team_round(
             instance, place, vehicles, budgets, self.cfg, self.round, self.stop, note
         )
-        self._record(record, ())
+        self.record(record, ())
         return plans
 
-    def _record(self, record: RoundRecord, vehicles: Sequence[FleetVehicle]) -> None:
+    def record(self, record: RoundRecord, vehicles: Sequence[FleetVehicle]) -> None:
         t = max((v.clock for v in vehicles), default=min(v.clock for v in self.vehicles))
         self.rounds.append((t, record))
         for v in vehicles:
@@ -540,6 +550,13 @@ def fleet_config(config: MissionConfig | None) -> MissionConfig:
     lawnmower first (its rounds are planned on the survey's hypotheses); a rule a fleet cannot
     take, phase 1 ``none`` among them, is a :class:`ReconInputError`."""
     fixed = FIXED_BARRIER_RULES["confidence_learning"]
+    if config is not None and config.search == "paths":
+        if config.phase1 == "lawnmower":
+            raise ReconInputError(
+                "a fleet's path search flies from the launch: phase 1 'none' or 'auto', got "
+                "'lawnmower'"
+            )
+        return replace(config, confidence_learning=fixed, phase1="none")
     if config is not None and config.phase1 == "none":
         raise ReconInputError(
             f"a fleet flies the lawnmower first (its rounds are planned): phase 1 {config.phase1!r}"
@@ -563,11 +580,6 @@ def fleet_config(config: MissionConfig | None) -> MissionConfig:
     if cfg.objective != "coverage":
         raise ReconInputError(
             f"a fleet is planned on the coverage objective, got objective {cfg.objective!r}"
-        )
-    if cfg.search == "paths":
-        raise ReconInputError(
-            "a fleet plans its rounds on hypotheses as a team: search 'plan' or 'auto', got "
-            f"{cfg.search!r}"
         )
     return cfg
 

@@ -30,7 +30,7 @@ from recon_opt.mission.general import audit_risk, risk_report
 from recon_opt.mission.loop import MissionConfig
 from recon_opt.mission.sensing import LOOK_STREAM, SensingAUV
 from recon_opt.mission.vehicle import Decided
-from recon_opt.models import Cell, Corridor, Knowledge, Phase, RoundRecord
+from recon_opt.models import Cell, Corridor, Knowledge, Phase, ReconInputError, RoundRecord
 from recon_opt.models.classes import MinedSeabed
 from recon_opt.models.evidence import Look
 from recon_opt.models.fleet import Asset, FleetLog
@@ -153,6 +153,11 @@ def run_general_fleet_mission(
     ('corridor', True)
     """
     began = time.perf_counter()
+    if config is not None and config.search == "paths":
+        raise ReconInputError(
+            "a fleet whose sonar errs plans its rounds as a team: search 'plan' or 'auto', got "
+            "'paths'"
+        )
     cfg = fleet_config(config)
     flight = _GeneralFleetFlight(truth, sensing, fleet, cfg, on_round, stop or threading.Event())
     log = flown_log(flight, began)

@@ -105,7 +105,9 @@ def fleet_log(
     else:
         decided = plan.makespan if math.isfinite(plan.makespan) else 0.0
     corridor = decision.corridor if decision is not None else None
-    method = cfg.planner + ("+barrier" if cfg.barrier_check else "")
+    method = ("paths" if cfg.search == "paths" else cfg.planner) + (
+        "+barrier" if cfg.barrier_check else ""
+    )
     alone = tuple(
         MissionLog(
             method,
@@ -164,15 +166,15 @@ def audit_fleet(log: FleetLog, seabed: Seabed) -> None:
 
 
 def audit_timing(log: FleetLog) -> None:
-    """Check a fleet's clock: every vehicle at the place of each rendezvous, inside its window,
-    and every leg's start time a schedule of the legs in order."""
+    """Check a fleet's clock: every vehicle where it surfaced at each rendezvous, inside its
+    window, and every leg's start time a schedule of the legs in order."""
     for s in log.surfacings:
         if not s.window[0] - 1e-6 <= s.time_s <= s.window[1] + 1e-6:
             raise AuditError(f"the rendezvous at {s.time_s:.1f} s is outside its window {s.window}")
-        for v, asset, flown in zip(log.vehicles, log.assets, s.legs, strict=True):
+        for v, asset, flown, place in zip(log.vehicles, log.assets, s.legs, s.where, strict=True):
             at = v.legs[flown - 1].end if flown else None
-            if at is not None and at != s.place:
-                raise AuditError(f"{asset.name} was at {at}, not at the rendezvous {s.place}")
+            if at is not None and at != place:
+                raise AuditError(f"{asset.name} was at {at}, not where it surfaced, {place}")
     for v, asset, starts in zip(log.vehicles, log.assets, log.leg_starts, strict=True):
         for leg, began, nxt in zip(v.legs, starts, starts[1:], strict=False):
             if nxt < began + leg.length_m / asset.speed_mps - 1e-6:

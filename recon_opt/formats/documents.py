@@ -468,6 +468,7 @@ def fleet_log_to_dict(log: FleetLog, replay: Document | None = None) -> Document
             {
                 "time_s": s.time_s,
                 "place": list(s.place),
+                "places": [list(c) for c in s.where],
                 "window": list(s.window),
                 "who": list(s.who),
                 "exchanged": s.exchanged,

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 from recon_opt.formats.tables import table
 from recon_opt.mission.certify import Certificate
 from recon_opt.models import Cell, Knowledge, MissionLog, Outcome, Phase, RoundStatus, Seabed
-from recon_opt.models.fleet import FleetLog
+from recon_opt.models.fleet import FleetLog, Surfacing
 from recon_opt.models.risk_report import RiskReport
 from recon_opt.world.swath import Swath
 
@@ -192,7 +192,7 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
     lines += ["", table(["vehicle", "m/s", "sonar m", "km", "legs", "replans"], rows)]
     if log.surfacings:
         meets = [
-            [f"{s.time_s / 60:.1f}", list(s.place), "yes" if s.exchanged else "lost"]
+            [f"{s.time_s / 60:.1f}", _where(s), "yes" if s.exchanged else "lost"]
             for s in log.surfacings
         ]
         lines += ["", table(["rendezvous (min)", "place", "exchanged"], meets)]
@@ -212,3 +212,10 @@ def _seconds(t: float) -> str:
     ('2.35 s', '4.2 ms')
     """
     return f"{t:.2f} s" if t >= 0.01 else f"{t * 1000:.1f} ms"
+
+
+def _where(s: Surfacing) -> str:
+    """Where a rendezvous was: its place, or each vehicle's where they surfaced in place."""
+    if not s.places:
+        return str(list(s.place))
+    return "in place: " + " ".join(str(list(c)) for c in s.places)

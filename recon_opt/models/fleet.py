@@ -110,6 +110,9 @@ class Surfacing:
         Whether the exchange of knowledge worked (False: lost).
     legs
         Per vehicle (in fleet order), how many legs it had flown when it surfaced.
+    places
+        Per vehicle, where it surfaced, for a fleet that surfaces in place (each where it is,
+        talking by radio); empty when every vehicle surfaced at ``place``.
     """
 
     time_s: float
@@ -118,6 +121,12 @@ class Surfacing:
     who: tuple[str, ...]
     exchanged: bool
     legs: tuple[int, ...]
+    places: tuple[Cell, ...] = ()
+
+    @property
+    def where(self) -> tuple[Cell, ...]:
+        """Per vehicle, where it surfaced."""
+        return self.places or tuple(self.place for _ in self.who)
 
 
 @dataclass(frozen=True, slots=True)

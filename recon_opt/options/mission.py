@@ -562,7 +562,8 @@ def _world_of(args: argparse.Namespace) -> tuple[Seabed, MinedSeabed | None, Sen
 
 
 def _check_path_search(args: argparse.Namespace) -> None:
-    """With ``--search paths``, refuse what it cannot fly with: a baseline, a planner, a fleet."""
+    """With ``--search paths``, refuse what it cannot fly with: a baseline, a planner, a fleet
+    whose sonar errs."""
     if args.search != "paths":
         return
     _refuse(
@@ -570,7 +571,10 @@ def _check_path_search(args: argparse.Namespace) -> None:
         (args.baseline is not None, "--baseline: baselines do not search"),
         (args.planner is not None, "--planner: the path search plans no rounds"),
         (args.objective != "coverage", "--objective: the path search plans no rounds"),
-        (args.vehicles != 1 or args.fleet is not None, "a fleet: it flies one vehicle"),
+        (
+            (args.vehicles != 1 or args.fleet is not None) and bool(general_given(args)),
+            "a fleet in the general world: its rounds are planned as a team",
+        ),
     )
 
 
@@ -584,7 +588,10 @@ def _check_phase1(args: argparse.Namespace) -> None:
         (args.search == "plan", "--search plan: planned rounds need the survey columns"),
         (args.planner is not None, "--planner: it asks for planned rounds"),
         (args.objective != "coverage", "--objective: it asks for planned rounds"),
-        (args.vehicles != 1 or args.fleet is not None, "a fleet: it plans its rounds as a team"),
+        (
+            (args.vehicles != 1 or args.fleet is not None) and args.search != "paths",
+            "a fleet but with --search paths: it plans its rounds as a team",
+        ),
     )
 
 

@@ -63,7 +63,7 @@ def draw_fleet(log: FleetLog, ax: Axes) -> Axes:
             x, y = cell_xy([v.legs[0].start], n, side)
             ax.scatter(x, y, marker="o", s=60, c=colour, edgecolors="black", zorder=6)
     for s in log.surfacings:
-        x, y = cell_xy([s.place], n, side)
+        x, y = cell_xy(list(dict.fromkeys(s.where)), n, side)
         face = "gold" if s.exchanged else "white"
         ax.scatter(x, y, marker="*", s=260, c=face, edgecolors="black", zorder=7)
     ax.scatter([], [], marker="*", s=160, c="gold", edgecolors="black", label="rendezvous")

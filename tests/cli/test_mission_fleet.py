@@ -38,6 +38,22 @@ def test_mission_vehicles_json_figure_and_replay(
     assert json.loads(capsys.readouterr().out)["replay_matches"] is True
 
 
+def test_a_fleet_of_paths_logs_where_each_vehicle_surfaced(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``--vehicles 2 --search paths``: each rendezvous of the log has every vehicle's place,
+    and the log flies again the same."""
+    log = tmp_path / "fleet.json"
+    argv = ["mission", "--n", "14", "--flat", "0.55", "--seed", "2", "--vehicles", "2"]
+    assert main([*argv, "--search", "paths", "--json", "--log", str(log)]) == 0
+    assert json.loads(capsys.readouterr().out)["outcome"] in ("corridor", "no_passage")
+    meets = json.loads(log.read_text())["rendezvous"]
+    assert meets
+    assert all(len(m["places"]) == 2 for m in meets)
+    assert main(["mission", "--replay", str(log), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["replay_matches"] is True
+
+
 @pytest.mark.slow
 def test_fleet_frames(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """``--frames`` with a fleet: a PNG per step of its clock and per rendezvous, a GIF; each

@@ -201,7 +201,7 @@ def test_the_audit_catches_a_missed_rendezvous() -> None:
     log = run_fleet_mission(sb, FleetConfig.identical(2, rendezvous_every_s=900.0), QUICK)
     assert log.surfacings
     moved = dataclasses.replace(log.surfacings[0], place=(11, 11))
-    with pytest.raises(AuditError, match="not at the rendezvous"):
+    with pytest.raises(AuditError, match="not where it surfaced"):
         audit_fleet(dataclasses.replace(log, surfacings=(moved, *log.surfacings[1:])), sb)
     late = dataclasses.replace(log.surfacings[0], time_s=log.surfacings[0].window[1] + 5)
     with pytest.raises(AuditError, match="outside its window"):

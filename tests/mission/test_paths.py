@@ -9,7 +9,6 @@ from pathlib import Path
 import pytest
 
 from recon_opt.cli import main
-from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
 from recon_opt.mission.loop import MissionConfig, run_mission
 from recon_opt.mission.paths import attempts_of, fly_attempt, path_corridor, path_step, plan_attempt
 from recon_opt.mission.vehicle import AUV
@@ -138,7 +137,11 @@ BAD_ARGV = [
     (["--search", "paths", "--baseline", "full"], "--search paths cannot be given with --baseline"),
     (["--search", "paths", "--planner", "mip"], "--search paths cannot be given with --planner"),
     (["--search", "paths", "--objective", "mf"], "--search paths cannot be given with --objective"),
-    (["--search", "paths", "--vehicles", "2"], "--search paths cannot be given with a fleet"),
+    (
+        ["--search", "paths", "--vehicles", "2", "--max-risk", "0.05"],
+        "--search paths cannot be given with a fleet in the general world",
+    ),
+    (["--phase1", "none", "--vehicles", "2"], "--phase1 none cannot be given with a fleet but"),
 ]
 
 
@@ -167,12 +170,6 @@ def test_bad_settings_are_refused(settings: dict[str, object], message: str) -> 
     with pytest.raises(ReconInputError) as info:
         MissionConfig(**settings)  # type: ignore[arg-type]
     assert message in str(info.value)
-
-
-def test_a_fleet_refuses_the_path_search() -> None:
-    """A fleet plans its rounds as a team on hypotheses."""
-    with pytest.raises(ReconInputError, match="a fleet plans its rounds on hypotheses"):
-        run_fleet_mission(random_seabed(10, seed=1), FleetConfig.identical(2), PATHS)
 
 
 @pytest.mark.parametrize("seed", range(3))

@@ -1,0 +1,209 @@
+"""A fleet's path search: every vehicle attempts the likeliest paths as the single vehicle
+does, all at once, and the fleet pools what it saw whenever it surfaces, each vehicle where it
+is.
+
+The single vehicle's path search (:mod:`recon_opt.mission.paths`) attempts one candidate
+corridor, or checks one barrier, at a time.  A fleet flying it (``search="paths"``) does, per
+round:
+
+- every vehicle takes the single vehicle's round (:func:`~recon_opt.mission.paths.path_step`)
+  from where it is, on the knowledge pooled at the last surfacing (each on its own after an
+  exchange lost): an attempt flown along or probed, or a barrier check; vehicles at different
+  places attempt different candidates, the likeliest paths being pulled towards each;
+- each flies its attempt and, once the attempt fails (a cell of its corridor complex, of its
+  barrier flat), takes its next round alone, on what it knows, as far as the time allows;
+- every vehicle surfaces where it is when the longest of the round's first attempts would end
+  flown whole (the window's opening): vehicles on the surface talk by radio, and the exchange
+  is lost with ``comms_loss``.  Kept, the pooled knowledge decides (a corridor of cells seen
+  flat by the fleet, or no passage proven) or starts the next round.
+
+A vehicle's own observations decide too, the moment they do, as in every fleet.  The vehicles
+are launched at the corners (:func:`launches`) and the fleet plans its first round at the
+launch, every vehicle on the surface there.  Shared pieces of one candidate (each vehicle a
+run of it, flown from its nearer end) were tried and found slower: a failed piece is known to
+the others only at the next surfacing (docs/studies/fleet_paths.md).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, FleetVehicle, pool
+from recon_opt.mission.audit import AuditError
+from recon_opt.mission.paths import path_step
+from recon_opt.models import Cell, CellState, Knowledge, Outcome, Phase, RoundRecord, RoundStatus
+from recon_opt.models.fleet import Decision, Surfacing
+from recon_opt.world.corridors import known_corridor
+from recon_opt.world.survey import cells_along
+
+if TYPE_CHECKING:
+    from recon_opt.fleet.flight import FleetFlight
+
+__all__ = ["Attempt", "attempt_alone", "fly_attempt_by", "fly_fleet_paths", "launches"]
+
+
+@dataclass(frozen=True, slots=True)
+class Attempt:
+    """What one vehicle flies in a round of the fleet's path search.
+
+    Parameters
+    ----------
+    vehicle
+        The vehicle.
+    route
+        The cells it flies to in turn.
+    cells
+        The candidate's cells: a corridor's (the attempt fails once one is seen complex) or a
+        barrier's (``barrier``: once one is seen flat; a cell known when its turn comes is not
+        flown to).
+    barrier
+        Whether the candidate is a barrier.
+    phase
+        The phase its legs are flown in.
+    note
+        What the round's record says of it.
+    """
+
+    vehicle: FleetVehicle
+    route: tuple[Cell, ...]
+    cells: tuple[Cell, ...]
+    barrier: bool
+    phase: Phase
+    note: str
+
+    @property
+    def seconds(self) -> float:
+        """Seconds to fly the whole route from where the vehicle is."""
+        if not self.route:
+            return 0.0
+        return self.vehicle.seconds_to(self.route[-1], self.route[:-1])
+
+    def failed(self, knowledge: Knowledge) -> bool:
+        """Whether ``knowledge`` shows the candidate broken."""
+        known = knowledge.known_flat if self.barrier else knowledge.known_complex
+        return any(known[c] for c in self.cells)
+
+
+def launches(n: int, k: int) -> list[Cell]:
+    """Default launch cells of ``k`` vehicles flying the path search: the corners, the first at
+    the single vehicle's launch (0, 0) and the second opposite it, so that corridors (west to
+    east) and barriers (north to south) are pulled towards either end; a fifth vehicle and
+    more along row 0 between the corners.
+
+    Examples
+    --------
+    >>> launches(20, 3)
+    [(0, 0), (19, 19), (0, 19)]
+    """
+    last = n - 1
+    out = [(0, 0), (last, last), (0, last), (last, 0)][:k]
+    extra = k - len(out)
+    return out + [(0, round(i * last / (extra + 1))) for i in range(1, extra + 1)]
+
+
+def attempt_alone(v: FleetVehicle, barrier_check: bool) -> Attempt:
+    """``v``'s round on what it knows: the single vehicle's round of the path search
+    (:func:`~recon_opt.mission.paths.path_step`) from where it is."""
+    step = path_step(v.knowledge, v.pos, v.swath, barrier_check)
+    if step.proof is not None:
+        proof = step.proof
+        note = f"{v.asset.name}: barrier check of {len(proof.barrier)} cells"
+        return Attempt(v, proof.route, proof.barrier, True, Phase.PLAN, note)
+    attempt = step.attempt
+    if attempt is None:
+        raise AuditError(f"{v.asset.name}: no path is open, yet no passage is not proven")
+    way = f"{attempt.probes} probed" if attempt.probes else "flown along"
+    note = f"{v.asset.name}: path attempt, {way}, chance {attempt.chance:.2f}"
+    phase = Phase.PLAN if attempt.probes else Phase.CONFIRM
+    return Attempt(v, attempt.route, attempt.corridor.cells, False, phase, note)
+
+
+def fly_attempt_by(attempt: Attempt, deadline: float, barrier_check: bool) -> None:
+    """Fly ``attempt`` until it fails (where the failure is seen, with the vehicle's
+    ``leg_stop`` ``"find"``); then the vehicle's next rounds alone (:func:`attempt_alone`)
+    while time is left; each leg only as far as the vehicle can fly by ``deadline`` (less the
+    margin)."""
+    v = attempt.vehicle
+    while True:
+        for target in attempt.route:
+            if attempt.failed(v.knowledge):
+                break
+            if attempt.barrier and v.knowledge.at(target) is not CellState.UNKNOWN:
+                continue
+            if not _fly_by(v, target, attempt, deadline):
+                return
+        if not attempt.failed(v.knowledge) or v.clock >= deadline - 2 * ARRIVAL_MARGIN_S:
+            return
+        attempt = attempt_alone(v, barrier_check)
+
+
+def _fly_by(v: FleetVehicle, target: Cell, attempt: Attempt, deadline: float) -> bool:
+    """Fly towards ``target`` as far as ``v`` can by ``deadline`` (less the margin); whether
+    it got there."""
+    room = deadline - ARRIVAL_MARGIN_S - v.clock
+    if v.seconds_to(target) <= room:
+        v.fly(target, attempt.phase, attempt.failed)
+        return True
+    on_way = sorted(
+        (c for c in cells_along([v.pos, target]) if v.waters.flyable(c)),
+        key=lambda c: math.dist(c, v.pos),
+    )
+    fits = [c for c in on_way if v.seconds_to(c) <= room]
+    if fits and fits[-1] != v.pos:
+        v.fly(fits[-1], attempt.phase, attempt.failed)
+    return False
+
+
+def fly_fleet_paths(flight: FleetFlight) -> None:
+    """Rounds of the fleet's path search (the module's notes) until ``flight`` has its
+    decision."""
+    vehicles = flight.vehicles
+    check = flight.cfg.barrier_check
+    pool(vehicles, flight.seabed)
+    while flight.decision is None:
+        flight.round += 1
+        for v in vehicles:
+            v.round = flight.round
+        began = time.perf_counter()
+        attempts = [attempt_alone(v, check) for v in vehicles]
+        elapsed = time.perf_counter() - began
+        opens = max(a.vehicle.clock + a.seconds for a in attempts) + 2 * ARRIVAL_MARGIN_S
+        before = [(int(v.knowledge.unknown_mask.sum()), len(v.legs)) for v in vehicles]
+        for k, a in enumerate(attempts):
+            status = RoundStatus.BARRIER if a.barrier else RoundStatus.PATH
+            plan = (a.vehicle.pos, *a.route)
+            spent = elapsed if k == 0 else 0.0
+            record = RoundRecord(
+                flight.round, 0, 0, status, math.nan, None, None, spent, plan, a.note
+            )
+            flight.record(record, (a.vehicle,))
+            flight.each(a.vehicle, fly_attempt_by, a, opens, check)
+        flight.settle()
+        if flight.decision is not None:
+            return
+        if before == [(int(v.knowledge.unknown_mask.sum()), len(v.legs)) for v in vehicles]:
+            raise AuditError(f"round {flight.round} of the fleet's path search flew nothing")
+        _surface(flight, (opens, opens + flight.fleet.window))
+
+
+def _surface(flight: FleetFlight, window: tuple[float, float]) -> None:
+    """Every vehicle on the surface where it is at the window's opening, exchanging by radio
+    (or not), and the pooled knowledge's decision, if any."""
+    vehicles = flight.vehicles
+    t = window[0]
+    for v in vehicles:
+        v.clock = t
+    kept = len(vehicles) == 1 or bool(flight.comms.random() >= flight.fleet.comms_loss)
+    if kept:
+        pool(vehicles, flight.seabed)
+    names = tuple(v.asset.name for v in vehicles)
+    legs = tuple(len(v.legs) for v in vehicles)
+    places = tuple(v.pos for v in vehicles)
+    flight.surfacings.append(Surfacing(t, places[0], window, names, kept, legs, places))
+    if kept and (corridor := known_corridor(vehicles[0].knowledge)) is not None:
+        flight.decide(Decision(t, Outcome.CORRIDOR, None, corridor))
+    elif any(v.proves_no_passage() for v in vehicles):
+        flight.decide(Decision(t, Outcome.NO_PASSAGE))

@@ -1,0 +1,124 @@
+"""The fleet's path search: vehicles attempting at once from the corners, surfacing in place."""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+
+from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
+from recon_opt.fleet.general import run_general_fleet_mission
+from recon_opt.fleet.path_search import Attempt, fly_attempt_by, launches
+from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, FleetVehicle
+from recon_opt.mission.loop import MissionConfig, run_mission
+from recon_opt.models import Outcome, Phase, ReconInputError, Seabed
+from recon_opt.models.fleet import DEFAULT_SPEED_MPS, Asset
+from recon_opt.models.sensor import Sensing, Sensor
+from recon_opt.world.seabed import random_seabed
+from recon_opt.world.terrain import random_mined_seabed
+
+PATHS = MissionConfig(search="paths")
+
+
+@pytest.mark.parametrize(
+    ("n", "k", "cells"),
+    [
+        (20, 1, [(0, 0)]),
+        (20, 2, [(0, 0), (19, 19)]),
+        (10, 4, [(0, 0), (9, 9), (0, 9), (9, 0)]),
+        (10, 5, [(0, 0), (9, 9), (0, 9), (9, 0), (0, 4)]),
+    ],
+)
+def test_vehicles_are_launched_at_the_corners(n: int, k: int, cells: list[tuple[int, int]]) -> None:
+    assert launches(n, k) == cells
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+@pytest.mark.parametrize("loss", [0.0, 0.5])
+@pytest.mark.parametrize("seed", range(4))
+def test_random_seabeds_get_the_right_outcome_and_surface_in_place(
+    seed: int, loss: float, k: int
+) -> None:
+    """The mission's audit checks the outcome against the truth and each vehicle where it
+    surfaced, inside the window; each surfacing lists every vehicle's own place."""
+    seabed = random_seabed(14, 0.55, 2.0, seed)
+    fleet = FleetConfig.identical(k, comms_loss=loss)
+    log = run_fleet_mission(seabed, fleet, MissionConfig(seed=seed, search="paths"))
+    assert log.outcome in (Outcome.CORRIDOR, Outcome.NO_PASSAGE)
+    assert log.method == "paths+barrier"
+    for s in log.surfacings:
+        assert len(s.places) == k
+        assert s.window[0] == pytest.approx(s.time_s)
+
+
+def _row_map(n: int = 10, row: int = 5) -> Seabed:
+    """Complex everywhere but one flat row: the corridor."""
+    flat = np.zeros((n, n), dtype=bool)
+    flat[row, :] = True
+    return Seabed(flat)
+
+
+def test_two_vehicles_find_a_lone_corridor_sooner_than_one() -> None:
+    seabed = _row_map()
+    one = run_mission(seabed, PATHS)
+    log = run_fleet_mission(seabed, FleetConfig.identical(2), PATHS)
+    assert one.outcome is log.outcome is Outcome.CORRIDOR
+    assert log.makespan_s < one.distance_m / DEFAULT_SPEED_MPS
+
+
+TAIL = {11: (3206.7, {2: 2096.3, 3: 1335.3}), 12: (4877.6, {2: 3377.7, 3: 2284.8})}
+"""Seabeds without a passage where the fleet of rounds planned after the lawnmower is slower
+than one vehicle (flat 0.55, correlation 2): per seed, one vehicle's makespan on the defaults
+(s), and the path-search fleets' by size."""
+
+
+@pytest.mark.parametrize("seed", sorted(TAIL))
+def test_the_fleet_of_paths_is_faster_than_one_vehicle_on_the_tail(seed: int) -> None:
+    seabed = random_seabed(20, 0.55, 2.0, seed)
+    alone, fleets = TAIL[seed]
+    one = run_mission(seabed, MissionConfig(seed=seed))
+    assert one.outcome is Outcome.NO_PASSAGE
+    assert one.distance_m / DEFAULT_SPEED_MPS == pytest.approx(alone, abs=0.1)
+    for k, makespan in fleets.items():
+        cfg = MissionConfig(seed=seed, search="paths")
+        log = run_fleet_mission(seabed, FleetConfig.identical(k), cfg)
+        assert log.outcome is Outcome.NO_PASSAGE
+        assert log.makespan_s == pytest.approx(makespan, abs=0.1)
+        assert log.makespan_s < 0.7 * alone
+
+
+def test_an_attempt_stops_by_the_deadline() -> None:
+    """A leg that would end after the deadline is flown only as far as the time allows."""
+    seabed = Seabed(np.ones((10, 10), dtype=bool))
+    v = FleetVehicle(seabed, Asset("auv1"), (0, 0), threading.Event())
+    route = ((0, 9),)
+    attempt = Attempt(v, route, ((5, 5),), False, Phase.PLAN, "")
+    deadline = 400.0
+    fly_attempt_by(attempt, deadline, barrier_check=True)
+    assert v.clock <= deadline - ARRIVAL_MARGIN_S
+    assert 0 < v.pos[1] < 9
+
+
+def _general_fleet() -> object:
+    truth = random_mined_seabed(12, (0.5, 0.2, 0.1, 0.2), 2.0, 3, mine_density=(0.01,) * 4)
+    sensing = Sensing(Sensor.default(), (0.01,) * 4)
+    return run_general_fleet_mission(truth, sensing, FleetConfig.identical(2), PATHS)
+
+
+def _lawnmower_first() -> object:
+    cfg = MissionConfig(search="paths", phase1="lawnmower")
+    return run_fleet_mission(random_seabed(10, seed=1), FleetConfig.identical(2), cfg)
+
+
+@pytest.mark.parametrize(
+    ("run", "message"),
+    [
+        (_lawnmower_first, "a fleet's path search flies from the launch: phase 1 'none' or"),
+        (_general_fleet, "a fleet whose sonar errs plans its rounds as a team"),
+    ],
+)
+def test_bad_settings_are_refused(run: Callable[[], object], message: str) -> None:
+    with pytest.raises(ReconInputError, match=message):
+        run()
