@@ -68,6 +68,7 @@ from recon_opt.models import (
     Seabed,
     anchor_spacing,
 )
+from recon_opt.models.acoustic import Message, Modem
 from recon_opt.models.fleet import (
     DEFAULT_ENDURANCE_M,
     Asset,
@@ -106,6 +107,9 @@ class FleetConfig:
         period.
     comms_loss
         Chance that a surfacing exchange fails, in [0, 1]; default 0.
+    modem
+        Acoustic messages between surfacings (:mod:`~recon_opt.fleet.acoustic`), for a fleet
+        flying the path search; default None: vehicles share only on the surface.
     surfacing
         False: the baseline of vehicles that never surface together — each flies its piece of
         the lawnmower, the rest of it, then the single-vehicle mission on what it alone
@@ -118,6 +122,7 @@ class FleetConfig:
     window_s: float | None = None
     comms_loss: float = 0.0
     surfacing: bool = True
+    modem: Modem | None = None
 
     def __post_init__(self) -> None:
         assets = tuple(self.assets)
@@ -145,6 +150,10 @@ class FleetConfig:
             raise ReconInputError(f"comms loss must be a chance in [0, 1], got {loss!r}")
         if not isinstance(self.surfacing, bool):
             raise ReconInputError(f"surfacing must be true or false, got {self.surfacing!r}")
+        if self.modem is not None and not (isinstance(self.modem, Modem) and self.surfacing):
+            raise ReconInputError(
+                f"acoustic messages need a Modem and a fleet that surfaces, got {self.modem!r}"
+            )
         if not self.surfacing and loss > 0:
             raise ReconInputError(
                 f"comms loss {loss!r} needs surfacing: vehicles that never surface exchange nothing"
@@ -222,6 +231,11 @@ class FleetFlight:
         self.paths = cfg.search == "paths"
         """Whether the fleet flies the path search (:mod:`~recon_opt.fleet.path_search`), from
         launches along row 0, else the lawnmower and team rounds from each piece's start."""
+        if fleet.modem is not None and not self.paths:
+            raise ReconInputError(
+                "acoustic messages are flown by the fleet's path search: search 'paths', got "
+                f"{cfg.search!r}"
+            )
         k_all = len(fleet.assets)
         starts = launches(n, k_all) if self.paths else [share[0] for share in self.shares]
         self.vehicles = [
@@ -236,6 +250,8 @@ class FleetFlight:
         self.rounds: list[tuple[float, RoundRecord]] = []
         self.round = 0
         self.decision: Decision | None = None
+        self.messages: list[Message] = []
+        """The acoustic messages, at every receiver, in the order they were read."""
         self.origin = 0.0
         """When the first window opens (the lawnmower's end); the others follow every period."""
 
@@ -249,7 +265,7 @@ class FleetFlight:
         endurance or the stop."""
         try:
             if not self.fleet.surfacing:
-                return self._never_surface()
+                return _never_surface(self)
             if self.paths:
                 fly_fleet_paths(self)
                 assert self.decision is not None
@@ -285,24 +301,6 @@ class FleetFlight:
             self.each(v, lawnmower, v, share)
         self.settle()
         return place, window
-
-    def _never_surface(self) -> Outcome:
-        """The baseline without rendezvous: each vehicle flies a single-vehicle mission of its
-        own, its lawnmower piece first; the first decision ends the fleet."""
-
-        def solo(v: FleetVehicle, k: int) -> None:
-            flight = _Solo(self, v, () if self.paths else whole_lawnmower(self.shares, k))
-            outcome, corridor = flight.fly()
-            v.attempts = flight.attempts
-            if outcome is Outcome.INTERRUPTED:
-                raise StoppedError
-            if outcome is not Outcome.ENDURANCE:
-                self.decide(Decision(v.clock, outcome, k, corridor))
-
-        for k, v in enumerate(self.vehicles):
-            self.each(v, solo, v, k)
-        self.settle()
-        return Outcome.ENDURANCE if self.decision is None else self.decision.outcome
 
     def _window(
         self, place: Cell, routes: Sequence[Sequence[Cell]], lead: float
@@ -505,6 +503,26 @@ class FleetFlight:
             self.on_round(record)
 
 
+def _never_surface(fleet: FleetFlight) -> Outcome:
+    """The baseline without rendezvous: each vehicle flies a single-vehicle mission of its own
+    (its lawnmower piece first, unless it flies the path search from the launch); the first
+    decision ends the fleet."""
+
+    def solo(v: FleetVehicle, k: int) -> None:
+        flight = _Solo(fleet, v, () if fleet.paths else whole_lawnmower(fleet.shares, k))
+        outcome, corridor = flight.fly()
+        v.attempts = flight.attempts
+        if outcome is Outcome.INTERRUPTED:
+            raise StoppedError
+        if outcome is not Outcome.ENDURANCE:
+            fleet.decide(Decision(v.clock, outcome, k, corridor))
+
+    for k, v in enumerate(fleet.vehicles):
+        fleet.each(v, solo, v, k)
+    fleet.settle()
+    return Outcome.ENDURANCE if fleet.decision is None else fleet.decision.outcome
+
+
 def run_fleet_mission(
     seabed: Seabed,
     fleet: FleetConfig,
@@ -544,26 +562,30 @@ def run_fleet_mission(
     return log
 
 
-def fleet_config(config: MissionConfig | None) -> MissionConfig:
+def fleet_config(config: MissionConfig | None, one_look_decides: bool = True) -> MissionConfig:
     """The config a fleet flies: ``config`` (default :class:`MissionConfig()`) at the fixed
-    confidence, every leg flown to its end (its legs are timed for its rendezvous), the
-    lawnmower first (its rounds are planned on the survey's hypotheses); a rule a fleet cannot
-    take, phase 1 ``none`` among them, is a :class:`ReconInputError`."""
+    confidence.  The path search (:mod:`~recon_opt.fleet.path_search`) where the single vehicle
+    would fly it (:meth:`MissionConfig.flies_paths`, ``one_look_decides`` as there) and phase 1
+    allows, from the launch; else team rounds, every leg flown to its end (its legs are timed
+    for its rendezvous), the lawnmower first (its rounds are planned on the survey's
+    hypotheses).  A rule a fleet cannot take is a :class:`ReconInputError`."""
     fixed = FIXED_BARRIER_RULES["confidence_learning"]
-    if config is not None and config.search == "paths":
+    config = config or MissionConfig()
+    auto = config.search == "auto" and config.phase1 != "lawnmower"
+    if auto and config.flies_paths(one_look_decides):
+        config = replace(config, search="paths")
+    if config.search == "paths":
         if config.phase1 == "lawnmower":
             raise ReconInputError(
                 "a fleet's path search flies from the launch: phase 1 'none' or 'auto', got "
                 "'lawnmower'"
             )
         return replace(config, confidence_learning=fixed, phase1="none")
-    if config is not None and config.phase1 == "none":
+    if config.phase1 == "none":
         raise ReconInputError(
             f"a fleet flies the lawnmower first (its rounds are planned): phase 1 {config.phase1!r}"
         )
-    cfg = replace(
-        config or MissionConfig(), confidence_learning=fixed, leg_stop="end", phase1="lawnmower"
-    )
+    cfg = replace(config, confidence_learning=fixed, leg_stop="end", phase1="lawnmower")
     if cfg.planner == "greedy":
         raise ReconInputError("a fleet is planned as a team: planner auto, mip or heuristic")
     if cfg.horizon_m is not None:
@@ -588,7 +610,7 @@ def flown_log(flight: FleetFlight, began: float) -> FleetLog:
     """Fly ``flight`` and return its log (not yet audited); ``began`` is when it was set up
     (:func:`time.perf_counter`)."""
     outcome = flight.fly()
-    return fleet_log(
+    log = fleet_log(
         flight.vehicles,
         flight.surfacings,
         [r for _, r in flight.rounds],
@@ -597,3 +619,5 @@ def flown_log(flight: FleetFlight, began: float) -> FleetLog:
         flight.cfg,
         time.perf_counter() - began,
     )
+    end = flight.decision.time_s if flight.decision is not None else math.inf
+    return replace(log, messages=tuple(m for m in flight.messages if m.time_s <= end))

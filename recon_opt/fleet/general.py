@@ -158,7 +158,7 @@ def run_general_fleet_mission(
             "a fleet whose sonar errs plans its rounds as a team: search 'plan' or 'auto', got "
             "'paths'"
         )
-    cfg = fleet_config(config)
+    cfg = fleet_config(config, one_look_decides=False)
     flight = _GeneralFleetFlight(truth, sensing, fleet, cfg, on_round, stop or threading.Event())
     log = flown_log(flight, began)
     decision = flight.decision

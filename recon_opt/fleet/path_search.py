@@ -26,17 +26,21 @@ the others only at the next surfacing (docs/studies/fleet_paths.md).
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
-from dataclasses import dataclass
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
-from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, FleetVehicle, pool
+from recon_opt.fleet.acoustic import Channel
+from recon_opt.fleet.pieces import share_out
+from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, DecidedError, FleetVehicle, pool
 from recon_opt.mission.audit import AuditError
 from recon_opt.mission.paths import path_step
 from recon_opt.models import Cell, CellState, Knowledge, Outcome, Phase, RoundRecord, RoundStatus
 from recon_opt.models.fleet import Decision, Surfacing
-from recon_opt.world.corridors import known_corridor
+from recon_opt.world.corridors import corners, known_corridor
 from recon_opt.world.survey import cells_along
 
 if TYPE_CHECKING:
@@ -121,11 +125,50 @@ def attempt_alone(v: FleetVehicle, barrier_check: bool) -> Attempt:
     return Attempt(v, attempt.route, attempt.corridor.cells, False, phase, note)
 
 
-def fly_attempt_by(attempt: Attempt, deadline: float, barrier_check: bool) -> None:
+def round_attempts(vehicles: Sequence[FleetVehicle], barrier_check: bool) -> list[Attempt]:
+    """The round's attempts: each vehicle's own (:func:`attempt_alone`), and where several
+    chose the same candidate, its route shared out among them
+    (:func:`~recon_opt.fleet.pieces.share_out`); a vehicle left without a piece waits."""
+    own = [attempt_alone(v, barrier_check) for v in vehicles]
+    groups: dict[tuple[bool, tuple[Cell, ...]], list[int]] = {}
+    for i, a in enumerate(own):
+        groups.setdefault((a.barrier, a.cells), []).append(i)
+    out = []
+    for members in groups.values():
+        base = own[members[0]]
+        if len(members) == 1 or not base.route:
+            out += [own[i] for i in members]
+            continue
+        along = base.phase is Phase.CONFIRM
+        cells = _cells_on(base.route) if along else list(base.route)
+        share = share_out(
+            cells,
+            [vehicles[i].pos for i in members],
+            [vehicles[i].asset.speed_mps for i in members],
+            vehicles[0].seabed.cell_m,
+        )
+        for i, piece in zip(members, share.pieces, strict=True):
+            if piece:
+                route = tuple(corners(list(piece))) if along else piece
+                note = f"{own[i].note}, shared: {len(piece)} of {len(cells)} cells"
+                out.append(replace(base, vehicle=vehicles[i], route=route, note=note))
+    return out
+
+
+def _cells_on(route: Sequence[Cell]) -> list[Cell]:
+    """The cells a route's legs touch, in the order it touches them."""
+    seen: dict[Cell, None] = {route[0]: None}
+    for a, b in itertools.pairwise(route):
+        for c in sorted(cells_along([a, b]), key=lambda c: math.dist(c, a)):
+            seen.setdefault(c, None)
+    return list(seen)
+
+
+def fly_attempt_by(attempt: Attempt, deadline: float, barrier_check: bool) -> Iterator[None]:
     """Fly ``attempt`` until it fails (where the failure is seen, with the vehicle's
     ``leg_stop`` ``"find"``); then the vehicle's next rounds alone (:func:`attempt_alone`)
     while time is left; each leg only as far as the vehicle can fly by ``deadline`` (less the
-    margin)."""
+    margin).  A step after each leg flown."""
     v = attempt.vehicle
     while True:
         for target in attempt.route:
@@ -133,7 +176,9 @@ def fly_attempt_by(attempt: Attempt, deadline: float, barrier_check: bool) -> No
                 break
             if attempt.barrier and v.knowledge.at(target) is not CellState.UNKNOWN:
                 continue
-            if not _fly_by(v, target, attempt, deadline):
+            arrived = _fly_by(v, target, attempt, deadline)
+            yield
+            if not arrived:
                 return
         if not attempt.failed(v.knowledge) or v.clock >= deadline - 2 * ARRIVAL_MARGIN_S:
             return
@@ -162,13 +207,17 @@ def fly_fleet_paths(flight: FleetFlight) -> None:
     decision."""
     vehicles = flight.vehicles
     check = flight.cfg.barrier_check
+    modem = flight.fleet.modem
+    channel = None if modem is None else Channel(modem, vehicles, flight.cfg.seed)
+    if channel is not None:
+        flight.messages = channel.log
     pool(vehicles, flight.seabed)
     while flight.decision is None:
         flight.round += 1
         for v in vehicles:
             v.round = flight.round
         began = time.perf_counter()
-        attempts = [attempt_alone(v, check) for v in vehicles]
+        attempts = round_attempts(vehicles, check)
         elapsed = time.perf_counter() - began
         opens = max(a.vehicle.clock + a.seconds for a in attempts) + 2 * ARRIVAL_MARGIN_S
         before = [(int(v.knowledge.unknown_mask.sum()), len(v.legs)) for v in vehicles]
@@ -180,13 +229,46 @@ def fly_fleet_paths(flight: FleetFlight) -> None:
                 flight.round, 0, 0, status, math.nan, None, None, spent, plan, a.note
             )
             flight.record(record, (a.vehicle,))
-            flight.each(a.vehicle, fly_attempt_by, a, opens, check)
+        steps = [(a.vehicle, fly_attempt_by(a, opens, check)) for a in attempts]
+        if channel is None:
+            for v, step in steps:
+                flight.each(v, _all_of, step)
+        else:
+            _interleaved(flight, channel, steps)
         flight.settle()
         if flight.decision is not None:
             return
         if before == [(int(v.knowledge.unknown_mask.sum()), len(v.legs)) for v in vehicles]:
             raise AuditError(f"round {flight.round} of the fleet's path search flew nothing")
         _surface(flight, (opens, opens + flight.fleet.window))
+
+
+def _all_of(steps: Iterator[None]) -> None:
+    for _ in steps:
+        pass
+
+
+def _interleaved(
+    flight: FleetFlight, channel: Channel, steps: list[tuple[FleetVehicle, Iterator[None]]]
+) -> None:
+    """Fly every vehicle's steps in the order of their clocks, each merging the messages sent
+    to it before its next leg and sending what it observed, until all are done or one decides
+    (the others are cut at its time by :meth:`FleetFlight.settle`)."""
+    index = {id(v): k for k, v in enumerate(flight.vehicles)}
+    active = list(steps)
+    while active:
+        v, step = min(active, key=lambda s: s[0].clock)
+        k = index[id(v)]
+        try:
+            channel.deliver(k)
+            next(step)
+        except StopIteration:
+            active.remove((v, step))
+        except DecidedError as decided:
+            channel.post(k)
+            flight.decide(Decision(v.clock, decided.outcome, k, decided.corridor))
+            return
+        channel.post(k)
 
 
 def _surface(flight: FleetFlight, window: tuple[float, float]) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from recon_opt.models.acoustic import Message
 from recon_opt.models.corridor import Corridor
 from recon_opt.models.errors import ReconInputError
 from recon_opt.models.grid import Cell
@@ -171,6 +172,8 @@ class FleetLog:
     risk
         In the general world (SPEC §9), the risk account of what the deciding vehicle knew
         (the first vehicle's without a decision by one); None in the two-class world.
+    messages
+        With acoustic messages, each message's fate at each receiver until the decision.
     """
 
     method: str
@@ -184,6 +187,7 @@ class FleetLog:
     observed_fraction: float
     wall_time_s: float = 0.0
     risk: RiskReport | None = None
+    messages: tuple[Message, ...] = ()
 
     @property
     def distance_m(self) -> float:

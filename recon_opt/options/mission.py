@@ -580,7 +580,7 @@ def _check_path_search(args: argparse.Namespace) -> None:
 
 def _check_phase1(args: argparse.Namespace) -> None:
     """With ``--phase1 none``, refuse what flies planned rounds (which need the survey
-    columns): ``--search plan``, a planner named, another objective, a fleet."""
+    columns): ``--search plan``, a planner named, another objective."""
     if args.phase1 != "none":
         return
     _refuse(
@@ -588,10 +588,6 @@ def _check_phase1(args: argparse.Namespace) -> None:
         (args.search == "plan", "--search plan: planned rounds need the survey columns"),
         (args.planner is not None, "--planner: it asks for planned rounds"),
         (args.objective != "coverage", "--objective: it asks for planned rounds"),
-        (
-            (args.vehicles != 1 or args.fleet is not None) and args.search != "paths",
-            "a fleet but with --search paths: it plans its rounds as a team",
-        ),
     )
 
 

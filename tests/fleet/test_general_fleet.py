@@ -35,9 +35,10 @@ MIX = (0.45, 0.25, 0.15, 0.15)
 @pytest.mark.parametrize(("seed", "k"), fast_first([(s, k) for s in range(4) for k in (2, 3)], 2))
 def test_the_two_class_fleet_flies_as_before(seed: int, k: int) -> None:
     """Two classes, a perfect sensor and today's mines: every vehicle flies the two-class
-    fleet's legs, to the same outcome at the same time."""
+    fleet's legs (of team rounds, as a general fleet plans), to the same outcome at the same
+    time."""
     truth = random_mined_seabed(14, (0.55, 0.0, 0.0, 0.45), 2.0, seed, mine_density=TODAYS_MINES)
-    cfg = MissionConfig(seed=seed)
+    cfg = MissionConfig(seed=seed, search="plan")
     today = run_fleet_mission(truth.seabed, FleetConfig.identical(k), cfg)
     general = run_general_fleet_mission(
         truth, Sensing(Sensor.perfect(), TODAYS_MINES), FleetConfig.identical(k), cfg

@@ -1,9 +1,9 @@
-"""The fleet study's tail: seabeds where a fleet was slower than one vehicle (seed 11 and 12,
-flat 0.55, correlation 2, no passage), now flown with the single vehicle's barrier rules
-(weighed and routed by expected distance). Their numbers are fixed: a change that moves them
-shows here. The one vehicle flies the lawnmower first, as the fleet does (a fleet plans its
-rounds on the survey's hypotheses); without phase 1 it is faster than two vehicles on both
-seabeds and than three on seed 11."""
+"""The fleet study's tail for a fleet of team rounds (``search="plan"``): seabeds where a fleet
+was slower than one vehicle (seed 11 and 12, flat 0.55, correlation 2, no passage), flown with
+the single vehicle's barrier rules (weighed and routed by expected distance). Their numbers are
+fixed: a change that moves them shows here. The one vehicle flies the lawnmower first, as this
+fleet does (it plans its rounds on the survey's hypotheses); the path-search fleet from the
+launch is in tests/fleet/test_path_search.py."""
 
 from __future__ import annotations
 
@@ -31,7 +31,8 @@ def test_a_fleet_is_faster_than_one_vehicle_on_the_tail(seed: int) -> None:
     assert one.outcome is Outcome.NO_PASSAGE
     assert one.distance_m / DEFAULT_SPEED_MPS == pytest.approx(alone, abs=0.1)
     for k, makespan in fleets.items():
-        log = run_fleet_mission(seabed, FleetConfig.identical(k), MissionConfig(seed=seed))
+        cfg = MissionConfig(seed=seed, search="plan")
+        log = run_fleet_mission(seabed, FleetConfig.identical(k), cfg)
         assert log.outcome is Outcome.NO_PASSAGE
         assert log.makespan_s == pytest.approx(makespan, abs=0.1)
         assert log.makespan_s < 0.75 * alone

@@ -141,7 +141,6 @@ BAD_ARGV = [
         ["--search", "paths", "--vehicles", "2", "--max-risk", "0.05"],
         "--search paths cannot be given with a fleet in the general world",
     ),
-    (["--phase1", "none", "--vehicles", "2"], "--phase1 none cannot be given with a fleet but"),
 ]
 
 

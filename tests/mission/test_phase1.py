@@ -119,9 +119,11 @@ def test_a_sonar_that_errs_refuses_it() -> None:
             run_general_mission(truth, Sensing(Sensor.default(), rho), cfg)
 
 
-def test_a_fleet_refuses_it() -> None:
-    with pytest.raises(ReconInputError, match="a fleet flies the lawnmower first"):
-        run_fleet_mission(random_seabed(10, seed=1), FleetConfig.identical(2), NONE)
+def test_a_fleet_flies_it_with_the_path_search() -> None:
+    """A fleet flies no lawnmower before its path search; team rounds need the columns."""
+    log = run_fleet_mission(random_seabed(10, seed=1), FleetConfig.identical(2), NONE)
+    assert log.method.startswith("paths")
+    assert all(leg.phase is not Phase.SURVEY for v in log.vehicles for leg in v.legs)
 
 
 BAD_ARGV = [
@@ -129,7 +131,6 @@ BAD_ARGV = [
     (["--phase1", "none", "--search", "plan"], "--phase1 none cannot be given with --search plan"),
     (["--phase1", "none", "--planner", "auto"], "--phase1 none cannot be given with --planner"),
     (["--phase1", "none", "--objective", "mf"], "--phase1 none cannot be given with --objective"),
-    (["--phase1", "none", "--vehicles", "2"], "--phase1 none cannot be given with a fleet"),
     (
         ["--phase1", "none", "--time-limit", "5"],
         "these settings ask for planned rounds: time_limit",

@@ -76,13 +76,13 @@ def test_bad_options_exit_2(
 
 
 def test_a_fleet_flies_the_fixed_barrier_rules() -> None:
-    """A fleet flies barriers nearest first at fixed odds and confidence, whatever its
-    configuration names: the planner's defaults fly the same fleet mission as the fixed
-    rules."""
+    """A fleet of team rounds flies barriers nearest first at fixed odds and confidence,
+    whatever its configuration names: the planner's defaults fly the same fleet mission as the
+    fixed rules."""
     sb = random_seabed(10, 0.5, 2.0, 1)
     fleet = FleetConfig.identical(2)
-    fixed = run_fleet_mission(sb, fleet, MissionConfig(**FIXED_BARRIER_RULES))
-    default = run_fleet_mission(sb, fleet, MissionConfig())
+    fixed = run_fleet_mission(sb, fleet, MissionConfig(search="plan", **FIXED_BARRIER_RULES))
+    default = run_fleet_mission(sb, fleet, MissionConfig(search="plan"))
     assert default.makespan_s == fixed.makespan_s
     assert [v.legs for v in default.vehicles] == [v.legs for v in fixed.vehicles]
 
