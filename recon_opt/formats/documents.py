@@ -475,6 +475,17 @@ def fleet_log_to_dict(log: FleetLog, replay: Document | None = None) -> Document
             }
             for s in log.surfacings
         ],
+        "messages": log.message_fates,
+        "message_log": [
+            {
+                "time_s": m.time_s,
+                "sender": m.sender,
+                "receiver": m.receiver,
+                "cell": list(m.cell),
+                "fate": m.fate,
+            }
+            for m in log.messages
+        ],
         "round_log": _rounds(log.rounds),
         "replay": replay,
     }

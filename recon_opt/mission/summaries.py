@@ -8,6 +8,7 @@ from collections.abc import Sequence
 from recon_opt.formats.tables import table
 from recon_opt.mission.certify import Certificate
 from recon_opt.models import Cell, Knowledge, MissionLog, Outcome, Phase, RoundStatus, Seabed
+from recon_opt.models.acoustic import MESSAGE_FATES
 from recon_opt.models.fleet import FleetLog, Surfacing
 from recon_opt.models.risk_report import RiskReport
 from recon_opt.world.swath import Swath
@@ -174,6 +175,13 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
         f"rounds      {len(log.rounds)} planned, {counted(log.replans, 'replan')}; planning "
         f"{log.planning_time_s:.1f} s; {len(log.surfacings)} rendezvous ({lost} exchanges lost)"
     )
+    if log.messages:
+        fates = log.message_fates
+        lines.append(
+            "messages    acoustic: "
+            + ", ".join(f"{fates[fate]} {fate}" for fate in MESSAGE_FATES)
+            + " (counted at each receiver)"
+        )
     lines.append(
         f"observed    {log.observed_fraction:.1%} of the area; "
         f"wall time {_seconds(log.wall_time_s)}"

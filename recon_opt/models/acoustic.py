@@ -41,11 +41,10 @@ class Modem:
     loss: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("range_m", "per_minute"):
+        for name, what in (("range_m", "range (m)"), ("per_minute", "messages per minute")):
             value = getattr(self, name)
             ok = isinstance(value, int | float) and not isinstance(value, bool)
             if not (ok and math.isfinite(value) and value > 0):
-                what = name.replace("_", " ")
                 raise ReconInputError(f"modem {what} must be a positive number, got {value!r}")
         loss = self.loss
         if not (isinstance(loss, int | float) and not isinstance(loss, bool) and 0 <= loss <= 1):

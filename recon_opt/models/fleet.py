@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from recon_opt.models.acoustic import Message
+from recon_opt.models.acoustic import MESSAGE_FATES, Message
 from recon_opt.models.corridor import Corridor
 from recon_opt.models.errors import ReconInputError
 from recon_opt.models.grid import Cell
@@ -188,6 +188,12 @@ class FleetLog:
     wall_time_s: float = 0.0
     risk: RiskReport | None = None
     messages: tuple[Message, ...] = ()
+
+    @property
+    def message_fates(self) -> dict[str, int]:
+        """How many acoustic messages met each fate of
+        :data:`~recon_opt.models.acoustic.MESSAGE_FATES`, counted at each receiver."""
+        return {fate: sum(m.fate == fate for m in self.messages) for fate in MESSAGE_FATES}
 
     @property
     def distance_m(self) -> float:

@@ -46,6 +46,7 @@ if TYPE_CHECKING:
     from recon_opt.formats.area import AreaLaid
     from recon_opt.formats.zones import ZonesLaid
     from recon_opt.mission.loop import MissionConfig
+    from recon_opt.models.acoustic import Modem
     from recon_opt.models.classes import MinedSeabed
     from recon_opt.models.sensor import Sensing
     from recon_opt.options.replay import MissionSpec
@@ -90,6 +91,10 @@ FLIGHT_OPTIONS = (
     "window",
     "comms_loss",
     "never_surface",
+    "acoustic",
+    "modem_range",
+    "modem_rate",
+    "modem_loss",
     *GENERAL_OPTIONS,
 )
 """The options that say what to fly: a replay takes them all from its log."""
@@ -348,6 +353,7 @@ def _globe(p: argparse.ArgumentParser) -> None:
 
 def _fleet_options(p: argparse.ArgumentParser) -> None:
     """The fleet's group: ``--vehicles`` or ``--fleet``, the windows, losses, the baseline."""
+    from recon_opt.models.acoustic import DEFAULT_MODEM_RANGE_M, DEFAULT_MODEM_RATE
     from recon_opt.models.fleet import DEFAULT_RENDEZVOUS_EVERY_S
 
     g = fleet_args(
@@ -369,6 +375,35 @@ def _fleet_options(p: argparse.ArgumentParser) -> None:
         help="chance that a surfacing exchange fails, seeded by --planner-seed (default 0)",
     )
     g.add_argument(
+        "--acoustic",
+        action=argparse.BooleanOptionalAction,
+        default=False,
+        help="acoustic messages between surfacings: each vehicle sends every observed cell's "
+        "class to the vehicles in range (the path search's fleet)",
+    )
+    g.add_argument(
+        "--modem-range",
+        type=float,
+        default=None,
+        metavar="M",
+        help=f"metres an acoustic message reaches (default {DEFAULT_MODEM_RANGE_M:g})",
+    )
+    g.add_argument(
+        "--modem-rate",
+        type=float,
+        default=None,
+        metavar="N",
+        help=f"acoustic messages a vehicle sends per minute (default {DEFAULT_MODEM_RATE:g})",
+    )
+    g.add_argument(
+        "--modem-loss",
+        type=float,
+        default=None,
+        metavar="P",
+        help="chance that an acoustic message in range is lost, seeded by --planner-seed "
+        "(default 0)",
+    )
+    g.add_argument(
         "--never-surface",
         action=argparse.BooleanOptionalAction,
         default=False,
@@ -382,6 +417,7 @@ _FLEET_ONLY = (
     ("--window", "window", None),
     ("--comms-loss", "comms_loss", 0.0),
     ("--never-surface", "never_surface", False),
+    ("--acoustic", "acoustic", False),
 )
 """The options only a fleet takes: flag, name and default."""
 
@@ -407,13 +443,14 @@ def fleet_of(args: argparse.Namespace, sonar_range_m: float) -> FleetConfig | No
         return None
     if args.baseline is not None:
         raise ReconInputError("--baseline flies one vehicle: it cannot be given with a fleet")
-    if args.never_surface and (given := _given(args, _FLEET_ONLY[:3])):
+    if args.never_surface and (given := _given(args, (*_FLEET_ONLY[:3], _FLEET_ONLY[4]))):
         raise ReconInputError(f"--never-surface has no rendezvous: {given[0]} cannot be given")
     settings = {
         "rendezvous_every_s": args.rendezvous_every,
         "window_s": args.window,
         "comms_loss": args.comms_loss,
         "surfacing": not args.never_surface,
+        "modem": modem_of(args),
     }
     if args.fleet is not None:
         for option in ("endurance", "sonar_range"):
@@ -422,6 +459,26 @@ def fleet_of(args: argparse.Namespace, sonar_range_m: float) -> FleetConfig | No
                 raise ReconInputError(f"{flag} is per vehicle in the fleet file, not on --fleet")
         return FleetConfig(read_fleet(args.fleet), **settings)
     return FleetConfig.identical(args.vehicles, args.endurance, sonar_range_m, **settings)
+
+
+_MODEM = (
+    ("--modem-range", "modem_range", "range_m"),
+    ("--modem-rate", "modem_rate", "per_minute"),
+    ("--modem-loss", "modem_loss", "loss"),
+)
+"""The modem's options: flag, name and the :class:`~recon_opt.models.acoustic.Modem` field."""
+
+
+def modem_of(args: argparse.Namespace) -> Modem | None:
+    """The acoustic modem the arguments ask for (``--acoustic``), or None."""
+    from recon_opt.models.acoustic import Modem
+
+    tuned = {field: getattr(args, name) for _, name, field in _MODEM}
+    if not args.acoustic:
+        if given := [flag for flag, name, _ in _MODEM if getattr(args, name) is not None]:
+            raise ReconInputError(f"{given[0]} tunes the acoustic modem: it needs --acoustic")
+        return None
+    return Modem(**{field: value for field, value in tuned.items() if value is not None})
 
 
 def _narrowest_sonar(args: argparse.Namespace, fleet: FleetConfig, side_m: float) -> float:
@@ -600,8 +657,8 @@ def _refuse(option: str, *clashes: tuple[bool, str]) -> None:
 
 def _barrier_rules(args: argparse.Namespace, fleet: bool) -> dict[str, Any]:
     """The barrier route, weigh and confidence learning the arguments give (those not given are
-    the planner's defaults); a fleet weighs every candidate at the fixed confidence, and
-    refuses a learning one."""
+    the planner's defaults); a fleet weighs every candidate at the fixed confidence
+    (:func:`~recon_opt.fleet.flight.fleet_config`), and refuses a learning one."""
     from recon_opt.mission.proofs import FIXED_BARRIER_RULES
 
     given = {k: getattr(args, k) for k in FIXED_BARRIER_RULES if getattr(args, k) is not None}
@@ -614,7 +671,7 @@ def _barrier_rules(args: argparse.Namespace, fleet: bool) -> dict[str, Any]:
             f"{given['confidence_learning']} cannot be given with --vehicles or --fleet "
             f"(a fleet's is {fixed})"
         )
-    return {**given, "confidence_learning": fixed}
+    return given
 
 
 def _check_endurance(endurance_m: float, seabed: Seabed, phase1: str) -> None:

@@ -46,6 +46,7 @@ from recon_opt.models import (
     check_sonar_range,
     predated_sonar_range,
 )
+from recon_opt.models.acoustic import Modem
 from recon_opt.models.checks import check_seed
 from recon_opt.models.classes import MinedSeabed
 from recon_opt.models.fleet import DEFAULT_ENDURANCE_M, Asset, FleetLog
@@ -242,6 +243,9 @@ def _fleet_from_dict(doc: object, predated_sonar_m: float) -> FleetConfig:
             for a in assets
         )
         settings = {k: v for k, v in doc.items() if k != "assets"}
+        modem = settings.get("modem")
+        if isinstance(modem, dict):
+            settings["modem"] = Modem(**modem)
         return FleetConfig(vehicles, **settings)
     except (TypeError, ReconInputError) as exc:
         raise ReconInputError(f"field 'replay.fleet': {exc}") from None

@@ -37,7 +37,7 @@ def fleet_rows(rows: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
 
 def fleet_label(row: dict[str, Any]) -> str:
     """How a row's fleet reads in the table: ``2 vehicles``, ``3 vehicles, loss 0.3``,
-    ``2 never surfacing``, or the fleet file's name."""
+    ``2 vehicles, acoustic``, ``2 never surfacing``, or the fleet file's name."""
     loss = row.get("comms_loss") or 0.0
     if row.get("fleet") is not None:
         who = Path(str(row["fleet"])).name
@@ -46,7 +46,9 @@ def fleet_label(row: dict[str, Any]) -> str:
         who = f"{k} vehicle" + ("s" if k > 1 else "")
     if row.get("never_surface"):
         return who.replace("vehicles", "never surfacing")
-    return who + (f", loss {loss:g}" if loss else "")
+    return (
+        who + (f", loss {loss:g}" if loss else "") + (", acoustic" if row.get("acoustic") else "")
+    )
 
 
 def _ratios(rows: list[dict[str, Any]]) -> dict[str, list[tuple[dict[str, Any], float, float]]]:
@@ -68,7 +70,8 @@ def _ratios(rows: list[dict[str, Any]]) -> dict[str, list[tuple[dict[str, Any], 
 def fleet_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:
     """The fleets table: per fleet and kind of seabed (all, with a corridor, without), the
     right outcomes, the makespan and its ratio to one vehicle's, the distance ratio, the
-    rendezvous and the exchanges lost (``markdown``: as the README has it)."""
+    seabeds where the fleet is more than 5 % slower than one vehicle, the rendezvous and the
+    exchanges lost (``markdown``: as the README has it)."""
     rows = fleet_rows(rows)
     errors: dict[str, int] = defaultdict(int)
     for r in rows:
@@ -82,6 +85,7 @@ def fleet_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:
         "makespan h (median)",
         "× one vehicle's makespan (median / p90)",
         "× one vehicle's distance (median / p90)",
+        "> 5 % slower (worst ×)",
         "rendezvous (median)",
         "exchanges lost",
         "errors",
@@ -110,6 +114,7 @@ def fleet_table(rows: Iterable[dict[str, Any]], markdown: bool = False) -> str:
                     f"{median(r['makespan_s'] for r in rs) / 3600:.2f}",
                     f"{median(span):.2f} / {p90(span):.2f}",
                     f"{median(dist):.2f} / {p90(dist):.2f}",
+                    f"{sum(x > 1.05 for x in span)} ({max(span):.2f})",
                     f"{median(int(r.get('rendezvous') or 0) for r in rs):.0f}",
                     f"{lost} of {met}" if met else "",
                     errors[label] if kind == "all" else "",

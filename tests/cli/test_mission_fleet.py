@@ -107,6 +107,16 @@ def test_mission_fleet_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
         (["--vehicles", "2", "--objective", "mf"], "coverage objective"),
         (["--vehicles", "2", "--confidence-learning", "0.5"], "--confidence-learning 0.5 cannot"),
         (["--fleet", "missing.toml"], "fleet file 'missing.toml' does not exist"),
+        (["--acoustic"], "--acoustic needs a fleet"),
+        (["--vehicles", "2", "--modem-range", "900"], "--modem-range tunes the acoustic modem"),
+        (["--vehicles", "2", "--acoustic", "--modem-range", "0"], "modem range (m) must be"),
+        (
+            ["--vehicles", "2", "--acoustic", "--modem-rate", "-1"],
+            "modem messages per minute must be",
+        ),
+        (["--vehicles", "2", "--acoustic", "--modem-loss", "2"], "modem loss must be a chance"),
+        (["--vehicles", "2", "--acoustic", "--never-surface"], "no rendezvous: --acoustic"),
+        (["--vehicles", "2", "--acoustic", "--search", "plan"], "flown by the fleet's path"),
     ],
 )
 def test_bad_fleet_options(
