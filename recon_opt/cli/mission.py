@@ -12,7 +12,13 @@ from typing import Any
 from recon_opt.cli.shared import INTERRUPTED_EXIT, dumps, figure_arg, save_map, use_agg
 from recon_opt.models import ReconInputError, RoundRecord
 
-__all__ = ["FLEET_JSON_KEYS", "GENERAL_JSON_KEYS", "JSON_KEYS", "add_parser"]
+__all__ = [
+    "FLEET_JSON_KEYS",
+    "FLEET_ONLY_JSON_KEYS",
+    "GENERAL_JSON_KEYS",
+    "JSON_KEYS",
+    "add_parser",
+]
 
 JSON_KEYS = (
     "outcome",
@@ -29,6 +35,8 @@ JSON_KEYS = (
 )
 """The keys of ``mission --json`` (a public contract), from the log's document."""
 FLEET_JSON_KEYS = ("makespan_s", "vehicles", "rendezvous")
+FLEET_ONLY_JSON_KEYS = ("messages",)
+"""The keys ``mission --json`` adds for a fleet alone: its acoustic messages by fate."""
 """The keys ``mission --json`` has for a fleet and for one vehicle alike (a public contract):
 one vehicle's makespan is its distance at the cruise speed, its ``vehicles`` one entry, its
 ``rendezvous`` none."""
@@ -221,7 +229,7 @@ def run(args: argparse.Namespace) -> int:
         extra = {"oracle_distance_m": None if oracle is None else oracle.distance_m}
         if args.replay is not None:
             extra["replay_matches"] = not changed
-        keys = JSON_KEYS + (FLEET_JSON_KEYS if is_fleet else ())
+        keys = JSON_KEYS + (FLEET_JSON_KEYS + FLEET_ONLY_JSON_KEYS if is_fleet else ())
         keys += GENERAL_JSON_KEYS if spec.truth is not None else ()
         fields = {k: doc[k] for k in keys}
         if is_fleet:

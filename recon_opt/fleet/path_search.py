@@ -9,7 +9,9 @@ round:
 - every vehicle takes the single vehicle's round (:func:`~recon_opt.mission.paths.path_step`)
   from where it is, on the knowledge pooled at the last surfacing (each on its own after an
   exchange lost): an attempt flown along or probed, or a barrier check; vehicles at different
-  places attempt different candidates, the likeliest paths being pulled towards each;
+  places attempt different candidates, the likeliest paths being pulled towards each, and
+  vehicles that chose the same one share its route out in pieces
+  (:func:`~recon_opt.fleet.pieces.share_out`);
 - each flies its attempt and, once the attempt fails (a cell of its corridor complex, of its
   barrier flat), takes its next round alone, on what it knows, as far as the time allows;
 - every vehicle surfaces where it is when the longest of the round's first attempts would end
@@ -17,11 +19,12 @@ round:
   is lost with ``comms_loss``.  Kept, the pooled knowledge decides (a corridor of cells seen
   flat by the fleet, or no passage proven) or starts the next round.
 
-A vehicle's own observations decide too, the moment they do, as in every fleet.  The vehicles
-are launched at the corners (:func:`launches`) and the fleet plans its first round at the
-launch, every vehicle on the surface there.  Shared pieces of one candidate (each vehicle a
-run of it, flown from its nearer end) were tried and found slower: a failed piece is known to
-the others only at the next surfacing (docs/studies/fleet_paths.md).
+A vehicle's own observations decide too, the moment they do, as in every fleet, and with a
+modem (:mod:`~recon_opt.fleet.acoustic`) what reaches it by message.  The vehicles are launched
+at the corners (:func:`launches`) and the fleet plans its first round at the launch, every
+vehicle on the surface there.  Sharing one candidate among every vehicle each round was tried
+and is slower (a failed piece is known to the others only at the next surfacing;
+docs/studies/fleet_paths.md).
 """
 
 from __future__ import annotations
