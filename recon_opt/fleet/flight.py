@@ -257,7 +257,8 @@ class FleetFlight:
 
     def _vehicle(self, asset: Asset, start: Cell, k: int) -> FleetVehicle:
         """The fleet's ``k``-th vehicle, ``asset``, launched at ``start``."""
-        return FleetVehicle(self.seabed, asset, start, self.stop, self.spacing)
+        leg_stop = self.cfg.leg_stop
+        return FleetVehicle(self.seabed, asset, start, self.stop, self.spacing, leg_stop)
 
     # ----------------------------------------------------------------- the mission
     def fly(self) -> Outcome:

@@ -14,10 +14,11 @@ round:
   (:func:`~recon_opt.fleet.pieces.share_out`);
 - each flies its attempt and, once the attempt fails (a cell of its corridor complex, of its
   barrier flat), takes its next round alone, on what it knows, as far as the time allows;
-- every vehicle surfaces where it is when the longest of the round's first attempts would end
-  flown whole (the window's opening): vehicles on the surface talk by radio, and the exchange
-  is lost with ``comms_loss``.  Kept, the pooled knowledge decides (a corridor of cells seen
-  flat by the fleet, or no passage proven) or starts the next round.
+- every vehicle surfaces where it is when the middle of the round's first attempts would end
+  flown whole (the later of two; the window's opening), those not yet done cut short there:
+  vehicles on the surface talk by radio, and the exchange is lost with ``comms_loss``.  Kept,
+  the pooled knowledge decides (a corridor of cells seen flat by the fleet, or no passage
+  proven) or starts the next round, which takes up what was cut short.
 
 A vehicle's own observations decide too, the moment they do, as in every fleet, and with a
 modem (:mod:`~recon_opt.fleet.acoustic`) what reaches it by message.  The vehicles are launched
@@ -29,10 +30,12 @@ docs/studies/fleet_paths.md).
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
+import statistics
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
@@ -167,11 +170,16 @@ def _cells_on(route: Sequence[Cell]) -> list[Cell]:
     return list(seen)
 
 
-def fly_attempt_by(attempt: Attempt, deadline: float, barrier_check: bool) -> Iterator[None]:
+def fly_attempt_by(
+    attempt: Attempt,
+    deadline: float,
+    barrier_check: bool,
+    taken: Callable[[Attempt], None] = lambda _: None,
+) -> Iterator[None]:
     """Fly ``attempt`` until it fails (where the failure is seen, with the vehicle's
-    ``leg_stop`` ``"find"``); then the vehicle's next rounds alone (:func:`attempt_alone`)
-    while time is left; each leg only as far as the vehicle can fly by ``deadline`` (less the
-    margin).  A step after each leg flown."""
+    ``leg_stop`` ``"find"``); then the vehicle's next rounds alone (:func:`attempt_alone`,
+    each passed to ``taken``) while time is left; each leg only as far as the vehicle can fly
+    by ``deadline`` (less the margin).  A step after each leg flown."""
     v = attempt.vehicle
     while True:
         for target in attempt.route:
@@ -186,6 +194,7 @@ def fly_attempt_by(attempt: Attempt, deadline: float, barrier_check: bool) -> It
         if not attempt.failed(v.knowledge) or v.clock >= deadline - 2 * ARRIVAL_MARGIN_S:
             return
         attempt = attempt_alone(v, barrier_check)
+        taken(attempt)
 
 
 def _fly_by(v: FleetVehicle, target: Cell, attempt: Attempt, deadline: float) -> bool:
@@ -222,17 +231,13 @@ def fly_fleet_paths(flight: FleetFlight) -> None:
         began = time.perf_counter()
         attempts = round_attempts(vehicles, check)
         elapsed = time.perf_counter() - began
-        opens = max(a.vehicle.clock + a.seconds for a in attempts) + 2 * ARRIVAL_MARGIN_S
+        ends = [a.vehicle.clock + a.seconds for a in attempts]
+        opens = statistics.median_high(ends) + 2 * ARRIVAL_MARGIN_S
         before = [(int(v.knowledge.unknown_mask.sum()), len(v.legs)) for v in vehicles]
         for k, a in enumerate(attempts):
-            status = RoundStatus.BARRIER if a.barrier else RoundStatus.PATH
-            plan = (a.vehicle.pos, *a.route)
-            spent = elapsed if k == 0 else 0.0
-            record = RoundRecord(
-                flight.round, 0, 0, status, math.nan, None, None, spent, plan, a.note
-            )
-            flight.record(record, (a.vehicle,))
-        steps = [(a.vehicle, fly_attempt_by(a, opens, check)) for a in attempts]
+            _record(flight, a, elapsed if k == 0 else 0.0)
+        alone = functools.partial(_record, flight, alone=True)
+        steps = [(a.vehicle, fly_attempt_by(a, opens, check, alone)) for a in attempts]
         if channel is None:
             for v, step in steps:
                 flight.each(v, _all_of, step)
@@ -244,6 +249,16 @@ def fly_fleet_paths(flight: FleetFlight) -> None:
         if before == [(int(v.knowledge.unknown_mask.sum()), len(v.legs)) for v in vehicles]:
             raise AuditError(f"round {flight.round} of the fleet's path search flew nothing")
         _surface(flight, (opens, opens + flight.fleet.window))
+
+
+def _record(flight: FleetFlight, a: Attempt, seconds: float = 0.0, alone: bool = False) -> None:
+    """Keep ``a`` as a round's record of its vehicle (``alone``: taken after its round's
+    attempt failed), planned in ``seconds``."""
+    status = RoundStatus.BARRIER if a.barrier else RoundStatus.PATH
+    note = f"{a.note}, alone after a failure" if alone else a.note
+    plan = (a.vehicle.pos, *a.route)
+    record = RoundRecord(flight.round, 0, 0, status, math.nan, None, None, seconds, plan, note)
+    flight.record(record, (a.vehicle,))
 
 
 def _all_of(steps: Iterator[None]) -> None:

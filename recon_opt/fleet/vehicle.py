@@ -64,12 +64,21 @@ class FleetVehicle(AUV):
         The stop flag.
     spacing
         Its survey columns' anchors this many cells apart along runs of flat cells.
+    leg_stop
+        As :class:`~recon_opt.mission.vehicle.AUV`'s: ``"find"`` stops a leg where what it
+        flies for is decided; default ``"end"`` (team rounds time every leg whole).
     """
 
     def __init__(
-        self, seabed: Seabed, asset: Asset, start: Cell, stop: threading.Event, spacing: int = 1
+        self,
+        seabed: Seabed,
+        asset: Asset,
+        start: Cell,
+        stop: threading.Event,
+        spacing: int = 1,
+        leg_stop: str = "end",
     ):
-        super().__init__(seabed, asset.endurance_m, start, stop, asset.sonar_range_m)
+        super().__init__(seabed, asset.endurance_m, start, stop, asset.sonar_range_m, leg_stop)
         self.asset = asset
         self.launch = start
         self.clock = 0.0

@@ -68,7 +68,7 @@ def test_two_vehicles_find_a_lone_corridor_sooner_than_one() -> None:
     assert log.makespan_s < one.distance_m / DEFAULT_SPEED_MPS
 
 
-TAIL = {11: (3206.7, {2: 2096.3, 3: 1335.3}), 12: (4877.6, {2: 3370.7, 3: 2284.8})}
+TAIL = {11: (3206.7, {2: 2099.3, 3: 1194.4}), 12: (4877.6, {2: 3370.7, 3: 1900.3})}
 """Seabeds without a passage where the fleet of rounds planned after the lawnmower is slower
 than one vehicle (flat 0.55, correlation 2): per seed, one vehicle's makespan on the defaults
 (s), and the path-search fleets' by size."""
