@@ -35,11 +35,11 @@ JSON_KEYS = (
 )
 """The keys of ``mission --json`` (a public contract), from the log's document."""
 FLEET_JSON_KEYS = ("makespan_s", "vehicles", "rendezvous")
-FLEET_ONLY_JSON_KEYS = ("messages",)
-"""The keys ``mission --json`` adds for a fleet alone: its acoustic messages by fate."""
 """The keys ``mission --json`` has for a fleet and for one vehicle alike (a public contract):
 one vehicle's makespan is its distance at the cruise speed, its ``vehicles`` one entry, its
 ``rendezvous`` none."""
+FLEET_ONLY_JSON_KEYS = ("messages",)
+"""The keys ``mission --json`` adds for a fleet alone: its acoustic messages by fate."""
 GENERAL_JSON_KEYS = ("risk", "mines_detected", "missed_mines", "contacts")
 """The keys ``mission --json`` adds in the general world (a public contract)."""
 
@@ -153,7 +153,7 @@ def _one_vehicle(log: Any) -> dict[str, Any]:
     vehicle = {"name": "auv", "distance_m": log.distance_m, "legs": len(log.legs)}
     return {
         "makespan_s": log.distance_m / DEFAULT_SPEED_MPS,
-        "vehicles": [{**vehicle, "replans": len(log.replans)}],
+        "vehicles": [{**vehicle, "replans": len(log.replans), "idle_s": 0.0}],
         "rendezvous": [],
         "flown_phase1": log.flown_phase1,
     }
@@ -234,7 +234,7 @@ def run(args: argparse.Namespace) -> int:
         fields = {k: doc[k] for k in keys}
         if is_fleet:
             fields["vehicles"] = [
-                {k: v[k] for k in ("name", "distance_m", "legs", "replans")}
+                {k: v[k] for k in ("name", "distance_m", "legs", "replans", "idle_s")}
                 for v in doc["vehicles"]
             ]
         else:

@@ -70,6 +70,12 @@ class Channel:
                 sent.append((t, cell))
         self.posted[k] = len(v.legs)
 
+    def pooled(self) -> None:
+        """The fleet has pooled what it knows: every message sent so far is read (it would
+        tell nothing), unlogged."""
+        for k in range(len(self.vehicles)):
+            self.read[k] = [len(sent) for sent in self.sent]
+
     def deliver(self, k: int) -> None:
         """Vehicle ``k`` merges what was sent to it up to its clock; raise
         :class:`~recon_opt.fleet.vehicle.DecidedError` if what it then knows decides."""

@@ -221,23 +221,24 @@ class FleetFlight:
         self.seabed, self.fleet, self.cfg = seabed, fleet, cfg
         self.on_round, self.stop = on_round, stop
         self.spacing = anchor_spacing(cfg.anchor_spacing_m, seabed.cell_m)
-        self.shares = fleet_shares(n, [a.speed_mps for a in fleet.assets])
+        self.paths = cfg.search == "paths"
+        """Whether the fleet flies the path search (:mod:`~recon_opt.fleet.path_search`) from
+        launches at the corners, else the lawnmower shared and team rounds."""
+        speeds = [a.speed_mps for a in fleet.assets]
+        self.shares = () if self.paths else fleet_shares(n, speeds)
         for a in fleet.assets:
             if a.start is not None and not (a.start[0] < n and a.start[1] < n):
                 raise ReconInputError(
                     f"vehicle {a.name!r}: start {list(a.start)} is outside the {n}x{n} grid"
                 )
         waters = Waters.of(seabed.no_fly, n)
-        self.paths = cfg.search == "paths"
-        """Whether the fleet flies the path search (:mod:`~recon_opt.fleet.path_search`), from
-        launches along row 0, else the lawnmower and team rounds from each piece's start."""
         if fleet.modem is not None and not self.paths:
             raise ReconInputError(
-                "acoustic messages are flown by the fleet's path search: search 'paths', got "
-                f"{cfg.search!r}"
+                "acoustic messages are flown by the fleet's path search, and this fleet flies "
+                "team rounds: search 'plan', phase 1 'lawnmower' or a setting that asks for "
+                "planned rounds"
             )
-        k_all = len(fleet.assets)
-        starts = launches(n, k_all) if self.paths else [share[0] for share in self.shares]
+        starts = launches(n, len(speeds)) if self.paths else [s[0] for s in self.shares]
         self.vehicles = [
             self._vehicle(a, a.start or waters.nearest_flyable(start), k)
             for k, (a, start) in enumerate(zip(fleet.assets, starts, strict=True))
@@ -321,15 +322,23 @@ class FleetFlight:
         for v in self.vehicles:
             if v.pos != place or v.clock > window[1] - ARRIVAL_MARGIN_S + 1e-6:
                 raise AuditError(f"{v.asset.name} missed the rendezvous at {place} in {window}")
-        t = max(window[0], *(v.clock for v in self.vehicles))
+        self.exchange(max(window[0], *(v.clock for v in self.vehicles)), place, window)
+
+    def exchange(
+        self, t: float, place: Cell, window: tuple[float, float], places: tuple[Cell, ...] = ()
+    ) -> bool:
+        """Every vehicle on the surface at time ``t`` in ``window`` (at ``place``, or each at
+        its own of ``places``), exchanging what it knows unless the exchange is lost; whether
+        it was kept."""
         for v in self.vehicles:
             v.clock = t
-        exchanged = len(self.vehicles) == 1 or bool(self.comms.random() >= self.fleet.comms_loss)
-        if exchanged:
+        kept = len(self.vehicles) == 1 or bool(self.comms.random() >= self.fleet.comms_loss)
+        if kept:
             pool(self.vehicles, self.seabed)
         names = tuple(v.asset.name for v in self.vehicles)
         legs = tuple(len(v.legs) for v in self.vehicles)
-        self.surfacings.append(Surfacing(t, place, window, names, exchanged, legs))
+        self.surfacings.append(Surfacing(t, place, window, names, kept, legs, places))
+        return kept
 
     def each(self, v: FleetVehicle, flight: Callable[..., None], *args: Any) -> None:
         """Fly one vehicle, ``flight(*args)``, until the next rendezvous or until what it

@@ -101,7 +101,7 @@ def fleet_log(
         decided = plan.starts[name][-1] + plan.durations[name][-1] if plan.starts[name] else 0.0
     elif decision is not None:
         first = timed[0][0]
-        decided = plan.starts[first][marks[-1][first]]
+        decided = plan.starts[first][marks[-1][first]] if marks else decision.time_s
     else:
         decided = plan.makespan if math.isfinite(plan.makespan) else 0.0
     corridor = decision.corridor if decision is not None else None

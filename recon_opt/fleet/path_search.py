@@ -44,8 +44,9 @@ from recon_opt.fleet.pieces import share_out
 from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, DecidedError, FleetVehicle, pool
 from recon_opt.mission.audit import AuditError
 from recon_opt.mission.paths import path_step
+from recon_opt.mission.vehicle import EnduranceSpentError
 from recon_opt.models import Cell, CellState, Knowledge, Outcome, Phase, RoundRecord, RoundStatus
-from recon_opt.models.fleet import Decision, Surfacing
+from recon_opt.models.fleet import Decision
 from recon_opt.world.corridors import corners, known_corridor
 from recon_opt.world.survey import cells_along
 
@@ -156,7 +157,8 @@ def round_attempts(vehicles: Sequence[FleetVehicle], barrier_check: bool) -> lis
         for i, piece in zip(members, share.pieces, strict=True):
             if piece:
                 route = tuple(corners(list(piece))) if along else piece
-                note = f"{own[i].note}, shared: {len(piece)} of {len(cells)} cells"
+                part = f", shared: {len(piece)} of its {len(cells)} cells"
+                note = own[i].note + (part if len(piece) < len(cells) else "")
                 out.append(replace(base, vehicle=vehicles[i], route=route, note=note))
     return out
 
@@ -224,12 +226,17 @@ def fly_fleet_paths(flight: FleetFlight) -> None:
     if channel is not None:
         flight.messages = channel.log
     pool(vehicles, flight.seabed)
+    _pooled_decision(flight, 0.0)
+    spent: set[int] = set()
     while flight.decision is None:
+        flying = [v for k, v in enumerate(vehicles) if k not in spent]
+        if not flying:
+            raise EnduranceSpentError
         flight.round += 1
         for v in vehicles:
             v.round = flight.round
         began = time.perf_counter()
-        attempts = round_attempts(vehicles, check)
+        attempts = round_attempts(flying, check)
         elapsed = time.perf_counter() - began
         ends = [a.vehicle.clock + a.seconds for a in attempts]
         opens = statistics.median_high(ends) + 2 * ARRIVAL_MARGIN_S
@@ -238,17 +245,13 @@ def fly_fleet_paths(flight: FleetFlight) -> None:
             _record(flight, a, elapsed if k == 0 else 0.0)
         alone = functools.partial(_record, flight, alone=True)
         steps = [(a.vehicle, fly_attempt_by(a, opens, check, alone)) for a in attempts]
-        if channel is None:
-            for v, step in steps:
-                flight.each(v, _all_of, step)
-        else:
-            _interleaved(flight, channel, steps)
+        spent |= _interleaved(flight, channel, steps)
         flight.settle()
         if flight.decision is not None:
             return
         if before == [(int(v.knowledge.unknown_mask.sum()), len(v.legs)) for v in vehicles]:
             raise AuditError(f"round {flight.round} of the fleet's path search flew nothing")
-        _surface(flight, (opens, opens + flight.fleet.window))
+        _surface(flight, (opens, opens + flight.fleet.window), channel)
 
 
 def _record(flight: FleetFlight, a: Attempt, seconds: float = 0.0, alone: bool = False) -> None:
@@ -261,49 +264,57 @@ def _record(flight: FleetFlight, a: Attempt, seconds: float = 0.0, alone: bool =
     flight.record(record, (a.vehicle,))
 
 
-def _all_of(steps: Iterator[None]) -> None:
-    for _ in steps:
-        pass
-
-
 def _interleaved(
-    flight: FleetFlight, channel: Channel, steps: list[tuple[FleetVehicle, Iterator[None]]]
-) -> None:
+    flight: FleetFlight, channel: Channel | None, steps: list[tuple[FleetVehicle, Iterator[None]]]
+) -> set[int]:
     """Fly every vehicle's steps in the order of their clocks, each merging the messages sent
-    to it before its next leg and sending what it observed, until all are done or one decides
-    (the others are cut at its time by :meth:`FleetFlight.settle`)."""
+    to it before its next leg (with a ``channel``) and sending what it observed, until all are
+    done, or each has reached the earliest decision (a vehicle's, the others then cut at its
+    time by :meth:`FleetFlight.settle`); the vehicles whose endurance is spent (they fly no
+    more)."""
     index = {id(v): k for k, v in enumerate(flight.vehicles)}
-    active = list(steps)
+    active, spent = list(steps), set()
     while active:
         v, step = min(active, key=lambda s: s[0].clock)
+        decided = flight.decision
+        if decided is not None and v.clock >= decided.time_s:
+            break
         k = index[id(v)]
         try:
-            channel.deliver(k)
+            if channel is not None:
+                channel.deliver(k)
             next(step)
         except StopIteration:
             active.remove((v, step))
-        except DecidedError as decided:
+        except EnduranceSpentError:
+            active.remove((v, step))
+            spent.add(k)
+        except DecidedError as found:
+            active.remove((v, step))
+            flight.decide(Decision(v.clock, found.outcome, k, found.corridor))
+        if channel is not None:
             channel.post(k)
-            flight.decide(Decision(v.clock, decided.outcome, k, decided.corridor))
-            return
-        channel.post(k)
+    return spent
 
 
-def _surface(flight: FleetFlight, window: tuple[float, float]) -> None:
-    """Every vehicle on the surface where it is at the window's opening, exchanging by radio
-    (or not), and the pooled knowledge's decision, if any."""
+def _pooled_decision(flight: FleetFlight, t: float) -> None:
+    """Decide at ``t`` if what the first vehicle knows (the pooled knowledge) holds a corridor
+    seen flat, or if any vehicle's proves no passage."""
     vehicles = flight.vehicles
-    t = window[0]
-    for v in vehicles:
-        v.clock = t
-    kept = len(vehicles) == 1 or bool(flight.comms.random() >= flight.fleet.comms_loss)
-    if kept:
-        pool(vehicles, flight.seabed)
-    names = tuple(v.asset.name for v in vehicles)
-    legs = tuple(len(v.legs) for v in vehicles)
-    places = tuple(v.pos for v in vehicles)
-    flight.surfacings.append(Surfacing(t, places[0], window, names, kept, legs, places))
-    if kept and (corridor := known_corridor(vehicles[0].knowledge)) is not None:
+    if (corridor := known_corridor(vehicles[0].knowledge)) is not None:
         flight.decide(Decision(t, Outcome.CORRIDOR, None, corridor))
     elif any(v.proves_no_passage() for v in vehicles):
         flight.decide(Decision(t, Outcome.NO_PASSAGE))
+
+
+def _surface(flight: FleetFlight, window: tuple[float, float], channel: Channel | None) -> None:
+    """Every vehicle on the surface where it is at the window's opening, exchanging by radio
+    (or not), and the pooled knowledge's decision, if any; a kept exchange leaves the messages
+    not yet read with nothing to tell."""
+    places = tuple(v.pos for v in flight.vehicles)
+    if flight.exchange(window[0], places[0], window, places):
+        if channel is not None:
+            channel.pooled()
+        _pooled_decision(flight, window[0])
+    elif any(v.proves_no_passage() for v in flight.vehicles):
+        flight.decide(Decision(window[0], Outcome.NO_PASSAGE))

@@ -458,11 +458,14 @@ def fleet_log_to_dict(log: FleetLog, replay: Document | None = None) -> Document
                 "distance_m": v.distance_m,
                 "legs": len(v.legs),
                 "replans": len(v.replans),
+                "idle_s": idle,
                 "distance_by_phase_m": v.distance_by_phase(),
                 "leg_log": _legs(v.legs, starts),
                 "round_log": _rounds(v.rounds),
             }
-            for a, v, starts in zip(log.assets, log.vehicles, log.leg_starts, strict=True)
+            for a, v, starts, idle in zip(
+                log.assets, log.vehicles, log.leg_starts, log.idle_s, strict=True
+            )
         ],
         "rendezvous": [
             {

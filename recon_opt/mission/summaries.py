@@ -172,7 +172,8 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
         lines += risk_lines(log.risk, log.outcome)
     lost = sum(not s.exchanged for s in log.surfacings)
     lines.append(
-        f"rounds      {len(log.rounds)} planned, {counted(log.replans, 'replan')}; planning "
+        f"rounds      {len({r.round for r in log.rounds})} planned, "
+        f"{counted(log.replans, 'replan')}; planning "
         f"{log.planning_time_s:.1f} s; {len(log.surfacings)} rendezvous ({lost} exchanges lost)"
     )
     if log.messages:
@@ -194,10 +195,12 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
             round(v.distance_m / 1000, 2),
             len(v.legs),
             len(v.replans),
+            f"{idle / 60:.1f}",
         ]
-        for a, v in zip(log.assets, log.vehicles, strict=True)
+        for a, v, idle in zip(log.assets, log.vehicles, log.idle_s, strict=True)
     ]
-    lines += ["", table(["vehicle", "m/s", "sonar m", "km", "legs", "replans"], rows)]
+    head = ["vehicle", "m/s", "sonar m", "km", "legs", "replans", "idle min"]
+    lines += ["", table(head, rows)]
     if log.surfacings:
         meets = [
             [f"{s.time_s / 60:.1f}", _where(s), "yes" if s.exchanged else "lost"]

@@ -190,6 +190,15 @@ class FleetLog:
     messages: tuple[Message, ...] = ()
 
     @property
+    def idle_s(self) -> tuple[float, ...]:
+        """Per vehicle, the seconds before the decision it did not fly: waiting for a window
+        with its work done, or done before the others."""
+        return tuple(
+            max(0.0, self.makespan_s - v.distance_m / a.speed_mps)
+            for a, v in zip(self.assets, self.vehicles, strict=True)
+        )
+
+    @property
     def message_fates(self) -> dict[str, int]:
         """How many acoustic messages met each fate of
         :data:`~recon_opt.models.acoustic.MESSAGE_FATES`, counted at each receiver."""

@@ -168,28 +168,28 @@ def _search_arg(p: argparse.ArgumentParser) -> None:
         choices=SEARCHES,
         default=MissionConfig().search,
         help="how phase 2 looks for a corridor: rounds planned on hypotheses by --planner "
-        "(plan, the paper's loop), the likeliest paths attempted in turn, each chosen again "
-        "after a failure (paths; one vehicle), or auto (default): the paths for one vehicle "
-        "when one look decides a cell and no option only planned rounds take is given "
-        "(--planner, --objective, --confidence, --time-limit, ...), planned rounds otherwise",
+        "(plan, the paper's loop; a fleet's team rounds), the likeliest paths attempted in "
+        "turn, each chosen again after a failure (paths; a fleet's vehicles all at once, "
+        "surfacing in place), or auto (default): the paths when one look decides a cell and "
+        "no option only planned rounds take is given (--planner, --objective, --confidence, "
+        "--time-limit, a fleet's --rendezvous-every, ...), planned rounds otherwise",
     )
     p.add_argument(
         "--leg-stop",
         choices=LEG_STOPS,
         default=MissionConfig().leg_stop,
         help="where a leg that decides a barrier check or a corridor's attempt ends: where the "
-        "deciding cell is seen (find, default) or at the leg's end (end); a fleet flies every "
-        "leg to its end",
+        "deciding cell is seen (find, default) or at the leg's end (end); a fleet's team rounds "
+        "fly every leg to its end",
     )
     p.add_argument(
         "--phase1",
         choices=PHASE1_SETTINGS,
         default=MissionConfig().phase1,
         help="what phase 1 flies: the coarse lawnmower (lawnmower), nothing (none: the rounds "
-        "start at the launch; the path search only, one vehicle) or auto (default): nothing "
-        "before the path search where one look decides a cell, the lawnmower before planned "
-        "rounds, a sensor that errs, a fleet and a baseline; the oracles the mission is "
-        "compared with fly the same",
+        "start at the launch; the path search only) or auto (default): nothing before the "
+        "path search where one look decides a cell, the lawnmower before planned rounds, a "
+        "sensor that errs and a baseline; the oracles the mission is compared with fly the same",
     )
 
 
@@ -560,11 +560,18 @@ def _config_of(args: argparse.Namespace, sonar: float, seed: int, fleet: bool) -
         phase3_order=args.phase3_order,
         sonar_range_m=sonar,
         anchor_spacing_m=args.anchor_spacing,
-        search="plan" if args.search == "auto" and args.planner is not None else args.search,
+        search="plan" if args.search == "auto" and _asks_for_rounds(args, fleet) else args.search,
         leg_stop=args.leg_stop,
         phase1=args.phase1,
         **_barrier_rules(args, fleet),
     )
+
+
+def _asks_for_rounds(args: argparse.Namespace, fleet: bool) -> bool:
+    """Whether the arguments ask ``--search auto`` for planned rounds: ``--planner`` given at
+    all, or a fleet's ``--rendezvous-every`` (the period of team rounds' windows; a fleet's
+    path search surfaces when its attempts say)."""
+    return args.planner is not None or (fleet and args.rendezvous_every is not None)
 
 
 def _replayed(args: argparse.Namespace) -> MissionSpec:

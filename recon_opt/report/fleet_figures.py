@@ -61,7 +61,7 @@ def draw_fleet(log: FleetLog, ax: Axes) -> Axes:
                 )
         if v.legs:
             x, y = cell_xy([v.legs[0].start], n, side)
-            ax.scatter(x, y, marker="o", s=60, c=colour, edgecolors="black", zorder=6)
+            ax.scatter(x, y, marker="o", s=60, c=colour, edgecolors="black", zorder=8)
     for s in log.surfacings:
         x, y = cell_xy(list(dict.fromkeys(s.where)), n, side)
         face = "gold" if s.exchanged else "white"

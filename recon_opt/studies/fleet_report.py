@@ -37,7 +37,8 @@ def fleet_rows(rows: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
 
 def fleet_label(row: dict[str, Any]) -> str:
     """How a row's fleet reads in the table: ``2 vehicles``, ``3 vehicles, loss 0.3``,
-    ``2 vehicles, acoustic``, ``2 never surfacing``, or the fleet file's name."""
+    ``2 vehicles, acoustic``, ``2 vehicles, team rounds`` (``search = "plan"``),
+    ``2 never surfacing``, or the fleet file's name."""
     loss = row.get("comms_loss") or 0.0
     if row.get("fleet") is not None:
         who = Path(str(row["fleet"])).name
@@ -46,9 +47,10 @@ def fleet_label(row: dict[str, Any]) -> str:
         who = f"{k} vehicle" + ("s" if k > 1 else "")
     if row.get("never_surface"):
         return who.replace("vehicles", "never surfacing")
-    return (
-        who + (f", loss {loss:g}" if loss else "") + (", acoustic" if row.get("acoustic") else "")
-    )
+    extras = [f"loss {loss:g}"] if loss else []
+    extras += ["acoustic"] if row.get("acoustic") else []
+    extras += ["team rounds"] if row.get("search") == "plan" else []
+    return ", ".join([who, *extras])
 
 
 def _ratios(rows: list[dict[str, Any]]) -> dict[str, list[tuple[dict[str, Any], float, float]]]:

@@ -30,7 +30,8 @@ def test_mission_vehicles_json_figure_and_replay(
     for key in ("outcome", "distance_m", "makespan_s", "vehicles", "rendezvous", "rounds"):
         assert key in doc
     assert [v["name"] for v in doc["vehicles"]] == ["auv1", "auv2"]
-    assert set(doc["vehicles"][0]) == {"name", "distance_m", "legs", "replans"}
+    assert set(doc["vehicles"][0]) == {"name", "distance_m", "legs", "replans", "idle_s"}
+    assert all(0 <= v["idle_s"] <= doc["makespan_s"] for v in doc["vehicles"])
     assert doc["distance_m"] == pytest.approx(sum(v["distance_m"] for v in doc["vehicles"]))
     assert set(doc["rendezvous"][0]) >= {"time_s", "place", "who", "exchanged"}
     assert fig.read_bytes().startswith(b"\x89PNG")
@@ -124,3 +125,24 @@ def test_bad_fleet_options(
 ) -> None:
     assert main(["mission", "--n", "8", *extra]) == 2
     assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("extra", "search"),
+    [
+        ([], "paths"),
+        (["--rendezvous-every", "900"], "auto"),
+        (["--search", "plan"], "auto"),
+        (["--phase1", "lawnmower"], "auto"),
+    ],
+)
+def test_a_fleet_flies_the_path_search_unless_asked_for_team_rounds(
+    extra: list[str], search: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``--rendezvous-every`` (the period of team rounds' windows), ``--search plan`` and the
+    lawnmower ask for team rounds; a fleet's method names its search."""
+    argv = ["mission", "--n", "8", "--seed", "2", "--vehicles", "2", "--time-limit", "0.2"]
+    if search == "paths":
+        argv = argv[:-2]
+    assert main([*argv, *extra, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["method"].startswith(search)

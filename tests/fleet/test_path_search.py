@@ -14,9 +14,10 @@ from recon_opt.fleet.path_search import Attempt, fly_attempt_by, launches
 from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, FleetVehicle
 from recon_opt.mission.loop import MissionConfig, run_mission
 from recon_opt.models import Outcome, Phase, ReconInputError, Seabed
+from recon_opt.models.acoustic import Modem
 from recon_opt.models.fleet import DEFAULT_SPEED_MPS, Asset
 from recon_opt.models.sensor import Sensing, Sensor
-from recon_opt.world.seabed import random_seabed
+from recon_opt.world.seabed import random_seabed, seabed_from_ascii
 from recon_opt.world.terrain import random_mined_seabed
 
 PATHS = MissionConfig(search="paths")
@@ -123,3 +124,43 @@ def _lawnmower_first() -> object:
 def test_bad_settings_are_refused(run: Callable[[], object], message: str) -> None:
     with pytest.raises(ReconInputError, match=message):
         run()
+
+
+@pytest.mark.parametrize("seed", [17, 3, 5])
+def test_a_modem_that_reaches_no_one_changes_nothing(seed: int) -> None:
+    """Vehicles flown in the order of their clocks decide as vehicles flown one after another:
+    a later vehicle's earlier decision is not lost to an earlier one's."""
+    seabed = random_seabed(16, 0.55, 2.0, seed)
+    cfg = MissionConfig(seed=seed)
+    alone = run_fleet_mission(seabed, FleetConfig.identical(2), cfg)
+    deaf = run_fleet_mission(seabed, FleetConfig.identical(2, modem=Modem(range_m=1e-3)), cfg)
+    assert deaf.makespan_s == alone.makespan_s
+    assert [v.legs for v in deaf.vehicles] == [v.legs for v in alone.vehicles]
+    assert {m.fate for m in deaf.messages} <= {"out of range"}
+
+
+def test_what_the_launch_pools_can_decide() -> None:
+    """A zone across the area but for one complex cell, where a vehicle is launched: what the
+    fleet knows at the launch proves no passage before any leg."""
+    seabed = seabed_from_ascii("\n".join(["..X..."] * 5 + ["..#..."]))
+    assets = (Asset("a"), Asset("b", start=(5, 2)))
+    log = run_fleet_mission(seabed, FleetConfig(assets), PATHS)
+    assert log.outcome is Outcome.NO_PASSAGE
+    assert log.makespan_s == 0.0
+
+
+@pytest.mark.parametrize("order", [("short", "long"), ("long", "short")])
+def test_a_vehicle_out_of_endurance_leaves_the_others_flying(order: tuple[str, str]) -> None:
+    seabed = random_seabed(20, 0.55, 2.0, 3)
+    endurance = {"short": 1500.0, "long": 100_000.0}
+    assets = tuple(Asset(name, endurance_m=endurance[name]) for name in order)
+    log = run_fleet_mission(seabed, FleetConfig(assets), MissionConfig(seed=3))
+    assert log.outcome in (Outcome.CORRIDOR, Outcome.NO_PASSAGE)
+    long = log.vehicles[order.index("long")]
+    assert long.distance_m > 1500.0
+
+
+def test_many_vehicles_on_a_small_grid() -> None:
+    """The path search needs no lawnmower to share out."""
+    log = run_fleet_mission(random_seabed(4, 0.5, 1.0, 2), FleetConfig.identical(9), PATHS)
+    assert log.outcome in (Outcome.CORRIDOR, Outcome.NO_PASSAGE)

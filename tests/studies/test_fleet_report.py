@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from recon_opt.studies.fleet_report import fleet_label, fleet_table, write_fleet_figure
 
 
@@ -42,3 +44,18 @@ def test_the_fleet_table_pairs_each_fleet_with_one_vehicle_on_its_seabed(tmp_pat
     assert never.rstrip().endswith("1")  # one row with an error
     assert write_fleet_figure(rows, tmp_path) == tmp_path / "fleets.png"
     assert fleet_label(rows[4]) == "2 never surfacing"
+
+
+@pytest.mark.parametrize(
+    ("row", "label"),
+    [
+        ({"vehicles": 1}, "1 vehicle"),
+        ({"vehicles": 2, "comms_loss": 0.3}, "2 vehicles, loss 0.3"),
+        ({"vehicles": 3, "acoustic": True}, "3 vehicles, acoustic"),
+        ({"vehicles": 2, "comms_loss": 0.3, "acoustic": True}, "2 vehicles, loss 0.3, acoustic"),
+        ({"vehicles": 2, "search": "plan"}, "2 vehicles, team rounds"),
+        ({"vehicles": 2, "never_surface": True}, "2 never surfacing"),
+    ],
+)
+def test_a_fleet_reads_as_its_size_and_settings(row: dict[str, object], label: str) -> None:
+    assert fleet_label(row) == label
