@@ -48,7 +48,9 @@ def fleet_label(row: dict[str, Any]) -> str:
     if row.get("never_surface"):
         return who.replace("vehicles", "never surfacing")
     extras = [f"loss {loss:g}"] if loss else []
-    extras += ["acoustic"] if row.get("acoustic") else []
+    if row.get("acoustic"):
+        modem = row.get("modem_loss") or 0.0
+        extras.append(f"acoustic, modem loss {modem:g}" if modem else "acoustic")
     extras += ["team rounds"] if row.get("search") == "plan" else []
     return ", ".join([who, *extras])
 
@@ -141,8 +143,9 @@ def write_fleet_figure(rows: list[dict[str, Any]], directory: Path) -> Path | No
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), layout="constrained")
     for ax, at, what in ((axes[0], 1, "makespan"), (axes[1], 2, "total distance")):
-        ax.boxplot([[t[at] for t in by_label[s]] for s in labels], tick_labels=labels)
+        names = [s.replace(", ", "\n") for s in labels]
+        ax.boxplot([[t[at] for t in by_label[s]] for s in labels], tick_labels=names)
         ax.axhline(1.0, color="grey", lw=0.8, ls="--")
         ax.set_ylabel(f"{what} / one vehicle's")
-        ax.tick_params(axis="x", rotation=30)
+        ax.tick_params(axis="x", labelsize=8)
     return save_figure(fig, directory / "fleets.png")

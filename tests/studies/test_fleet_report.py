@@ -53,6 +53,10 @@ def test_the_fleet_table_pairs_each_fleet_with_one_vehicle_on_its_seabed(tmp_pat
         ({"vehicles": 2, "comms_loss": 0.3}, "2 vehicles, loss 0.3"),
         ({"vehicles": 3, "acoustic": True}, "3 vehicles, acoustic"),
         ({"vehicles": 2, "comms_loss": 0.3, "acoustic": True}, "2 vehicles, loss 0.3, acoustic"),
+        (
+            {"vehicles": 2, "acoustic": True, "modem_loss": 0.2},
+            "2 vehicles, acoustic, modem loss 0.2",
+        ),
         ({"vehicles": 2, "search": "plan"}, "2 vehicles, team rounds"),
         ({"vehicles": 2, "never_surface": True}, "2 never surfacing"),
     ],
