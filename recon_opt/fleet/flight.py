@@ -1,6 +1,10 @@
 """A fleet mission (the paper's §7): several AUVs that share what they learn only when they
 surface together inside a common time window.
 
+A two-class fleet flies the path search by default (:func:`fleet_config`;
+:mod:`~recon_opt.fleet.path_search`, surfacing in place); this module flies it, and team rounds
+after a shared lawnmower, as follows.
+
 Phase 1 is the lawnmower cut into one consecutive piece per vehicle, of lengths proportional
 to their speeds (:func:`~recon_opt.world.survey.lawnmower_shares`), every second piece flown
 backwards so that neighbours end where they meet; by default each vehicle is launched at the

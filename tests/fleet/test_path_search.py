@@ -69,27 +69,6 @@ def test_two_vehicles_find_a_lone_corridor_sooner_than_one() -> None:
     assert log.makespan_s < one.distance_m / DEFAULT_SPEED_MPS
 
 
-TAIL = {11: (3206.7, {2: 2099.3, 3: 1194.4}), 12: (4877.6, {2: 3370.7, 3: 1900.3})}
-"""Seabeds without a passage where the fleet of rounds planned after the lawnmower is slower
-than one vehicle (flat 0.55, correlation 2): per seed, one vehicle's makespan on the defaults
-(s), and the path-search fleets' by size."""
-
-
-@pytest.mark.parametrize("seed", sorted(TAIL))
-def test_the_fleet_of_paths_is_faster_than_one_vehicle_on_the_tail(seed: int) -> None:
-    seabed = random_seabed(20, 0.55, 2.0, seed)
-    alone, fleets = TAIL[seed]
-    one = run_mission(seabed, MissionConfig(seed=seed))
-    assert one.outcome is Outcome.NO_PASSAGE
-    assert one.distance_m / DEFAULT_SPEED_MPS == pytest.approx(alone, abs=0.1)
-    for k, makespan in fleets.items():
-        cfg = MissionConfig(seed=seed, search="paths")
-        log = run_fleet_mission(seabed, FleetConfig.identical(k), cfg)
-        assert log.outcome is Outcome.NO_PASSAGE
-        assert log.makespan_s == pytest.approx(makespan, abs=0.1)
-        assert log.makespan_s < 0.7 * alone
-
-
 def test_an_attempt_stops_by_the_deadline() -> None:
     """A leg that would end after the deadline is flown only as far as the time allows."""
     seabed = Seabed(np.ones((10, 10), dtype=bool))

@@ -1,9 +1,9 @@
-"""The fleet study's tail for a fleet of team rounds (``search="plan"``): seabeds where a fleet
-was slower than one vehicle (seed 11 and 12, flat 0.55, correlation 2, no passage), flown with
-the single vehicle's barrier rules (weighed and routed by expected distance). Their numbers are
-fixed: a change that moves them shows here. The one vehicle flies the lawnmower first, as this
-fleet does (it plans its rounds on the survey's hypotheses); the path-search fleet from the
-launch is in tests/fleet/test_path_search.py."""
+"""The fleet study's tail: seabeds without a passage (seeds 11 and 12, flat 0.55, correlation
+2) where a fleet of team rounds was slower than one vehicle, flown with the single vehicle's
+barrier rules. Their numbers are fixed: a change that moves them shows here. Team rounds
+(``search="plan"``) are compared with one vehicle after the lawnmower, as they fly; the path
+search's fleet, from the launch, with one vehicle on the defaults (no phase 1), which team
+rounds after the lawnmower do not beat."""
 
 from __future__ import annotations
 
@@ -16,23 +16,32 @@ from recon_opt.models.fleet import DEFAULT_SPEED_MPS
 from recon_opt.world.seabed import random_seabed
 
 TAIL = {
-    11: (6505.6, {2: 4649.6, 3: 4439.0}),
-    12: (7144.1, {2: 4952.9, 3: 4200.5}),
+    ("plan", 11): (6505.6, {2: 4649.6, 3: 4439.0}, 0.75),
+    ("plan", 12): (7144.1, {2: 4952.9, 3: 4200.5}, 0.75),
+    ("paths", 11): (3206.7, {2: 2099.3, 3: 1194.4}, 0.7),
+    ("paths", 12): (4877.6, {2: 3370.7, 3: 1900.3}, 0.7),
 }
-"""Per seed: one vehicle's makespan (s), and the fleets' by size."""
+"""Per search and seed: one vehicle's makespan (s), the fleets' by size, and the fraction of
+one vehicle's makespan every fleet beats."""
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("seed", sorted(TAIL))
-def test_a_fleet_is_faster_than_one_vehicle_on_the_tail(seed: int) -> None:
+@pytest.mark.parametrize(
+    ("search", "seed"),
+    [
+        pytest.param(*key, marks=pytest.mark.slow) if key[0] == "plan" else key
+        for key in sorted(TAIL)
+    ],
+)
+def test_a_fleet_is_faster_than_one_vehicle_on_the_tail(search: str, seed: int) -> None:
     seabed = random_seabed(20, 0.55, 2.0, seed)
-    alone, fleets = TAIL[seed]
-    one = run_mission(seabed, MissionConfig(seed=seed, phase1="lawnmower"))
+    alone, fleets, fraction = TAIL[search, seed]
+    phase1 = "lawnmower" if search == "plan" else "auto"
+    one = run_mission(seabed, MissionConfig(seed=seed, phase1=phase1))
     assert one.outcome is Outcome.NO_PASSAGE
     assert one.distance_m / DEFAULT_SPEED_MPS == pytest.approx(alone, abs=0.1)
     for k, makespan in fleets.items():
-        cfg = MissionConfig(seed=seed, search="plan")
+        cfg = MissionConfig(seed=seed, search=search)
         log = run_fleet_mission(seabed, FleetConfig.identical(k), cfg)
         assert log.outcome is Outcome.NO_PASSAGE
         assert log.makespan_s == pytest.approx(makespan, abs=0.1)
-        assert log.makespan_s < 0.75 * alone
+        assert log.makespan_s < fraction * alone
