@@ -236,12 +236,7 @@ class FleetFlight:
                     f"vehicle {a.name!r}: start {list(a.start)} is outside the {n}x{n} grid"
                 )
         waters = Waters.of(seabed.no_fly, n)
-        if fleet.modem is not None and not self.paths:
-            raise ReconInputError(
-                "acoustic messages are flown by the fleet's path search, and this fleet flies "
-                "team rounds: search 'plan', phase 1 'lawnmower' or a setting that asks for "
-                "planned rounds"
-            )
+        _check_modem(fleet, self.paths)
         starts = launches(n, len(speeds)) if self.paths else [s[0] for s in self.shares]
         self.vehicles = [
             self._vehicle(a, a.start or waters.nearest_flyable(start), k)
@@ -515,6 +510,16 @@ class FleetFlight:
             v.records.append((v.clock, record))
         if self.on_round is not None:
             self.on_round(record)
+
+
+def _check_modem(fleet: FleetConfig, paths: bool) -> None:
+    """Refuse acoustic messages for a fleet of team rounds (``paths`` False)."""
+    if fleet.modem is not None and not paths:
+        raise ReconInputError(
+            "acoustic messages are flown by the fleet's path search, and this fleet flies "
+            "team rounds: search 'plan', phase 1 'lawnmower' or a setting that asks for "
+            "planned rounds"
+        )
 
 
 def _never_surface(fleet: FleetFlight) -> Outcome:

@@ -345,7 +345,7 @@ def test_a_fleet_says_how_it_ended_and_numbers_its_steps(
 ) -> None:
     """A fleet that runs out of endurance reports its makespan until then, not "to the
     decision"; its progress lines are numbered 1, 2, 3, … in the order they happen."""
-    argv = ["mission", "--vehicles", "2", "--seed", "11", "--flat", "0.55", "--endurance", "6000"]
+    argv = ["mission", "--vehicles", "2", "--seed", "11", "--flat", "0.55", "--endurance", "1500"]
     assert main(argv) == 0
     out, err = capsys.readouterr()
     assert "to the decision" not in out
