@@ -115,10 +115,11 @@ class FleetConfig:
         Acoustic messages between surfacings (:mod:`~recon_opt.fleet.acoustic`), for a fleet
         flying the path search; default None: vehicles share only on the surface.
     surfacing
-        False: the baseline of vehicles that never surface together — each flies its piece of
-        the lawnmower, the rest of it, then the single-vehicle mission on what it alone
-        observes, and the first to decide ends the mission (no rendezvous; the period and
-        window are not used); default True.
+        False: the baseline of vehicles that never surface together — each flies the
+        single-vehicle mission on what it alone observes (with team rounds, its piece of the
+        lawnmower and the rest of it first; with the path search, from its launch), and the
+        first to decide ends the mission (no rendezvous; the period and window are not used);
+        default True.
     """
 
     assets: tuple[Asset, ...]

@@ -63,7 +63,9 @@ class Asset:
     endurance_m
         Distance it can travel; default :data:`DEFAULT_ENDURANCE_M`.
     start
-        Its launch cell, or None (default): the start of its share of the lawnmower.
+        Its launch cell, or None (default): a corner of the area for the path search
+        (:func:`~recon_opt.fleet.path_search.launches`), the start of its share of the
+        lawnmower for team rounds.
     sonar_range_m
         Metres each side of its track its sonar observes; default
         :data:`~recon_opt.models.sonar.DEFAULT_SONAR_RANGE_M` (checked against the area
