@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from recon_opt import __version__
-from recon_opt.fleet.flight import FleetConfig, run_fleet_mission
+from recon_opt.fleet.flight import FleetConfig, fleet_config, run_fleet_mission
 from recon_opt.fleet.general import run_general_fleet_mission
 from recon_opt.formats.documents import (
     Document,
@@ -159,10 +159,12 @@ class MissionSpec:
     def flown_phase1(self) -> str:
         """What phase 1 the mission and the oracles it is compared with fly
         (:data:`~recon_opt.world.survey.PHASE1S`): ``phase1`` resolved, ``auto`` the lawnmower
-        for a baseline and a fleet and
+        for a baseline, what :func:`~recon_opt.fleet.flight.fleet_config` says for a fleet and
         :meth:`~recon_opt.mission.loop.MissionConfig.flown_phase1` for one vehicle."""
-        if self.phase1 != "auto" or self.config is None or self.fleet is not None:
+        if self.phase1 != "auto" or self.config is None:
             return "lawnmower" if self.phase1 == "auto" else self.phase1
+        if self.fleet is not None:
+            return fleet_config(self.config, one_look_decides=self.truth is None).phase1
         perfect = self.sensing is None or self.sensing.sensor.is_perfect
         return self.config.flown_phase1(one_look_decides=perfect)
 

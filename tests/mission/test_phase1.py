@@ -209,8 +209,8 @@ def test_auto_flies_the_phase1_its_search_needs(
 
 
 def test_the_default_mission_flies_no_phase1_and_its_oracle_neither() -> None:
-    """The default mission starts at the launch; its spec's oracles fly no lawnmower, a
-    baseline's and a fleet's do."""
+    """The default mission starts at the launch; its spec's oracles fly no lawnmower, nor do a
+    fleet's of the path search; a baseline's and a fleet of team rounds' do."""
     from recon_opt.options.replay import MissionSpec
 
     sb = random_seabed(12, 0.55, 2.0, 5)
@@ -220,7 +220,9 @@ def test_the_default_mission_flies_no_phase1_and_its_oracle_neither() -> None:
     assert MissionSpec(sb, MissionConfig(search="plan")).flown_phase1 == "lawnmower"
     assert MissionSpec(sb, baseline="oracle").flown_phase1 == "lawnmower"
     fleet = MissionSpec(sb, MissionConfig(), fleet=FleetConfig.identical(2))
-    assert fleet.flown_phase1 == "lawnmower"
+    assert fleet.flown_phase1 == "none"
+    team = MissionSpec(sb, MissionConfig(search="plan"), fleet=FleetConfig.identical(2))
+    assert team.flown_phase1 == "lawnmower"
 
 
 def test_a_general_sonar_that_errs_flies_the_lawnmower_by_default() -> None:
