@@ -18,8 +18,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from recon_opt.fleet.vehicle import DecidedError, FleetVehicle
-from recon_opt.models import Cell, Outcome
+from recon_opt.fleet.vehicle import FleetVehicle
+from recon_opt.models import Cell
 from recon_opt.models.acoustic import Message, Modem
 
 __all__ = ["Channel", "position_at"]
@@ -78,7 +78,8 @@ class Channel:
 
     def deliver(self, k: int) -> None:
         """Vehicle ``k`` merges what was sent to it up to its clock; raise
-        :class:`~recon_opt.fleet.vehicle.DecidedError` if what it then knows decides."""
+        :class:`~recon_opt.fleet.vehicle.DecidedError` if what it then knows decides
+        (:meth:`~recon_opt.fleet.vehicle.FleetVehicle.decide_on`)."""
         v = self.vehicles[k]
         heard: list[Cell] = []
         for j, sender in enumerate(self.vehicles):
@@ -102,7 +103,4 @@ class Channel:
         if not new:
             return
         v.knowledge = v.knowledge.observe(new, v.seabed)
-        if v.proves_no_passage():
-            raise DecidedError(Outcome.NO_PASSAGE)
-        if (corridor := v.seen_corridor()) is not None:
-            raise DecidedError(Outcome.CORRIDOR, corridor)
+        v.decide_on(new)

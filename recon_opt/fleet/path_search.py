@@ -312,9 +312,6 @@ def _surface(flight: FleetFlight, window: tuple[float, float], channel: Channel 
     (or not), and the pooled knowledge's decision, if any; a kept exchange leaves the messages
     not yet read with nothing to tell."""
     places = tuple(v.pos for v in flight.vehicles)
-    if flight.exchange(window[0], places[0], window, places):
-        if channel is not None:
-            channel.pooled()
-        _pooled_decision(flight, window[0])
-    elif any(v.proves_no_passage() for v in flight.vehicles):
-        flight.decide(Decision(window[0], Outcome.NO_PASSAGE))
+    if flight.exchange(window[0], places[0], window, places) and channel is not None:
+        channel.pooled()
+    _pooled_decision(flight, window[0])

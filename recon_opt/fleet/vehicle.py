@@ -104,7 +104,13 @@ class FleetVehicle(AUV):
         for leg in self.legs[flown:]:
             self.leg_clock.append(self.clock)
             self.clock += leg.length_m / self.asset.speed_mps
-        seen = {self.knowledge.at(c) for leg in self.legs[flown:] for c in leg.observed}
+        self.decide_on([c for leg in self.legs[flown:] for c in leg.observed])
+
+    def decide_on(self, learnt: Sequence[Cell]) -> None:
+        """Raise :class:`DecidedError` if what it knows, ``learnt`` just come to be known,
+        proves no passage or holds a corridor of cells seen flat (a complex cell learnt can
+        only do the first, a flat one the second)."""
+        seen = {self.knowledge.at(c) for c in learnt}
         if CellState.COMPLEX in seen and self.proves_no_passage():
             raise DecidedError(Outcome.NO_PASSAGE)
         if CellState.FLAT in seen and (corridor := self.seen_corridor()) is not None:
