@@ -38,8 +38,9 @@ FLEET_JSON_KEYS = ("makespan_s", "vehicles", "rendezvous")
 """The keys ``mission --json`` has for a fleet and for one vehicle alike (a public contract):
 one vehicle's makespan is its distance at the cruise speed, its ``vehicles`` one entry, its
 ``rendezvous`` none."""
-FLEET_ONLY_JSON_KEYS = ("messages",)
-"""The keys ``mission --json`` adds for a fleet alone: its acoustic messages by fate."""
+FLEET_ONLY_JSON_KEYS = ("messages", "lead_alone")
+"""The keys ``mission --json`` adds for a fleet alone: its acoustic messages by fate, and
+whether its first vehicle flew alone."""
 GENERAL_JSON_KEYS = ("risk", "mines_detected", "missed_mines", "contacts")
 """The keys ``mission --json`` adds in the general world (a public contract)."""
 

@@ -13,6 +13,7 @@ next leg, what was sent to it up to its clock: by then the sender has flown past
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Sequence
 
@@ -70,11 +71,11 @@ class Channel:
                 sent.append((t, cell))
         self.posted[k] = len(v.legs)
 
-    def pooled(self) -> None:
-        """The fleet has pooled what it knows: every message sent so far is read (it would
-        tell nothing), unlogged."""
+    def pooled(self, t: float) -> None:
+        """The fleet has pooled at time ``t`` what it knows: every message sent by then is read
+        (it would tell nothing), unlogged; a lead's, posted ahead, only up to ``t``."""
         for k in range(len(self.vehicles)):
-            self.read[k] = [len(sent) for sent in self.sent]
+            self.read[k] = [bisect.bisect_right(sent, t, key=lambda m: m[0]) for sent in self.sent]
 
     def deliver(self, k: int) -> None:
         """Vehicle ``k`` merges what was sent to it up to its clock; raise

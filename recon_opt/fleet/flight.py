@@ -48,16 +48,18 @@ from typing import Any
 
 import numpy as np
 
-from recon_opt.fleet.lawnmower import first_place, fleet_shares, whole_lawnmower
+from recon_opt.fleet.lawnmower import first_place, fleet_shares
+from recon_opt.fleet.lead import Lead, leads_alone
 from recon_opt.fleet.log import audit_fleet, fleet_log
 from recon_opt.fleet.path_search import fly_fleet_paths, launches
 from recon_opt.fleet.planning import team_round
 from recon_opt.fleet.rendezvous import next_window, rendezvous_place
+from recon_opt.fleet.solo import fly_solo
 from recon_opt.fleet.tasks import Task, check_in_order, fleet_tasks, task_alone
 from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, DecidedError, FleetVehicle, pool
 from recon_opt.mission.audit import AuditError
 from recon_opt.mission.confirmation import END_ORDERS, traverse
-from recon_opt.mission.loop import MissionConfig, SingleFlight, flat_cause
+from recon_opt.mission.loop import MissionConfig, flat_cause
 from recon_opt.mission.proofs import FIXED_BARRIER_RULES
 from recon_opt.mission.vehicle import EnduranceSpentError, StoppedError
 from recon_opt.models import (
@@ -120,6 +122,14 @@ class FleetConfig:
         lawnmower and the rest of it first; with the path search, from its launch), and the
         first to decide ends the mission (no rendezvous; the period and window are not used);
         default True.
+    lead_alone
+        True: the first vehicle flies the single vehicle's mission from its launch on what it
+        alone observes, hearing nothing, and the others the path search, surfacing with it at
+        the ends of its legs to hear what it saw (:mod:`~recon_opt.fleet.lead`), so that the
+        fleet decides no later than that one vehicle would; for a fleet of the path search
+        that surfaces.  False: every vehicle plans on what the fleet knows.  Default (None):
+        alone wherever the fleet flies the path search and surfaces
+        (:func:`~recon_opt.fleet.lead.leads_alone`).
     """
 
     assets: tuple[Asset, ...]
@@ -128,6 +138,7 @@ class FleetConfig:
     comms_loss: float = 0.0
     surfacing: bool = True
     modem: Modem | None = None
+    lead_alone: bool | None = None
 
     def __post_init__(self) -> None:
         assets = tuple(self.assets)
@@ -158,6 +169,13 @@ class FleetConfig:
         if self.modem is not None and not (isinstance(self.modem, Modem) and self.surfacing):
             raise ReconInputError(
                 f"acoustic messages need a Modem and a fleet that surfaces, got {self.modem!r}"
+            )
+        if not (self.lead_alone is None or isinstance(self.lead_alone, bool)):
+            raise ReconInputError(f"lead alone must be true or false, got {self.lead_alone!r}")
+        if self.lead_alone and not self.surfacing:
+            raise ReconInputError(
+                "a lead flying alone tells the others what it saw when they surface together: "
+                "it takes a fleet that surfaces"
             )
         if not self.surfacing and loss > 0:
             raise ReconInputError(
@@ -196,21 +214,6 @@ class FleetConfig:
         return cls(assets, **settings)
 
 
-class _Solo(SingleFlight):
-    """A vehicle of a fleet that never surfaces: the single-vehicle mission on what it alone
-    observes, its rounds and replans kept on its clock."""
-
-    def __init__(self, fleet: FleetFlight, v: FleetVehicle, lawnmower: Sequence[Cell]):
-        super().__init__(fleet.seabed, fleet.cfg, None, fleet.stop, v, lawnmower)
-        self.fleet, self.fleet_vehicle = fleet, v
-
-    def _record(self, record: RoundRecord) -> None:
-        self.fleet.record(record, (self.fleet_vehicle,))
-
-    def _replanned(self, replan: Replan) -> None:
-        self.fleet_vehicle.replans.append((self.fleet_vehicle.clock, replan))
-
-
 class FleetFlight:
     """One fleet mission in the air: its vehicles, rendezvous and rounds so far."""
 
@@ -229,16 +232,10 @@ class FleetFlight:
         self.paths = cfg.search == "paths"
         """Whether the fleet flies the path search (:mod:`~recon_opt.fleet.path_search`) from
         launches at the corners, else the lawnmower shared and team rounds."""
-        speeds = [a.speed_mps for a in fleet.assets]
-        self.shares = () if self.paths else fleet_shares(n, speeds)
-        for a in fleet.assets:
-            if a.start is not None and not (a.start[0] < n and a.start[1] < n):
-                raise ReconInputError(
-                    f"vehicle {a.name!r}: start {list(a.start)} is outside the {n}x{n} grid"
-                )
+        self.shares = () if self.paths else fleet_shares(n, [a.speed_mps for a in fleet.assets])
+        _check_fleet(fleet, n, self.paths)
         waters = Waters.of(seabed.no_fly, n)
-        _check_modem(fleet, self.paths)
-        starts = launches(n, len(speeds)) if self.paths else [s[0] for s in self.shares]
+        starts = launches(n, len(fleet.assets)) if self.paths else [s[0] for s in self.shares]
         self.vehicles = [
             self._vehicle(a, a.start or waters.nearest_flyable(start), k)
             for k, (a, start) in enumerate(zip(fleet.assets, starts, strict=True))
@@ -325,18 +322,24 @@ class FleetFlight:
         self.exchange(max(window[0], *(v.clock for v in self.vehicles)), place, window)
 
     def exchange(
-        self, t: float, place: Cell, window: tuple[float, float], places: tuple[Cell, ...] = ()
+        self,
+        t: float,
+        place: Cell,
+        window: tuple[float, float],
+        places: tuple[Cell, ...] = (),
+        lead: Lead | None = None,
     ) -> bool:
-        """Every vehicle on the surface at time ``t`` in ``window`` (at ``place``, or each at
-        its own of ``places``), exchanging what it knows unless the exchange is lost; whether
-        it was kept."""
-        for v in self.vehicles:
+        """Every vehicle on the surface at ``t`` in ``window``, at ``place`` or each at its own
+        of ``places`` (a ``lead`` telling what it saw by ``t``); whether the exchange was kept."""
+        others = self.vehicles if lead is None else self.vehicles[1:]
+        for v in others:
             v.clock = t
         kept = len(self.vehicles) == 1 or bool(self.comms.random() >= self.fleet.comms_loss)
         if kept:
-            pool(self.vehicles, self.seabed)
+            pool(others, self.seabed, [] if lead is None else lead.seen_by(t))
         names = tuple(v.asset.name for v in self.vehicles)
-        legs = tuple(len(v.legs) for v in self.vehicles)
+        legs = tuple(len(v.legs) for v in others)
+        legs = legs if lead is None else (lead.legs_by(t), *legs)
         self.surfacings.append(Surfacing(t, place, window, names, kept, legs, places))
         return kept
 
@@ -513,8 +516,19 @@ class FleetFlight:
             self.on_round(record)
 
 
-def _check_modem(fleet: FleetConfig, paths: bool) -> None:
-    """Refuse acoustic messages for a fleet of team rounds (``paths`` False)."""
+def _check_fleet(fleet: FleetConfig, n: int, paths: bool) -> None:
+    """Refuse a start outside the ``n`` × ``n`` grid, and acoustic messages and a lead alone
+    for a fleet of team rounds (``paths`` False)."""
+    for a in fleet.assets:
+        if a.start is not None and not (a.start[0] < n and a.start[1] < n):
+            raise ReconInputError(
+                f"vehicle {a.name!r}: start {list(a.start)} is outside the {n}x{n} grid"
+            )
+    if fleet.lead_alone and not paths:
+        raise ReconInputError(
+            "a lead flying alone is a fleet of the path search, and this fleet flies team "
+            "rounds: search 'plan', phase 1 'lawnmower' or a setting that asks for planned rounds"
+        )
     if fleet.modem is not None and not paths:
         raise ReconInputError(
             "acoustic messages are flown by the fleet's path search, and this fleet flies "
@@ -525,20 +539,10 @@ def _check_modem(fleet: FleetConfig, paths: bool) -> None:
 
 def _never_surface(fleet: FleetFlight) -> Outcome:
     """The baseline without rendezvous: each vehicle flies a single-vehicle mission of its own
-    (its lawnmower piece first, unless it flies the path search from the launch); the first
-    decision ends the fleet."""
-
-    def solo(v: FleetVehicle, k: int) -> None:
-        flight = _Solo(fleet, v, () if fleet.paths else whole_lawnmower(fleet.shares, k))
-        outcome, corridor = flight.fly()
-        v.attempts = flight.attempts
-        if outcome is Outcome.INTERRUPTED:
-            raise StoppedError
-        if outcome is not Outcome.ENDURANCE:
-            fleet.decide(Decision(v.clock, outcome, k, corridor))
-
-    for k, v in enumerate(fleet.vehicles):
-        fleet.each(v, solo, v, k)
+    (:func:`~recon_opt.fleet.solo.fly_solo`); the first decision ends the fleet."""
+    for k in range(len(fleet.vehicles)):
+        if (decision := fly_solo(fleet, k)) is not None:
+            fleet.decide(decision)
     fleet.settle()
     return Outcome.ENDURANCE if fleet.decision is None else fleet.decision.outcome
 
@@ -640,4 +644,5 @@ def flown_log(flight: FleetFlight, began: float) -> FleetLog:
         time.perf_counter() - began,
     )
     end = flight.decision.time_s if flight.decision is not None else math.inf
-    return replace(log, messages=tuple(m for m in flight.messages if m.time_s <= end))
+    messages = tuple(m for m in flight.messages if m.time_s <= end)
+    return replace(log, messages=messages, lead_alone=leads_alone(flight.fleet, flight.paths))

@@ -40,6 +40,7 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from recon_opt.fleet.acoustic import Channel
+from recon_opt.fleet.lead import Lead, fly_lead, leads_alone
 from recon_opt.fleet.pieces import share_out
 from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, DecidedError, FleetVehicle, pool
 from recon_opt.mission.audit import AuditError
@@ -218,40 +219,63 @@ def _fly_by(v: FleetVehicle, target: Cell, attempt: Attempt, deadline: float) ->
 
 def fly_fleet_paths(flight: FleetFlight) -> None:
     """Rounds of the fleet's path search (the module's notes) until ``flight`` has its
-    decision."""
+    decision; with ``lead_alone``, of every vehicle but the lead, flown first
+    (:mod:`~recon_opt.fleet.lead`)."""
     vehicles = flight.vehicles
+    lead = fly_lead(flight) if leads_alone(flight.fleet, True) else None
+    others = vehicles if lead is None else vehicles[1:]
     check = flight.cfg.barrier_check
     modem = flight.fleet.modem
     channel = None if modem is None else Channel(modem, vehicles, flight.cfg.seed)
     if channel is not None:
         flight.messages = channel.log
-    pool(vehicles, flight.seabed)
-    _pooled_decision(flight, 0.0)
+        if lead is not None:
+            channel.post(0)
+    pool(others, flight.seabed, [] if lead is None else lead.seen_by(0.0))
+    _pooled_decision(flight, others, 0.0)
     spent: set[int] = set()
     while flight.decision is None:
-        flying = [v for k, v in enumerate(vehicles) if k not in spent]
+        flying = [v for k, v in enumerate(vehicles) if k not in spent and v in others]
         if not flying:
-            raise EnduranceSpentError
+            _lead_decides(flight, lead)
+            return
         flight.round += 1
         for v in vehicles:
             v.round = flight.round
+        if lead is not None:
+            lead.show(flight, min(v.clock for v in flying))
         began = time.perf_counter()
         attempts = round_attempts(flying, check)
         elapsed = time.perf_counter() - began
         ends = [a.vehicle.clock + a.seconds for a in attempts]
         opens = statistics.median_high(ends) + 2 * ARRIVAL_MARGIN_S
+        opens, lead_first = (opens, False) if lead is None else lead.meets(opens)
         before = [(int(v.knowledge.unknown_mask.sum()), len(v.legs)) for v in vehicles]
         for k, a in enumerate(attempts):
             _record(flight, a, elapsed if k == 0 else 0.0)
         alone = functools.partial(_record, flight, alone=True)
         steps = [(a.vehicle, fly_attempt_by(a, opens, check, alone)) for a in attempts]
         spent |= _interleaved(flight, channel, steps)
+        if lead_first:
+            _lead_decides(flight, lead)
         flight.settle()
         if flight.decision is not None:
+            if lead is not None:
+                lead.show(flight, flight.decision.time_s)
             return
         if before == [(int(v.knowledge.unknown_mask.sum()), len(v.legs)) for v in vehicles]:
             raise AuditError(f"round {flight.round} of the fleet's path search flew nothing")
-        _surface(flight, (opens, opens + flight.fleet.window), channel)
+        _surface(flight, others, (opens, opens + flight.fleet.window), channel, lead)
+
+
+def _lead_decides(flight: FleetFlight, lead: Lead | None) -> None:
+    """The lead's decision, if it has one, decides ``flight`` (unless an earlier one has);
+    without it, the endurance of every vehicle is spent."""
+    if lead is None or lead.decision is None:
+        raise EnduranceSpentError
+    flight.decide(lead.decision)
+    flight.settle()
+    lead.show(flight, lead.decision.time_s)
 
 
 def _record(flight: FleetFlight, a: Attempt, seconds: float = 0.0, alone: bool = False) -> None:
@@ -297,21 +321,29 @@ def _interleaved(
     return spent
 
 
-def _pooled_decision(flight: FleetFlight, t: float) -> None:
-    """Decide at ``t`` if what the first vehicle knows (the pooled knowledge) holds a corridor
-    seen flat, or if any vehicle's proves no passage."""
-    vehicles = flight.vehicles
-    if (corridor := known_corridor(vehicles[0].knowledge)) is not None:
+def _pooled_decision(flight: FleetFlight, knowers: Sequence[FleetVehicle], t: float) -> None:
+    """Decide at ``t`` if what the first of ``knowers`` knows (the pooled knowledge) holds a
+    corridor seen flat, or if any of theirs proves no passage."""
+    if (corridor := known_corridor(knowers[0].knowledge)) is not None:
         flight.decide(Decision(t, Outcome.CORRIDOR, None, corridor))
-    elif any(v.proves_no_passage() for v in vehicles):
+    elif any(v.proves_no_passage() for v in knowers):
         flight.decide(Decision(t, Outcome.NO_PASSAGE))
 
 
-def _surface(flight: FleetFlight, window: tuple[float, float], channel: Channel | None) -> None:
-    """Every vehicle on the surface where it is at the window's opening, exchanging by radio
-    (or not), and the pooled knowledge's decision, if any; a kept exchange leaves the messages
-    not yet read with nothing to tell."""
+def _surface(
+    flight: FleetFlight,
+    others: Sequence[FleetVehicle],
+    window: tuple[float, float],
+    channel: Channel | None,
+    lead: Lead | None,
+) -> None:
+    """Every vehicle on the surface where it is at the window's opening (the lead where its
+    leg ended), exchanging by radio (or not), and the pooled knowledge's decision, if any; a
+    kept exchange leaves the messages not yet read with nothing to tell."""
+    t = window[0]
     places = tuple(v.pos for v in flight.vehicles)
-    if flight.exchange(window[0], places[0], window, places) and channel is not None:
-        channel.pooled()
-    _pooled_decision(flight, window[0])
+    if lead is not None:
+        places = (lead.place_by(t), *places[1:])
+    if flight.exchange(t, places[0], window, places, lead) and channel is not None:
+        channel.pooled(t)
+    _pooled_decision(flight, others, t)

@@ -192,11 +192,15 @@ class FleetVehicle(AUV):
         self.clock = last
 
 
-def pool(vehicles: Sequence[FleetVehicle], seabed: Seabed) -> None:
-    """Every vehicle learns what any of them knows: cells, anchors and survey columns."""
+def pool(vehicles: Sequence[FleetVehicle], seabed: Seabed, told: Sequence[Cell] = ()) -> None:
+    """Every vehicle learns what any of them knows (cells, anchors and survey columns) and the
+    classes of the cells ``told`` by a vehicle not among them."""
     columns = sorted({c for v in vehicles for c in v.layers.survey_columns})
     discovered = frozenset().union(*(v.layers.discovered for v in vehicles))
     layers = AnchorLayers(seabed.n, tuple(columns), discovered, vehicles[0].layers.spacing)
     for v in vehicles:
         v.hear(vehicles)
         v.layers = layers
+        if told:
+            mask = v.knowledge.unknown_mask
+            v.knowledge = v.knowledge.observe([c for c in told if mask[c]], seabed)

@@ -479,6 +479,7 @@ def fleet_log_to_dict(log: FleetLog, replay: Document | None = None) -> Document
             for s in log.surfacings
         ],
         "messages": log.message_fates,
+        "lead_alone": log.lead_alone,
         "message_log": [
             {
                 "time_s": m.time_s,

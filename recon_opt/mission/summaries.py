@@ -145,6 +145,7 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
     """A readable account of a fleet mission: outcome, makespan, each vehicle, each rendezvous."""
     first = log.vehicles[0]
     names = ", ".join(a.name for a in log.assets)
+    names += "; the first flying alone" if log.lead_alone else ""
     lines = [
         f"outcome     {log.outcome.value.replace('_', ' ')} ({log.method}, "
         f"{len(log.assets)} vehicles: {names})"

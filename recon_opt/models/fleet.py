@@ -176,6 +176,9 @@ class FleetLog:
         (the first vehicle's without a decision by one); None in the two-class world.
     messages
         With acoustic messages, each message's fate at each receiver until the decision.
+    lead_alone
+        Whether the first vehicle flew the single vehicle's mission alone
+        (:mod:`~recon_opt.fleet.lead`).
     """
 
     method: str
@@ -190,6 +193,7 @@ class FleetLog:
     wall_time_s: float = 0.0
     risk: RiskReport | None = None
     messages: tuple[Message, ...] = ()
+    lead_alone: bool = False
 
     @property
     def idle_s(self) -> tuple[float, ...]:

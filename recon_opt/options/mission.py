@@ -91,6 +91,7 @@ FLIGHT_OPTIONS = (
     "window",
     "comms_loss",
     "never_surface",
+    "lead_alone",
     "acoustic",
     "modem_range",
     "modem_rate",
@@ -410,6 +411,15 @@ def _fleet_options(p: argparse.ArgumentParser) -> None:
         help="the baseline: vehicles that never surface together, each flying a mission of its "
         "own from its lawnmower piece; the first to decide ends the fleet",
     )
+    g.add_argument(
+        "--lead-alone",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="the first vehicle flies one vehicle's mission on what it alone sees, the others "
+        "the path search, hearing it when they surface with it: never later than one vehicle "
+        "(default: so for a fleet of the path search; --no-lead-alone: all plan on what the "
+        "fleet knows)",
+    )
 
 
 _FLEET_ONLY = (
@@ -418,6 +428,7 @@ _FLEET_ONLY = (
     ("--comms-loss", "comms_loss", 0.0),
     ("--never-surface", "never_surface", False),
     ("--acoustic", "acoustic", False),
+    ("--lead-alone", "lead_alone", None),
 )
 """The options only a fleet takes: flag, name and default."""
 
@@ -443,7 +454,7 @@ def fleet_of(args: argparse.Namespace, sonar_range_m: float) -> FleetConfig | No
         return None
     if args.baseline is not None:
         raise ReconInputError("--baseline flies one vehicle: it cannot be given with a fleet")
-    if args.never_surface and (given := _given(args, (*_FLEET_ONLY[:3], _FLEET_ONLY[4]))):
+    if args.never_surface and (given := _given(args, (*_FLEET_ONLY[:3], *_FLEET_ONLY[4:]))):
         raise ReconInputError(f"--never-surface has no rendezvous: {given[0]} cannot be given")
     settings = {
         "rendezvous_every_s": args.rendezvous_every,
@@ -451,6 +462,7 @@ def fleet_of(args: argparse.Namespace, sonar_range_m: float) -> FleetConfig | No
         "comms_loss": args.comms_loss,
         "surfacing": not args.never_surface,
         "modem": modem_of(args),
+        "lead_alone": args.lead_alone,
     }
     if args.fleet is not None:
         for option in ("endurance", "sonar_range"):

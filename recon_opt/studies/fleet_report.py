@@ -37,8 +37,8 @@ def fleet_rows(rows: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
 
 def fleet_label(row: dict[str, Any]) -> str:
     """How a row's fleet reads in the table: ``2 vehicles``, ``3 vehicles, loss 0.3``,
-    ``2 vehicles, acoustic``, ``2 vehicles, team rounds`` (``search = "plan"``),
-    ``2 never surfacing``, or the fleet file's name."""
+    ``2 vehicles, acoustic``, ``2 vehicles, team rounds`` (``search = "plan"``), ``2 vehicles,
+    all pooled`` (``lead_alone = false``), ``2 never surfacing``, or the fleet file's name."""
     loss = row.get("comms_loss") or 0.0
     if row.get("fleet") is not None:
         who = Path(str(row["fleet"])).name
@@ -52,6 +52,7 @@ def fleet_label(row: dict[str, Any]) -> str:
         modem = row.get("modem_loss") or 0.0
         extras.append(f"acoustic, modem loss {modem:g}" if modem else "acoustic")
     extras += ["team rounds"] if row.get("search") == "plan" else []
+    extras += ["all pooled"] if row.get("lead_alone") is False else []
     return ", ".join([who, *extras])
 
 

@@ -118,6 +118,9 @@ def test_mission_fleet_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
         (["--vehicles", "2", "--acoustic", "--modem-loss", "2"], "modem loss must be a chance"),
         (["--vehicles", "2", "--acoustic", "--never-surface"], "no rendezvous: --acoustic"),
         (["--vehicles", "2", "--acoustic", "--search", "plan"], "flown by the fleet's path"),
+        (["--lead-alone"], "--lead-alone needs a fleet"),
+        (["--vehicles", "2", "--lead-alone", "--never-surface"], "no rendezvous: --lead-alone"),
+        (["--vehicles", "2", "--lead-alone", "--search", "plan"], "lead flying alone is a fleet"),
     ],
 )
 def test_bad_fleet_options(

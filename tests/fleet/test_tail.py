@@ -2,8 +2,8 @@
 2) where a fleet of team rounds was slower than one vehicle, flown with the single vehicle's
 barrier rules. Their numbers are fixed: a change that moves them shows here. Team rounds
 (``search="plan"``) are compared with one vehicle after the lawnmower, as they fly; the path
-search's fleet, from the launch, with one vehicle on the defaults (no phase 1), which team
-rounds after the lawnmower do not beat."""
+search's fleet (its first vehicle flying alone, the default), from the launch, with one
+vehicle on the defaults (no phase 1), which team rounds after the lawnmower do not beat."""
 
 from __future__ import annotations
 
@@ -18,8 +18,8 @@ from recon_opt.world.seabed import random_seabed
 TAIL = {
     ("plan", 11): (6505.6, {2: 4649.6, 3: 4439.0}, 0.75),
     ("plan", 12): (7144.1, {2: 4952.9, 3: 4200.5}, 0.75),
-    ("paths", 11): (3206.7, {2: 2099.3, 3: 1194.4}, 0.7),
-    ("paths", 12): (4877.6, {2: 3370.7, 3: 1900.3}, 0.7),
+    ("paths", 11): (3206.7, {2: 2418.6, 3: 1388.6}, 0.8),
+    ("paths", 12): (4877.6, {2: 3850.2, 3: 1682.9}, 0.8),
 }
 """Per search and seed: one vehicle's makespan (s), the fleets' by size, and the fraction of
 one vehicle's makespan every fleet beats."""
