@@ -26,7 +26,7 @@ import importlib
 import logging
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.3.0.dev5"
+__version__ = "0.3.0.dev6"
 """The package version; it changes whenever what an unset option means does, so that a study's
 task key never names flights of two different defaults."""
 

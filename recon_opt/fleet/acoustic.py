@@ -59,6 +59,7 @@ class Channel:
         self.sent: list[list[tuple[float, Cell]]] = [[] for _ in range(k)]
         self.posted = [0] * k
         self.read = [[0] * k for _ in range(k)]
+        self.ahead: set[int] = set()
         self.log: list[Message] = []
 
     def post(self, k: int) -> None:
@@ -71,11 +72,21 @@ class Channel:
                 sent.append((t, cell))
         self.posted[k] = len(v.legs)
 
+    def post_ahead(self, k: int) -> None:
+        """Send now everything vehicle ``k`` observed, flown ahead of the others (a lead,
+        :mod:`~recon_opt.fleet.lead`): each message is read only once a receiver's clock has
+        reached its time."""
+        self.post(k)
+        self.ahead.add(k)
+
     def pooled(self, t: float) -> None:
-        """The fleet has pooled at time ``t`` what it knows: every message sent by then is read
-        (it would tell nothing), unlogged; a lead's, posted ahead, only up to ``t``."""
+        """The fleet has pooled at time ``t`` what it knows: every message sent so far is read
+        (it would tell nothing), unlogged; those of a vehicle flown ahead only up to ``t``."""
         for k in range(len(self.vehicles)):
-            self.read[k] = [bisect.bisect_right(sent, t, key=lambda m: m[0]) for sent in self.sent]
+            self.read[k] = [
+                bisect.bisect_right(sent, t, key=lambda m: m[0]) if j in self.ahead else len(sent)
+                for j, sent in enumerate(self.sent)
+            ]
 
     def deliver(self, k: int) -> None:
         """Vehicle ``k`` merges what was sent to it up to its clock; raise

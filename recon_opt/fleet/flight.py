@@ -2,8 +2,9 @@
 surface together inside a common time window.
 
 A two-class fleet flies the path search by default (:func:`fleet_config`;
-:mod:`~recon_opt.fleet.path_search`, surfacing in place); this module flies it, and team rounds
-after a shared lawnmower, as follows.
+:mod:`~recon_opt.fleet.path_search`, surfacing in place, its first vehicle flying alone,
+:mod:`~recon_opt.fleet.lead`); this module flies it, and team rounds after a shared lawnmower,
+as follows.
 
 Phase 1 is the lawnmower cut into one consecutive piece per vehicle, of lengths proportional
 to their speeds (:func:`~recon_opt.world.survey.lawnmower_shares`), every second piece flown
@@ -637,7 +638,7 @@ def flown_log(flight: FleetFlight, began: float) -> FleetLog:
     log = fleet_log(
         flight.vehicles,
         flight.surfacings,
-        [r for _, r in flight.rounds],
+        [r for _, r in sorted(flight.rounds, key=lambda tr: tr[0])],
         flight.decision,
         outcome,
         flight.cfg,

@@ -77,14 +77,14 @@ class Lead:
 
     def meets(self, t: float) -> tuple[float, bool]:
         """When, from ``t`` on, the others can surface with it: at the end of its next leg
-        (at ``t`` itself once its endurance has run out and it waits on the surface); or
-        when its mission decides, if that is earlier (and True)."""
-        if self.decision is not None and self.decision.time_s < t - 1e-9:
-            return self.decision.time_s, True
+        (at ``t`` itself once its endurance has run out and it waits on the surface); or when
+        its mission decides, if that is no later (and True)."""
         ends = self.ends
         i = bisect.bisect_left(ends, t - 1e-9)
-        return (ends[i] if i < len(ends) else t), False
-
+        at = ends[i] if i < len(ends) else t
+        if self.decision is not None and self.decision.time_s <= at + 1e-9:
+            return self.decision.time_s, True
+        return at, False
 
     def show(self, flight: FleetFlight, t: float) -> None:
         """Pass its rounds begun before ``t`` and not yet shown to ``flight``'s ``on_round``:
@@ -97,8 +97,9 @@ class Lead:
 
 
 def leads_alone(fleet: FleetConfig, paths: bool) -> bool:
-    """Whether ``fleet``'s first vehicle flies alone: as its ``lead_alone`` says, by default
-    where the fleet flies the path search (``paths``) and surfaces, with two vehicles or more."""
+    """Whether ``fleet``'s first vehicle flies alone: where the fleet flies the path search
+    (``paths``) and surfaces, with two vehicles or more, unless its ``lead_alone`` is False
+    (one vehicle flies as a fleet of one whatever it says)."""
     asked = fleet.lead_alone is not False
     return asked and paths and fleet.surfacing and len(fleet.assets) > 1
 

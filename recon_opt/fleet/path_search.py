@@ -20,6 +20,10 @@ round:
   the pooled knowledge decides (a corridor of cells seen flat by the fleet, or no passage
   proven) or starts the next round, which takes up what was cut short.
 
+By default the first vehicle flies alone (:mod:`~recon_opt.fleet.lead`): the rounds above are
+then the others', the window opens at the end of the lead's first leg from the middle
+attempt's end on, and the lead tells what it had seen by then.
+
 A vehicle's own observations decide too, the moment they do, as in every fleet, and with a
 modem (:mod:`~recon_opt.fleet.acoustic`) what reaches it by message.  The vehicles are launched
 at the corners (:func:`launches`) and the fleet plans its first round at the launch, every
@@ -45,7 +49,7 @@ from recon_opt.fleet.pieces import share_out
 from recon_opt.fleet.vehicle import ARRIVAL_MARGIN_S, DecidedError, FleetVehicle, pool
 from recon_opt.mission.audit import AuditError
 from recon_opt.mission.paths import path_step
-from recon_opt.mission.vehicle import EnduranceSpentError
+from recon_opt.mission.vehicle import EnduranceSpentError, StoppedError
 from recon_opt.models import Cell, CellState, Knowledge, Outcome, Phase, RoundRecord, RoundStatus
 from recon_opt.models.fleet import Decision
 from recon_opt.world.corridors import corners, known_corridor
@@ -219,18 +223,35 @@ def _fly_by(v: FleetVehicle, target: Cell, attempt: Attempt, deadline: float) ->
 
 def fly_fleet_paths(flight: FleetFlight) -> None:
     """Rounds of the fleet's path search (the module's notes) until ``flight`` has its
-    decision; with ``lead_alone``, of every vehicle but the lead, flown first
-    (:mod:`~recon_opt.fleet.lead`)."""
-    vehicles = flight.vehicles
+    decision; with the lead alone, of every vehicle but the lead, flown first
+    (:mod:`~recon_opt.fleet.lead`), its rounds shown as the others' clocks reach them and, if
+    the fleet is stopped, its legs cut where the others stopped."""
     lead = fly_lead(flight) if leads_alone(flight.fleet, True) else None
-    others = vehicles if lead is None else vehicles[1:]
+    others = flight.vehicles if lead is None else flight.vehicles[1:]
+    shown_to = math.inf
+    try:
+        _fly_rounds(flight, lead, others)
+    except StoppedError:
+        shown_to = max(v.clock for v in others)
+        if lead is not None:
+            lead.vehicle.cut_at(shown_to)
+        raise
+    finally:
+        if lead is not None:
+            done = flight.decision
+            lead.show(flight, shown_to if done is None else done.time_s)
+
+
+def _fly_rounds(flight: FleetFlight, lead: Lead | None, others: Sequence[FleetVehicle]) -> None:
+    """The rounds of ``others``, the lead's decision deciding when it comes first."""
+    vehicles = flight.vehicles
     check = flight.cfg.barrier_check
     modem = flight.fleet.modem
     channel = None if modem is None else Channel(modem, vehicles, flight.cfg.seed)
     if channel is not None:
         flight.messages = channel.log
         if lead is not None:
-            channel.post(0)
+            channel.post_ahead(0)
     pool(others, flight.seabed, [] if lead is None else lead.seen_by(0.0))
     _pooled_decision(flight, others, 0.0)
     spent: set[int] = set()
@@ -242,8 +263,6 @@ def fly_fleet_paths(flight: FleetFlight) -> None:
         flight.round += 1
         for v in vehicles:
             v.round = flight.round
-        if lead is not None:
-            lead.show(flight, min(v.clock for v in flying))
         began = time.perf_counter()
         attempts = round_attempts(flying, check)
         elapsed = time.perf_counter() - began
@@ -251,17 +270,17 @@ def fly_fleet_paths(flight: FleetFlight) -> None:
         opens = statistics.median_high(ends) + 2 * ARRIVAL_MARGIN_S
         opens, lead_first = (opens, False) if lead is None else lead.meets(opens)
         before = [(int(v.knowledge.unknown_mask.sum()), len(v.legs)) for v in vehicles]
+        if lead is not None:
+            lead.show(flight, min(v.clock for v in flying) + 1e-9)
         for k, a in enumerate(attempts):
             _record(flight, a, elapsed if k == 0 else 0.0)
         alone = functools.partial(_record, flight, alone=True)
         steps = [(a.vehicle, fly_attempt_by(a, opens, check, alone)) for a in attempts]
-        spent |= _interleaved(flight, channel, steps)
+        spent |= _interleaved(flight, channel, steps, lead)
         if lead_first:
             _lead_decides(flight, lead)
         flight.settle()
         if flight.decision is not None:
-            if lead is not None:
-                lead.show(flight, flight.decision.time_s)
             return
         if before == [(int(v.knowledge.unknown_mask.sum()), len(v.legs)) for v in vehicles]:
             raise AuditError(f"round {flight.round} of the fleet's path search flew nothing")
@@ -275,7 +294,6 @@ def _lead_decides(flight: FleetFlight, lead: Lead | None) -> None:
         raise EnduranceSpentError
     flight.decide(lead.decision)
     flight.settle()
-    lead.show(flight, lead.decision.time_s)
 
 
 def _record(flight: FleetFlight, a: Attempt, seconds: float = 0.0, alone: bool = False) -> None:
@@ -289,13 +307,16 @@ def _record(flight: FleetFlight, a: Attempt, seconds: float = 0.0, alone: bool =
 
 
 def _interleaved(
-    flight: FleetFlight, channel: Channel | None, steps: list[tuple[FleetVehicle, Iterator[None]]]
+    flight: FleetFlight,
+    channel: Channel | None,
+    steps: list[tuple[FleetVehicle, Iterator[None]]],
+    lead: Lead | None = None,
 ) -> set[int]:
     """Fly every vehicle's steps in the order of their clocks, each merging the messages sent
     to it before its next leg (with a ``channel``) and sending what it observed, until all are
     done, or each has reached the earliest decision (a vehicle's, the others then cut at its
-    time by :meth:`FleetFlight.settle`); the vehicles whose endurance is spent (they fly no
-    more)."""
+    time by :meth:`FleetFlight.settle`); a ``lead``'s rounds shown as the clocks reach them.
+    The vehicles whose endurance is spent (they fly no more)."""
     index = {id(v): k for k, v in enumerate(flight.vehicles)}
     active, spent = list(steps), set()
     while active:
@@ -304,6 +325,8 @@ def _interleaved(
         if decided is not None and v.clock >= decided.time_s:
             break
         k = index[id(v)]
+        if lead is not None:
+            lead.show(flight, v.clock)
         try:
             if channel is not None:
                 channel.deliver(k)

@@ -141,6 +141,15 @@ def risk_lines(report: RiskReport, outcome: Outcome) -> list[str]:
     ]
 
 
+def _planned(log: FleetLog) -> int:
+    """How many rounds the fleet planned: its rounds, and a lead's alone
+    (:mod:`~recon_opt.fleet.lead`) besides."""
+    if not log.lead_alone:
+        return len({r.round for r in log.rounds})
+    others = {r.round for v in log.vehicles[1:] for r in v.rounds}
+    return len(log.vehicles[0].rounds) + len(others)
+
+
 def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
     """A readable account of a fleet mission: outcome, makespan, each vehicle, each rendezvous."""
     first = log.vehicles[0]
@@ -173,7 +182,7 @@ def fleet_summary(log: FleetLog, oracle: MissionLog | None = None) -> str:
         lines += risk_lines(log.risk, log.outcome)
     lost = sum(not s.exchanged for s in log.surfacings)
     lines.append(
-        f"rounds      {len({r.round for r in log.rounds})} planned, "
+        f"rounds      {_planned(log)} planned, "
         f"{counted(log.replans, 'replan')}; planning "
         f"{log.planning_time_s:.1f} s; {len(log.surfacings)} rendezvous ({lost} exchanges lost)"
     )

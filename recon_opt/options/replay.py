@@ -20,6 +20,7 @@ from typing import Any
 from recon_opt import __version__
 from recon_opt.fleet.flight import FleetConfig, fleet_config, run_fleet_mission
 from recon_opt.fleet.general import run_general_fleet_mission
+from recon_opt.fleet.lead import leads_alone
 from recon_opt.formats.documents import (
     Document,
     check_header,
@@ -214,16 +215,22 @@ def spec_to_dict(spec: MissionSpec) -> Document:
         "endurance_m": spec.endurance_m,
         "sonar_range_m": spec.sonar_range_m,
         "phase1": spec.phase1,
-        "fleet": _fleet_to_dict(spec.fleet) if spec.fleet is not None else None,
+        "fleet": _fleet_to_dict(spec) if spec.fleet is not None else None,
         **({} if spec.sensing is None else {"sensing": sensing_to_dict(spec.sensing)}),
         **({"seed": spec.seed} if spec.sensing is not None and spec.baseline else {}),
     }
 
 
-def _fleet_to_dict(fleet: FleetConfig) -> Document:
-    doc = dataclasses.asdict(fleet)
+def _fleet_to_dict(spec: MissionSpec) -> Document:
+    """The fleet of ``spec``, whether its first vehicle flies alone resolved
+    (:func:`~recon_opt.fleet.lead.leads_alone`)."""
+    assert spec.fleet is not None
+    doc = dataclasses.asdict(spec.fleet)
     for a in doc["assets"]:
         a["start"] = list(a["start"]) if a["start"] is not None else None
+    paths = spec.config is not None and spec.truth is None
+    paths = paths and fleet_config(spec.config).search == "paths"
+    doc["lead_alone"] = leads_alone(spec.fleet, paths)
     return doc
 
 
@@ -244,7 +251,7 @@ def _fleet_from_dict(doc: object, predated_sonar_m: float) -> FleetConfig:
             )
             for a in assets
         )
-        settings = {k: v for k, v in doc.items() if k != "assets"}
+        settings = {"lead_alone": False, **{k: v for k, v in doc.items() if k != "assets"}}
         modem = settings.get("modem")
         if isinstance(modem, dict):
             settings["modem"] = Modem(**modem)
