@@ -142,11 +142,14 @@ def write_fleet_figure(rows: list[dict[str, Any]], directory: Path) -> Path | No
 
     from recon_opt.report.figures import save_figure
 
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), layout="constrained")
+    height = max(3.0, 0.4 * len(labels) + 1.2)
+    fig, axes = plt.subplots(1, 2, figsize=(12, height), sharey=True, layout="constrained")
     for ax, at, what in ((axes[0], 1, "makespan"), (axes[1], 2, "total distance")):
-        names = [s.replace(", ", "\n") for s in labels]
-        ax.boxplot([[t[at] for t in by_label[s]] for s in labels], tick_labels=names)
-        ax.axhline(1.0, color="grey", lw=0.8, ls="--")
-        ax.set_ylabel(f"{what} / one vehicle's")
-        ax.tick_params(axis="x", labelsize=8)
+        rows = labels[::-1]
+        ax.boxplot(
+            [[t[at] for t in by_label[s]] for s in rows], tick_labels=rows, orientation="horizontal"
+        )
+        ax.axvline(1.0, color="grey", lw=0.8, ls="--")
+        ax.set_xlabel(f"{what} / one vehicle's")
+        ax.tick_params(axis="y", labelsize=8)
     return save_figure(fig, directory / "fleets.png")
