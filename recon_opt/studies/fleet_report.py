@@ -145,10 +145,9 @@ def write_fleet_figure(rows: list[dict[str, Any]], directory: Path) -> Path | No
     height = max(3.0, 0.4 * len(labels) + 1.2)
     fig, axes = plt.subplots(1, 2, figsize=(12, height), sharey=True, layout="constrained")
     for ax, at, what in ((axes[0], 1, "makespan"), (axes[1], 2, "total distance")):
-        rows = labels[::-1]
-        ax.boxplot(
-            [[t[at] for t in by_label[s]] for s in rows], tick_labels=rows, orientation="horizontal"
-        )
+        across = labels[::-1]
+        boxes = [[t[at] for t in by_label[s]] for s in across]
+        ax.boxplot(boxes, tick_labels=across, orientation="horizontal")
         ax.axvline(1.0, color="grey", lw=0.8, ls="--")
         ax.set_xlabel(f"{what} / one vehicle's")
         ax.tick_params(axis="y", labelsize=8)
