@@ -525,17 +525,16 @@ def _check_fleet(fleet: FleetConfig, n: int, paths: bool) -> None:
             raise ReconInputError(
                 f"vehicle {a.name!r}: start {list(a.start)} is outside the {n}x{n} grid"
             )
-    if fleet.lead_alone and not paths:
-        raise ReconInputError(
-            "a lead flying alone is a fleet of the path search, and this fleet flies team "
-            "rounds: search 'plan', phase 1 'lawnmower' or a setting that asks for planned rounds"
-        )
-    if fleet.modem is not None and not paths:
-        raise ReconInputError(
-            "acoustic messages are flown by the fleet's path search, and this fleet flies "
-            "team rounds: search 'plan', phase 1 'lawnmower' or a setting that asks for "
-            "planned rounds"
-        )
+    paths_only = (
+        (fleet.lead_alone, "a lead flying alone is a fleet of the path search"),
+        (fleet.modem is not None, "acoustic messages are flown by the fleet's path search"),
+    )
+    for asked, what in paths_only:
+        if asked and not paths:
+            raise ReconInputError(
+                f"{what}, and this fleet flies team rounds: search 'plan', phase 1 'lawnmower' "
+                "or a setting that asks for planned rounds"
+            )
 
 
 def _never_surface(fleet: FleetFlight) -> Outcome:

@@ -454,8 +454,8 @@ def fleet_of(args: argparse.Namespace, sonar_range_m: float) -> FleetConfig | No
         return None
     if args.baseline is not None:
         raise ReconInputError("--baseline flies one vehicle: it cannot be given with a fleet")
-    given = [f for f in _given(args, (*_FLEET_ONLY[:3], *_FLEET_ONLY[4:])) if f != "--lead-alone"]
-    if args.never_surface and (given := given + (["--lead-alone"] if args.lead_alone else [])):
+    clash = _given(args, (*_FLEET_ONLY[:3], _FLEET_ONLY[4]))
+    if args.never_surface and (given := clash + ["--lead-alone"] * bool(args.lead_alone)):
         raise ReconInputError(f"--never-surface has no rendezvous: {given[0]} cannot be given")
     settings = {
         "rendezvous_every_s": args.rendezvous_every,

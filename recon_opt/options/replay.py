@@ -228,9 +228,8 @@ def _fleet_to_dict(spec: MissionSpec) -> Document:
     doc = dataclasses.asdict(spec.fleet)
     for a in doc["assets"]:
         a["start"] = list(a["start"]) if a["start"] is not None else None
-    paths = spec.config is not None and spec.truth is None
-    paths = paths and fleet_config(spec.config).search == "paths"
-    doc["lead_alone"] = leads_alone(spec.fleet, paths)
+    cfg = fleet_config(spec.config, one_look_decides=spec.truth is None)
+    doc["lead_alone"] = leads_alone(spec.fleet, cfg.search == "paths")
     return doc
 
 
